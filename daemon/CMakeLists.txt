@@ -1,0 +1,1 @@
+# daemon/: the only place with I/O. One library target per subfolder.

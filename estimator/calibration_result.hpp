@@ -1,0 +1,73 @@
+#pragma once
+// The result of one calibration cycle: what the estimator found for every joint, and how sure it
+// is. This is the record the history store keeps, the CLI prints and DDS publishes; its JSON form
+// (daemon/report) is a contract. Plain data, no behaviour.
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace gravitas::estimator {
+
+/// Self-test verdict for one joint (string forms are the JSON contract).
+enum class JointStatus : std::uint8_t {
+  kConverged,     ///< "converged": estimates settled and passed every consistency check
+  kNotConverged,  ///< "not_converged": estimates still wandering at the end of the phase
+  kDiverged,      ///< "diverged": estimates or tracking error grew without bound
+  kSaturated,     ///< "saturated": motors or sensor channels saturated, result not trusted
+  kUnobservable,  ///< "unobservable": gravity cannot excite this joint in any lockable pose
+};
+
+inline constexpr double kNotAvailable = std::numeric_limits<double>::quiet_NaN();
+
+/// Closed 95 % interval [low, high] in the parameter's own unit.
+using Interval = std::array<double, 2>;
+
+struct JointResult {
+  int joint = 0;  ///< 1-based joint number
+  JointStatus status = JointStatus::kNotConverged;
+  std::string reason;  ///< why the status is what it is (empty when converged)
+
+  double gain_deg_per_v = kNotAvailable;  ///< alpha in theta = alpha * q + beta
+  double offset_deg = kNotAvailable;      ///< beta, relative to the kinematic zero of the joint
+  Interval gain_ci95_deg_per_v{kNotAvailable, kNotAvailable};
+  Interval offset_ci95_deg{kNotAvailable, kNotAvailable};
+  double converged_after_s = kNotAvailable;  ///< simulated time from phase start to settling
+
+  // Dynamic parameters of the single-joint equivalent (other joints locked), in joint units.
+  double gravity_moment_n_m = kNotAvailable;  ///< m * l_c * g: peak gravity torque
+  double inertia_kg_m2 = kNotAvailable;       ///< about the joint axis, motors reflected
+  double coulomb_friction_n_m = kNotAvailable;
+  double viscous_friction_n_m_s_per_rad = kNotAvailable;
+  std::vector<double> polynomial;  ///< gravity polynomial coefficients in the scaled sensor value
+
+  double torque_residual_rms_n_m = kNotAvailable;  ///< filtered-torque prediction error, RMS
+  double max_current_fraction = kNotAvailable;     ///< peak |current| / limit during the cycle
+
+  // Known only because the plant is simulated; NaN on real hardware.
+  double true_gain_deg_per_v = kNotAvailable;
+  double true_offset_deg = kNotAvailable;
+};
+
+/// One downsampled point of the parameter evolution (the data of the paper's Figure 1).
+struct TracePoint {
+  double time_s = 0.0;  ///< simulated time since the cycle started
+  int joint = 0;        ///< 1-based joint being estimated (0 for the joint-offset phase)
+  std::string phase;    ///< "friction", "gain", "offset"
+  std::vector<double> parameters;  ///< the adaptive estimate vector at that time
+};
+
+struct CalibrationResult {
+  std::string device;  ///< device model name, e.g. "two-link"
+  std::uint64_t seed = 0;
+  std::string method;  ///< "paper" or "default"
+  std::string status;  ///< "ok" when every observable joint converged, else "failed"
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;  ///< filled by the caller that owns a clock
+  std::vector<JointResult> joints;
+  std::vector<TracePoint> trace;
+};
+
+}  // namespace gravitas::estimator
