@@ -39,7 +39,7 @@ cmake --build --preset "${preset}"
 case "${1:-}" in
   run)
     shift
-    exec "build/${preset}/daemon/gravitasd" "$@"
+    exec "build/${preset}/bin/gravitasd" "$@"
     ;;
   test)
     shift

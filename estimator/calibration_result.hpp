@@ -53,9 +53,9 @@ struct JointResult {
 
 /// One downsampled point of the parameter evolution (the data of the paper's Figure 1).
 struct TracePoint {
-  double time_s = 0.0;  ///< simulated time since the cycle started
-  int joint = 0;        ///< 1-based joint being estimated (0 for the joint-offset phase)
-  std::string phase;    ///< "friction", "gain", "offset"
+  double time_s = 0.0;             ///< simulated time since the cycle started
+  int joint = 0;                   ///< 1-based joint being estimated (0 for the joint-offset phase)
+  std::string phase;               ///< "friction", "gain", "offset"
   std::vector<double> parameters;  ///< the adaptive estimate vector at that time
 };
 

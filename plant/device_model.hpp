@@ -14,8 +14,8 @@ namespace gravitas::plant {
 /// Rigid body attached to a joint frame (it moves with the joint angle).
 struct LinkInertia {
   double mass_kg = 0.0;
-  Eigen::Vector3d com_m = Eigen::Vector3d::Zero();               ///< in the joint frame
-  Eigen::Matrix3d inertia_kg_m2 = Eigen::Matrix3d::Zero();       ///< about the COM, joint frame
+  Eigen::Vector3d com_m = Eigen::Vector3d::Zero();          ///< in the joint frame
+  Eigen::Matrix3d inertia_kg_m2 = Eigen::Matrix3d::Zero();  ///< about the COM, joint frame
 };
 
 /// One tendon of the pull-pull pair (both tendons of a joint are alike).
@@ -30,14 +30,15 @@ struct MotorTruth {
   double current_limit_a = 0.0;
   double coulomb_friction_n_m = 0.0;
   double viscous_friction_n_m_s_per_rad = 0.0;
+  double coulomb_velocity_scale_rad_per_s = 0.5;  ///< see JointFrictionTruth
 };
 
 /// Friction at the joint (bearing, tendon over pulleys), in joint torque.
 struct JointFrictionTruth {
   double coulomb_n_m = 0.0;
   double viscous_n_m_s_per_rad = 0.0;
-  /// Velocity scale of the smooth Coulomb model tanh(v / v_s): the regularisation that keeps the
-  /// friction law Lipschitz for a fixed-step integrator.
+  /// Velocity scale v_s of the smooth Coulomb model F v / sqrt(v^2 + v_s^2): the regularisation
+  /// that keeps the friction law Lipschitz for a fixed-step integrator.
   double coulomb_velocity_scale_rad_per_s = 0.01;
 };
 
@@ -45,10 +46,10 @@ struct JointFrictionTruth {
 struct SensorTruth {
   double gain_deg_per_v = 0.0;
   double offset_deg = 0.0;
-  double position_noise_v = 0.0;                 ///< Gaussian, standard deviation per sample
-  double differentiator_bandwidth_hz = 0.0;      ///< first-order low-pass of the derivative
-  double velocity_noise_v = 0.0;                 ///< at the differentiator output, per sample
-  int adc_bits = 16;
+  double position_noise_v = 0.0;             ///< Gaussian, standard deviation per sample
+  double differentiator_bandwidth_hz = 0.0;  ///< first-order low-pass of the derivative
+  double velocity_noise_v = 0.0;             ///< at the differentiator output, per sample
+  int adc_bits = 16;  ///< ADC span and differentiator gain are in the JointDescription
 };
 
 /// Mechanical end stops (a stiff spring-damper beyond the joint limits).

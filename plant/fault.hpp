@@ -35,8 +35,12 @@ struct FaultSpec {
   double ramp_s = 0.0;  ///< only for kRamp; must be > 0 then
 };
 
-/// Magnitude of `fault` in effect at time `t_s` (0 before onset).
+/// Fraction of the fault in effect at time `t_s`: 0 before onset, 1 once fully developed.
+[[nodiscard]] double fault_fraction(const FaultSpec& fault, double t_s);
+/// Magnitude of `fault` in effect at time `t_s` (magnitude * fraction).
 [[nodiscard]] double fault_level(const FaultSpec& fault, double t_s);
+/// False for the kinds that take no magnitude (sensor_stuck, tendon_break).
+[[nodiscard]] bool fault_takes_magnitude(FaultKind kind);
 
 /// snake_case names used in scenario files and on the command topic ("sensor_gain", ...).
 [[nodiscard]] std::string_view to_string(FaultKind kind);

@@ -28,9 +28,9 @@ enum class ChannelStatus : std::uint8_t {
 /// Units are sensor units: volts, and volts per second for the differentiator (its output voltage
 /// divided by its known gain). Converting to angles is the estimator's business.
 struct SensorReading {
-  double time_s = 0.0;            ///< device time of the sample
-  JointVector position_v;         ///< joint position sensor voltage, size joint_count()
-  JointVector velocity_v_per_s;   ///< analog differentiator output, size joint_count()
+  double time_s = 0.0;           ///< device time of the sample
+  JointVector position_v;        ///< joint position sensor voltage, size joint_count()
+  JointVector velocity_v_per_s;  ///< analog differentiator output, size joint_count()
   std::array<ChannelStatus, kMaxJoints> position_status{};
   std::array<ChannelStatus, kMaxJoints> velocity_status{};
 };

@@ -22,6 +22,9 @@ struct PlantState {
   JointVector motor_a_rad_per_s;
   JointVector motor_b_rad;
   JointVector motor_b_rad_per_s;
+  // Outputs of the transmission at this state (diagnostic, not integrated).
+  JointVector tension_a_n;  ///< tendon A tension, >= 0
+  JointVector tension_b_n;  ///< tendon B tension, >= 0
 };
 
 class SimulatedHand final : public HardwareInterface {
@@ -40,6 +43,11 @@ class SimulatedHand final : public HardwareInterface {
   ReturnType lock(int joint) override;
   ReturnType unlock(int joint) override;
   [[nodiscard]] bool is_locked(int joint) const override;
+
+  /// Places every motor at rest where the given constant currents balance its tendon (the state a
+  /// drive reaches after holding those currents for a while), leaving the links where they are.
+  /// Returns kError for a malformed command.
+  ReturnType settle_motors(const MotorCommand& command);
 
   /// Adds a fault (takes effect per its profile). Throws std::invalid_argument on a bad joint or
   /// magnitude. Faults of the same kind on the same joint replace each other.

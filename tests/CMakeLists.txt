@@ -1,2 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
+add_subdirectory(plant)
+if(GRAVITAS_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

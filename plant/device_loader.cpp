@@ -1,0 +1,249 @@
+#include "plant/device_loader.hpp"
+
+#include <toml++/toml.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "plant/embedded_devices.hpp"  // generated
+
+namespace gravitas::plant {
+namespace {
+
+// Reads one TOML table, naming the file and the dotted key in every error, and rejects keys it
+// does not know (a typo must not silently fall back to a default).
+class TableReader {
+ public:
+  TableReader(const toml::table& table, std::string source, std::string prefix)
+      : table_(table), source_(std::move(source)), prefix_(std::move(prefix)) {}
+
+  [[noreturn]] void fail(std::string_view key, std::string_view what) const {
+    throw std::invalid_argument(source_ + ": key '" + prefix_ + std::string(key) + "' " +
+                                std::string(what));
+  }
+
+  void allow_only(std::initializer_list<std::string_view> keys) const {
+    for (const auto& [k, v] : table_) {
+      bool known = false;
+      for (const auto key : keys) known = known || key == k.str();
+      if (!known) fail(k.str(), "is not a known key (see docs/DEVICES.md)");
+    }
+  }
+
+  [[nodiscard]] double number(std::string_view key) const {
+    const toml::node* node = table_.get(key);
+    if (node == nullptr) fail(key, "is missing");
+    const std::optional<double> v = node->value<double>();
+    if (!v || !std::isfinite(*v)) fail(key, "must be a finite number");
+    return *v;
+  }
+
+  [[nodiscard]] int integer(std::string_view key) const {
+    const toml::node* node = table_.get(key);
+    if (node == nullptr) fail(key, "is missing");
+    const std::optional<std::int64_t> v = node->value_exact<std::int64_t>();
+    if (!v || *v < -1000000 || *v > 1000000) fail(key, "must be an integer");
+    return static_cast<int>(*v);
+  }
+
+  [[nodiscard]] std::string text(std::string_view key) const {
+    const toml::node* node = table_.get(key);
+    if (node == nullptr) fail(key, "is missing");
+    const std::optional<std::string> v = node->value<std::string>();
+    if (!v) fail(key, "must be a string");
+    return *v;
+  }
+
+  [[nodiscard]] Eigen::Vector3d vector3(std::string_view key) const {
+    return Eigen::Map<const Eigen::Vector3d>(numbers<3>(key).data());
+  }
+
+  template <std::size_t N>
+  [[nodiscard]] std::array<double, N> numbers(std::string_view key) const {
+    const toml::node* node = table_.get(key);
+    if (node == nullptr) fail(key, "is missing");
+    const toml::array* array = node->as_array();
+    if (array == nullptr || array->size() != N) {
+      fail(key, "must be an array of " + std::to_string(N) + " numbers");
+    }
+    std::array<double, N> out{};
+    for (std::size_t i = 0; i < N; ++i) {
+      const std::optional<double> v = (*array)[i].value<double>();
+      if (!v || !std::isfinite(*v)) fail(key, "must hold finite numbers only");
+      out[i] = *v;
+    }
+    return out;
+  }
+
+  [[nodiscard]] TableReader sub(std::string_view key) const {
+    const toml::node* node = table_.get(key);
+    if (node == nullptr) fail(key, "is missing (a [" + prefix_ + std::string(key) + "] table)");
+    const toml::table* t = node->as_table();
+    if (t == nullptr) fail(key, "must be a table");
+    return {*t, source_, prefix_ + std::string(key) + "."};
+  }
+
+ private:
+  const toml::table& table_;
+  std::string source_;
+  std::string prefix_;
+};
+
+Eigen::Matrix3d rotation_from_rpy_deg(const Eigen::Vector3d& rpy_deg) {
+  const Eigen::Vector3d r = rpy_deg * std::numbers::pi / 180.0;
+  // Fixed-axis roll (x), pitch (y), yaw (z): R = Rz(yaw) Ry(pitch) Rx(roll).
+  Eigen::Matrix3d m = (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) *
+                       Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
+                       Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()))
+                          .toRotationMatrix();
+  // Snap round-off of right angles so that "90 degrees" gives exact zeros in the model.
+  for (int i = 0; i < 9; ++i) {
+    double& v = m.data()[i];
+    if (std::abs(v) < 1e-15) v = 0.0;
+  }
+  return m;
+}
+
+void read_joint(const TableReader& jr, JointDescription& jd, JointTruth& jt) {
+  jr.allow_only({"name", "origin_m", "rpy_deg", "limit_min_v", "limit_max_v", "link", "sensor",
+                 "tendon", "motor", "friction", "end_stop"});
+  jd.name = jr.text("name");
+  jd.placement.origin_m = jr.vector3("origin_m");
+  jd.placement.rotation = rotation_from_rpy_deg(jr.vector3("rpy_deg"));
+  jd.limit_min_v = jr.number("limit_min_v");
+  jd.limit_max_v = jr.number("limit_max_v");
+
+  const TableReader link = jr.sub("link");
+  link.allow_only({"mass_kg", "com_m", "inertia_kg_m2"});
+  jt.link.mass_kg = link.number("mass_kg");
+  jt.link.com_m = link.vector3("com_m");
+  const auto in = link.numbers<6>("inertia_kg_m2");
+  jt.link.inertia_kg_m2 << in[0], in[3], in[4], in[3], in[1], in[5], in[4], in[5], in[2];
+  const double com_norm = jt.link.com_m.norm();
+  jd.com_direction =
+      com_norm > 0.0 ? Eigen::Vector3d(jt.link.com_m / com_norm) : Eigen::Vector3d::Zero();
+
+  const TableReader sensor = jr.sub("sensor");
+  sensor.allow_only({"gain_deg_per_v", "offset_deg", "position_noise_v",
+                     "differentiator_bandwidth_hz", "differentiator_gain_s", "velocity_noise_v",
+                     "adc_bits", "adc_min_v", "adc_max_v"});
+  jt.sensor.gain_deg_per_v = sensor.number("gain_deg_per_v");
+  jt.sensor.offset_deg = sensor.number("offset_deg");
+  jt.sensor.position_noise_v = sensor.number("position_noise_v");
+  jt.sensor.differentiator_bandwidth_hz = sensor.number("differentiator_bandwidth_hz");
+  jd.differentiator_gain_s = sensor.number("differentiator_gain_s");
+  jt.sensor.velocity_noise_v = sensor.number("velocity_noise_v");
+  jt.sensor.adc_bits = sensor.integer("adc_bits");
+  jd.adc_min_v = sensor.number("adc_min_v");
+  jd.adc_max_v = sensor.number("adc_max_v");
+
+  const TableReader tendon = jr.sub("tendon");
+  tendon.allow_only({"stiffness_n_per_m", "damping_n_s_per_m", "pretension_n",
+                     "joint_drum_radius_m", "motor_capstan_radius_m"});
+  jt.tendon.stiffness_n_per_m = tendon.number("stiffness_n_per_m");
+  jt.tendon.damping_n_s_per_m = tendon.number("damping_n_s_per_m");
+  jd.transmission.pretension_n = tendon.number("pretension_n");
+  jd.transmission.joint_drum_radius_m = tendon.number("joint_drum_radius_m");
+  jd.transmission.motor_capstan_radius_m = tendon.number("motor_capstan_radius_m");
+
+  const TableReader motor = jr.sub("motor");
+  motor.allow_only({"rotor_inertia_kg_m2", "torque_constant_n_m_per_a", "current_limit_a",
+                    "coulomb_friction_n_m", "viscous_friction_n_m_s_per_rad",
+                    "coulomb_velocity_scale_rad_per_s"});
+  jt.motor.rotor_inertia_kg_m2 = motor.number("rotor_inertia_kg_m2");
+  jt.motor.torque_constant_n_m_per_a = motor.number("torque_constant_n_m_per_a");
+  jt.motor.current_limit_a = motor.number("current_limit_a");
+  jt.motor.coulomb_friction_n_m = motor.number("coulomb_friction_n_m");
+  jt.motor.viscous_friction_n_m_s_per_rad = motor.number("viscous_friction_n_m_s_per_rad");
+  jt.motor.coulomb_velocity_scale_rad_per_s = motor.number("coulomb_velocity_scale_rad_per_s");
+  jd.transmission.torque_constant_n_m_per_a = jt.motor.torque_constant_n_m_per_a;
+  jd.transmission.current_limit_a = jt.motor.current_limit_a;
+
+  const TableReader friction = jr.sub("friction");
+  friction.allow_only({"coulomb_n_m", "viscous_n_m_s_per_rad", "coulomb_velocity_scale_rad_per_s"});
+  jt.friction.coulomb_n_m = friction.number("coulomb_n_m");
+  jt.friction.viscous_n_m_s_per_rad = friction.number("viscous_n_m_s_per_rad");
+  jt.friction.coulomb_velocity_scale_rad_per_s =
+      friction.number("coulomb_velocity_scale_rad_per_s");
+
+  const TableReader stop = jr.sub("end_stop");
+  stop.allow_only({"stiffness_n_m_per_rad", "damping_n_m_s_per_rad"});
+  jt.end_stop.stiffness_n_m_per_rad = stop.number("stiffness_n_m_per_rad");
+  jt.end_stop.damping_n_m_s_per_rad = stop.number("damping_n_m_s_per_rad");
+}
+
+}  // namespace
+
+std::vector<std::string> embedded_device_names() {
+  std::vector<std::string> names;
+  for (const auto& device : kEmbeddedDevices) names.emplace_back(device.name);
+  return names;
+}
+
+std::string_view embedded_device_toml(std::string_view name) {
+  for (const auto& device : kEmbeddedDevices) {
+    if (device.name == name) return device.toml;
+  }
+  throw std::invalid_argument("unknown embedded device '" + std::string(name) +
+                              "' (known: two-link, six-dof)");
+}
+
+DeviceModel parse_device(std::string_view toml_text, std::string_view source) {
+  const std::string src(source);
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, source);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream msg;
+    msg << src << ":" << e.source().begin.line << ":" << e.source().begin.column
+        << ": not valid TOML: " << e.description();
+    throw std::invalid_argument(msg.str());
+  }
+  const TableReader top(root, src, "");
+  top.allow_only({"name", "period_s", "substeps", "gravity_m_per_s2", "joint"});
+  DeviceModel model;
+  model.source = src;
+  model.description.name = top.text("name");
+  model.description.period_s = top.number("period_s");
+  model.substeps = top.integer("substeps");
+  model.description.gravity_m_per_s2 = top.vector3("gravity_m_per_s2");
+  const toml::array* joints = root["joint"].as_array();
+  if (joints == nullptr || joints->empty()) top.fail("joint", "must be a non-empty [[joint]] list");
+  for (std::size_t j = 0; j < joints->size(); ++j) {
+    const toml::table* jt = (*joints)[j].as_table();
+    if (jt == nullptr) top.fail("joint", "entries must be tables ([[joint]])");
+    const TableReader reader(*jt, src, "joint[" + std::to_string(j + 1) + "].");
+    JointDescription description;
+    JointTruth truth;
+    read_joint(reader, description, truth);
+    model.description.joints.push_back(std::move(description));
+    model.joints.push_back(truth);
+  }
+  validate(model);
+  return model;
+}
+
+DeviceModel load_device(std::string_view name_or_path) {
+  for (const auto& device : kEmbeddedDevices) {
+    if (device.name == name_or_path) {
+      return parse_device(device.toml, "embedded:" + std::string(device.name));
+    }
+  }
+  const std::string path(name_or_path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw std::invalid_argument("device '" + path +
+                                "' is neither an embedded model (two-link, six-dof) nor a "
+                                "readable TOML file");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_device(text.str(), path);
+}
+
+}  // namespace gravitas::plant

@@ -1,0 +1,8 @@
+add_executable(plant_tests
+  device_loader_test.cpp
+  rigid_body_dynamics_test.cpp
+  simulated_hand_test.cpp
+  fault_hooks_test.cpp
+)
+target_link_libraries(plant_tests PRIVATE gravitas_plant GTest::gtest_main gravitas_warnings)
+gtest_discover_tests(plant_tests DISCOVERY_TIMEOUT 60)
