@@ -1,1 +1,2 @@
 # daemon/: the only place with I/O. One library target per subfolder.
+add_subdirectory(report)

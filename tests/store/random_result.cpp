@@ -1,0 +1,64 @@
+#include "tests/store/random_result.hpp"
+
+#include <random>
+#include <string>
+
+namespace gravitas::test {
+
+estimator::CalibrationResult random_result(std::uint64_t seed, int joints, int trace_points) {
+  using estimator::JointStatus;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::uniform_int_distribution<int> eighth(0, 7);
+  std::uniform_int_distribution<int> bad_status(1, 4);
+
+  estimator::CalibrationResult result;
+  result.device = joints == 2 ? "two-link" : "six-dof";
+  result.seed = seed;
+  result.method = seed % 2 == 0 ? "default" : "paper";
+  result.sim_time_s = 60.0 + 5.0 * std::abs(noise(rng));
+  result.wall_time_s = 0.04 + 0.001 * std::abs(noise(rng));
+  bool all_ok = true;
+  for (int j = 1; j <= joints; ++j) {
+    estimator::JointResult joint;
+    joint.joint = j;
+    joint.true_gain_deg_per_v = -7.6 - 0.3 * j;
+    joint.true_offset_deg = -17.5 + 11.0 * j;
+    if (eighth(rng) == 0) {
+      joint.status = static_cast<JointStatus>(bad_status(rng));
+      joint.reason = "seeded failure " + std::to_string(seed) + "/" + std::to_string(j);
+      joint.torque_residual_rms_n_m = 0.1 * std::abs(noise(rng));
+      all_ok = false;
+    } else {
+      joint.status = JointStatus::kConverged;
+      joint.gain_deg_per_v = joint.true_gain_deg_per_v * (1.0 + 1e-3 * noise(rng));
+      joint.offset_deg = joint.true_offset_deg + 0.05 * noise(rng);
+      const double gain_half = 0.01 + 0.002 * std::abs(noise(rng));
+      const double offset_half = 0.05 + 0.01 * std::abs(noise(rng));
+      joint.gain_ci95_deg_per_v = {joint.gain_deg_per_v - gain_half,
+                                   joint.gain_deg_per_v + gain_half};
+      joint.offset_ci95_deg = {joint.offset_deg - offset_half, joint.offset_deg + offset_half};
+      joint.converged_after_s = 8.0 + std::abs(noise(rng));
+      joint.gravity_moment_n_m = 0.2 + 0.01 * noise(rng);
+      joint.inertia_kg_m2 = 1e-3 * (1.0 + 0.01 * noise(rng));
+      joint.coulomb_friction_n_m = 0.01 * (1.0 + 0.05 * noise(rng));
+      joint.viscous_friction_n_m_s_per_rad = 1e-4 * (1.0 + 0.05 * noise(rng));
+      joint.polynomial = {0.1 * noise(rng), 0.2 + 0.01 * noise(rng), -0.05 + 0.01 * noise(rng)};
+      joint.torque_residual_rms_n_m = 1e-3 * (1.0 + 0.1 * std::abs(noise(rng)));
+      joint.max_current_fraction = 0.5 + 0.1 * std::abs(noise(rng));
+    }
+    result.joints.push_back(joint);
+  }
+  result.status = all_ok ? "ok" : "failed";
+  for (int i = 0; i < trace_points; ++i) {
+    estimator::TracePoint point;
+    point.time_s = 0.01 * i;
+    point.joint = joints > 0 ? 1 + i % joints : 0;
+    point.phase = i % 3 == 0 ? "friction" : (i % 3 == 1 ? "gain" : "offset");
+    point.parameters = {noise(rng), noise(rng), noise(rng), noise(rng)};
+    result.trace.push_back(point);
+  }
+  return result;
+}
+
+}  // namespace gravitas::test
