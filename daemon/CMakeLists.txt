@@ -1,2 +1,3 @@
 # daemon/: the only place with I/O. One library target per subfolder.
 add_subdirectory(report)
+add_subdirectory(store)

@@ -1,0 +1,18 @@
+# gravitas_store: the SQLite history of calibration cycles, verdicts and fault events.
+find_package(SQLite3 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(gravitas_store
+  connection.cpp
+  database_path.cpp
+  drift.cpp
+  history_store.cpp
+  retention.cpp
+  retention_worker.cpp
+  schema.cpp
+  severity.cpp
+  transaction.cpp)
+target_include_directories(gravitas_store PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gravitas_store
+  PUBLIC gravitas_estimator gravitas_report nlohmann_json::nlohmann_json
+  PRIVATE SQLite::SQLite3 Threads::Threads gravitas_warnings)

@@ -1,0 +1,56 @@
+#pragma once
+// Runs the retention policy in a background thread on its own connection, so the daemon's cycle
+// writes never wait for a whole retention pass: each batch is a short transaction of its own.
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <exception>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include "daemon/store/history_store.hpp"
+#include "daemon/store/retention.hpp"
+
+namespace gravitas::daemon::store {
+
+class RetentionWorker {
+ public:
+  /// Opens its own writer connection now (so a bad path or policy fails at configuration time)
+  /// and runs a pass immediately, then every `interval`.
+  RetentionWorker(const std::filesystem::path& database, RetentionPolicy policy,
+                  std::chrono::milliseconds interval, StoreOptions options = {});
+  /// Stops the thread after the current batch and joins it.
+  ~RetentionWorker();
+  RetentionWorker(const RetentionWorker&) = delete;
+  RetentionWorker& operator=(const RetentionWorker&) = delete;
+
+  /// Asks for a pass now instead of at the next interval.
+  void run_now();
+  /// Blocks until `count` passes have completed in total (or the worker failed), then rethrows
+  /// the worker's failure if there was one and returns the report of the last pass.
+  RetentionReport wait_for_passes(std::int64_t count);
+  /// Rethrows the exception that stopped the worker, if any. The daemon calls this each cycle.
+  void check() const;
+
+ private:
+  void loop();
+
+  HistoryStore store_;
+  RetentionPolicy policy_;
+  std::chrono::milliseconds interval_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::condition_variable done_;
+  bool stop_ = false;
+  std::atomic<bool> cancel_{false};
+  bool run_requested_ = true;
+  std::int64_t passes_ = 0;
+  RetentionReport last_report_;
+  std::exception_ptr failure_;
+  std::thread thread_;
+};
+
+}  // namespace gravitas::daemon::store

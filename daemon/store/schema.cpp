@@ -1,0 +1,160 @@
+#include "daemon/store/schema.hpp"
+
+#include <array>
+#include <string>
+
+#include "daemon/store/transaction.hpp"
+
+namespace gravitas::daemon::store {
+
+namespace {
+
+// Version 1: devices, daemon runs, calibration cycles, per-joint results and parameter traces.
+constexpr const char* kMigration1 = R"sql(
+CREATE TABLE devices (
+  id INTEGER PRIMARY KEY,
+  device_id TEXT NOT NULL UNIQUE,
+  model TEXT NOT NULL,
+  first_seen_unix_s REAL NOT NULL
+) STRICT;
+
+CREATE TABLE daemon_runs (
+  id INTEGER PRIMARY KEY,
+  started_unix_s REAL NOT NULL,
+  ended_unix_s REAL,
+  software_version TEXT NOT NULL,
+  hostname TEXT NOT NULL,
+  pid INTEGER NOT NULL,
+  config_json TEXT NOT NULL DEFAULT '{}'
+) STRICT;
+
+CREATE TABLE cycles (
+  id INTEGER PRIMARY KEY,
+  device_ref INTEGER NOT NULL REFERENCES devices(id),
+  run_ref INTEGER REFERENCES daemon_runs(id) ON DELETE SET NULL,
+  started_unix_s REAL NOT NULL,
+  ended_unix_s REAL NOT NULL,
+  seed INTEGER NOT NULL,
+  method TEXT NOT NULL,
+  status TEXT NOT NULL,
+  sim_time_s REAL,
+  wall_time_s REAL,
+  settings_json TEXT NOT NULL DEFAULT '{}',
+  joint_count INTEGER NOT NULL,
+  trace_point_count INTEGER NOT NULL,
+  trace_dropped INTEGER NOT NULL DEFAULT 0 CHECK (trace_dropped IN (0, 1))
+) STRICT;
+CREATE INDEX cycles_by_device_time ON cycles(device_ref, started_unix_s);
+CREATE INDEX cycles_by_time ON cycles(started_unix_s);
+CREATE INDEX cycles_by_run ON cycles(run_ref);
+CREATE INDEX cycles_with_trace ON cycles(started_unix_s) WHERE trace_dropped = 0;
+
+CREATE TABLE joint_results (
+  device_ref INTEGER NOT NULL REFERENCES devices(id),
+  joint INTEGER NOT NULL CHECK (joint >= 1),
+  started_unix_s REAL NOT NULL,
+  cycle_ref INTEGER NOT NULL REFERENCES cycles(id) ON DELETE CASCADE,
+  status TEXT NOT NULL CHECK (status IN
+    ('converged', 'not_converged', 'diverged', 'saturated', 'unobservable')),
+  reason TEXT NOT NULL,
+  gain_deg_per_v REAL,
+  offset_deg REAL,
+  gain_ci95_low_deg_per_v REAL,
+  gain_ci95_high_deg_per_v REAL,
+  offset_ci95_low_deg REAL,
+  offset_ci95_high_deg REAL,
+  converged_after_s REAL,
+  gravity_moment_n_m REAL,
+  inertia_kg_m2 REAL,
+  coulomb_friction_n_m REAL,
+  viscous_friction_n_m_s_per_rad REAL,
+  polynomial_json TEXT NOT NULL,
+  torque_residual_rms_n_m REAL,
+  max_current_fraction REAL,
+  true_gain_deg_per_v REAL,
+  true_offset_deg REAL,
+  PRIMARY KEY (device_ref, joint, started_unix_s, cycle_ref)
+) STRICT, WITHOUT ROWID;
+CREATE UNIQUE INDEX joint_results_by_cycle ON joint_results(cycle_ref, joint);
+
+CREATE TABLE trace_points (
+  cycle_ref INTEGER NOT NULL REFERENCES cycles(id) ON DELETE CASCADE,
+  seq INTEGER NOT NULL,
+  time_s REAL NOT NULL,
+  joint INTEGER NOT NULL,
+  phase TEXT NOT NULL,
+  parameters_json TEXT NOT NULL,
+  PRIMARY KEY (cycle_ref, seq)
+) STRICT, WITHOUT ROWID;
+)sql";
+
+// Version 2: health verdicts and fault events (diagnostics, issue 6).
+constexpr const char* kMigration2 = R"sql(
+CREATE TABLE health_verdicts (
+  id INTEGER PRIMARY KEY,
+  device_ref INTEGER NOT NULL REFERENCES devices(id),
+  cycle_ref INTEGER REFERENCES cycles(id) ON DELETE SET NULL,
+  time_unix_s REAL NOT NULL,
+  joint INTEGER NOT NULL CHECK (joint >= 0),
+  severity TEXT NOT NULL CHECK (severity IN ('OK', 'WARN', 'ERROR', 'STALE')),
+  hypotheses_json TEXT NOT NULL DEFAULT '[]',
+  evidence_json TEXT NOT NULL DEFAULT '{}',
+  trend_json TEXT NOT NULL DEFAULT '{}',
+  message TEXT NOT NULL DEFAULT ''
+) STRICT;
+CREATE INDEX health_verdicts_by_device_joint_time
+  ON health_verdicts(device_ref, joint, time_unix_s);
+CREATE INDEX health_verdicts_by_time ON health_verdicts(time_unix_s);
+CREATE INDEX health_verdicts_by_cycle ON health_verdicts(cycle_ref);
+
+CREATE TABLE fault_events (
+  id INTEGER PRIMARY KEY,
+  device_ref INTEGER NOT NULL REFERENCES devices(id),
+  joint INTEGER NOT NULL CHECK (joint >= 0),
+  kind TEXT NOT NULL,
+  severity TEXT NOT NULL CHECK (severity IN ('OK', 'WARN', 'ERROR', 'STALE')),
+  confidence REAL NOT NULL CHECK (confidence >= 0.0 AND confidence <= 1.0),
+  evidence_json TEXT NOT NULL DEFAULT '{}',
+  opened_unix_s REAL NOT NULL,
+  opened_cycle_ref INTEGER REFERENCES cycles(id) ON DELETE SET NULL,
+  escalated_unix_s REAL,
+  cleared_unix_s REAL,
+  cleared_cycle_ref INTEGER REFERENCES cycles(id) ON DELETE SET NULL
+) STRICT;
+CREATE INDEX fault_events_by_device_joint_time ON fault_events(device_ref, joint, opened_unix_s);
+CREATE INDEX fault_events_by_time ON fault_events(opened_unix_s);
+CREATE INDEX fault_events_open ON fault_events(opened_unix_s) WHERE cleared_unix_s IS NULL;
+CREATE INDEX fault_events_by_opened_cycle ON fault_events(opened_cycle_ref);
+CREATE INDEX fault_events_by_cleared_cycle ON fault_events(cleared_cycle_ref);
+)sql";
+
+constexpr std::array<const char*, kSchemaVersion> kMigrations{kMigration1, kMigration2};
+
+}  // namespace
+
+void migrate(const Connection& connection, int target_version) {
+  if (target_version < 1 || target_version > kSchemaVersion) {
+    throw StoreError("history database " + connection.path().string() +
+                         ": no migration to schema version " + std::to_string(target_version),
+                     0);
+  }
+  for (int version = 1; version <= target_version; ++version) {
+    // IMMEDIATE takes the write lock first, so two processes opening a fresh file cannot both
+    // run the same migration; the version is re-read under the lock.
+    Transaction transaction(connection);
+    const auto current = connection.query_int("PRAGMA user_version", "reading schema version");
+    if (current == version - 1) {
+      if (version == 1) {
+        connection.execute("PRAGMA application_id = " + std::to_string(kApplicationId),
+                           "marking the file as a gravitas database");
+      }
+      connection.execute(kMigrations[static_cast<std::size_t>(version - 1)],
+                         "migrating schema to version " + std::to_string(version));
+      connection.execute("PRAGMA user_version = " + std::to_string(version),
+                         "recording schema version");
+    }
+    transaction.commit();
+  }
+}
+
+}  // namespace gravitas::daemon::store
