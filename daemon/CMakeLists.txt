@@ -1,3 +1,4 @@
 # daemon/: the only place with I/O. One library target per subfolder.
 add_subdirectory(report)
 add_subdirectory(store)
+add_subdirectory(cli)

@@ -139,7 +139,7 @@ void DriftAccumulator::close_baseline() {
 }
 
 void DriftAccumulator::update_cusum(double time_unix_s, double value) {
-  if (!std::isfinite(cusum_sigma_) || trend_.drift_detected_unix_s) {
+  if (!std::isfinite(cusum_sigma_)) {
     return;
   }
   const double z = (value - trend_.baseline) / cusum_sigma_;
@@ -151,13 +151,9 @@ void DriftAccumulator::update_cusum(double time_unix_s, double value) {
     } else if (was_zero) {
       started_unix_s = time_unix_s;
     }
-    if (sum > settings_.cusum_h && !trend_.drift_detected_unix_s) {
-      trend_.drift_detected_unix_s = time_unix_s;
-      trend_.drift_onset_unix_s = started_unix_s;
-    }
   };
-  step(cusum_up_, up_zero_unix_s_, z);
-  step(cusum_down_, down_zero_unix_s_, -z);
+  step(cusum_up_, up_start_unix_s_, z);
+  step(cusum_down_, down_start_unix_s_, -z);
 }
 
 DriftTrend DriftAccumulator::finish() const {
@@ -185,6 +181,15 @@ DriftTrend DriftAccumulator::finish() const {
   if (std::isfinite(trend.noise) && trend.noise > 0.0) {
     trend.z = trend.change / trend.noise;
     trend.beyond_noise = std::abs(trend.z) > settings_.threshold_sigma;
+  }
+  if (trend.beyond_noise) {
+    const bool up = trend.change > 0.0;
+    const double sum = up ? cusum_up_ : cusum_down_;
+    const double start = up ? up_start_unix_s_ : down_start_unix_s_;
+    if (sum > settings_.cusum_h && std::isfinite(start)) {
+      trend.drifting = true;
+      trend.drift_onset_unix_s = start;
+    }
   }
   if (trend.count >= 2 && m_tt_ > 0.0) {
     trend.slope_per_day = m_tx_ / m_tt_;

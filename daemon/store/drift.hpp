@@ -41,9 +41,10 @@ struct DriftSettings {
   int baseline_cycles = 20;
   /// |latest - baseline| > threshold_sigma * noise is "beyond noise".
   double threshold_sigma = 3.0;
-  /// Two-sided CUSUM on the baseline-standardised values, reference k and decision interval h
-  /// (in baseline standard deviations). k = 0.5, h = 5 gives an in-control average run length
-  /// of about 465 cycles per side for independent normal noise.
+  /// Two-sided CUSUM on the baseline-standardised values with reference k and decision interval
+  /// h (in baseline standard deviations), evaluated at the end of the window: a drift is reported
+  /// when the latest value is beyond noise and the CUSUM in that direction ends above h. Where it
+  /// last left zero is the maximum-likelihood start of a persistent shift.
   double cusum_k = 0.5;
   double cusum_h = 5.0;
 };
@@ -70,8 +71,9 @@ struct DriftTrend {
   bool beyond_noise = false;
   double slope_per_day = estimator::kNotAvailable;  ///< least squares over the whole window
   double slope_stderr_per_day = estimator::kNotAvailable;
-  /// CUSUM alarm time and the estimated start of the change (last time the statistic was zero).
-  std::optional<double> drift_detected_unix_s{};
+  /// Beyond noise now, with a CUSUM confirming a persistent shift.
+  bool drifting = false;
+  /// When drifting: the time of the first cycle of the shift (where the CUSUM last left zero).
   std::optional<double> drift_onset_unix_s{};
 };
 
@@ -107,8 +109,8 @@ class DriftAccumulator {
   double m_tx_ = 0.0;
   double cusum_up_ = 0.0;
   double cusum_down_ = 0.0;
-  double up_zero_unix_s_ = estimator::kNotAvailable;
-  double down_zero_unix_s_ = estimator::kNotAvailable;
+  double up_start_unix_s_ = estimator::kNotAvailable;
+  double down_start_unix_s_ = estimator::kNotAvailable;
 };
 
 }  // namespace gravitas::daemon::store

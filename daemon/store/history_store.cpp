@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -948,8 +949,8 @@ std::vector<DriftTrend> HistoryStore::drift(const DriftRequest& request) const {
       }
       series.bind(1, ref)
           .bind(2, joint)
-          .bind(3, request.since_unix_s.value_or(-HUGE_VAL))
-          .bind(4, request.until_unix_s.value_or(HUGE_VAL));
+          .bind(3, request.since_unix_s.value_or(std::numeric_limits<double>::lowest()))
+          .bind(4, request.until_unix_s.value_or(std::numeric_limits<double>::max()));
       while (series.step()) {
         const double t = series.column_double(0);
         const CycleId cycle = series.column_int64(1);

@@ -1,7 +1,11 @@
 #include "tests/store/random_result.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace gravitas::test {
 
@@ -50,12 +54,34 @@ estimator::CalibrationResult random_result(std::uint64_t seed, int joints, int t
     result.joints.push_back(joint);
   }
   result.status = all_ok ? "ok" : "failed";
+  // The trace walks through the phases in order (friction and gain per joint, then the offsets),
+  // each series converging exponentially from zero like an adaptive estimate.
+  std::vector<std::pair<std::string, int>> series;
+  for (int j = 1; j <= joints; ++j) {
+    series.emplace_back("friction", j);
+  }
+  for (int j = 1; j <= joints; ++j) {
+    series.emplace_back("gain", j);
+  }
+  series.emplace_back("offset", 0);
+  const int per_series = std::max(1, trace_points / static_cast<int>(series.size()));
+  std::vector<double> targets(4);
   for (int i = 0; i < trace_points; ++i) {
+    const auto s = std::min(series.size() - 1, static_cast<std::size_t>(i / per_series));
+    const int k = i - static_cast<int>(s) * per_series;
+    if (k == 0) {
+      for (auto& target : targets) {
+        target = noise(rng);
+      }
+    }
     estimator::TracePoint point;
     point.time_s = 0.01 * i;
-    point.joint = joints > 0 ? 1 + i % joints : 0;
-    point.phase = i % 3 == 0 ? "friction" : (i % 3 == 1 ? "gain" : "offset");
-    point.parameters = {noise(rng), noise(rng), noise(rng), noise(rng)};
+    point.phase = series[s].first;
+    point.joint = series[s].second;
+    const double settle = std::exp(-0.05 * k);
+    for (const double target : targets) {
+      point.parameters.push_back(target * (1.0 - settle) + 0.3 * settle * noise(rng));
+    }
     result.trace.push_back(point);
   }
   return result;

@@ -1,0 +1,21 @@
+# gravitas_cli: the subcommands of the `gravitas` executable (one file each) and their helpers.
+# Add a subcommand: put its file here and one add_*_command call in main.cpp.
+add_library(gravitas_cli
+  cli_common.cpp
+  drift_command.cpp
+  faults_command.cpp
+  gnuplot_runner.cpp
+  history_command.cpp
+  output_format.cpp
+  plot_command.cpp
+  record_json.cpp
+  show_command.cpp
+  time_parse.cpp)
+target_include_directories(gravitas_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gravitas_cli
+  PUBLIC gravitas_store gravitas_report CLI11::CLI11 nlohmann_json::nlohmann_json
+  PRIVATE gravitas_warnings)
+
+add_executable(gravitas main.cpp)
+target_link_libraries(gravitas PRIVATE gravitas_cli gravitas_warnings)
+install(TARGETS gravitas RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

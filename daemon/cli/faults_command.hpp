@@ -1,0 +1,10 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace gravitas::daemon::cli {
+
+/// `gravitas faults`: stored fault events.
+void add_faults_command(CLI::App& app);
+
+}  // namespace gravitas::daemon::cli

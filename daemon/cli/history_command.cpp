@@ -1,0 +1,183 @@
+#include "daemon/cli/history_command.hpp"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "daemon/cli/cli_common.hpp"
+#include "daemon/cli/output_format.hpp"
+#include "daemon/cli/record_json.hpp"
+#include "daemon/cli/time_parse.hpp"
+#include "daemon/report/calibration_table.hpp"
+#include "daemon/report/joint_status_name.hpp"
+#include "daemon/report/text_table.hpp"
+
+namespace gravitas::daemon::cli {
+
+namespace {
+
+struct HistoryOptions {
+  std::string db;
+  std::string device;
+  int joint = 0;
+  std::string since;
+  std::string until;
+  std::string status;
+  std::int64_t limit = 0;
+  std::string format;
+};
+
+const std::vector<std::string> kCsvHeader{"cycle",
+                                          "started_at",
+                                          "started_unix_s",
+                                          "device_id",
+                                          "device",
+                                          "method",
+                                          "cycle_status",
+                                          "joint",
+                                          "status",
+                                          "gain_deg_per_v",
+                                          "gain_ci95_low_deg_per_v",
+                                          "gain_ci95_high_deg_per_v",
+                                          "offset_deg",
+                                          "offset_ci95_low_deg",
+                                          "offset_ci95_high_deg",
+                                          "converged_after_s",
+                                          "gravity_moment_n_m",
+                                          "inertia_kg_m2",
+                                          "coulomb_friction_n_m",
+                                          "viscous_friction_n_m_s_per_rad",
+                                          "torque_residual_rms_n_m",
+                                          "max_current_fraction",
+                                          "true_gain_deg_per_v",
+                                          "true_offset_deg",
+                                          "polynomial",
+                                          "reason"};
+
+std::vector<std::string> csv_fields(const store::HistoryRow& row) {
+  const auto& r = row.result;
+  std::string polynomial;
+  for (const double coefficient : r.polynomial) {
+    polynomial += (polynomial.empty() ? "" : " ") + csv_number(coefficient);
+  }
+  return {std::to_string(row.cycle),
+          iso_utc(row.started_unix_s),
+          csv_number(row.started_unix_s),
+          csv_text(row.device_id),
+          csv_text(row.model),
+          csv_text(row.method),
+          csv_text(row.cycle_status),
+          std::to_string(r.joint),
+          std::string(report::joint_status_name(r.status)),
+          csv_number(r.gain_deg_per_v),
+          csv_number(r.gain_ci95_deg_per_v[0]),
+          csv_number(r.gain_ci95_deg_per_v[1]),
+          csv_number(r.offset_deg),
+          csv_number(r.offset_ci95_deg[0]),
+          csv_number(r.offset_ci95_deg[1]),
+          csv_number(r.converged_after_s),
+          csv_number(r.gravity_moment_n_m),
+          csv_number(r.inertia_kg_m2),
+          csv_number(r.coulomb_friction_n_m),
+          csv_number(r.viscous_friction_n_m_s_per_rad),
+          csv_number(r.torque_residual_rms_n_m),
+          csv_number(r.max_current_fraction),
+          csv_number(r.true_gain_deg_per_v),
+          csv_number(r.true_offset_deg),
+          csv_text(polynomial),
+          csv_text(r.reason)};
+}
+
+// The table streams with fixed column widths so that a long history needs no buffering.
+constexpr const char* kTableRow =
+    "%8s  %-20s  %-12s  %5s  %-13s  %12s  %9s  %12s  %9s  %8s  %10s\n";
+
+void print_table_header(std::ostream& out) {
+  char line[256];
+  std::snprintf(line, sizeof line, kTableRow, "cycle", "started_at", "device_id", "joint", "status",
+                "gain[deg/V]", "+/-95%", "offset[deg]", "+/-95%", "conv[s]", "resid[Nm]");
+  out << line;
+}
+
+void print_table_row(std::ostream& out, const store::HistoryRow& row) {
+  const auto& r = row.result;
+  char line[512];
+  std::snprintf(line, sizeof line, kTableRow, std::to_string(row.cycle).c_str(),
+                iso_utc(row.started_unix_s).c_str(), row.device_id.c_str(),
+                std::to_string(r.joint).c_str(),
+                std::string(report::joint_status_name(r.status)).c_str(),
+                report::format_fixed(r.gain_deg_per_v, 4).c_str(),
+                report::format_fixed(report::half_width(r.gain_ci95_deg_per_v), 4).c_str(),
+                report::format_fixed(r.offset_deg, 4).c_str(),
+                report::format_fixed(report::half_width(r.offset_ci95_deg), 4).c_str(),
+                report::format_fixed(r.converged_after_s, 2).c_str(),
+                report::format_fixed(r.torque_residual_rms_n_m, 6).c_str());
+  out << line;
+}
+
+void run_history(const HistoryOptions& options, std::ostream& out) {
+  const double now = now_unix_s();
+  store::HistoryFilter filter;
+  filter.device_id = optional_text(options.device);
+  if (options.joint > 0) filter.joint = options.joint;
+  filter.since_unix_s = optional_time(options.since, now);
+  filter.until_unix_s = optional_time(options.until, now);
+  if (!options.status.empty()) filter.status = report::parse_joint_status(options.status);
+  if (options.limit > 0) filter.limit = options.limit;
+  const auto format = parse_output_format(options.format);
+
+  const auto store = open_history(options.db);
+  require_known_device(store, filter.device_id);
+  std::size_t rows = 0;
+  switch (format) {
+    case OutputFormat::kJson:
+    case OutputFormat::kJsonl: {
+      JsonRecordWriter writer(out, format);
+      store.for_each_history_row(filter, [&](const store::HistoryRow& row) {
+        writer.write(history_row_to_json(row));
+        ++rows;
+      });
+      writer.finish();
+      break;
+    }
+    case OutputFormat::kCsv:
+      write_csv_row(out, kCsvHeader);
+      store.for_each_history_row(filter, [&](const store::HistoryRow& row) {
+        write_csv_row(out, csv_fields(row));
+        ++rows;
+      });
+      break;
+    case OutputFormat::kTable:
+      print_table_header(out);
+      store.for_each_history_row(filter, [&](const store::HistoryRow& row) {
+        print_table_row(out, row);
+        ++rows;
+      });
+      if (rows == 0) {
+        std::cerr << "gravitas history: no results match\n";
+      }
+      break;
+  }
+}
+
+}  // namespace
+
+void add_history_command(CLI::App& app) {
+  auto options = std::make_shared<HistoryOptions>();
+  auto* command =
+      app.add_subcommand("history", "Per-joint calibration results over time, oldest first");
+  add_database_option(*command, options->db);
+  command->add_option("--device", options->device, "Only this device id");
+  command->add_option("--joint", options->joint, "Only this joint (1-based)")
+      ->check(CLI::PositiveNumber);
+  add_time_options(*command, options->since, options->until);
+  command->add_option("--status", options->status, "Only results with this joint status")
+      ->check(
+          CLI::IsMember({"converged", "not_converged", "diverged", "saturated", "unobservable"}));
+  command->add_option("--limit", options->limit, "Only the newest N results (printed oldest first)")
+      ->check(CLI::PositiveNumber);
+  add_format_option(*command, options->format, {"table", "csv", "json", "jsonl"});
+  command->callback([options] { run_history(*options, std::cout); });
+}
+
+}  // namespace gravitas::daemon::cli

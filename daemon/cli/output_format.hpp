@@ -1,0 +1,51 @@
+#pragma once
+// The machine-readable output formats of the history CLI (a stable contract, docs/STORE.md):
+//   json   one JSON array, one element per line
+//   jsonl  one JSON object per line, nothing else
+//   csv    RFC 4180 quoting, LF line ends: a header row, then one row per record; "not available"
+//   is an empty field table  aligned text for people (not a contract)
+// Times are printed as ISO 8601 UTC ("2026-12-13T03:21:55Z") next to the exact Unix seconds.
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace gravitas::daemon::cli {
+
+enum class OutputFormat { kTable, kCsv, kJson, kJsonl };
+
+/// Registers `--format` with the given choices (the first is the default).
+void add_format_option(CLI::App& command, std::string& target,
+                       const std::vector<std::string>& choices);
+[[nodiscard]] OutputFormat parse_output_format(const std::string& name);
+
+/// ISO 8601 UTC with second resolution; "-" for a non-finite time.
+[[nodiscard]] std::string iso_utc(double unix_s);
+/// JSON string of iso_utc, or null when not finite / absent.
+[[nodiscard]] nlohmann::json json_time(double unix_s);
+[[nodiscard]] nlohmann::json json_time(const std::optional<double>& unix_s);
+
+/// Shortest text that reads back as the same double; empty when not finite.
+[[nodiscard]] std::string csv_number(double value);
+/// The field quoted when it holds a comma, quote or line break.
+[[nodiscard]] std::string csv_text(const std::string& value);
+void write_csv_row(std::ostream& out, const std::vector<std::string>& fields);
+
+/// Writes records as a JSON array (one per line) or as JSON lines.
+class JsonRecordWriter {
+ public:
+  JsonRecordWriter(std::ostream& out, OutputFormat format);
+  void write(const nlohmann::json& record);
+  /// Closes the array; precondition: called once, after the last record.
+  void finish();
+
+ private:
+  std::ostream* out_;
+  bool array_;
+  bool first_ = true;
+};
+
+}  // namespace gravitas::daemon::cli

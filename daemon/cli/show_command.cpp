@@ -1,0 +1,115 @@
+#include "daemon/cli/show_command.hpp"
+
+#include <iostream>
+#include <map>
+#include <memory>
+
+#include "daemon/cli/cli_common.hpp"
+#include "daemon/cli/output_format.hpp"
+#include "daemon/cli/record_json.hpp"
+#include "daemon/report/calibration_table.hpp"
+#include "daemon/report/text_table.hpp"
+
+namespace gravitas::daemon::cli {
+
+namespace {
+
+struct ShowOptions {
+  std::string db;
+  std::int64_t cycle = 0;
+  std::string format;
+  bool trace = false;
+};
+
+void print_table(const store::StoredCycle& cycle, const std::vector<store::HealthVerdict>& verdicts,
+                 bool with_trace, std::ostream& out) {
+  out << "cycle " << cycle.id << "  device_id " << cycle.device_id << "  started "
+      << iso_utc(cycle.started_unix_s) << "  ended " << iso_utc(cycle.ended_unix_s);
+  if (cycle.run) {
+    out << "  run " << *cycle.run;
+  }
+  out << "\nsettings " << cycle.settings.dump() << "\n";
+  out << report::render_calibration_table(cycle.result);
+  if (cycle.trace_dropped) {
+    out << "trace: removed by the retention policy\n";
+  } else {
+    std::map<std::pair<std::string, int>, std::pair<std::size_t, double>> series;
+    for (const auto& point : cycle.result.trace) {
+      auto& entry = series[{point.phase, point.joint}];
+      ++entry.first;
+      entry.second = point.time_s;
+    }
+    out << "trace: " << cycle.result.trace.size() << " points";
+    for (const auto& [key, entry] : series) {
+      out << "; " << key.first << " joint " << key.second << ": " << entry.first << " points to "
+          << report::format_fixed(entry.second, 2) << " s";
+    }
+    out << (with_trace ? "" : " (gravitas plot convergence draws it)") << "\n";
+    if (with_trace) {
+      for (const auto& point : cycle.result.trace) {
+        out << "  " << report::format_fixed(point.time_s, 3) << " s  " << point.phase << " joint "
+            << point.joint << ":";
+        for (const double value : point.parameters) {
+          out << ' ' << report::format_fixed(value, 6);
+        }
+        out << '\n';
+      }
+    }
+  }
+  if (verdicts.empty()) {
+    out << "verdicts: none stored\n";
+    return;
+  }
+  report::TextTable table;
+  using Align = report::TextTable::Align;
+  table.add_column("joint", Align::kRight);
+  table.add_column("severity", Align::kLeft);
+  table.add_column("hypotheses", Align::kLeft);
+  table.add_column("message", Align::kLeft);
+  for (const auto& verdict : verdicts) {
+    std::string hypotheses;
+    for (const auto& hypothesis : verdict.hypotheses) {
+      hypotheses += (hypotheses.empty() ? "" : ", ") + hypothesis.kind + " " +
+                    report::format_fixed(hypothesis.confidence, 2);
+    }
+    table.add_row({verdict.joint == 0 ? std::string("device") : std::to_string(verdict.joint),
+                   std::string(store::severity_name(verdict.severity)),
+                   hypotheses.empty() ? "-" : hypotheses,
+                   verdict.message.empty() ? "-" : verdict.message});
+  }
+  out << "verdicts:\n" << table.render();
+}
+
+void run_show(const ShowOptions& options, std::ostream& out) {
+  const auto store = open_history(options.db);
+  const auto cycle = store.cycle(options.cycle, true);
+  if (!cycle) {
+    throw std::invalid_argument("no cycle " + std::to_string(options.cycle) + " in " +
+                                store.path().string() + " (it holds " +
+                                std::to_string(store.cycle_count()) +
+                                " cycles; `gravitas history` lists them)");
+  }
+  const auto verdicts = store.verdicts({.cycle = options.cycle});
+  if (parse_output_format(options.format) == OutputFormat::kJson) {
+    out << stored_cycle_to_json(*cycle, verdicts, options.trace).dump(2) << '\n';
+  } else {
+    print_table(*cycle, verdicts, options.trace, out);
+  }
+}
+
+}  // namespace
+
+void add_show_command(CLI::App& app) {
+  auto options = std::make_shared<ShowOptions>();
+  auto* command = app.add_subcommand("show", "One stored calibration cycle in full");
+  command->add_option("CYCLE", options->cycle, "Cycle number (from `gravitas history`)")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  add_database_option(*command, options->db);
+  add_format_option(*command, options->format, {"table", "json"});
+  command->add_flag("--trace", options->trace,
+                    "Include the parameter trace (the data of the paper's Figure 1)");
+  command->callback([options] { run_show(*options, std::cout); });
+}
+
+}  // namespace gravitas::daemon::cli

@@ -1,0 +1,342 @@
+#include "daemon/cli/time_parse.hpp"
+
+#include <cctype>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace gravitas::daemon::cli {
+
+namespace {
+
+constexpr double kDay = 86400.0;
+
+[[noreturn]] void reject(std::string_view text, const std::string& detail) {
+  throw std::invalid_argument(
+      "cannot read the time '" + std::string(text) + "'" + (detail.empty() ? "" : ": " + detail) +
+      ". Use ISO 8601 (2024-05-01, 2024-05-01T12:00:00Z, 2024-05-01 12:00:00+02:00), "
+      "@UNIX_SECONDS, "
+      "now, today, yesterday, or a relative time (-1h, +30min, '2 days ago')");
+}
+
+std::string_view trim(std::string_view text) {
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.front()))) {
+    text.remove_prefix(1);
+  }
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) {
+    text.remove_suffix(1);
+  }
+  return text;
+}
+
+bool ends_with_word(std::string_view text, std::string_view word, std::string_view& rest) {
+  if (text.size() <= word.size() || text.substr(text.size() - word.size()) != word) {
+    return false;
+  }
+  const auto before = text.substr(0, text.size() - word.size());
+  if (!std::isspace(static_cast<unsigned char>(before.back()))) {
+    return false;
+  }
+  rest = trim(before);
+  return true;
+}
+
+std::optional<double> unit_seconds(std::string_view unit) {
+  struct Unit {
+    std::string_view name;
+    double seconds;
+  };
+  // Single letters are case-sensitive (m = minute, M = month), as in systemd.time(7).
+  static constexpr Unit kUnits[] = {{"us", 1e-6},
+                                    {"usec", 1e-6},
+                                    {"ms", 1e-3},
+                                    {"msec", 1e-3},
+                                    {"s", 1.0},
+                                    {"sec", 1.0},
+                                    {"secs", 1.0},
+                                    {"second", 1.0},
+                                    {"seconds", 1.0},
+                                    {"m", 60.0},
+                                    {"min", 60.0},
+                                    {"mins", 60.0},
+                                    {"minute", 60.0},
+                                    {"minutes", 60.0},
+                                    {"h", 3600.0},
+                                    {"hr", 3600.0},
+                                    {"hrs", 3600.0},
+                                    {"hour", 3600.0},
+                                    {"hours", 3600.0},
+                                    {"d", kDay},
+                                    {"day", kDay},
+                                    {"days", kDay},
+                                    {"w", 7 * kDay},
+                                    {"week", 7 * kDay},
+                                    {"weeks", 7 * kDay},
+                                    {"M", 30.44 * kDay},
+                                    {"month", 30.44 * kDay},
+                                    {"months", 30.44 * kDay},
+                                    {"y", 365.25 * kDay},
+                                    {"year", 365.25 * kDay},
+                                    {"years", 365.25 * kDay}};
+  for (const auto& candidate : kUnits) {
+    if (candidate.name == unit) {
+      return candidate.seconds;
+    }
+  }
+  if (unit.size() > 1) {
+    std::string lower(unit);
+    for (auto& c : lower) {
+      c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    }
+    if (lower != unit) {
+      return unit_seconds(lower);
+    }
+  }
+  return std::nullopt;
+}
+
+/// "1h 30min", "2 days", "90": a sum of number-unit pairs, in seconds.
+std::optional<double> parse_span(std::string_view text) {
+  text = trim(text);
+  if (text.empty()) {
+    return std::nullopt;
+  }
+  double total = 0.0;
+  while (!text.empty()) {
+    std::size_t digits = 0;
+    while (digits < text.size() &&
+           (std::isdigit(static_cast<unsigned char>(text[digits])) || text[digits] == '.')) {
+      ++digits;
+    }
+    if (digits == 0) {
+      return std::nullopt;
+    }
+    double number = 0.0;
+    const auto parsed = std::from_chars(text.data(), text.data() + digits, number);
+    if (parsed.ec != std::errc() || parsed.ptr != text.data() + digits) {
+      return std::nullopt;
+    }
+    text.remove_prefix(digits);
+    text = trim(text);
+    std::size_t letters = 0;
+    while (letters < text.size() && std::isalpha(static_cast<unsigned char>(text[letters]))) {
+      ++letters;
+    }
+    double seconds = 1.0;
+    if (letters > 0) {
+      const auto unit = unit_seconds(text.substr(0, letters));
+      if (!unit) {
+        return std::nullopt;
+      }
+      seconds = *unit;
+      text.remove_prefix(letters);
+      text = trim(text);
+    }
+    total += number * seconds;
+  }
+  return total;
+}
+
+double local_midnight(double now, int day_offset) {
+  const auto seconds = static_cast<std::time_t>(std::floor(now));
+  std::tm local{};
+  localtime_r(&seconds, &local);
+  local.tm_hour = 0;
+  local.tm_min = 0;
+  local.tm_sec = 0;
+  local.tm_mday += day_offset;
+  local.tm_isdst = -1;
+  return static_cast<double>(std::mktime(&local));
+}
+
+bool read_int(std::string_view text, std::size_t& pos, int width, int& out) {
+  if (pos + static_cast<std::size_t>(width) > text.size()) {
+    return false;
+  }
+  int value = 0;
+  for (int i = 0; i < width; ++i) {
+    const char c = text[pos + static_cast<std::size_t>(i)];
+    if (!std::isdigit(static_cast<unsigned char>(c))) {
+      return false;
+    }
+    value = value * 10 + (c - '0');
+  }
+  pos += static_cast<std::size_t>(width);
+  out = value;
+  return true;
+}
+
+/// HH:MM[:SS[.fff]] at `pos`; fills hour, minute and (fractional) seconds.
+bool read_clock(std::string_view text, std::size_t& pos, std::tm& tm, double& fraction) {
+  if (!read_int(text, pos, 2, tm.tm_hour) || pos >= text.size() || text[pos] != ':') {
+    return false;
+  }
+  ++pos;
+  if (!read_int(text, pos, 2, tm.tm_min)) {
+    return false;
+  }
+  if (pos < text.size() && text[pos] == ':') {
+    ++pos;
+    if (!read_int(text, pos, 2, tm.tm_sec)) {
+      return false;
+    }
+    if (pos < text.size() && (text[pos] == '.' || text[pos] == ',')) {
+      const std::size_t start = pos;
+      ++pos;
+      while (pos < text.size() && std::isdigit(static_cast<unsigned char>(text[pos]))) {
+        ++pos;
+      }
+      std::string digits("0.");
+      digits.append(text.substr(start + 1, pos - start - 1));
+      fraction = std::stod(digits);
+    }
+  }
+  return tm.tm_hour <= 23 && tm.tm_min <= 59 && tm.tm_sec <= 60;
+}
+
+/// Zone suffix at `pos` (Z, UTC, +HH, +HHMM, +HH:MM); offset in seconds east of UTC.
+std::optional<std::optional<int>> read_zone(std::string_view text, std::size_t pos) {
+  auto rest = trim(text.substr(pos));
+  if (rest.empty()) {
+    return std::optional<int>{};  // local time
+  }
+  if (rest == "Z" || rest == "z" || rest == "UTC" || rest == "utc") {
+    return std::optional<int>{0};
+  }
+  if (rest.front() != '+' && rest.front() != '-') {
+    return std::nullopt;
+  }
+  const int sign = rest.front() == '-' ? -1 : 1;
+  std::size_t p = 1;
+  int hours = 0;
+  int minutes = 0;
+  if (!read_int(rest, p, 2, hours)) {
+    return std::nullopt;
+  }
+  if (p < rest.size() && rest[p] == ':') {
+    ++p;
+  }
+  if (p < rest.size() && !read_int(rest, p, 2, minutes)) {
+    return std::nullopt;
+  }
+  if (p != rest.size() || hours > 14 || minutes > 59) {
+    return std::nullopt;
+  }
+  return std::optional<int>{sign * (hours * 3600 + minutes * 60)};
+}
+
+std::optional<double> parse_absolute(std::string_view text, double now) {
+  std::tm tm{};
+  double fraction = 0.0;
+  std::size_t pos = 0;
+  int year = 0;
+  int month = 0;
+  int day = 0;
+  if (read_int(text, pos, 4, year) && pos < text.size() && text[pos] == '-') {
+    ++pos;
+    if (!read_int(text, pos, 2, month) || pos >= text.size() || text[pos] != '-') {
+      return std::nullopt;
+    }
+    ++pos;
+    if (!read_int(text, pos, 2, day) || month < 1 || month > 12 || day < 1 || day > 31) {
+      return std::nullopt;
+    }
+    tm.tm_year = year - 1900;
+    tm.tm_mon = month - 1;
+    tm.tm_mday = day;
+    if (pos < text.size() && (text[pos] == 'T' || text[pos] == 't' || text[pos] == ' ')) {
+      const std::size_t clock = pos + 1;
+      std::size_t p = clock;
+      if (read_clock(text, p, tm, fraction)) {
+        pos = p;
+      } else if (text[pos] != ' ') {
+        return std::nullopt;
+      }
+    }
+  } else {
+    // HH:MM[:SS] alone: today, local time.
+    pos = 0;
+    const auto seconds = static_cast<std::time_t>(std::floor(now));
+    localtime_r(&seconds, &tm);
+    tm.tm_sec = 0;
+    if (!read_clock(text, pos, tm, fraction)) {
+      return std::nullopt;
+    }
+  }
+  const auto zone = read_zone(text, pos);
+  if (!zone) {
+    return std::nullopt;
+  }
+  // Reject days that do not exist (2024-02-30) by round-tripping through timegm.
+  std::tm check = tm;
+  const std::time_t as_utc = timegm(&check);
+  if (check.tm_mday != tm.tm_mday || check.tm_mon != tm.tm_mon) {
+    return std::nullopt;
+  }
+  if (zone->has_value()) {
+    return static_cast<double>(as_utc) - **zone + fraction;
+  }
+  tm.tm_isdst = -1;
+  return static_cast<double>(std::mktime(&tm)) + fraction;
+}
+
+}  // namespace
+
+double now_unix_s() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+double parse_time(std::string_view input, double now) {
+  const auto text = trim(input);
+  if (text.empty()) {
+    reject(input, "it is empty");
+  }
+  if (text == "now") return now;
+  if (text == "today") return local_midnight(now, 0);
+  if (text == "yesterday") return local_midnight(now, -1);
+  if (text == "tomorrow") return local_midnight(now, 1);
+  if (text.front() == '@') {
+    double seconds = 0.0;
+    const auto parsed = std::from_chars(text.data() + 1, text.data() + text.size(), seconds);
+    if (parsed.ec != std::errc() || parsed.ptr != text.data() + text.size()) {
+      reject(input, "expected Unix seconds after '@'");
+    }
+    return seconds;
+  }
+  if (text.front() == '-' || text.front() == '+') {
+    const auto span = parse_span(text.substr(1));
+    if (!span) {
+      reject(input, "unknown time span");
+    }
+    return text.front() == '-' ? now - *span : now + *span;
+  }
+  std::string_view rest;
+  if (ends_with_word(text, "ago", rest)) {
+    const auto span = parse_span(rest);
+    if (!span) {
+      reject(input, "unknown time span");
+    }
+    return now - *span;
+  }
+  if (ends_with_word(text, "left", rest)) {
+    const auto span = parse_span(rest);
+    if (!span) {
+      reject(input, "unknown time span");
+    }
+    return now + *span;
+  }
+  if (const auto absolute = parse_absolute(text, now)) {
+    return *absolute;
+  }
+  if (parse_span(text)) {
+    reject(input, "a bare time span is ambiguous; write '-" + std::string(text) + "' or '" +
+                      std::string(text) + " ago'");
+  }
+  reject(input, "");
+}
+
+}  // namespace gravitas::daemon::cli

@@ -1,0 +1,22 @@
+#pragma once
+// Times on the command line, as journalctl and systemd.time(7) read them:
+//   absolute  ISO 8601: 2024-05-01, 2024-05-01T12:00, 2024-05-01 12:00:00.250, with an optional
+//             zone (Z, +02:00, +0200, +02, " UTC"); no zone means local time. HH:MM[:SS] alone
+//             is today at that local time. @1714564800 is Unix seconds.
+//   keywords  now, today, yesterday, tomorrow (midnights in local time)
+//   relative  -1h, +30min, "2 days ago", "1h 30min ago", "3 weeks left"; units us, ms, s, sec,
+//             second(s), m, min, minute(s), h, hr, hour(s), d, day(s), w, week(s), M, month(s)
+//             (30.44 d), y, year(s) (365.25 d); a bare number is seconds.
+
+#include <string_view>
+
+namespace gravitas::daemon::cli {
+
+/// Seconds since the Unix epoch for `text`; relative forms count from `now_unix_s`. Throws
+/// std::invalid_argument with the accepted forms when `text` is none of them.
+[[nodiscard]] double parse_time(std::string_view text, double now_unix_s);
+
+/// Wall-clock now, in Unix seconds.
+[[nodiscard]] double now_unix_s();
+
+}  // namespace gravitas::daemon::cli
