@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_subdirectory(plant)
+add_subdirectory(store)
 if(GRAVITAS_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
