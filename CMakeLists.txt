@@ -5,6 +5,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Every executable lands in build/<preset>/bin (the README and tests rely on it).
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 option(GRAVITAS_WERROR "Treat warnings as errors (CI)" OFF)
 option(GRAVITAS_BUILD_TESTS "Build the test suite" ON)

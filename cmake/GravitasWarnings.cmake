@@ -3,4 +3,8 @@ add_library(gravitas_warnings INTERFACE)
 target_compile_options(gravitas_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion -Wnon-virtual-dtor
   -Wold-style-cast -Woverloaded-virtual
-  $<$<BOOL:${GRAVITAS_WERROR}>:-Werror>)
+  $<$<BOOL:${GRAVITAS_WERROR}>:-Werror>
+  # GCC 12 at -O2/-O3 reports false maybe-uninitialized / restrict diagnostics inside libstdc++
+  # (std::optional, std::string concatenation); they stay visible as warnings.
+  $<$<BOOL:${GRAVITAS_WERROR}>:-Wno-error=maybe-uninitialized>
+  $<$<BOOL:${GRAVITAS_WERROR}>:-Wno-error=restrict>)

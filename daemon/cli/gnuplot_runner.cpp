@@ -61,8 +61,12 @@ void render_with_gnuplot(const std::string& body, const std::filesystem::path& o
     throw std::invalid_argument("--out " + out.string() + ": directory " + directory.string() +
                                 " does not exist");
   }
-  const auto partial =
-      directory / ("." + out.filename().string() + ".partial-" + std::to_string(getpid()));
+  // Built by appending: GCC 12 at -O3 reports a false -Wrestrict on "." + std::string.
+  std::string partial_name = ".";
+  partial_name += out.filename().string();
+  partial_name += ".partial-";
+  partial_name += std::to_string(getpid());
+  const auto partial = directory / partial_name;
   std::ostringstream script;
   script << (format == PictureFormat::kSvg
                  ? "set terminal svg size 1000,560 dynamic enhanced font 'Sans,11' background "
