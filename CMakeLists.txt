@@ -24,6 +24,7 @@ find_package(CLI11 REQUIRED)
 # Dependencies point one way: plant -> estimator -> diagnostics -> daemon.
 add_subdirectory(plant)
 add_subdirectory(estimator)
+add_subdirectory(diagnostics)
 add_subdirectory(daemon)
 
 if(GRAVITAS_BUILD_TESTS)

@@ -45,6 +45,8 @@ struct JointResult {
 
   double torque_residual_rms_n_m = kNotAvailable;  ///< filtered-torque prediction error, RMS
   double max_current_fraction = kNotAvailable;     ///< peak |current| / limit during the cycle
+  /// Free play seen when the load torque on the joint reversed (backlash test), degrees.
+  double backlash_deg = kNotAvailable;
 
   // Known only because the plant is simulated; NaN on real hardware.
   double true_gain_deg_per_v = kNotAvailable;

@@ -3,6 +3,7 @@ include(GoogleTest)
 
 add_subdirectory(plant)
 add_subdirectory(store)
+add_subdirectory(diagnostics)
 if(GRAVITAS_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -1,0 +1,10 @@
+# gravitas_diagnostics: pure health verdicts from the calibration history (no I/O).
+add_library(gravitas_diagnostics
+  change_detector.cpp
+  features.cpp
+  health.cpp
+  monitor.cpp
+  signatures.cpp
+)
+target_include_directories(gravitas_diagnostics PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gravitas_diagnostics PUBLIC gravitas_estimator PRIVATE gravitas_warnings)

@@ -1,0 +1,68 @@
+#pragma once
+// Sequential change detection on one scalar stream (one feature of one joint), in units of its
+// healthy spread.
+//
+// Why these rules: a calibration cycle is an independent, roughly Gaussian measurement of a
+// parameter that should not move. Slow drifts are best caught by a two-sided CUSUM (Page), which
+// is optimal for a persistent mean shift; steps must be caught within two cycles, which a CUSUM
+// tuned for a low false-alarm rate is too slow for, so two Shewhart-type rules run beside it: a
+// single large jump, and two consecutive large deviations of the same sign. Thresholds and their
+// false-alarm rates are in docs/DIAGNOSTICS.md and are checked by simulation in
+// tests/diagnostics.
+
+#include <cstdint>
+#include <string>
+
+namespace gravitas::diagnostics {
+
+struct ChangeDetectorModel {
+  int baseline_cycles = 20;  ///< healthy cycles averaged before detection starts
+  /// In-control cycles (|z| < 3) keep refining the baseline up to this many samples, so that the
+  /// small-sample error of the first baseline does not drive the CUSUM into false alarms.
+  int max_baseline_cycles = 200;
+  double relative_floor = 1e-4;  ///< sigma never below this fraction of |baseline mean|
+  double cusum_k = 0.75;         ///< CUSUM reference value, sigma
+  double cusum_warn = 10.0;      ///< CUSUM level that opens a WARN, sigma
+  double cusum_error = 20.0;     ///< CUSUM level that escalates to ERROR, sigma
+  double jump_warn_z = 4.5;      ///< one-cycle deviation that opens a WARN, sigma
+  double jump_error_z = 6.0;     ///< one-cycle deviation that escalates to ERROR, sigma
+  double pair_z = 3.5;           ///< two consecutive same-sign deviations: WARN, sigma
+  double clear_z = 2.0;          ///< |z| below this for clear_cycles clears an alarm
+  int clear_cycles = 5;
+};
+
+/// Where a stream stands.
+enum class ChangeState : std::uint8_t { kLearning, kInControl, kWarn, kAlarm };
+
+/// Running state of one stream. Plain data, updated by update().
+struct ChangeDetectorData {
+  int samples = 0;  ///< baseline samples so far
+  double baseline_sum = 0.0;
+  double baseline_sum_sq = 0.0;
+  double reported_sigma_sum = 0.0;
+  int reported_sigma_count = 0;
+  double mean = 0.0;   ///< baseline mean, once learned
+  double sigma = 0.0;  ///< effective spread, once learned
+  double cusum_up = 0.0;
+  double cusum_down = 0.0;
+  double last_z = 0.0;
+  double previous_z = 0.0;
+  int quiet_cycles = 0;  ///< consecutive cycles with |z| < clear_z while alarmed
+  ChangeState state = ChangeState::kLearning;
+  std::string rule;         ///< the rule that raised the current state ("cusum", "jump", "pair")
+  double rule_value = 0.0;  ///< its statistic
+  double rule_threshold = 0.0;
+};
+
+/// Feeds one observation (NaN is ignored; `reported_sigma` may be NaN). Returns the new state.
+/// The spread is the sample standard deviation widened by one standard error of itself
+/// (1 + 1/sqrt(2 (n - 1))), and never below the estimator's own reported sigma.
+/// WARN and ALARM latch until the stream has been quiet for clear_cycles, then detection
+/// restarts against the same baseline.
+ChangeState update(const ChangeDetectorModel& model, ChangeDetectorData& data, double value,
+                   double reported_sigma);
+
+/// Standardised deviation of `value` from the baseline (0 while learning).
+[[nodiscard]] double z_score(const ChangeDetectorData& data, double value);
+
+}  // namespace gravitas::diagnostics

@@ -1,0 +1,45 @@
+#include "diagnostics/features.hpp"
+
+#include <cmath>
+
+namespace gravitas::diagnostics {
+namespace {
+
+constexpr std::array<std::string_view, kFeatureCount> kNames{
+    "gain_deg_per_v",      "offset_deg",           "gravity_moment_n_m",
+    "inertia_kg_m2",       "coulomb_friction_n_m", "viscous_friction_n_m_s_per_rad",
+    "log_torque_residual", "converged_after_s",    "backlash_deg"};
+
+double sigma_from_ci95(const estimator::Interval& ci) {
+  const double width = ci[1] - ci[0];
+  return std::isfinite(width) && width >= 0.0 ? width / (2.0 * 1.959964) : estimator::kNotAvailable;
+}
+
+}  // namespace
+
+std::string_view to_string(Feature feature) { return kNames[static_cast<std::size_t>(feature)]; }
+
+FeatureVector extract_features(const estimator::JointResult& joint) {
+  FeatureVector f;
+  f.value.fill(estimator::kNotAvailable);
+  f.reported_sigma.fill(estimator::kNotAvailable);
+  const auto set = [&](Feature k, double v) { f.value[static_cast<std::size_t>(k)] = v; };
+  set(Feature::kGain, joint.gain_deg_per_v);
+  set(Feature::kOffset, joint.offset_deg);
+  set(Feature::kGravityMoment, joint.gravity_moment_n_m);
+  set(Feature::kInertia, joint.inertia_kg_m2);
+  set(Feature::kCoulomb, joint.coulomb_friction_n_m);
+  set(Feature::kViscous, joint.viscous_friction_n_m_s_per_rad);
+  set(Feature::kLogResidual, joint.torque_residual_rms_n_m > 0.0
+                                 ? std::log(joint.torque_residual_rms_n_m)
+                                 : estimator::kNotAvailable);
+  set(Feature::kConvergenceTime, joint.converged_after_s);
+  set(Feature::kBacklash, joint.backlash_deg);
+  f.reported_sigma[static_cast<std::size_t>(Feature::kGain)] =
+      sigma_from_ci95(joint.gain_ci95_deg_per_v);
+  f.reported_sigma[static_cast<std::size_t>(Feature::kOffset)] =
+      sigma_from_ci95(joint.offset_ci95_deg);
+  return f;
+}
+
+}  // namespace gravitas::diagnostics

@@ -1,0 +1,242 @@
+#include "diagnostics/monitor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace gravitas::diagnostics {
+namespace {
+
+using estimator::JointStatus;
+
+Level level_of(ChangeState s) {
+  switch (s) {
+    case ChangeState::kAlarm:
+      return Level::kError;
+    case ChangeState::kWarn:
+      return Level::kWarn;
+    default:
+      return Level::kOk;
+  }
+}
+
+std::string_view status_name(JointStatus s) {
+  switch (s) {
+    case JointStatus::kConverged:
+      return "converged";
+    case JointStatus::kNotConverged:
+      return "not_converged";
+    case JointStatus::kDiverged:
+      return "diverged";
+    case JointStatus::kSaturated:
+      return "saturated";
+    case JointStatus::kUnobservable:
+      return "unobservable";
+  }
+  return "unknown";
+}
+
+bool contains(const std::string& text, std::string_view word) {
+  return text.find(word) != std::string::npos;
+}
+
+/// What a failed self-test most likely means, from how it failed.
+std::vector<FaultHypothesis> self_test_hypotheses(const estimator::JointResult& jr) {
+  std::vector<FaultHypothesis> out;
+  const Evidence status{"status(" + std::string(status_name(jr.status)) + ")", 1.0, 0.0};
+  const auto add = [&](const char* kind, double confidence) {
+    out.push_back({kind, jr.joint, confidence, {status}});
+  };
+  if (contains(jr.reason, "stuck") || contains(jr.reason, "frozen")) {
+    add("sensor_stuck", 0.9);
+    add("tendon_break", 0.1);
+  } else if (jr.status == JointStatus::kSaturated && contains(jr.reason, "sensor")) {
+    add("sensor_offset", 0.5);
+    add("sensor_gain", 0.3);
+    add("sensor_stuck", 0.2);
+  } else {
+    add("tendon_break", 0.6);
+    add("motor_torque", 0.25);
+    add("sensor_stuck", 0.15);
+  }
+  return out;
+}
+
+/// Least-squares slope of the last values of one feature, per cycle.
+double slope(const std::vector<std::array<double, kFeatureCount>>& recent, std::size_t f) {
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < recent.size(); ++i) {
+    const double y = recent[i][f];
+    if (!std::isfinite(y)) continue;
+    const double x = static_cast<double>(i);
+    n += 1;
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  const double den = n * sxx - sx * sx;
+  return n >= 3 && den > 0 ? (n * sxy - sx * sy) / den : 0.0;
+}
+
+std::optional<Trend> trend_of(const DiagnosticsModel& model, const JointMonitorData& jd) {
+  std::optional<Trend> best;
+  double best_rate = 0.0;
+  for (std::size_t f = 0; f < kFeatureCount; ++f) {
+    const ChangeDetectorData& s = jd.streams[f];
+    if (!model.watched[f] || s.state == ChangeState::kLearning || jd.recent.empty()) continue;
+    const double b = slope(jd.recent, f);
+    const double rate = b / s.sigma;
+    if (std::abs(rate) <= std::abs(best_rate)) continue;
+    best_rate = rate;
+    Trend t;
+    t.parameter = std::string(to_string(static_cast<Feature>(f)));
+    t.slope_per_cycle = b;
+    t.sigma_per_cycle = rate;
+    const double current = jd.recent.back()[f];
+    const double limit = s.mean + (b > 0 ? 1.0 : -1.0) * model.detector.jump_error_z * s.sigma;
+    if (std::isfinite(current) && b != 0.0) {
+      const double cycles = (limit - current) / b;
+      if (cycles > 0.0) t.cycles_to_limit = cycles;
+    }
+    best = t;
+  }
+  return best;
+}
+
+/// Ranks every signature by how well it explains the deviations of all joints.
+std::vector<FaultHypothesis> isolate(const DiagnosticsModel& model, const DiagnosticsData& data) {
+  std::vector<double> similarity;
+  for (const Signature& sig : model.signatures) {
+    double dot = 0.0, zz = 0.0, ss = 0.0;
+    for (std::size_t j = 0; j < data.joints.size() && j < sig.shift.size(); ++j) {
+      for (std::size_t f = 0; f < kFeatureCount; ++f) {
+        const ChangeDetectorData& s = data.joints[j].streams[f];
+        if (!model.watched[f] || s.state == ChangeState::kLearning) continue;
+        const double z = s.last_z;
+        dot += z * sig.shift[j][f];
+        zz += z * z;
+        ss += sig.shift[j][f] * sig.shift[j][f];
+      }
+    }
+    similarity.push_back(zz > 0 && ss > 0 ? std::abs(dot) / std::sqrt(zz * ss) : 0.0);
+  }
+  std::vector<FaultHypothesis> out;
+  if (similarity.empty()) return out;
+  const double top = *std::max_element(similarity.begin(), similarity.end());
+  double total = 0.0;
+  std::vector<double> weight(similarity.size());
+  for (std::size_t i = 0; i < similarity.size(); ++i) {
+    weight[i] = std::exp(model.isolation_sharpness * (similarity[i] - top));
+    total += weight[i];
+  }
+  for (std::size_t i = 0; i < similarity.size(); ++i) {
+    const Signature& sig = model.signatures[i];
+    out.push_back(
+        {sig.kind, sig.joint, weight[i] / total, {{"signature_similarity", similarity[i], 0.0}}});
+  }
+  std::sort(out.begin(), out.end(), [](const FaultHypothesis& a, const FaultHypothesis& b) {
+    return a.confidence > b.confidence;
+  });
+  if (out.size() > 3) out.resize(3);
+  return out;
+}
+
+}  // namespace
+
+DiagnosticsModel make_diagnostics_model(const std::string& device_model, int joint_count) {
+  DiagnosticsModel m;
+  m.signatures = signatures_for(device_model, joint_count);
+  return m;
+}
+
+DeviceHealth assess(const DiagnosticsModel& model, DiagnosticsData& data,
+                    const std::string& device_id, const estimator::CalibrationResult& result) {
+  if (data.joints.size() < result.joints.size()) data.joints.resize(result.joints.size());
+  ++data.cycles;
+  DeviceHealth health;
+  health.device_id = device_id;
+  health.cycle = data.cycles;
+  bool drift_alarm = false;
+  for (std::size_t j = 0; j < result.joints.size(); ++j) {
+    const estimator::JointResult& jr = result.joints[j];
+    JointMonitorData& jd = data.joints[j];
+    JointHealth jh;
+    jh.joint = static_cast<int>(j) + 1;
+    if (jr.status == JointStatus::kUnobservable) {
+      jh.message = "unobservable (" + jr.reason + "): gravity cannot self-test this joint";
+      health.joints.push_back(std::move(jh));
+      continue;
+    }
+    if (jr.status != JointStatus::kConverged) {
+      ++jd.failed_cycles;
+      jh.level = Level::kError;
+      jh.message = "self-test failed: " + std::string(status_name(jr.status)) +
+                   (jr.reason.empty() ? "" : " (" + jr.reason + ")");
+      jh.evidence.push_back({"status(" + std::string(status_name(jr.status)) + ")", 1.0, 0.0});
+      jh.hypotheses = self_test_hypotheses(jr);
+      jh.baseline_ready = jd.streams[0].state != ChangeState::kLearning;
+      health.joints.push_back(std::move(jh));
+      continue;
+    }
+    jd.failed_cycles = 0;
+    const FeatureVector fv = extract_features(jr);
+    for (std::size_t f = 0; f < kFeatureCount; ++f) {
+      if (model.watched[f])
+        update(model.detector, jd.streams[f], fv.value[f], fv.reported_sigma[f]);
+    }
+    jd.recent.push_back(fv.value);
+    const auto window = static_cast<std::size_t>(std::max(3, model.trend_window));
+    if (jd.recent.size() > window) jd.recent.erase(jd.recent.begin());
+    jh.baseline_ready = true;
+    for (std::size_t f = 0; f < kFeatureCount; ++f) {
+      const ChangeDetectorData& s = jd.streams[f];
+      if (!model.watched[f]) continue;
+      if (s.state == ChangeState::kLearning && std::isfinite(fv.value[f]))
+        jh.baseline_ready = false;
+      const Level l = level_of(s.state);
+      if (l == Level::kOk) continue;
+      jh.level = std::max(jh.level, l);
+      jh.evidence.push_back({s.rule + "(" + std::string(to_string(static_cast<Feature>(f))) + ")",
+                             s.rule_value, s.rule_threshold});
+    }
+    jh.trend = trend_of(model, jd);
+    if (jh.level != Level::kOk) drift_alarm = true;
+    jh.message = jh.level == Level::kOk ? (jh.baseline_ready ? "healthy" : "learning baseline")
+                                        : "parameter drift";
+    health.joints.push_back(std::move(jh));
+  }
+  if (drift_alarm) {
+    const std::vector<FaultHypothesis> ranked = isolate(model, data);
+    for (JointHealth& jh : health.joints) {
+      if (jh.level == Level::kOk || !jh.hypotheses.empty()) continue;
+      jh.hypotheses = ranked;
+      if (!ranked.empty()) {
+        std::ostringstream msg;
+        msg << "parameter drift, most likely " << ranked.front().kind << " on joint "
+            << ranked.front().joint;
+        jh.message = msg.str();
+      }
+    }
+  }
+  int bad = 0;
+  for (const JointHealth& jh : health.joints) {
+    health.level = std::max(health.level, jh.level);
+    if (jh.level != Level::kOk) ++bad;
+  }
+  health.message = bad == 0
+                       ? "all joints healthy"
+                       : std::to_string(bad) + " joint(s) " + std::string(to_string(health.level));
+  return health;
+}
+
+DeviceHealth with_age(const DiagnosticsModel& model, DeviceHealth health, double age_s) {
+  if (model.stale_after_s > 0.0 && age_s > model.stale_after_s) {
+    health.level = Level::kStale;
+    health.message = "no calibration for " + std::to_string(static_cast<long>(age_s)) + " s";
+    for (JointHealth& j : health.joints) j.level = Level::kStale;
+  }
+  return health;
+}
+
+}  // namespace gravitas::diagnostics

@@ -1,0 +1,59 @@
+#pragma once
+// The diagnostics monitor: calibration results in, health verdicts out. Pure: no I/O, no clock
+// (the caller passes ages), state held in DiagnosticsData (Pinocchio's model/data split).
+//
+// Per cycle and joint: the convergence monitor turns a failed self-test (not_converged, diverged,
+// saturated) into an immediate ERROR; the drift monitor feeds every watched feature of every
+// converged joint to its change detector; isolation compares the standardised deviations of all
+// joints with the fault signatures and ranks (kind, joint) hypotheses.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "diagnostics/change_detector.hpp"
+#include "diagnostics/features.hpp"
+#include "diagnostics/health.hpp"
+#include "diagnostics/signatures.hpp"
+#include "estimator/calibration_result.hpp"
+
+namespace gravitas::diagnostics {
+
+struct DiagnosticsModel {
+  ChangeDetectorModel detector;
+  /// Which features the drift monitor watches (all but convergence time by default: its
+  /// distribution is too irregular for a Gaussian detector).
+  std::array<bool, kFeatureCount> watched{true, true, true, true, true, true, true, false, true};
+  std::vector<Signature> signatures;
+  double isolation_sharpness = 8.0;  ///< softmax temperature on signature similarity
+  int trend_window = 10;             ///< cycles of the slope fit
+  double stale_after_s = 0.0;        ///< a device silent for longer is STALE (0: never)
+};
+
+/// A model for one device: default thresholds and that device's signatures.
+[[nodiscard]] DiagnosticsModel make_diagnostics_model(const std::string& device_model,
+                                                      int joint_count);
+
+struct JointMonitorData {
+  std::array<ChangeDetectorData, kFeatureCount> streams{};
+  std::vector<std::array<double, kFeatureCount>> recent;  ///< last trend_window values
+  int failed_cycles = 0;                                  ///< consecutive self-test failures
+};
+
+struct DiagnosticsData {
+  std::vector<JointMonitorData> joints;
+  std::int64_t cycles = 0;
+};
+
+/// Assesses one calibration cycle. `data` must come from earlier calls on the same device (or
+/// be empty). Never throws on odd results: a NaN field is skipped, a failed joint is an ERROR.
+[[nodiscard]] DeviceHealth assess(const DiagnosticsModel& model, DiagnosticsData& data,
+                                  const std::string& device_id,
+                                  const estimator::CalibrationResult& result);
+
+/// The verdict to publish when the last assessment is `age_s` old: STALE past the limit.
+[[nodiscard]] DeviceHealth with_age(const DiagnosticsModel& model, DeviceHealth health,
+                                    double age_s);
+
+}  // namespace gravitas::diagnostics

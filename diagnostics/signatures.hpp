@@ -1,0 +1,31 @@
+#pragma once
+// Fault signatures: how each fault kind on each joint moves every joint's estimates, in units of
+// their healthy spread. Isolation compares the observed pattern of deviations with them.
+
+#include <array>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "diagnostics/features.hpp"
+
+namespace gravitas::diagnostics {
+
+/// Expected standardised shift of every (joint, feature) when `kind` strikes `joint`.
+struct Signature {
+  std::string kind;  ///< plant fault name
+  int joint = 0;     ///< 1-based faulty joint
+  /// shift[j][f]: joint j (0-based), feature f. Only the direction matters to isolation.
+  std::vector<std::array<double, kFeatureCount>> shift;
+};
+
+/// Signatures reasoned from the physics, for a device without a measured table: each fault moves
+/// only its own joint's features (sensor_gain the gain, sensor_offset the offset, motor_torque the
+/// torque-scaled parameters together, tendon_friction the friction, sensor_noise the residual,
+/// tendon_slack the backlash and the residual, tendon_stiffness the convergence and residual).
+[[nodiscard]] std::vector<Signature> generic_signatures(int joint_count);
+
+/// The measured table of an embedded device ("two-link"), or the generic one otherwise.
+[[nodiscard]] std::vector<Signature> signatures_for(std::string_view device, int joint_count);
+
+}  // namespace gravitas::diagnostics

@@ -1,0 +1,93 @@
+// The change detector's false-alarm rate and detection delay, by simulation over seeded streams.
+#include "diagnostics/change_detector.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace gravitas::diagnostics {
+namespace {
+
+struct RunOutcome {
+  int first_alarm_cycle = -1;  ///< cycle index (after the baseline) of the first WARN or ALARM
+};
+
+RunOutcome run_stream(const ChangeDetectorModel& model, std::uint64_t seed, int cycles, int onset,
+                      double step_sigma, double ramp_sigma_per_cycle) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const double mean = 3.0, sigma = 0.01;
+  ChangeDetectorData data;
+  RunOutcome out;
+  for (int c = 0; c < model.baseline_cycles + cycles; ++c) {
+    const int k = c - model.baseline_cycles;  // cycle after the baseline
+    double shift = 0.0;
+    if (k >= onset) shift = step_sigma + ramp_sigma_per_cycle * (k - onset + 1);
+    const ChangeState s = update(model, data, mean + sigma * (noise(rng) + shift), sigma * 0.2);
+    if (k >= 0 && out.first_alarm_cycle < 0 &&
+        (s == ChangeState::kWarn || s == ChangeState::kAlarm)) {
+      out.first_alarm_cycle = k;
+    }
+  }
+  return out;
+}
+
+TEST(ChangeDetector, HealthyStreamsRarelyAlarm) {
+  const ChangeDetectorModel model;
+  int alarms = 0;
+  const int seeds = 400, cycles = 500;
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    if (run_stream(model, seed, cycles, cycles + 1, 0.0, 0.0).first_alarm_cycle >= 0) ++alarms;
+  }
+  const double per_stream_cycle = static_cast<double>(alarms) / (seeds * cycles);
+  // Nine watched streams per joint must stay within 1 alarm per 1,000 joint-cycles.
+  EXPECT_LT(per_stream_cycle * 9.0, 1e-3) << alarms << " streams of " << seeds << " alarmed";
+}
+
+TEST(ChangeDetector, SixSigmaStepDetectedWithinTwoCycles) {
+  const ChangeDetectorModel model;
+  int late = 0;
+  const int seeds = 400;
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    const RunOutcome o = run_stream(model, seed, 40, 20, 6.0, 0.0);
+    if (o.first_alarm_cycle < 20 || o.first_alarm_cycle > 21) ++late;
+  }
+  EXPECT_LE(late, seeds / 20) << late << " of " << seeds << " missed the 2-cycle window";
+}
+
+// A ramp of 0.25 sigma per cycle crosses the 6 sigma minimum detectable step 24 cycles after
+// onset; it must be flagged within 3 cycles of that, and not before the onset.
+TEST(ChangeDetector, RampCaughtWithinThreeCyclesOfTheMinimum) {
+  const ChangeDetectorModel model;
+  int missed = 0;
+  const int seeds = 400, onset = 10;
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    const RunOutcome o = run_stream(model, seed, 60, onset, 0.0, 0.25);
+    if (o.first_alarm_cycle < onset || o.first_alarm_cycle > onset + 24 + 3) ++missed;
+  }
+  EXPECT_LE(missed, seeds / 20) << missed << " of " << seeds;
+}
+
+TEST(ChangeDetector, AlarmClearsAfterQuietCycles) {
+  ChangeDetectorModel model;
+  ChangeDetectorData d;
+  for (int c = 0; c < model.baseline_cycles; ++c) update(model, d, (c % 2 ? 1.0 : -1.0), 0.0);
+  EXPECT_EQ(update(model, d, 100.0, 0.0), ChangeState::kAlarm);
+  EXPECT_EQ(d.rule, "jump");
+  for (int c = 0; c < model.clear_cycles - 1; ++c) {
+    EXPECT_EQ(update(model, d, 0.0, 0.0), ChangeState::kAlarm);
+  }
+  EXPECT_EQ(update(model, d, 0.0, 0.0), ChangeState::kInControl);
+}
+
+TEST(ChangeDetector, NanIsIgnored) {
+  const ChangeDetectorModel model;
+  ChangeDetectorData d;
+  for (int c = 0; c < model.baseline_cycles; ++c) update(model, d, 1.0 + 0.01 * c, 0.0);
+  const ChangeDetectorData before = d;
+  EXPECT_EQ(update(model, d, std::numeric_limits<double>::quiet_NaN(), 0.0), before.state);
+  EXPECT_EQ(d.cusum_up, before.cusum_up);
+}
+
+}  // namespace
+}  // namespace gravitas::diagnostics

@@ -1,0 +1,137 @@
+// The monitor: self-test failures, drift, isolation and staleness, on synthetic result streams.
+#include "diagnostics/monitor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace gravitas::diagnostics {
+namespace {
+
+using estimator::CalibrationResult;
+using estimator::JointResult;
+using estimator::JointStatus;
+
+JointResult healthy_joint(int joint, std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  JointResult j;
+  j.joint = joint;
+  j.status = JointStatus::kConverged;
+  j.gain_deg_per_v = -7.6 + 0.004 * n(rng);
+  j.offset_deg = 10.0 + 0.01 * n(rng);
+  j.gain_ci95_deg_per_v = {j.gain_deg_per_v - 0.004, j.gain_deg_per_v + 0.004};
+  j.offset_ci95_deg = {j.offset_deg - 0.01, j.offset_deg + 0.01};
+  j.gravity_moment_n_m = 0.6 + 0.002 * n(rng);
+  j.inertia_kg_m2 = 0.015 + 0.0002 * n(rng);
+  j.coulomb_friction_n_m = 0.05 + 0.001 * n(rng);
+  j.viscous_friction_n_m_s_per_rad = 0.004 + 0.0002 * n(rng);
+  j.torque_residual_rms_n_m = 0.01 * std::exp(0.03 * n(rng));
+  j.converged_after_s = 8.0 + 0.5 * n(rng);
+  return j;
+}
+
+CalibrationResult cycle(std::mt19937_64& rng, int joints = 2) {
+  CalibrationResult r;
+  r.device = "test";
+  for (int j = 1; j <= joints; ++j) r.joints.push_back(healthy_joint(j, rng));
+  return r;
+}
+
+TEST(Monitor, SelfTestFailureIsAnImmediateError) {
+  const DiagnosticsModel model = make_diagnostics_model("test", 2);
+  DiagnosticsData data;
+  std::mt19937_64 rng(1);
+  CalibrationResult r = cycle(rng);
+  r.joints[1].status = JointStatus::kNotConverged;
+  r.joints[1].reason = "sensor stuck: 300 identical readings while commanded to move";
+  const DeviceHealth h = assess(model, data, "hc-1", r);
+  EXPECT_EQ(h.level, Level::kError);
+  EXPECT_EQ(h.joints[1].level, Level::kError);
+  ASSERT_FALSE(h.joints[1].hypotheses.empty());
+  EXPECT_EQ(h.joints[1].hypotheses.front().kind, "sensor_stuck");
+  EXPECT_EQ(h.joints[0].level, Level::kOk);
+}
+
+TEST(Monitor, UnobservableJointIsNotAFault) {
+  const DiagnosticsModel model = make_diagnostics_model("test", 2);
+  DiagnosticsData data;
+  std::mt19937_64 rng(2);
+  CalibrationResult r = cycle(rng);
+  r.joints[0].status = JointStatus::kUnobservable;
+  r.joints[0].reason = "axis parallel to gravity";
+  const DeviceHealth h = assess(model, data, "hc-1", r);
+  EXPECT_EQ(h.joints[0].level, Level::kOk);
+  EXPECT_NE(h.joints[0].message.find("unobservable"), std::string::npos);
+}
+
+// A step in one parameter after the baseline: flagged within two cycles and isolated to the
+// kind whose signature moves that parameter, on the right joint.
+TEST(Monitor, DriftIsDetectedAndIsolated) {
+  struct Case {
+    const char* kind;
+    void (*apply)(JointResult&);
+  };
+  const Case cases[] = {
+      {"sensor_gain", [](JointResult& j) { j.gain_deg_per_v *= 1.01; }},
+      {"sensor_offset", [](JointResult& j) { j.offset_deg += 0.2; }},
+      {"motor_torque",
+       [](JointResult& j) {
+         j.gravity_moment_n_m *= 1.05;
+         j.inertia_kg_m2 *= 1.05;
+         j.coulomb_friction_n_m *= 1.05;
+       }},
+      {"tendon_friction", [](JointResult& j) { j.coulomb_friction_n_m *= 1.3; }},
+  };
+  for (const Case& c : cases) {
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      SCOPED_TRACE(std::string(c.kind) + " seed " + std::to_string(seed));
+      const DiagnosticsModel model = make_diagnostics_model("test", 2);
+      DiagnosticsData data;
+      std::mt19937_64 rng(seed);
+      for (int k = 0; k < 20; ++k) {
+        ASSERT_EQ(assess(model, data, "hc", cycle(rng)).level, Level::kOk) << "cycle " << k;
+      }
+      DeviceHealth h;
+      for (int k = 0; k < 2 && h.level == Level::kOk; ++k) {
+        CalibrationResult r = cycle(rng);
+        c.apply(r.joints[1]);
+        h = assess(model, data, "hc", r);
+      }
+      ASSERT_NE(h.joints[1].level, Level::kOk);
+      ASSERT_FALSE(h.joints[1].hypotheses.empty());
+      EXPECT_EQ(h.joints[1].hypotheses.front().kind, c.kind);
+      EXPECT_EQ(h.joints[1].hypotheses.front().joint, 2);
+      EXPECT_EQ(h.joints[0].level, Level::kOk);
+    }
+  }
+}
+
+TEST(Monitor, TrendPredictsCyclesToLimit) {
+  const DiagnosticsModel model = make_diagnostics_model("test", 1);
+  DiagnosticsData data;
+  std::mt19937_64 rng(5);
+  DeviceHealth h;
+  for (int k = 0; k < 34; ++k) {
+    CalibrationResult r = cycle(rng, 1);
+    if (k >= 24) r.joints[0].offset_deg += 0.004 * (k - 23);  // 0.4 sigma per cycle
+    h = assess(model, data, "hc", r);
+  }
+  ASSERT_TRUE(h.joints[0].trend.has_value());
+  EXPECT_EQ(h.joints[0].trend->parameter, "offset_deg");
+  EXPECT_GT(h.joints[0].trend->slope_per_cycle, 0.0);
+}
+
+TEST(Monitor, SilentDeviceGoesStale) {
+  DiagnosticsModel model = make_diagnostics_model("test", 2);
+  model.stale_after_s = 60.0;
+  DiagnosticsData data;
+  std::mt19937_64 rng(3);
+  const DeviceHealth h = assess(model, data, "hc", cycle(rng));
+  EXPECT_EQ(with_age(model, h, 10.0).level, Level::kOk);
+  EXPECT_EQ(with_age(model, h, 61.0).level, Level::kStale);
+  EXPECT_EQ(to_string(Level::kStale), "STALE");
+  EXPECT_EQ(level_from_string("WARN"), Level::kWarn);
+}
+
+}  // namespace
+}  // namespace gravitas::diagnostics
