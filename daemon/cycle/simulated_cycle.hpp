@@ -1,0 +1,33 @@
+#pragma once
+// One calibration cycle on a simulated device: build the plant for this cycle's seed, apply the
+// faults in effect, run the estimator. The daemon and the fault-injection harness both call this,
+// so the harness measures exactly what the daemon does.
+
+#include <cstdint>
+#include <vector>
+
+#include "estimator/calibration.hpp"
+#include "estimator/calibration_result.hpp"
+#include "plant/device_model.hpp"
+#include "plant/fault.hpp"
+
+namespace gravitas::daemon::cycle {
+
+/// A fault in effect for a whole cycle (the plant's step profile from t = 0).
+struct ActiveFault {
+  plant::FaultKind kind = plant::FaultKind::kSensorGain;
+  int joint = 0;  ///< 0-based
+  double magnitude = 0.0;
+};
+
+/// Plant noise seed of cycle `cycle` of a device seeded `device_seed`: distinct per cycle and
+/// per device, reproducible.
+[[nodiscard]] std::uint64_t cycle_seed(std::uint64_t device_seed, std::int64_t cycle);
+
+/// Runs one cycle. Throws std::invalid_argument only for a fault that does not fit the device;
+/// everything that goes wrong physically ends up in the result's verdicts.
+[[nodiscard]] estimator::CalibrationResult run_simulated_cycle(
+    const plant::DeviceModel& device, std::uint64_t seed, const std::vector<ActiveFault>& faults,
+    const estimator::CalibrationOptions& options);
+
+}  // namespace gravitas::daemon::cycle

@@ -1,0 +1,161 @@
+#include "daemon/harness/harness_report.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+namespace gravitas::daemon::harness {
+namespace {
+
+using nlohmann::json;
+
+double median(std::vector<int> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+std::string kind_name(const ScenarioFault& f) { return std::string(plant::to_string(f.kind)); }
+
+json fault_json(const FaultOutcome& f) {
+  json j{{"joint", f.fault.joint},
+         {"kind", kind_name(f.fault)},
+         {"onset_cycle", f.fault.onset_cycle},
+         {"profile", f.fault.profile == plant::FaultProfile::kStep ? "step" : "ramp"},
+         {"magnitude", f.fault.magnitude},
+         {"detected", f.detected},
+         {"detected_cycle", nullptr},
+         {"delay_cycles", nullptr},
+         {"isolated_kind", nullptr},
+         {"isolated_joint", nullptr},
+         {"level", std::string(diagnostics::to_string(f.level))}};
+  if (f.fault.profile == plant::FaultProfile::kRamp) j["ramp_cycles"] = f.fault.ramp_cycles;
+  if (f.detected) {
+    j["detected_cycle"] = f.detected_cycle;
+    j["delay_cycles"] = f.delay_cycles;
+    if (!f.isolated_kind.empty()) {
+      j["isolated_kind"] = f.isolated_kind;
+      j["isolated_joint"] = f.isolated_joint;
+    }
+  }
+  return j;
+}
+
+struct Summary {
+  int faults = 0, detected = 0, kind_correct = 0, joint_correct = 0;
+  int healthy_joint_cycles = 0, false_alarms = 0;
+  std::map<std::string, std::vector<int>> delays;
+  std::map<std::string, std::map<std::string, int>> confusion;
+};
+
+Summary summarise(const std::vector<ScenarioOutcome>& outcomes) {
+  Summary s;
+  for (const ScenarioOutcome& o : outcomes) {
+    s.healthy_joint_cycles += o.healthy_joint_cycles;
+    s.false_alarms += o.false_alarms;
+    for (const FaultOutcome& f : o.faults) {
+      ++s.faults;
+      const std::string kind = kind_name(f.fault);
+      if (!f.detected) {
+        ++s.confusion[kind]["undetected"];
+        continue;
+      }
+      ++s.detected;
+      s.delays[kind].push_back(f.delay_cycles);
+      ++s.confusion[kind][f.isolated_kind.empty() ? "none" : f.isolated_kind];
+      if (f.isolated_kind == kind) ++s.kind_correct;
+      if (f.isolated_joint == f.fault.joint) ++s.joint_correct;
+    }
+  }
+  return s;
+}
+
+double ratio(int a, int b) { return b > 0 ? static_cast<double>(a) / b : 0.0; }
+
+}  // namespace
+
+json report_json(const std::vector<ScenarioOutcome>& outcomes) {
+  json scenarios = json::array();
+  for (const ScenarioOutcome& o : outcomes) {
+    json faults = json::array();
+    for (const FaultOutcome& f : o.faults) faults.push_back(fault_json(f));
+    scenarios.push_back({{"file", o.scenario.file},
+                         {"device", o.scenario.device},
+                         {"seed", o.scenario.seed},
+                         {"cycles", o.scenario.cycles},
+                         {"healthy_joint_cycles", o.healthy_joint_cycles},
+                         {"false_alarms", o.false_alarms},
+                         {"wall_time_s", o.wall_time_s},
+                         {"faults", faults}});
+  }
+  const Summary s = summarise(outcomes);
+  json delay = json::object();
+  for (const auto& [kind, v] : s.delays) {
+    delay[kind] = {{"median", median(v)}, {"worst", *std::max_element(v.begin(), v.end())},
+                   {"count", v.size()}};
+  }
+  json confusion = json::object();
+  for (const auto& [kind, row] : s.confusion) confusion[kind] = row;
+  json summary{{"scenarios", outcomes.size()},
+               {"faults", s.faults},
+               {"detected", s.detected},
+               {"detection_rate", ratio(s.detected, s.faults)},
+               {"healthy_joint_cycles", s.healthy_joint_cycles},
+               {"false_alarms", s.false_alarms},
+               {"false_alarms_per_1000_healthy_joint_cycles",
+                1000.0 * ratio(s.false_alarms, s.healthy_joint_cycles)},
+               {"kind_isolation_rate", ratio(s.kind_correct, s.detected)},
+               {"joint_isolation_rate", ratio(s.joint_correct, s.detected)},
+               {"delay_cycles", delay},
+               {"confusion", confusion}};
+  return {{"scenarios", scenarios}, {"summary", summary}};
+}
+
+std::string report_table(const std::vector<ScenarioOutcome>& outcomes) {
+  std::ostringstream out;
+  char line[512];
+  std::snprintf(line, sizeof line, "%-44s %6s %7s %6s  %s\n", "scenario", "seed", "healthy",
+                "false", "faults (kind@joint onset -> detected cycle, delay, isolated as)");
+  out << line;
+  for (const ScenarioOutcome& o : outcomes) {
+    std::ostringstream faults;
+    for (const FaultOutcome& f : o.faults) {
+      faults << kind_name(f.fault) << "@" << f.fault.joint << " " << f.fault.onset_cycle;
+      if (f.detected) {
+        faults << " -> " << f.detected_cycle << " (+" << f.delay_cycles << ") as "
+               << (f.isolated_kind.empty() ? "?" : f.isolated_kind) << "@" << f.isolated_joint;
+      } else {
+        faults << " -> undetected";
+      }
+      faults << "; ";
+    }
+    std::snprintf(line, sizeof line, "%-44s %6llu %7d %6d  %s\n", o.scenario.file.c_str(),
+                  static_cast<unsigned long long>(o.scenario.seed), o.healthy_joint_cycles,
+                  o.false_alarms, faults.str().c_str());
+    out << line;
+  }
+  const Summary s = summarise(outcomes);
+  std::snprintf(line, sizeof line,
+                "\ndetection %d/%d (%.1f %%), false alarms %d in %d healthy joint-cycles (%.2f per "
+                "1000), kind isolated %.1f %%, joint isolated %.1f %%\n",
+                s.detected, s.faults, 100.0 * ratio(s.detected, s.faults), s.false_alarms,
+                s.healthy_joint_cycles, 1000.0 * ratio(s.false_alarms, s.healthy_joint_cycles),
+                100.0 * ratio(s.kind_correct, s.detected), 100.0 * ratio(s.joint_correct, s.detected));
+  out << line;
+  out << "delay (cycles) per kind: ";
+  for (const auto& [kind, v] : s.delays) {
+    out << kind << " median " << median(v) << " worst " << *std::max_element(v.begin(), v.end())
+        << "; ";
+  }
+  out << "\nconfusion (true kind: isolated kind x count):\n";
+  for (const auto& [kind, row] : s.confusion) {
+    out << "  " << kind << ":";
+    for (const auto& [iso, count] : row) out << " " << iso << " x" << count;
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace gravitas::daemon::harness

@@ -1,0 +1,128 @@
+#include "daemon/harness/scenario.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <toml++/toml.h>
+
+namespace gravitas::daemon::harness {
+namespace {
+
+[[noreturn]] void fail(std::string_view source, std::string_view key, std::string_view what) {
+  throw std::invalid_argument(std::string(source) + ": key '" + std::string(key) + "' " +
+                              std::string(what));
+}
+
+void allow_only(const toml::table& t, std::string_view source, std::string_view prefix,
+                std::initializer_list<std::string_view> keys) {
+  for (const auto& [k, v] : t) {
+    if (std::find(keys.begin(), keys.end(), k.str()) == keys.end()) {
+      fail(source, std::string(prefix) + std::string(k.str()),
+           "is not a known key (see docs/HARNESS.md)");
+    }
+  }
+}
+
+std::int64_t integer(const toml::table& t, std::string_view source, std::string_view key,
+                     std::int64_t min, std::int64_t max) {
+  const toml::node* n = t.get(key);
+  if (n == nullptr) fail(source, key, "is missing");
+  const auto v = n->value_exact<std::int64_t>();
+  if (!v) fail(source, key, "must be an integer");
+  if (*v < min || *v > max) {
+    fail(source, key, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+  }
+  return *v;
+}
+
+}  // namespace
+
+Scenario parse_scenario(std::string_view toml_text, std::string_view source) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, source);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream msg;
+    msg << source << ":" << e.source().begin.line << ":" << e.source().begin.column
+        << ": not valid TOML: " << e.description();
+    throw std::invalid_argument(msg.str());
+  }
+  allow_only(root, source, "", {"device", "seed", "cycles", "fault", "description"});
+  Scenario s;
+  s.file = std::string(source);
+  const auto device = root["device"].value<std::string>();
+  if (!device || device->empty()) fail(source, "device", "must name a device model or file");
+  s.device = *device;
+  s.seed = static_cast<std::uint64_t>(integer(root, source, "seed", 0, INT64_MAX));
+  s.cycles = static_cast<int>(integer(root, source, "cycles", 1, 1000000));
+  if (const toml::node* faults = root.get("fault")) {
+    const toml::array* list = faults->as_array();
+    if (list == nullptr) fail(source, "fault", "must be a list of [[fault]] tables");
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      const toml::table* t = (*list)[i].as_table();
+      const std::string prefix = "fault[" + std::to_string(i + 1) + "].";
+      if (t == nullptr) fail(source, prefix, "must be a table");
+      allow_only(*t, source, prefix,
+                 {"joint", "kind", "onset_cycle", "profile", "magnitude", "ramp_cycles"});
+      const auto key = [&](const char* k) { return prefix + k; };
+      ScenarioFault f;
+      const auto kind_name = (*t)["kind"].value<std::string>();
+      if (!kind_name) fail(source, key("kind"), "is missing");
+      const auto kind = plant::fault_kind_from_string(*kind_name);
+      if (!kind) {
+        fail(source, key("kind"),
+             "'" + *kind_name +
+                 "' is not a fault kind (sensor_gain, sensor_offset, sensor_noise, sensor_stuck, "
+                 "tendon_slack, tendon_stiffness, tendon_friction, tendon_break, motor_torque)");
+      }
+      f.kind = *kind;
+      f.joint = static_cast<int>(integer(*t, source, key("joint"), 1, 6));
+      f.onset_cycle = static_cast<int>(integer(*t, source, key("onset_cycle"), 0, s.cycles - 1));
+      const std::string profile = (*t)["profile"].value_or(std::string("step"));
+      if (profile == "step") {
+        f.profile = plant::FaultProfile::kStep;
+      } else if (profile == "ramp") {
+        f.profile = plant::FaultProfile::kRamp;
+        f.ramp_cycles = static_cast<int>(integer(*t, source, key("ramp_cycles"), 1, 1000000));
+      } else {
+        fail(source, key("profile"), "must be \"step\" or \"ramp\"");
+      }
+      if (f.profile == plant::FaultProfile::kStep && t->contains("ramp_cycles")) {
+        fail(source, key("ramp_cycles"), "only applies to profile = \"ramp\"");
+      }
+      if (plant::fault_takes_magnitude(f.kind)) {
+        const toml::node* m = t->get("magnitude");
+        if (m == nullptr) fail(source, key("magnitude"), "is missing");
+        const auto v = m->value<double>();
+        if (!v) fail(source, key("magnitude"), "must be a number");
+        f.magnitude = *v;
+      } else if (t->contains("magnitude")) {
+        fail(source, key("magnitude"), "is not taken by " + *kind_name);
+      }
+      s.faults.push_back(f);
+    }
+  }
+  return s;
+}
+
+Scenario load_scenario(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(path + ": cannot read the scenario file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scenario(text.str(), path);
+}
+
+std::optional<double> magnitude_at(const ScenarioFault& fault, int cycle) {
+  if (cycle < fault.onset_cycle) return std::nullopt;
+  const double fraction =
+      fault.profile == plant::FaultProfile::kStep
+          ? 1.0
+          : std::min(1.0, static_cast<double>(cycle - fault.onset_cycle) / fault.ramp_cycles);
+  // Noise is a multiple of the nominal noise: its healthy value is 1, not 0.
+  if (fault.kind == plant::FaultKind::kSensorNoise) return 1.0 + (fault.magnitude - 1.0) * fraction;
+  return fault.magnitude * fraction;
+}
+
+}  // namespace gravitas::daemon::harness
