@@ -1,4 +1,10 @@
 # gravitas_estimator: pure calibration algorithms (no I/O, no logging, no globals).
-add_library(gravitas_estimator INTERFACE)
-target_include_directories(gravitas_estimator INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(gravitas_estimator INTERFACE gravitas_plant)
+add_library(gravitas_estimator
+  composite_adaptive.cpp
+  gravity_polynomial.cpp
+  lag_filter.cpp
+  sensor_scaling.cpp
+  triangle_excitation.cpp
+)
+target_include_directories(gravitas_estimator PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gravitas_estimator PUBLIC gravitas_plant PRIVATE gravitas_warnings)

@@ -1,0 +1,8 @@
+add_executable(estimator_tests
+  composite_adaptive_test.cpp
+  gravity_polynomial_test.cpp
+  lag_filter_test.cpp
+  triangle_excitation_test.cpp
+)
+target_link_libraries(estimator_tests PRIVATE gravitas_estimator gravitas_warnings GTest::gtest_main)
+gtest_discover_tests(estimator_tests DISCOVERY_TIMEOUT 60)
