@@ -1,9 +1,15 @@
 # gravitas_estimator: pure calibration algorithms (no I/O, no logging, no globals).
 add_library(gravitas_estimator
+  batch_signals.cpp
+  calibration.cpp
   composite_adaptive.cpp
+  gravity_model.cpp
   gravity_polynomial.cpp
   lag_filter.cpp
+  least_squares.cpp
+  offset_fit.cpp
   sensor_scaling.cpp
+  single_joint_fit.cpp
   triangle_excitation.cpp
 )
 target_include_directories(gravitas_estimator PUBLIC ${PROJECT_SOURCE_DIR})

@@ -59,6 +59,14 @@ struct TracePoint {
   std::vector<double> parameters;  ///< the adaptive estimate vector at that time
 };
 
+/// One term of the gravity-compensation model (estimator/gravity_compensation.hpp): a first
+/// moment along a CAD direction fixed in a joint's frame. Added by the estimator.
+struct GravityTerm {
+  int joint = 0;                         ///< 1-based joint whose frame carries the direction
+  std::array<double, 3> direction{};     ///< unit vector in that joint's frame
+  double first_moment_kg_m = kNotAvailable;
+};
+
 struct CalibrationResult {
   std::string device;  ///< device model name, e.g. "two-link"
   std::uint64_t seed = 0;
@@ -68,6 +76,8 @@ struct CalibrationResult {
   double wall_time_s = 0.0;  ///< filled by the caller that owns a clock
   std::vector<JointResult> joints;
   std::vector<TracePoint> trace;
+  /// Gravity-compensation model (empty when the offsets could not be fitted). Added field.
+  std::vector<GravityTerm> gravity_model;
 };
 
 }  // namespace gravitas::estimator

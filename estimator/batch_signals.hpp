@@ -1,0 +1,21 @@
+#pragma once
+// Offline preparation of recorded samples for the batch fits: zero-phase smoothing (a cascade of
+// first-order lags run forward and then backward, so no lag between torque and motion) applied
+// identically to the torque and the position, and derivatives of the smoothed position. A
+// straight stretch of the trajectory passes the symmetric filter unchanged, so the gravity terms
+// evaluated on the smoothed position are exact there.
+
+#include <vector>
+
+namespace gravitas::estimator {
+
+/// Zero-phase smoothing of `x` sampled every dt_s: `stages` lags of bandwidth omega forward, then
+/// the same backward. Edges are initialised at rest on the first / last sample.
+void smooth_zero_phase(const std::vector<double>& x, double omega_rad_per_s, int stages,
+                       double dt_s, std::vector<double>& out);
+
+/// Central-difference first and second derivatives (one-sided at the ends).
+void differentiate(const std::vector<double>& x, double dt_s, std::vector<double>& rate,
+                   std::vector<double>& acceleration);
+
+}  // namespace gravitas::estimator

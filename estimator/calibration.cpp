@@ -1,0 +1,926 @@
+#include "estimator/calibration.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "estimator/gravity_polynomial.hpp"
+#include "estimator/lag_filter.hpp"
+#include "estimator/least_squares.hpp"
+#include "estimator/triangle_excitation.hpp"
+#include "plant/transmission_map.hpp"
+
+namespace gravitas::estimator {
+
+std::string_view to_string(Method method) {
+  return method == Method::kPaper ? "paper" : "default";
+}
+
+std::optional<Method> method_from_string(std::string_view name) {
+  if (name == "paper") return Method::kPaper;
+  if (name == "default") return Method::kDefault;
+  return std::nullopt;
+}
+
+CalibrationOptions options_for(Method method) {
+  CalibrationOptions o;
+  o.method = method;
+  if (method == Method::kPaper) {
+    o.polynomial_degree = 2;
+    o.refine = false;
+  }
+  return o;
+}
+
+CalibrationModel make_calibration_model(const plant::DeviceDescription& description,
+                                        const CalibrationOptions& options) {
+  const CalibrationOptions& o = options;
+  if (o.polynomial_degree < 2 || o.polynomial_degree > kMaxPolynomialDegree ||
+      o.polynomial_degree + 3 > kMaxParameters) {
+    throw std::invalid_argument("calibration: polynomial_degree must be between 2 and " +
+                                std::to_string(kMaxPolynomialDegree));
+  }
+  if (!(o.range_fraction > 0.1 && o.range_fraction < 1.0)) {
+    throw std::invalid_argument("calibration: range_fraction must lie in (0.1, 1)");
+  }
+  if (!(o.gain_phase_s > o.soft_start_s + 2.0 * o.gain_period_s) ||
+      !(o.offset_phase_s > o.soft_start_s + o.offset_period_s) || !(o.move_s > 0.0) ||
+      !(o.stiffness_fraction > 0.0) || !(o.sliding_bandwidth_rad_per_s > 0.0) ||
+      !(o.block_s > 0.0) || !(o.trace_rate_hz > 0.0)) {
+    throw std::invalid_argument(
+        "calibration: phase durations must cover the soft start and two periods; gains, block "
+        "length and trace rate must be positive");
+  }
+  o.law.validate(o.polynomial_degree + 3);
+  (void)LagFilterModel::make(o.regressor_filter_omega_rad_per_s, o.regressor_filter_stages,
+                             description.period_s);
+  CalibrationModel m;
+  m.description = description;
+  m.options = options;
+  m.options.law.dt_s = description.period_s;
+  m.chain = make_chain_model(description);
+  for (int j = 0; j < description.joint_count(); ++j) {
+    const auto& jd = description.joints[static_cast<std::size_t>(j)];
+    m.scaling.push_back(scaling_for_joint(jd));
+    const double tmax = plant::max_joint_torque_n_m(description, j);
+    if (!(tmax > 0.0) || !std::isfinite(tmax)) {
+      throw std::invalid_argument("joint '" + jd.name +
+                                  "': the transmission datasheet gives no usable torque");
+    }
+    m.max_torque_n_m.push_back(tmax);
+    m.unobservable_reason.push_back(structural_unobservability(m.chain, j));
+  }
+  return m;
+}
+
+namespace {
+
+constexpr double kRad = std::numbers::pi / 180.0;
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+struct JointStats {
+  long samples = 0;
+  long bad = 0;
+  long current_saturated = 0;
+  double max_current_fraction = 0.0;
+  long same_run = 0;
+  double last_raw = kNan;
+  bool stuck = false;
+  double error_time_s = 0.0;
+  bool diverged = false;
+  std::string abort_reason;
+};
+
+// Sensor reading, command and per-joint statistics: the plumbing every phase shares.
+class Io {
+ public:
+  Io(const CalibrationModel& m, plant::HardwareInterface& hw) : m_(m), hw_(hw) {
+    const int n = m.description.joint_count();
+    reading_.position_v = plant::JointVector::Zero(n);
+    reading_.velocity_v_per_s = plant::JointVector::Zero(n);
+    command_.current_a_amp = plant::JointVector::Zero(n);
+    command_.current_b_amp = plant::JointVector::Zero(n);
+    torque_ = plant::JointVector::Zero(n);
+    q_ = plant::JointVector::Zero(n);
+    qd_ = plant::JointVector::Zero(n);
+    valid_.fill(false);
+    stats_.resize(static_cast<std::size_t>(n));
+  }
+
+  void read(bool moving_mask[plant::kMaxJoints]) {
+    const bool ok = hw_.read(reading_) == plant::ReturnType::kOk;
+    const int n = m_.description.joint_count();
+    for (int j = 0; j < n; ++j) {
+      const auto u = static_cast<std::size_t>(j);
+      const double q = reading_.position_v(j);
+      const double qd = reading_.velocity_v_per_s(j);
+      const bool v = ok && reading_.position_status[u] == plant::ChannelStatus::kOk &&
+                     std::isfinite(q);
+      const bool vd = ok && reading_.velocity_status[u] == plant::ChannelStatus::kOk &&
+                      std::isfinite(qd);
+      valid_[u] = v && vd;
+      if (v) q_(j) = q;
+      if (vd) qd_(j) = qd;
+      if (moving_mask[u]) {
+        JointStats& s = stats_[u];
+        ++s.samples;
+        if (!valid_[u]) ++s.bad;
+        if (v && q == s.last_raw) {
+          ++s.same_run;
+        } else {
+          s.same_run = 0;
+        }
+        if (v) s.last_raw = q;
+      }
+    }
+  }
+
+  // Clips and sends the torques of the moving joints (zero for the others); returns false if
+  // the hardware refused the command.
+  bool write(bool moving_mask[plant::kMaxJoints]) {
+    const int n = m_.description.joint_count();
+    for (int j = 0; j < n; ++j) {
+      const auto u = static_cast<std::size_t>(j);
+      if (!moving_mask[u]) {
+        torque_(j) = 0.0;
+        continue;
+      }
+      const double limit = 0.95 * m_.max_torque_n_m[u];
+      const double t = std::isfinite(torque_(j)) ? torque_(j) : 0.0;
+      if (std::abs(t) > limit) ++stats_[u].current_saturated;
+      torque_(j) = std::clamp(t, -limit, limit);
+    }
+    plant::currents_for_torque(m_.description, torque_, command_);
+    for (int j = 0; j < n; ++j) {
+      const auto u = static_cast<std::size_t>(j);
+      if (!moving_mask[u]) continue;
+      const double lim = m_.description.joints[u].transmission.current_limit_a;
+      if (lim > 0.0) {
+        stats_[u].max_current_fraction =
+            std::max({stats_[u].max_current_fraction, command_.current_a_amp(j) / lim,
+                      command_.current_b_amp(j) / lim});
+      }
+    }
+    return hw_.write(command_) == plant::ReturnType::kOk;
+  }
+
+  [[nodiscard]] double scaled(int j) const {
+    return m_.scaling[static_cast<std::size_t>(j)].to_scaled(q_(j));
+  }
+  [[nodiscard]] double scaled_rate(int j) const {
+    return qd_(j) / m_.scaling[static_cast<std::size_t>(j)].half_range_v;
+  }
+  [[nodiscard]] double volts(int j) const { return q_(j); }
+  [[nodiscard]] bool valid(int j) const { return valid_[static_cast<std::size_t>(j)]; }
+  plant::JointVector& torque() { return torque_; }
+  [[nodiscard]] const plant::JointVector& position() const { return q_; }
+  JointStats& stats(int j) { return stats_[static_cast<std::size_t>(j)]; }
+  plant::HardwareInterface& hw() { return hw_; }
+  double sim_time_s = 0.0;
+
+ private:
+  const CalibrationModel& m_;
+  plant::HardwareInterface& hw_;
+  plant::SensorReading reading_;
+  plant::MotorCommand command_;
+  plant::JointVector torque_;
+  plant::JointVector q_;
+  plant::JointVector qd_;
+  std::array<bool, plant::kMaxJoints> valid_{};
+  std::vector<JointStats> stats_;
+};
+
+void prepare_segment(RecordedSegment& seg, int joints, const std::vector<int>& moving,
+                     std::size_t capacity) {
+  seg.moving = moving;
+  seg.position_v.resize(static_cast<std::size_t>(joints));
+  for (auto& v : seg.position_v) {
+    v.clear();
+    v.reserve(capacity);
+  }
+  seg.torque_n_m.resize(moving.size());
+  for (auto& v : seg.torque_n_m) {
+    v.clear();
+    v.reserve(capacity);
+  }
+  seg.valid.clear();
+  seg.valid.reserve(capacity);
+  seg.first = 0;
+}
+
+// Safety and fault checks shared by every moving phase; returns false to abort the phase.
+bool check_joint(const CalibrationModel& m, Io& io, int j, double error, double ref_velocity,
+                 double dt) {
+  JointStats& s = io.stats(j);
+  if (std::abs(ref_velocity) > 0.05 && s.same_run >= static_cast<long>(m.options.stuck_samples)) {
+    s.stuck = true;
+    s.abort_reason = "the position sensor is stuck: its reading did not change for " +
+                     std::to_string(s.same_run) + " samples while the joint was commanded to move";
+    return false;
+  }
+  if (std::abs(error) > m.options.max_tracking_error) {
+    s.error_time_s += dt;
+  } else {
+    s.error_time_s = 0.0;
+  }
+  if (s.error_time_s > m.options.divergence_s) {
+    s.diverged = true;
+    s.abort_reason = "the tracking error exceeded " + std::to_string(m.options.max_tracking_error) +
+                     " of the half range for " + std::to_string(m.options.divergence_s) + " s";
+    return false;
+  }
+  return true;
+}
+
+struct MaskGuard {
+  bool mask[plant::kMaxJoints] = {false, false, false, false, false, false};
+};
+
+// PD (plus optional feed-forward) tracking of per-joint references; used for friction
+// identification, moves and the default offset phase.
+template <typename Reference, typename FeedForward>
+bool run_pd(const CalibrationModel& m, Io& io, const std::vector<int>& moving, double duration_s,
+            Reference&& reference, FeedForward&& feed_forward, RecordedSegment* record) {
+  const double dt = m.description.period_s;
+  const auto steps = static_cast<long>(std::llround(duration_s / dt));
+  MaskGuard g;
+  for (int j : moving) g.mask[j] = true;
+  std::array<double, plant::kMaxJoints> previous_torque{};
+  bool first = true;
+  for (long k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    io.read(g.mask);
+    bool all_valid = true;
+    for (std::size_t i = 0; i < moving.size(); ++i) {
+      const int j = moving[i];
+      const auto u = static_cast<std::size_t>(j);
+      const ReferenceSample r = reference(i, t);
+      const double kp = m.options.stiffness_fraction * m.max_torque_n_m[u];
+      const double kd = kp / m.options.sliding_bandwidth_rad_per_s;
+      const double e = io.scaled(j) - r.position;
+      const double ed = io.scaled_rate(j) - r.velocity;
+      io.torque()(j) = -kp * e - kd * ed + feed_forward(i, t, r);
+      all_valid = all_valid && io.valid(j);
+      if (!check_joint(m, io, j, e, r.velocity, dt)) return false;
+    }
+    if (!io.write(g.mask)) return false;
+    if (record != nullptr) {
+      for (int j = 0; j < m.description.joint_count(); ++j) {
+        record->position_v[static_cast<std::size_t>(j)].push_back(io.volts(j));
+      }
+      for (std::size_t i = 0; i < moving.size(); ++i) {
+        const auto u = static_cast<std::size_t>(moving[i]);
+        const double tq = io.torque()(moving[i]);
+        record->torque_n_m[i].push_back(first ? tq : 0.5 * (tq + previous_torque[u]));
+        previous_torque[u] = tq;
+      }
+      record->valid.push_back(all_valid ? 1 : 0);
+    }
+    first = false;
+    io.sim_time_s += dt;
+  }
+  return true;
+}
+
+JointSeries series_of(const RecordedSegment& seg, const CalibrationModel& m, std::size_t index,
+                      double block_s) {
+  JointSeries s;
+  s.dt_s = m.description.period_s;
+  const int j = seg.moving[index];
+  const auto& q = seg.position_v[static_cast<std::size_t>(j)];
+  s.s.resize(q.size());
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    s.s[i] = m.scaling[static_cast<std::size_t>(j)].to_scaled(q[i]);
+  }
+  s.torque_n_m = seg.torque_n_m[index];
+  s.valid = seg.valid;
+  s.first = seg.first;
+  s.block_s = block_s;
+  return s;
+}
+
+// The gain phase: composite adaptive control of one joint on the gravity polynomial.
+struct GainPhaseOutcome {
+  bool completed = false;
+  Eigen::VectorXd final_estimate;  // period-averaged
+  double converged_at_s = kNan;    // online detection
+  double settled_after_s = kNan;   // retrospective band on the trace
+  double visited_min = 0.0, visited_max = 0.0;
+  double prediction_rms_n_m = kNan;
+};
+
+GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data, Io& io, int j,
+                                double coulomb_n_m, CalibrationResult& result) {
+  const CalibrationOptions& o = m.options;
+  const int d = o.polynomial_degree;
+  const int p = d + 3;
+  const double dt = m.description.period_s;
+  const auto u = static_cast<std::size_t>(j);
+  const double kp = o.stiffness_fraction * m.max_torque_n_m[u];
+  const double lambda = o.sliding_bandwidth_rad_per_s;
+  const double kd = kp / lambda;
+  const double eps = o.coulomb_velocity_scale;
+  TriangleExcitation ex;
+  ex.low = -o.range_fraction;
+  ex.high = o.range_fraction;
+  ex.period_s = o.gain_period_s;
+  ex.corner_blend_s = o.corner_blend_s;
+  ex.soft_start_s = o.soft_start_s;
+  ex.start = io.scaled(j);
+  validate(ex);
+
+  CompositeAdaptiveData law;
+  initialise(o.law, law, p);
+  const LagFilterModel fm =
+      LagFilterModel::make(o.regressor_filter_omega_rad_per_s, o.regressor_filter_stages, dt);
+  LagFilterData fd;
+  Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxFilterChannels, 1> inputs(d + 2);
+  RegressorMatrix y(1, p), w(1, p);
+  RowVector sigma(1), tau_f(1);
+
+  const auto steps = static_cast<long>(std::llround(o.gain_phase_s / dt));
+  const auto period_steps = static_cast<long>(std::llround(o.gain_period_s / dt));
+  const auto soft_steps = static_cast<long>(std::llround(o.soft_start_s / dt));
+  RecordedSegment& seg = data.sweeps[u];
+  prepare_segment(seg, m.description.joint_count(), {j}, static_cast<std::size_t>(steps + 1));
+  seg.first = static_cast<std::size_t>(soft_steps);
+  const auto trace_every = std::max(1L, static_cast<long>(std::llround(1.0 / (o.trace_rate_hz * dt))));
+  const std::size_t trace_base = data.trace_time.size();
+
+  MaskGuard g;
+  g.mask[j] = true;
+  ParameterVector period_sum = ParameterVector::Zero(p);
+  ParameterVector previous_mean = ParameterVector::Zero(p);
+  ParameterVector last_mean = ParameterVector::Zero(p);
+  bool have_previous = false;
+  int settled_periods = 0;
+  double prediction_sq_sum = 0.0;
+  long prediction_count = 0;
+  double prev_tau = 0.0;
+  GainPhaseOutcome out;
+  out.visited_min = std::numeric_limits<double>::infinity();
+  out.visited_max = -std::numeric_limits<double>::infinity();
+  const double phase_start = io.sim_time_s;
+  long k = 0;
+  for (; k < steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    io.read(g.mask);
+    const double s = io.scaled(j);
+    const double sd = io.scaled_rate(j);
+    const ReferenceSample r = evaluate(ex, t);
+    const double e = s - r.position;
+    const double ed = sd - r.velocity;
+    sigma(0) = ed + lambda * e;
+    const double sdr = r.velocity - lambda * e;
+    const double sddr = r.acceleration - lambda * ed;
+    y(0, 0) = sddr;
+    y(0, 1) = sdr;
+    double power = 1.0;
+    for (int i = 0; i <= d; ++i) {
+      y(0, 2 + i) = power;
+      power *= s;
+    }
+    double tau = 0.0;
+    for (int i = 0; i < p; ++i) tau += y(0, i) * law.estimate(i);
+    tau += -kd * sigma(0) + coulomb_n_m * std::tanh(sdr / eps);
+    io.torque()(j) = tau;
+    if (!check_joint(m, io, j, e, r.velocity, dt)) break;
+    if (!io.write(g.mask)) break;
+    const double applied = io.torque()(j);
+    const double aligned = k == 0 ? applied : 0.5 * (applied + prev_tau);
+    prev_tau = applied;
+
+    // Filtered regressor and torque (Coulomb feed-forward removed from what the law sees).
+    inputs(0) = s;
+    power = s;
+    for (int i = 1; i <= d; ++i) {
+      inputs(i) = power;
+      power *= s;
+    }
+    inputs(d + 1) = aligned - coulomb_n_m * std::tanh(sd / eps);
+    step(fm, fd, inputs);
+    w(0, 0) = output_acceleration(fm, fd, 0, s);
+    w(0, 1) = output_rate(fm, fd, 0, s);
+    w(0, 2) = 1.0;
+    for (int i = 1; i <= d; ++i) w(0, 2 + i) = output(fm, fd, i);
+    tau_f(0) = output(fm, fd, d + 1);
+    if (io.valid(j) && k > 50) {
+      if (!update(o.law, law, y, sigma, w, tau_f) || law.estimate.norm() > 1e6) {
+        io.stats(j).diverged = true;
+        io.stats(j).abort_reason = "the adaptive estimates grew without bound";
+        break;
+      }
+      if (k >= soft_steps) {
+        prediction_sq_sum += law.prediction_error_sq;
+        ++prediction_count;
+      }
+    }
+    for (int jj = 0; jj < m.description.joint_count(); ++jj) {
+      seg.position_v[static_cast<std::size_t>(jj)].push_back(io.volts(jj));
+    }
+    seg.torque_n_m[0].push_back(aligned);
+    seg.valid.push_back(io.valid(j) ? 1 : 0);
+    if (k >= soft_steps) {
+      out.visited_min = std::min(out.visited_min, s);
+      out.visited_max = std::max(out.visited_max, s);
+    }
+    if (k % trace_every == 0 && data.trace_time.size() < data.trace_time.capacity()) {
+      data.trace_time.push_back(io.sim_time_s - phase_start);
+      auto& row = data.trace_values[data.trace_time.size() - 1];
+      row.assign(law.estimate.data(), law.estimate.data() + p);
+    }
+    // Online convergence: period means of the gravity function on a grid.
+    period_sum += law.estimate;
+    if (k >= soft_steps && (k - soft_steps + 1) % period_steps == 0) {
+      last_mean = period_sum / static_cast<double>(period_steps);
+      if (have_previous) {
+        double change = 0.0, scale = 0.0;
+        for (int gi = 0; gi <= 8; ++gi) {
+          const double sg = -o.range_fraction + 2.0 * o.range_fraction * gi / 8.0;
+          double now = 0.0, before = 0.0, pw = 1.0;
+          for (int i = 0; i <= d; ++i) {
+            now += last_mean(2 + i) * pw;
+            before += previous_mean(2 + i) * pw;
+            pw *= sg;
+          }
+          change = std::max(change, std::abs(now - before));
+          scale = std::max(scale, std::abs(now));
+        }
+        if (scale > 0.0 && change <= o.convergence_tolerance * scale) {
+          ++settled_periods;
+          if (settled_periods >= o.convergence_periods && std::isnan(out.converged_at_s)) {
+            out.converged_at_s = t - o.gain_period_s * o.convergence_periods;
+          }
+        } else {
+          settled_periods = 0;
+          out.converged_at_s = kNan;
+        }
+      }
+      previous_mean = last_mean;
+      have_previous = true;
+      period_sum.setZero();
+    } else if (k < soft_steps) {
+      period_sum.setZero();
+    }
+    io.sim_time_s += dt;
+  }
+  out.completed = k == steps;
+  out.final_estimate = Eigen::VectorXd(last_mean.head(p));
+  if (!have_previous) out.final_estimate = Eigen::VectorXd(law.estimate.head(p));
+  if (prediction_count > 0) {
+    out.prediction_rms_n_m = std::sqrt(prediction_sq_sum / static_cast<double>(prediction_count));
+  }
+  // Retrospective settling time of the polynomial coefficients (the paper's Figure 1 reading).
+  double band = 0.0;
+  for (int i = 2; i < p; ++i) band = std::max(band, std::abs(out.final_estimate(i)));
+  band *= o.settle_band;
+  double settled = kNan;
+  for (std::size_t ti = data.trace_time.size(); ti-- > trace_base;) {
+    bool inside = true;
+    for (int i = 2; i < p; ++i) {
+      if (std::abs(data.trace_values[ti][static_cast<std::size_t>(i)] - out.final_estimate(i)) > band) {
+        inside = false;
+      }
+    }
+    if (!inside) break;
+    settled = data.trace_time[ti];
+  }
+  out.settled_after_s = settled;
+  for (std::size_t ti = trace_base; ti < data.trace_time.size(); ++ti) {
+    TracePoint tp;
+    tp.time_s = data.trace_time[ti];
+    tp.joint = j + 1;
+    tp.phase = "gain";
+    tp.parameters = data.trace_values[ti];
+    result.trace.push_back(std::move(tp));
+  }
+  data.trace_time.resize(trace_base);
+  return out;
+}
+
+std::vector<int> observable_joints(const CalibrationModel& m) {
+  std::vector<int> v;
+  for (int j = 0; j < m.description.joint_count(); ++j) {
+    if (m.unobservable_reason[static_cast<std::size_t>(j)].empty()) v.push_back(j);
+  }
+  return v;
+}
+
+void lock_all(plant::HardwareInterface& hw, int n) {
+  for (int j = 0; j < n; ++j) (void)hw.lock(j);
+}
+
+// The torque towards +q that the chain model predicts for every joint at voltages q.
+void model_gravity(const ChainModel& chain, const std::vector<double>& gain_deg_per_v,
+                   const std::vector<double>& offset_deg, const Eigen::VectorXd& moments,
+                   const plant::JointVector& q, ChainData& cd, GravityRegressor& a,
+                   plant::JointVector& out) {
+  const int n = chain.joints;
+  Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, plant::kMaxJoints, 1> theta(n);
+  for (int j = 0; j < n; ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    theta(j) = (gain_deg_per_v[u] * q(j) + offset_deg[u]) * kRad;
+  }
+  forward_kinematics(chain, cd, theta);
+  gravity_regressor(chain, cd, a);
+  out.resize(n);
+  for (int j = 0; j < n; ++j) {
+    const double sign = gain_deg_per_v[static_cast<std::size_t>(j)] >= 0.0 ? 1.0 : -1.0;
+    out(j) = sign * a.row(j).dot(moments);
+  }
+}
+
+}  // namespace
+
+CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
+                            plant::HardwareInterface& hw) {
+  const CalibrationOptions& o = m.options;
+  const int n = m.description.joint_count();
+  const double dt = m.description.period_s;
+  if (hw.joint_count() != n) {
+    throw std::invalid_argument("calibrate: the hardware has " + std::to_string(hw.joint_count()) +
+                                " joints, the model " + std::to_string(n));
+  }
+  CalibrationResult result;
+  result.device = m.description.name;
+  result.method = std::string(to_string(o.method));
+  result.joints.resize(static_cast<std::size_t>(n));
+  data.sweeps.resize(static_cast<std::size_t>(n));
+  const auto trace_capacity =
+      static_cast<std::size_t>(o.gain_phase_s * o.trace_rate_hz) + 8;
+  data.trace_time.clear();
+  data.trace_time.reserve(trace_capacity);
+  data.trace_values.assign(trace_capacity, std::vector<double>(static_cast<std::size_t>(kMaxParameters)));
+  Io io(m, hw);
+  lock_all(hw, n);
+
+  struct PerJoint {
+    bool phase1_ok = false;
+    FrictionFit friction;
+    GainPhaseOutcome gain;
+    PolynomialRecovery recovery;
+    CosineFit cosine;
+    double gain_deg_per_v = kNan;
+    double gain_sd = kNan;
+    double gravity_offset_deg = kNan;
+    double lock_v = 0.0;
+    std::string failure;
+    JointStatus failure_status = JointStatus::kNotConverged;
+  };
+  std::vector<PerJoint> pj(static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j) pj[static_cast<std::size_t>(j)].lock_v = m.scaling[static_cast<std::size_t>(j)].center_v;
+
+  const std::vector<int> observable = observable_joints(m);
+  // Every joint rests at mid-range while the others are calibrated.
+  {
+    MaskGuard g;
+    io.read(g.mask);
+  }
+  for (int j : observable) {
+    const auto u = static_cast<std::size_t>(j);
+    PerJoint& J = pj[u];
+    (void)hw.unlock(j);
+    // Friction identification under PD control at two speeds.
+    const auto fr_steps =
+        static_cast<std::size_t>((o.friction_soft_start_s * 2 + 2 * o.friction_slow_period_s +
+                                  2 * o.friction_fast_period_s) / dt) + 4;
+    prepare_segment(data.friction, n, {j}, fr_steps);
+    data.friction.first = static_cast<std::size_t>(o.friction_soft_start_s / dt);
+    bool ok = true;
+    for (int speed = 0; speed < 2 && ok; ++speed) {
+      TriangleExcitation ex;
+      ex.low = -o.range_fraction;
+      ex.high = o.range_fraction;
+      ex.period_s = speed == 0 ? o.friction_slow_period_s : o.friction_fast_period_s;
+      ex.corner_blend_s = o.corner_blend_s;
+      ex.soft_start_s = o.friction_soft_start_s;
+      ex.start = io.scaled(j);
+      ok = run_pd(
+          m, io, {j}, o.friction_soft_start_s + 2 * ex.period_s,
+          [&](std::size_t, double t) { return evaluate(ex, t); },
+          [](std::size_t, double, const ReferenceSample&) { return 0.0; }, &data.friction);
+    }
+    if (ok) {
+      J.friction = fit_friction(series_of(data.friction, m, 0, o.block_s), o.batch);
+    }
+    const double coulomb = J.friction.ok ? std::max(0.0, J.friction.coulomb_n_m) : 0.0;
+    if (ok) {
+      J.gain = run_gain_phase(m, data, io, j, coulomb, result);
+      ok = J.gain.completed;
+    }
+    if (ok) {
+      const Eigen::VectorXd poly = J.gain.final_estimate.tail(o.polynomial_degree + 1);
+      J.recovery = recover_gain_offset(poly, m.scaling[u], J.gain.visited_min, J.gain.visited_max);
+      if (o.refine) {
+        const double h = m.scaling[u].half_range_v;
+        const double k0 = J.recovery.ok ? std::abs(J.recovery.gain_deg_per_v) * kRad * h : 1.0;
+        J.cosine = fit_cosine(series_of(data.sweeps[u], m, 0, o.block_s), o.batch, k0,
+                              J.recovery.ok ? 1.3 : 3.0);
+      }
+    }
+    // Return to mid-range under PD with the polynomial's gravity feed-forward, then lock.
+    if (!io.stats(j).stuck) {
+      const double from = io.scaled(j);
+      Eigen::VectorXd poly = J.gain.final_estimate.size() > 0
+                                 ? Eigen::VectorXd(J.gain.final_estimate.tail(o.polynomial_degree + 1))
+                                 : Eigen::VectorXd::Zero(1);
+      JointStats saved = io.stats(j);
+      (void)run_pd(
+          m, io, {j}, o.move_s, [&](std::size_t, double t) { return quintic_move(from, 0.0, o.move_s, t); },
+          [&](std::size_t, double, const ReferenceSample& r) {
+            return ok ? evaluate_polynomial(poly, r.position) : 0.0;
+          },
+          nullptr);
+      io.stats(j) = saved;
+    }
+    (void)hw.lock(j);
+    {
+      MaskGuard g;
+      io.read(g.mask);
+      J.lock_v = io.volts(j);
+    }
+    const JointStats& st = io.stats(j);
+    if (!ok) {
+      J.failure = st.abort_reason.empty() ? "the gain phase did not complete" : st.abort_reason;
+      J.failure_status = st.diverged ? JointStatus::kDiverged : JointStatus::kNotConverged;
+      continue;
+    }
+    if (o.refine) {
+      if (!J.cosine.ok) {
+        J.failure = "the cosine refinement found no gain inside the search interval";
+        continue;
+      }
+      const double h = m.scaling[u].half_range_v;
+      J.gain_deg_per_v = J.cosine.sign_alpha * J.cosine.rate_rad_per_unit / kRad / h;
+      J.gain_sd = J.cosine.rate_sd / kRad / h;
+    } else {
+      if (!J.recovery.ok) {
+        J.failure = J.recovery.reason;
+        continue;
+      }
+      J.gain_deg_per_v = J.recovery.gain_deg_per_v;
+    }
+    J.phase1_ok = true;
+  }
+
+  // Offsets together.
+  std::vector<int> moving;
+  for (int j : observable) {
+    if (pj[static_cast<std::size_t>(j)].phase1_ok) moving.push_back(j);
+  }
+  std::vector<double> gains(static_cast<std::size_t>(n), 0.0);
+  std::vector<double> init_offsets(static_cast<std::size_t>(n), 0.0);
+  std::vector<bool> free(static_cast<std::size_t>(n), false);
+  for (int j : moving) {
+    const auto u = static_cast<std::size_t>(j);
+    gains[u] = pj[u].gain_deg_per_v;
+    free[u] = true;
+  }
+  // Initial offsets, proximal to distal: the CAD centre of mass direction of each joint's own
+  // link, with the proximal joints at their (estimated) lock angles, must reproduce the phase of
+  // the sweep's gravity torque; of the two mirror solutions the one whose mid-range angle is
+  // nearer the kinematic zero is taken (the device's range is built around it).
+  {
+    ChainData cd;
+    GravityRegressor a;
+    for (int j : moving) {
+      const auto u = static_cast<std::size_t>(j);
+      const PerJoint& J = pj[u];
+      double psi = 0.0;
+      if (J.cosine.ok) {
+        psi = J.cosine.phase_rad;
+      } else if (J.recovery.ok) {
+        // G(s) = R cos(k s - psi) has its maximum at k s = psi; a minimum sits half a turn away.
+        const double k = std::abs(J.gain_deg_per_v) * kRad * m.scaling[u].half_range_v;
+        psi = k * J.recovery.extremum_s - (J.recovery.gain_deg_per_v >= 0.0 ? 0.0 : std::numbers::pi);
+      }
+      const double alpha_rad = J.gain_deg_per_v * kRad;
+      const double qc = m.scaling[u].center_v;
+      Eigen::VectorXd theta(n);
+      for (int i = 0; i < n; ++i) {
+        const auto ui = static_cast<std::size_t>(i);
+        theta(i) = (gains[ui] * pj[ui].lock_v + init_offsets[ui]) * kRad;
+      }
+      double tc[2] = {0.0, 0.0};
+      for (int branch = 0; branch < 2; ++branch) {
+        theta(j) = branch == 0 ? 0.0 : std::numbers::pi / 2.0;
+        forward_kinematics(m.chain, cd, theta);
+        gravity_regressor(m.chain, cd, a);
+        // Own-link term only (the first term of this joint).
+        int term = 0;
+        while (m.chain.term_joint[static_cast<std::size_t>(term)] != j) ++term;
+        tc[branch] = a(j, term);
+      }
+      const double chi = std::atan2(tc[1], tc[0]);
+      double beta_pos = chi - psi - std::abs(alpha_rad) * qc;       // alpha > 0 branch
+      double beta_neg = chi + std::numbers::pi + psi + std::abs(alpha_rad) * qc;  // alpha < 0
+      const double centre_pos = std::remainder(std::abs(alpha_rad) * qc + beta_pos, 2 * std::numbers::pi);
+      const double centre_neg = std::remainder(-std::abs(alpha_rad) * qc + beta_neg, 2 * std::numbers::pi);
+      const bool negative = std::abs(centre_neg) < std::abs(centre_pos);
+      gains[u] = (negative ? -1.0 : 1.0) * std::abs(J.gain_deg_per_v);
+      pj[u].gain_deg_per_v = gains[u];
+      init_offsets[u] = std::remainder(negative ? beta_neg : beta_pos, 2 * std::numbers::pi) / kRad;
+    }
+  }
+  OffsetFitInput fin;
+  fin.chain = &m.chain;
+  fin.scaling = m.scaling;
+  fin.gain_deg_per_v = gains;
+  fin.initial_offset_deg = init_offsets;
+  fin.estimate_offset = free;
+  fin.dt_s = dt;
+  fin.block_s = o.block_s;
+  std::vector<const RecordedSegment*> segs;
+  for (int j : moving) segs.push_back(&data.sweeps[static_cast<std::size_t>(j)]);
+  OffsetFit pre;
+  if (!moving.empty()) pre = fit_offsets(fin, segs, o.batch);
+
+  bool motion_ok = false;
+  if (!moving.empty()) {
+    for (int j : moving) (void)hw.unlock(j);
+    const auto steps = static_cast<std::size_t>(o.offset_phase_s / dt) + 4;
+    prepare_segment(data.motion, n, moving, steps);
+    data.motion.first = static_cast<std::size_t>(o.soft_start_s / dt);
+    std::vector<TriangleExcitation> ex(moving.size());
+    for (std::size_t i = 0; i < moving.size(); ++i) {
+      ex[i].low = -o.range_fraction;
+      ex[i].high = o.range_fraction;
+      ex[i].period_s = o.offset_period_s * (1.0 + 0.29 * static_cast<double>(i));
+      ex[i].corner_blend_s = o.corner_blend_s;
+      ex[i].soft_start_s = o.soft_start_s;
+      ex[i].start = io.scaled(moving[i]);
+    }
+    ChainData cd;
+    GravityRegressor a;
+    plant::JointVector g = plant::JointVector::Zero(n);
+    Eigen::VectorXd moments = Eigen::VectorXd::Zero(m.chain.terms);
+    if (pre.ok) {
+      for (int c = 0; c < m.chain.terms; ++c) {
+        moments(c) = pre.first_moment_kg_m[static_cast<std::size_t>(c)];
+      }
+    }
+    const std::vector<double> pre_offsets = pre.ok ? pre.offset_deg : init_offsets;
+    std::vector<double> coulomb(moving.size());
+    for (std::size_t i = 0; i < moving.size(); ++i) {
+      const auto& f = pj[static_cast<std::size_t>(moving[i])].friction;
+      coulomb[i] = f.ok ? std::max(0.0, f.coulomb_n_m) : 0.0;
+    }
+    motion_ok = run_pd(
+        m, io, moving, o.offset_phase_s,
+        [&](std::size_t i, double t) { return evaluate(ex[i], t); },
+        [&](std::size_t i, double, const ReferenceSample& r) {
+          if (i == 0) {
+            model_gravity(m.chain, gains, pre_offsets, moments, io.position(), cd, a, g);
+          }
+          return (pre.ok ? g(moving[i]) : 0.0) +
+                 coulomb[i] * std::tanh(r.velocity / o.coulomb_velocity_scale);
+        },
+        &data.motion);
+    // Back to mid-range, then lock.
+    std::vector<double> from(moving.size());
+    for (std::size_t i = 0; i < moving.size(); ++i) from[i] = io.scaled(moving[i]);
+    std::vector<JointStats> saved;
+    for (int j : moving) saved.push_back(io.stats(j));
+    (void)run_pd(
+        m, io, moving, o.move_s,
+        [&](std::size_t i, double t) { return quintic_move(from[i], 0.0, o.move_s, t); },
+        [&](std::size_t i, double, const ReferenceSample&) {
+          if (i == 0) model_gravity(m.chain, gains, pre_offsets, moments, io.position(), cd, a, g);
+          return pre.ok ? g(moving[i]) : 0.0;
+        },
+        nullptr);
+    for (std::size_t i = 0; i < moving.size(); ++i) io.stats(moving[i]) = saved[i];
+    lock_all(hw, n);
+  }
+  OffsetFit final_fit;
+  if (!moving.empty()) {
+    if (motion_ok) segs.push_back(&data.motion);
+    if (pre.ok) fin.initial_offset_deg = pre.offset_deg;
+    final_fit = fit_offsets(fin, segs, o.batch);
+  }
+
+  // Assemble the per-joint results and verdicts.
+  bool all_ok = true;
+  for (int j = 0; j < n; ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    JointResult& jr = result.joints[u];
+    const PerJoint& J = pj[u];
+    jr.joint = j + 1;
+    if (!m.unobservable_reason[u].empty()) {
+      jr.status = JointStatus::kUnobservable;
+      jr.reason = m.unobservable_reason[u];
+      continue;
+    }
+    const JointStats& st = io.stats(j);
+    const double h = m.scaling[u].half_range_v;
+    if (J.friction.ok) {
+      jr.coulomb_friction_n_m = J.friction.coulomb_n_m;
+    }
+    jr.max_current_fraction = st.max_current_fraction;
+    if (J.gain.final_estimate.size() > 0) {
+      const Eigen::VectorXd poly = J.gain.final_estimate.tail(o.polynomial_degree + 1);
+      jr.polynomial.assign(poly.data(), poly.data() + poly.size());
+      jr.converged_after_s = J.gain.settled_after_s;
+    }
+    jr.gain_deg_per_v = J.gain_deg_per_v;
+    if (std::isfinite(J.gain_sd) && J.cosine.ok) {
+      const double t = student_t_975(std::max(1, J.cosine.blocks - 1));
+      jr.gain_ci95_deg_per_v = {J.gain_deg_per_v - t * J.gain_sd, J.gain_deg_per_v + t * J.gain_sd};
+    }
+    const double abs_rate = std::isfinite(J.gain_deg_per_v) ? std::abs(J.gain_deg_per_v) * kRad * h : kNan;
+    if (J.cosine.ok) {
+      jr.gravity_moment_n_m = J.cosine.amplitude_n_m;
+      jr.inertia_kg_m2 = J.cosine.inertia_n_m_s2 / abs_rate;
+      jr.torque_residual_rms_n_m = J.cosine.residual_rms_n_m;
+      jr.viscous_friction_n_m_s_per_rad = J.cosine.viscous_n_m_s / abs_rate;
+    } else if (J.gain.final_estimate.size() > 0) {
+      jr.gravity_moment_n_m = J.recovery.ok ? J.recovery.amplitude_n_m : kNan;
+      jr.inertia_kg_m2 = J.gain.final_estimate(0) / abs_rate;
+      jr.viscous_friction_n_m_s_per_rad = J.gain.final_estimate(1) / abs_rate;
+      jr.torque_residual_rms_n_m = J.gain.prediction_rms_n_m;
+    }
+    if (final_fit.ok && J.phase1_ok) {
+      jr.offset_deg = final_fit.offset_deg[u];
+      if (o.refine) {
+        const double t = student_t_975(std::max(1, final_fit.blocks - 1));
+        const double sd = final_fit.offset_sd_deg[u];
+        jr.offset_ci95_deg = {jr.offset_deg - t * sd, jr.offset_deg + t * sd};
+      }
+    }
+
+    // Verdict, most specific cause first.
+    const double samples = static_cast<double>(std::max(1L, st.samples));
+    const double bad_fraction = static_cast<double>(st.bad) / samples;
+    const double sat_fraction = static_cast<double>(st.current_saturated) / samples;
+    if (st.stuck) {
+      jr.status = JointStatus::kNotConverged;
+      jr.reason = st.abort_reason;
+    } else if (bad_fraction > o.max_bad_sample_fraction) {
+      jr.status = JointStatus::kSaturated;
+      jr.reason = std::to_string(100.0 * bad_fraction) +
+                  " % of the sensor samples were invalid or saturated";
+    } else if (sat_fraction > o.max_current_saturation_fraction) {
+      jr.status = JointStatus::kSaturated;
+      jr.reason = "the motors were at their current limit for " +
+                  std::to_string(100.0 * sat_fraction) + " % of the samples";
+    } else if (!J.phase1_ok) {
+      jr.status = J.failure_status;
+      jr.reason = J.failure;
+    } else if (std::isfinite(jr.gravity_moment_n_m) &&
+               jr.gravity_moment_n_m < o.min_gravity_fraction * m.max_torque_n_m[u]) {
+      jr.status = JointStatus::kUnobservable;
+      jr.reason = "the measured gravity torque amplitude is too small to excite the joint";
+    } else if (std::isnan(J.gain.converged_at_s)) {
+      jr.status = JointStatus::kNotConverged;
+      jr.reason = "the adaptive estimates were still changing at the end of the gain phase";
+    } else if (!final_fit.ok) {
+      jr.status = JointStatus::kNotConverged;
+      jr.reason = "offset fit failed: " + final_fit.reason;
+    } else if (!final_fit.offset_identifiable[u]) {
+      jr.status = JointStatus::kUnobservable;
+      jr.reason = "the offset cannot be separated from the centre of mass direction";
+    } else if (o.refine && std::abs(J.gain_sd * 2.0 / J.gain_deg_per_v) > o.max_relative_gain_ci) {
+      jr.status = JointStatus::kNotConverged;
+      jr.reason = "the gain's 95 % interval is wider than " +
+                  std::to_string(100.0 * o.max_relative_gain_ci) + " %";
+    } else if (std::isfinite(jr.torque_residual_rms_n_m) && std::isfinite(jr.gravity_moment_n_m) &&
+               jr.torque_residual_rms_n_m > o.max_residual_fraction * jr.gravity_moment_n_m) {
+      jr.status = JointStatus::kNotConverged;
+      jr.reason = "the torque residual is too large for the gravity model";
+    } else if (o.refine && J.recovery.ok &&
+               std::abs(std::abs(J.recovery.gain_deg_per_v) / std::abs(J.gain_deg_per_v) - 1.0) >
+                   0.05) {
+      jr.status = JointStatus::kNotConverged;
+      jr.reason = "the adaptive and batch gains disagree by more than 5 %";
+    } else {
+      jr.status = JointStatus::kConverged;
+    }
+    if (jr.status != JointStatus::kConverged && jr.status != JointStatus::kUnobservable) {
+      all_ok = false;
+    }
+  }
+  if (final_fit.ok) {
+    for (int c = 0; c < m.chain.terms; ++c) {
+      const auto uc = static_cast<std::size_t>(c);
+      GravityTerm term;
+      term.joint = m.chain.term_joint[uc] + 1;
+      term.direction = {m.chain.term_direction[uc].x(), m.chain.term_direction[uc].y(),
+                        m.chain.term_direction[uc].z()};
+      term.first_moment_kg_m = final_fit.first_moment_kg_m[uc];
+      result.gravity_model.push_back(term);
+    }
+  }
+  result.status = all_ok ? "ok" : "failed";
+  result.sim_time_s = io.sim_time_s;
+  return result;
+}
+
+CalibrationResult calibrate(plant::HardwareInterface& hardware, const CalibrationOptions& options) {
+  const CalibrationModel model = make_calibration_model(hardware.description(), options);
+  CalibrationData data;
+  return calibrate(model, data, hardware);
+}
+
+}  // namespace gravitas::estimator

@@ -1,0 +1,115 @@
+#pragma once
+// The autonomous calibration procedure (paper sections 3-5, and issue 3's refinements):
+//   1. for each gravity-observable joint, the others locked: Coulomb and viscous friction under PD
+//      control at two speeds, then the gain phase, the composite adaptive controller with the
+//      gravity polynomial in the scaled sensor value on a soft-started triangle wave;
+//   2. the offset phase: all those joints together, then the offsets of every joint at once.
+// Method "paper": polynomial of degree 2, arccos post-processing, offsets from the adaptive law on
+// the trigonometrically expanded two-link model. Method "default": degree 4 polynomial for the
+// adaptive phase, then batch refinements (a direct cosine fit for each gain and a joint
+// Gauss-Newton fit of the chain's gravity model for the offsets) with 95 % intervals.
+//
+// Shaped f(model, data, args): CalibrationModel is immutable, CalibrationData holds every buffer
+// (allocated before a phase starts, so the 1 kHz loop never touches the heap).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "estimator/calibration_result.hpp"
+#include "estimator/composite_adaptive.hpp"
+#include "estimator/gravity_model.hpp"
+#include "estimator/offset_fit.hpp"
+#include "estimator/sensor_scaling.hpp"
+#include "estimator/single_joint_fit.hpp"
+#include "plant/device_description.hpp"
+#include "plant/hardware_interface.hpp"
+
+namespace gravitas::estimator {
+
+enum class Method : std::uint8_t { kPaper, kDefault };
+
+[[nodiscard]] std::string_view to_string(Method method);
+[[nodiscard]] std::optional<Method> method_from_string(std::string_view name);
+
+struct CalibrationOptions {
+  Method method = Method::kDefault;
+  int polynomial_degree = 4;  ///< of the adaptive gravity model, 2..kMaxPolynomialDegree
+  bool refine = true;         ///< batch refinements and intervals (default method)
+
+  // Control, in scaled sensor units (s = +/-1 at the joint limits).
+  double stiffness_fraction = 3.0;    ///< K_D * Lambda = this * max joint torque, per unit s
+  double sliding_bandwidth_rad_per_s = 25.0;  ///< Lambda
+  CompositeAdaptiveModel law{};
+  double regressor_filter_omega_rad_per_s = 30.0;
+  int regressor_filter_stages = 2;
+  double coulomb_velocity_scale = 0.02;  ///< smooth sign: tanh(v / scale), units of s per second
+
+  // Excitation (paper section 4.1).
+  double range_fraction = 0.85;  ///< triangle turning points at +/- this
+  double corner_blend_s = 0.04;
+  double soft_start_s = 3.0;
+  double gain_period_s = 4.0;
+  double gain_phase_s = 20.0;
+  double friction_slow_period_s = 8.0;
+  double friction_fast_period_s = 3.0;
+  double friction_soft_start_s = 1.5;
+  double offset_period_s = 5.0;  ///< joint j uses offset_period_s * (1 + 0.29 j)
+  double offset_phase_s = 20.0;
+  double move_s = 1.0;           ///< return to mid-range before locking
+
+  BatchOptions batch{};
+  double block_s = 2.0;  ///< covariance block length (a half period of the gain wave)
+
+  // Convergence and verdicts.
+  double convergence_tolerance = 0.02;   ///< period-to-period change of the gravity function
+  int convergence_periods = 2;           ///< consecutive settled periods required
+  double settle_band = 0.05;             ///< of the largest coefficient, for converged_after_s
+  double max_bad_sample_fraction = 0.01;  ///< invalid or saturated sensor samples
+  double max_current_saturation_fraction = 0.02;
+  double stuck_samples = 250;            ///< identical readings while commanded to move
+  double max_tracking_error = 0.6;       ///< scaled units, sustained for divergence_s
+  double divergence_s = 1.0;
+  double min_gravity_fraction = 0.02;    ///< gravity amplitude below this * max torque: unobservable
+  double max_relative_gain_ci = 0.02;    ///< a wider 95 % interval is not converged
+  double max_residual_fraction = 0.15;   ///< torque residual RMS over gravity amplitude
+  double trace_rate_hz = 10.0;
+};
+
+/// The options of a method (paper: degree 2, no refinement; default: measured defaults).
+[[nodiscard]] CalibrationOptions options_for(Method method);
+
+struct CalibrationModel {
+  plant::DeviceDescription description;
+  CalibrationOptions options;
+  ChainModel chain;
+  std::vector<SensorScaling> scaling;
+  std::vector<double> max_torque_n_m;
+  std::vector<std::string> unobservable_reason;  ///< empty for observable joints
+};
+
+/// Validates the options against the device. Throws std::invalid_argument with what is wrong.
+[[nodiscard]] CalibrationModel make_calibration_model(const plant::DeviceDescription& description,
+                                                      const CalibrationOptions& options);
+
+/// Buffers of one run; reusable across runs of the same model.
+struct CalibrationData {
+  std::vector<RecordedSegment> sweeps;  ///< gain-phase recording per joint
+  RecordedSegment motion;               ///< offset-phase recording
+  RecordedSegment friction;             ///< scratch for the friction phase
+  std::vector<std::vector<double>> trace_values;
+  std::vector<double> trace_time;
+};
+
+/// Runs the whole procedure on `hardware` (which must describe the same device). Never throws on
+/// bad samples or faults: they end in a non-converged verdict with the reason.
+[[nodiscard]] CalibrationResult calibrate(const CalibrationModel& model, CalibrationData& data,
+                                          plant::HardwareInterface& hardware);
+
+/// Convenience: builds the model and data, then runs.
+[[nodiscard]] CalibrationResult calibrate(plant::HardwareInterface& hardware,
+                                          const CalibrationOptions& options);
+
+}  // namespace gravitas::estimator

@@ -1,0 +1,119 @@
+#include "estimator/gravity_model.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <stdexcept>
+
+namespace gravitas::estimator {
+namespace {
+
+Eigen::Matrix3d rot_z(double angle) {
+  return Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+}  // namespace
+
+ChainModel make_chain_model(const plant::DeviceDescription& description) {
+  ChainModel m;
+  m.joints = description.joint_count();
+  if (m.joints < 1 || m.joints > plant::kMaxJoints) {
+    throw std::invalid_argument("device '" + description.name + "': joint count out of range");
+  }
+  if (!description.gravity_m_per_s2.allFinite() || description.gravity_m_per_s2.norm() <= 0.0) {
+    throw std::invalid_argument("device '" + description.name + "': gravity vector is not valid");
+  }
+  m.gravity_m_per_s2 = description.gravity_m_per_s2;
+  for (int i = 0; i < m.joints; ++i) {
+    const auto& j = description.joints[static_cast<std::size_t>(i)];
+    m.rotation[static_cast<std::size_t>(i)] = j.placement.rotation;
+    const double norm = j.com_direction.norm();
+    if (!(norm > 0.0) || !j.com_direction.allFinite()) {
+      throw std::invalid_argument("joint '" + j.name + "': com_direction must be a non-zero vector");
+    }
+    const Eigen::Vector3d d = j.com_direction / norm;
+    m.term_joint[static_cast<std::size_t>(m.terms)] = i;
+    m.term_direction[static_cast<std::size_t>(m.terms)] = d;
+    ++m.terms;
+    if (i + 1 < m.joints) {
+      const Eigen::Vector3d o = description.joints[static_cast<std::size_t>(i + 1)].placement.origin_m;
+      const double on = o.norm();
+      // A child origin along the centre of mass direction is absorbed by the same scalar.
+      if (on > 1e-9 && (o / on).cross(d).norm() > 1e-6) {
+        m.term_joint[static_cast<std::size_t>(m.terms)] = i;
+        m.term_direction[static_cast<std::size_t>(m.terms)] = o / on;
+        ++m.terms;
+      }
+    }
+  }
+  return m;
+}
+
+void forward_kinematics(const ChainModel& model, ChainData& data,
+                        const Eigen::Ref<const Eigen::VectorXd>& theta_rad) {
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  for (int i = 0; i < model.joints; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    r = r * model.rotation[u];
+    data.axis[u] = r.col(2);
+    r = r * rot_z(theta_rad(i));
+    data.frame[u] = r;
+  }
+}
+
+void gravity_regressor(const ChainModel& model, const ChainData& data, GravityRegressor& out) {
+  out.setZero(model.joints, model.terms);
+  for (int c = 0; c < model.terms; ++c) {
+    const auto uc = static_cast<std::size_t>(c);
+    const int j = model.term_joint[uc];
+    const Eigen::Vector3d w = data.frame[static_cast<std::size_t>(j)] * model.term_direction[uc];
+    const Eigen::Vector3d gw = model.gravity_m_per_s2.cross(w);
+    for (int i = 0; i <= j; ++i) out(i, c) = data.axis[static_cast<std::size_t>(i)].dot(gw);
+  }
+}
+
+void gravity_regressor_derivative(const ChainModel& model, const ChainData& data, int k,
+                                  GravityRegressor& out) {
+  out.setZero(model.joints, model.terms);
+  const Eigen::Vector3d& zk = data.axis[static_cast<std::size_t>(k)];
+  const Eigen::Vector3d& g = model.gravity_m_per_s2;
+  for (int c = 0; c < model.terms; ++c) {
+    const auto uc = static_cast<std::size_t>(c);
+    const int j = model.term_joint[uc];
+    if (k > j) continue;
+    const Eigen::Vector3d w = data.frame[static_cast<std::size_t>(j)] * model.term_direction[uc];
+    const Eigen::Vector3d g_dw = g.cross(zk.cross(w));
+    const Eigen::Vector3d gw = g.cross(w);
+    for (int i = 0; i <= j; ++i) {
+      const Eigen::Vector3d& zi = data.axis[static_cast<std::size_t>(i)];
+      double d = zi.dot(g_dw);
+      if (k <= i) d += zk.cross(zi).dot(gw);
+      out(i, c) = d;
+    }
+  }
+}
+
+std::string structural_unobservability(const ChainModel& model, int joint) {
+  ChainData data;
+  GravityRegressor a;
+  Eigen::VectorXd theta(model.joints);
+  bool axis_ever_tilted = false;
+  const double g = model.gravity_m_per_s2.norm();
+  // A deterministic spread of poses: every joint at angles that are not multiples of each other.
+  for (int sample = 0; sample < 97; ++sample) {
+    for (int i = 0; i < model.joints; ++i) {
+      theta(i) = std::fmod(0.37 + 2.399963 * sample * (i + 1) + 0.713 * i, 2.0 * 3.141592653589793);
+    }
+    forward_kinematics(model, data, theta);
+    if (data.axis[static_cast<std::size_t>(joint)].cross(model.gravity_m_per_s2).norm() > 1e-6 * g) {
+      axis_ever_tilted = true;
+    }
+    gravity_regressor(model, data, a);
+    if (a.row(joint).cwiseAbs().maxCoeff() > 1e-6 * g) return {};
+  }
+  if (!axis_ever_tilted) {
+    return "its axis is parallel to gravity in every pose, so gravity exerts no torque on it";
+  }
+  return "every centre of mass beyond it lies on its axis, so gravity exerts no torque on it";
+}
+
+}  // namespace gravitas::estimator

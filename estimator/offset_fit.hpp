@@ -1,0 +1,54 @@
+#pragma once
+// Phase 2 of the procedure (paper section 3.3): all sensor offsets together. With the gains known
+// from phase 1, the recorded torques of every segment (each single-joint sweep, with the other
+// joints locked at known voltages, and the all-joint motion) are fitted jointly with the chain's
+// gravity model: offsets by Gauss-Newton, first moments and per-segment inertia and friction as
+// linear parameters, and a cluster-robust covariance over time blocks.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "estimator/gravity_model.hpp"
+#include "estimator/sensor_scaling.hpp"
+#include "estimator/single_joint_fit.hpp"
+
+namespace gravitas::estimator {
+
+/// One recorded segment: positions of every joint (locked ones constant), torques of the moving
+/// ones, all at the same sampling period.
+struct RecordedSegment {
+  std::vector<int> moving;                       ///< 0-based joints that moved
+  std::vector<std::vector<double>> position_v;   ///< [joint][sample]
+  std::vector<std::vector<double>> torque_n_m;   ///< [index in moving][sample], towards +q
+  std::vector<std::uint8_t> valid;
+  std::size_t first = 0;
+};
+
+struct OffsetFitInput {
+  const ChainModel* chain = nullptr;
+  std::vector<SensorScaling> scaling;
+  std::vector<double> gain_deg_per_v;    ///< every joint (0 for unobservable ones: angle stays 0)
+  std::vector<double> initial_offset_deg;
+  std::vector<bool> estimate_offset;     ///< which offsets are free
+  double dt_s = 1e-3;
+  double block_s = 2.0;
+};
+
+struct OffsetFit {
+  bool ok = false;
+  std::string reason;
+  std::vector<double> offset_deg;
+  std::vector<double> offset_sd_deg;
+  std::vector<double> first_moment_kg_m;  ///< one per chain gravity term
+  std::vector<double> residual_rms_n_m;   ///< per joint, over the rows of that joint
+  std::vector<bool> offset_identifiable;
+  int iterations = 0;
+  int blocks = 0;
+};
+
+[[nodiscard]] OffsetFit fit_offsets(const OffsetFitInput& input,
+                                    const std::vector<const RecordedSegment*>& segments,
+                                    const BatchOptions& options, int max_iterations = 8);
+
+}  // namespace gravitas::estimator
