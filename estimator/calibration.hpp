@@ -56,8 +56,8 @@ struct CalibrationOptions {
   double friction_slow_period_s = 8.0;
   double friction_fast_period_s = 3.0;
   double friction_soft_start_s = 1.5;
-  double offset_period_s = 5.0;  ///< joint j uses offset_period_s * (1 + 0.29 j)
-  double offset_phase_s = 20.0;
+  double offset_period_s = 8.0;  ///< paper offset phase: joint j uses this * (1 + 0.29 j)
+  double offset_phase_s = 30.0;
   double move_s = 1.0;           ///< return to mid-range before locking
 
   BatchOptions batch{};
@@ -81,6 +81,13 @@ struct CalibrationOptions {
 /// The options of a method (paper: degree 2, no refinement; default: measured defaults).
 [[nodiscard]] CalibrationOptions options_for(Method method);
 
+/// In-plane angles of a planar two-link chain (method paper only), radians.
+struct PlanarAngles {
+  double rho[2] = {0.0, 0.0};  ///< placement rotation of each joint about z
+  double com[2] = {0.0, 0.0};  ///< centre of mass direction in each joint's frame
+  double gravity = 0.0;        ///< direction of gravity in the base plane
+};
+
 struct CalibrationModel {
   plant::DeviceDescription description;
   CalibrationOptions options;
@@ -88,6 +95,7 @@ struct CalibrationModel {
   std::vector<SensorScaling> scaling;
   std::vector<double> max_torque_n_m;
   std::vector<std::string> unobservable_reason;  ///< empty for observable joints
+  PlanarAngles planar;
 };
 
 /// Validates the options against the device. Throws std::invalid_argument with what is wrong.

@@ -14,7 +14,7 @@
 namespace gravitas::estimator {
 
 struct CompositeAdaptiveModel {
-  double tracking_weight = 0.05;   ///< c1; must stay well below c2 (c1 = c2 does not settle)
+  double tracking_weight = 0.01;   ///< c1; must stay well below c2 (0.05 saturated two joints)
   double prediction_weight = 1.0;  ///< c2
   double forgetting_rate_per_s = 0.2;  ///< lambda0
   double gain_bound = 1e4;         ///< k0: upper bound of ||P|| (Frobenius norm)

@@ -1,4 +1,7 @@
 add_executable(estimator_tests
+  calibration_fixture_test.cpp
+  fixture_transmission_map.cpp
+  ideal_two_link.cpp
   composite_adaptive_test.cpp
   gravity_polynomial_test.cpp
   lag_filter_test.cpp
