@@ -1,3 +1,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
+add_subdirectory(plant)
+add_subdirectory(store)
 add_subdirectory(estimator)
+if(GRAVITAS_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
