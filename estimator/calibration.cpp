@@ -22,7 +22,8 @@ PlanarAngles planar_two_link_angles(const plant::DeviceDescription& d, const Cha
   const std::string why =
       "method 'paper' runs the paper's two-link offset phase, which needs a planar two-link "
       "chain (both axes along the base z axis, gravity perpendicular to them, link 1's centre of "
-      "mass on the line to joint 2); device '" + d.name + "' is not one: use method 'default'";
+      "mass on the line to joint 2); device '" +
+      d.name + "' is not one: use method 'default'";
   if (d.joint_count() != 2 || chain.terms != 2) throw std::invalid_argument(why);
   PlanarAngles pa;
   for (int j = 0; j < 2; ++j) {
@@ -44,9 +45,7 @@ PlanarAngles planar_two_link_angles(const plant::DeviceDescription& d, const Cha
 
 }  // namespace
 
-std::string_view to_string(Method method) {
-  return method == Method::kPaper ? "paper" : "default";
-}
+std::string_view to_string(Method method) { return method == Method::kPaper ? "paper" : "default"; }
 
 std::optional<Method> method_from_string(std::string_view name) {
   if (name == "paper") return Method::kPaper;
@@ -148,10 +147,10 @@ class Io {
       const auto u = static_cast<std::size_t>(j);
       const double q = reading_.position_v(j);
       const double qd = reading_.velocity_v_per_s(j);
-      const bool v = ok && reading_.position_status[u] == plant::ChannelStatus::kOk &&
-                     std::isfinite(q);
-      const bool vd = ok && reading_.velocity_status[u] == plant::ChannelStatus::kOk &&
-                      std::isfinite(qd);
+      const bool v =
+          ok && reading_.position_status[u] == plant::ChannelStatus::kOk && std::isfinite(q);
+      const bool vd =
+          ok && reading_.velocity_status[u] == plant::ChannelStatus::kOk && std::isfinite(qd);
       valid_[u] = v && vd;
       if (v) q_(j) = q;
       if (vd) qd_(j) = qd;
@@ -188,7 +187,19 @@ class Io {
     for (int j = 0; j < n; ++j) {
       const auto u = static_cast<std::size_t>(j);
       if (!moving_mask[u]) continue;
-      const double lim = m_.description.joints[u].transmission.current_limit_a;
+      const auto& tr = m_.description.joints[u].transmission;
+      const double lim = tr.current_limit_a;
+      // Co-contraction: lift both currents together so the unloaded tendon keeps its nominal
+      // pretension; a slack tendon would make the transmission switch sides (lost motion).
+      if (m_.options.keep_tendons_taut && tr.torque_constant_n_m_per_a > 0.0) {
+        const double floor_a =
+            tr.pretension_n * tr.motor_capstan_radius_m / tr.torque_constant_n_m_per_a;
+        const double low = std::min(command_.current_a_amp(j), command_.current_b_amp(j));
+        const double high = std::max(command_.current_a_amp(j), command_.current_b_amp(j));
+        const double lift = std::clamp(floor_a - low, 0.0, std::max(0.0, lim - high));
+        command_.current_a_amp(j) += lift;
+        command_.current_b_amp(j) += lift;
+      }
       if (lim > 0.0) {
         stats_[u].max_current_fraction =
             std::max({stats_[u].max_current_fraction, command_.current_a_amp(j) / lim,
@@ -378,7 +389,8 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
   RecordedSegment& seg = data.sweeps[u];
   prepare_segment(seg, m.description.joint_count(), {j}, static_cast<std::size_t>(steps + 1));
   seg.first = static_cast<std::size_t>(soft_steps);
-  const auto trace_every = std::max(1L, static_cast<long>(std::llround(1.0 / (o.trace_rate_hz * dt))));
+  const auto trace_every =
+      std::max(1L, static_cast<long>(std::llround(1.0 / (o.trace_rate_hz * dt))));
   const std::size_t trace_base = data.trace_time.size();
 
   MaskGuard g;
@@ -512,7 +524,8 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
   for (std::size_t ti = data.trace_time.size(); ti-- > trace_base;) {
     bool inside = true;
     for (int i = 2; i < p; ++i) {
-      if (std::abs(data.trace_values[ti][static_cast<std::size_t>(i)] - out.final_estimate(i)) > band) {
+      if (std::abs(data.trace_values[ti][static_cast<std::size_t>(i)] - out.final_estimate(i)) >
+          band) {
         inside = false;
       }
     }
@@ -591,8 +604,10 @@ OffsetFit run_paper_offset_phase(const CalibrationModel& m, CalibrationData& dat
   MaskGuard g;
   g.mask[0] = g.mask[1] = true;
   const auto steps = static_cast<long>(std::llround(o.offset_phase_s / dt));
-  const auto average_from = static_cast<long>(std::llround((o.offset_phase_s - 2.0 * o.offset_period_s) / dt));
-  const auto trace_every = std::max(1L, static_cast<long>(std::llround(1.0 / (o.trace_rate_hz * dt))));
+  const auto average_from =
+      static_cast<long>(std::llround((o.offset_phase_s - 2.0 * o.offset_period_s) / dt));
+  const auto trace_every =
+      std::max(1L, static_cast<long>(std::llround(1.0 / (o.trace_rate_hz * dt))));
   ParameterVector sum = ParameterVector::Zero(p);
   long summed = 0;
   double prev[2] = {0.0, 0.0};
@@ -620,7 +635,8 @@ OffsetFit run_paper_offset_phase(const CalibrationModel& m, CalibrationData& dat
     if (!ok) break;
     const double phi1 = a[0] * s[0];
     const double phi12 = phi1 + a[1] * s[1];
-    const double c1 = std::cos(phi1), s1 = std::sin(phi1), c12 = std::cos(phi12), s12 = std::sin(phi12);
+    const double c1 = std::cos(phi1), s1 = std::sin(phi1), c12 = std::cos(phi12),
+                 s12 = std::sin(phi12);
     // Parameters: constant inertia matrix (m11, m12, m22) and viscous terms in scaled units,
     // then the gravity coefficients (P1, Q1, P2, Q2).
     y.setZero();
@@ -720,7 +736,8 @@ OffsetFit run_paper_offset_phase(const CalibrationModel& m, CalibrationData& dat
   const double e1 = std::atan2(est(6), est(5));
   const double e12 = std::atan2(est(8), est(7));
   const double b1 = e1 - pa.rho[0] - pa.com[0] + pa.gravity + std::numbers::pi / 2.0;
-  const double b2 = e12 - b1 - pa.rho[0] - pa.rho[1] - pa.com[1] + pa.gravity + std::numbers::pi / 2.0;
+  const double b2 =
+      e12 - b1 - pa.rho[0] - pa.rho[1] - pa.com[1] + pa.gravity + std::numbers::pi / 2.0;
   fit.ok = true;
   fit.offset_deg.assign(static_cast<std::size_t>(n), 0.0);
   fit.offset_sd_deg.assign(static_cast<std::size_t>(n), kNan);
@@ -751,11 +768,11 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
   result.method = std::string(to_string(o.method));
   result.joints.resize(static_cast<std::size_t>(n));
   data.sweeps.resize(static_cast<std::size_t>(n));
-  const auto trace_capacity =
-      static_cast<std::size_t>(o.gain_phase_s * o.trace_rate_hz) + 8;
+  const auto trace_capacity = static_cast<std::size_t>(o.gain_phase_s * o.trace_rate_hz) + 8;
   data.trace_time.clear();
   data.trace_time.reserve(trace_capacity);
-  data.trace_values.assign(trace_capacity, std::vector<double>(static_cast<std::size_t>(kMaxParameters)));
+  data.trace_values.assign(trace_capacity,
+                           std::vector<double>(static_cast<std::size_t>(kMaxParameters)));
   Io io(m, hw);
   lock_all(hw, n);
 
@@ -773,7 +790,8 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     JointStatus failure_status = JointStatus::kNotConverged;
   };
   std::vector<PerJoint> pj(static_cast<std::size_t>(n));
-  for (int j = 0; j < n; ++j) pj[static_cast<std::size_t>(j)].lock_v = m.scaling[static_cast<std::size_t>(j)].center_v;
+  for (int j = 0; j < n; ++j)
+    pj[static_cast<std::size_t>(j)].lock_v = m.scaling[static_cast<std::size_t>(j)].center_v;
 
   const std::vector<int> observable = observable_joints(m);
   // Every joint rests at mid-range while the others are calibrated.
@@ -788,7 +806,9 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     // Friction identification under PD control at two speeds.
     const auto fr_steps =
         static_cast<std::size_t>((o.friction_soft_start_s * 2 + 2 * o.friction_slow_period_s +
-                                  2 * o.friction_fast_period_s) / dt) + 4;
+                                  2 * o.friction_fast_period_s) /
+                                 dt) +
+        4;
     prepare_segment(data.friction, n, {j}, fr_steps);
     data.friction.first = static_cast<std::size_t>(o.friction_soft_start_s / dt);
     bool ok = true;
@@ -826,12 +846,14 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     // Return to mid-range under PD with the polynomial's gravity feed-forward, then lock.
     if (!io.stats(j).stuck) {
       const double from = io.scaled(j);
-      Eigen::VectorXd poly = J.gain.final_estimate.size() > 0
-                                 ? Eigen::VectorXd(J.gain.final_estimate.tail(o.polynomial_degree + 1))
-                                 : Eigen::VectorXd::Zero(1);
+      Eigen::VectorXd poly =
+          J.gain.final_estimate.size() > 0
+              ? Eigen::VectorXd(J.gain.final_estimate.tail(o.polynomial_degree + 1))
+              : Eigen::VectorXd::Zero(1);
       JointStats saved = io.stats(j);
       (void)run_pd(
-          m, io, {j}, o.move_s, [&](std::size_t, double t) { return quintic_move(from, 0.0, o.move_s, t); },
+          m, io, {j}, o.move_s,
+          [&](std::size_t, double t) { return quintic_move(from, 0.0, o.move_s, t); },
           [&](std::size_t, double, const ReferenceSample& r) {
             return ok ? evaluate_polynomial(poly, r.position) : 0.0;
           },
@@ -897,7 +919,8 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       } else if (J.recovery.ok) {
         // G(s) = R cos(k s - psi) has its maximum at k s = psi; a minimum sits half a turn away.
         const double k = std::abs(J.gain_deg_per_v) * kRad * m.scaling[u].half_range_v;
-        psi = k * J.recovery.extremum_s - (J.recovery.gain_deg_per_v >= 0.0 ? 0.0 : std::numbers::pi);
+        psi =
+            k * J.recovery.extremum_s - (J.recovery.gain_deg_per_v >= 0.0 ? 0.0 : std::numbers::pi);
       }
       const double alpha_rad = J.gain_deg_per_v * kRad;
       const double qc = m.scaling[u].center_v;
@@ -917,10 +940,12 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
         tc[branch] = a(j, term);
       }
       const double chi = std::atan2(tc[1], tc[0]);
-      double beta_pos = chi - psi - std::abs(alpha_rad) * qc;       // alpha > 0 branch
+      double beta_pos = chi - psi - std::abs(alpha_rad) * qc;  // alpha > 0 branch
       double beta_neg = chi + std::numbers::pi + psi + std::abs(alpha_rad) * qc;  // alpha < 0
-      const double centre_pos = std::remainder(std::abs(alpha_rad) * qc + beta_pos, 2 * std::numbers::pi);
-      const double centre_neg = std::remainder(-std::abs(alpha_rad) * qc + beta_neg, 2 * std::numbers::pi);
+      const double centre_pos =
+          std::remainder(std::abs(alpha_rad) * qc + beta_pos, 2 * std::numbers::pi);
+      const double centre_neg =
+          std::remainder(-std::abs(alpha_rad) * qc + beta_neg, 2 * std::numbers::pi);
       const bool negative = std::abs(centre_neg) < std::abs(centre_pos);
       gains[u] = (negative ? -1.0 : 1.0) * std::abs(J.gain_deg_per_v);
       pj[u].gain_deg_per_v = gains[u];
@@ -976,7 +1001,8 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       const double t = student_t_975(std::max(1, J.cosine.blocks - 1));
       jr.gain_ci95_deg_per_v = {J.gain_deg_per_v - t * J.gain_sd, J.gain_deg_per_v + t * J.gain_sd};
     }
-    const double abs_rate = std::isfinite(J.gain_deg_per_v) ? std::abs(J.gain_deg_per_v) * kRad * h : kNan;
+    const double abs_rate =
+        std::isfinite(J.gain_deg_per_v) ? std::abs(J.gain_deg_per_v) * kRad * h : kNan;
     if (J.cosine.ok) {
       jr.gravity_moment_n_m = J.cosine.amplitude_n_m;
       jr.inertia_kg_m2 = J.cosine.inertia_n_m_s2 / abs_rate;
@@ -1048,7 +1074,8 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       all_ok = false;
     }
   }
-  if (final_fit.ok && final_fit.first_moment_kg_m.size() == static_cast<std::size_t>(m.chain.terms)) {
+  if (final_fit.ok &&
+      final_fit.first_moment_kg_m.size() == static_cast<std::size_t>(m.chain.terms)) {
     for (int c = 0; c < m.chain.terms; ++c) {
       const auto uc = static_cast<std::size_t>(c);
       GravityTerm term;

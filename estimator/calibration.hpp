@@ -40,12 +40,13 @@ struct CalibrationOptions {
   bool refine = true;         ///< batch refinements and intervals (default method)
 
   // Control, in scaled sensor units (s = +/-1 at the joint limits).
-  double stiffness_fraction = 3.0;    ///< K_D * Lambda = this * max joint torque, per unit s
-  double sliding_bandwidth_rad_per_s = 25.0;  ///< Lambda
+  double stiffness_fraction = 1.0;  ///< K_D * Lambda = this * max joint torque, per unit s
+  double sliding_bandwidth_rad_per_s = 10.0;  ///< Lambda (3 and 25 limit-cycled on two-link)
   CompositeAdaptiveModel law{};
   double regressor_filter_omega_rad_per_s = 30.0;
   int regressor_filter_stages = 2;
   double coulomb_velocity_scale = 0.02;  ///< smooth sign: tanh(v / scale), units of s per second
+  bool keep_tendons_taut = true;  ///< common-mode current so neither tendon drops below pretension
 
   // Excitation (paper section 4.1).
   double range_fraction = 0.85;  ///< triangle turning points at +/- this
@@ -58,23 +59,23 @@ struct CalibrationOptions {
   double friction_soft_start_s = 1.5;
   double offset_period_s = 8.0;  ///< paper offset phase: joint j uses this * (1 + 0.29 j)
   double offset_phase_s = 30.0;
-  double move_s = 1.0;           ///< return to mid-range before locking
+  double move_s = 1.0;  ///< return to mid-range before locking
 
   BatchOptions batch{};
   double block_s = 2.0;  ///< covariance block length (a half period of the gain wave)
 
   // Convergence and verdicts.
-  double convergence_tolerance = 0.02;   ///< period-to-period change of the gravity function
-  int convergence_periods = 2;           ///< consecutive settled periods required
-  double settle_band = 0.05;             ///< of the largest coefficient, for converged_after_s
+  double convergence_tolerance = 0.02;    ///< period-to-period change of the gravity function
+  int convergence_periods = 2;            ///< consecutive settled periods required
+  double settle_band = 0.05;              ///< of the largest coefficient, for converged_after_s
   double max_bad_sample_fraction = 0.01;  ///< invalid or saturated sensor samples
   double max_current_saturation_fraction = 0.02;
-  double stuck_samples = 250;            ///< identical readings while commanded to move
-  double max_tracking_error = 0.6;       ///< scaled units, sustained for divergence_s
+  double stuck_samples = 250;       ///< identical readings while commanded to move
+  double max_tracking_error = 0.6;  ///< scaled units, sustained for divergence_s
   double divergence_s = 1.0;
-  double min_gravity_fraction = 0.02;    ///< gravity amplitude below this * max torque: unobservable
-  double max_relative_gain_ci = 0.02;    ///< a wider 95 % interval is not converged
-  double max_residual_fraction = 0.15;   ///< torque residual RMS over gravity amplitude
+  double min_gravity_fraction = 0.02;   ///< gravity amplitude below this * max torque: unobservable
+  double max_relative_gain_ci = 0.02;   ///< a wider 95 % interval is not converged
+  double max_residual_fraction = 0.15;  ///< torque residual RMS over gravity amplitude
   double trace_rate_hz = 10.0;
 };
 

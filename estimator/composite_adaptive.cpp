@@ -18,8 +18,7 @@ void CompositeAdaptiveModel::validate(int parameters) const {
         "are required");
   }
   if (initial_gain * std::sqrt(static_cast<double>(parameters)) >= gain_bound) {
-    throw std::invalid_argument(
-        "composite adaptive law: ||P(0)|| must be below the gain bound k0");
+    throw std::invalid_argument("composite adaptive law: ||P(0)|| must be below the gain bound k0");
   }
 }
 
@@ -40,7 +39,8 @@ bool update(const CompositeAdaptiveModel& model, CompositeAdaptiveData& data,
   }
   const double dt = model.dt_s;
   const double norm = data.gain.norm();
-  const double lambda = std::max(0.0, model.forgetting_rate_per_s * (1.0 - norm / model.gain_bound));
+  const double lambda =
+      std::max(0.0, model.forgetting_rate_per_s * (1.0 - norm / model.gain_bound));
   data.forgetting_per_s = lambda;
 
   // P^-1 <- (1 - lambda dt) P^-1 + dt W^T W, through the inversion lemma.

@@ -14,11 +14,11 @@
 namespace gravitas::estimator {
 
 struct CompositeAdaptiveModel {
-  double tracking_weight = 0.01;   ///< c1; must stay well below c2 (0.05 saturated two joints)
-  double prediction_weight = 1.0;  ///< c2
+  double tracking_weight = 0.01;       ///< c1; must stay well below c2 (0.05 saturated two joints)
+  double prediction_weight = 1.0;      ///< c2
   double forgetting_rate_per_s = 0.2;  ///< lambda0
-  double gain_bound = 1e4;         ///< k0: upper bound of ||P|| (Frobenius norm)
-  double initial_gain = 1e3;       ///< P(0) = initial_gain * I; its norm must be below k0
+  double gain_bound = 1e4;             ///< k0: upper bound of ||P|| (Frobenius norm)
+  double initial_gain = 1e3;           ///< P(0) = initial_gain * I; its norm must be below k0
   double dt_s = 1e-3;
 
   /// Throws std::invalid_argument on non-positive values or ||P(0)|| >= k0 for `parameters`.
@@ -26,9 +26,9 @@ struct CompositeAdaptiveModel {
 };
 
 struct CompositeAdaptiveData {
-  ParameterVector estimate;  ///< a_hat
-  ParameterMatrix gain;      ///< P
-  double forgetting_per_s = 0.0;  ///< lambda at the last update
+  ParameterVector estimate;          ///< a_hat
+  ParameterMatrix gain;              ///< P
+  double forgetting_per_s = 0.0;     ///< lambda at the last update
   double prediction_error_sq = 0.0;  ///< ||e||^2 at the last update
   long updates = 0;
 };

@@ -11,12 +11,13 @@ inline constexpr int kMaxParameters = 16;
 /// Largest number of joints moving at the same time (rows of a regressor).
 inline constexpr int kMaxRows = 6;
 
-using ParameterVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxParameters, 1>;
+using ParameterVector =
+    Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxParameters, 1>;
 using ParameterMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
                                       kMaxParameters, kMaxParameters>;
 /// Regressor: one row per moving joint, one column per parameter.
-using RegressorMatrix =
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxRows, kMaxParameters>;
+using RegressorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
+                                      kMaxRows, kMaxParameters>;
 using RowVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxRows, 1>;
 
 }  // namespace gravitas::estimator

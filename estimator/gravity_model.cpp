@@ -28,14 +28,16 @@ ChainModel make_chain_model(const plant::DeviceDescription& description) {
     m.rotation[static_cast<std::size_t>(i)] = j.placement.rotation;
     const double norm = j.com_direction.norm();
     if (!(norm > 0.0) || !j.com_direction.allFinite()) {
-      throw std::invalid_argument("joint '" + j.name + "': com_direction must be a non-zero vector");
+      throw std::invalid_argument("joint '" + j.name +
+                                  "': com_direction must be a non-zero vector");
     }
     const Eigen::Vector3d d = j.com_direction / norm;
     m.term_joint[static_cast<std::size_t>(m.terms)] = i;
     m.term_direction[static_cast<std::size_t>(m.terms)] = d;
     ++m.terms;
     if (i + 1 < m.joints) {
-      const Eigen::Vector3d o = description.joints[static_cast<std::size_t>(i + 1)].placement.origin_m;
+      const Eigen::Vector3d o =
+          description.joints[static_cast<std::size_t>(i + 1)].placement.origin_m;
       const double on = o.norm();
       // A child origin along the centre of mass direction is absorbed by the same scalar.
       if (on > 1e-9 && (o / on).cross(d).norm() > 1e-6) {
@@ -104,7 +106,8 @@ std::string structural_unobservability(const ChainModel& model, int joint) {
       theta(i) = std::fmod(0.37 + 2.399963 * sample * (i + 1) + 0.713 * i, 2.0 * 3.141592653589793);
     }
     forward_kinematics(model, data, theta);
-    if (data.axis[static_cast<std::size_t>(joint)].cross(model.gravity_m_per_s2).norm() > 1e-6 * g) {
+    if (data.axis[static_cast<std::size_t>(joint)].cross(model.gravity_m_per_s2).norm() >
+        1e-6 * g) {
       axis_ever_tilted = true;
     }
     gravity_regressor(model, data, a);

@@ -25,7 +25,7 @@ struct ChainModel {
   std::array<Eigen::Matrix3d, plant::kMaxJoints> rotation{};  ///< parent-from-joint at theta = 0
   Eigen::Vector3d gravity_m_per_s2 = Eigen::Vector3d::Zero();
   int terms = 0;
-  std::array<int, kMaxGravityTerms> term_joint{};                ///< 0-based joint of each term
+  std::array<int, kMaxGravityTerms> term_joint{};                  ///< 0-based joint of each term
   std::array<Eigen::Vector3d, kMaxGravityTerms> term_direction{};  ///< unit, in that joint's frame
 };
 

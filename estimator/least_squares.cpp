@@ -21,7 +21,8 @@ NormalEquations::NormalEquations(int columns, int blocks)
 
 void NormalEquations::add(const Eigen::Ref<const Eigen::VectorXd>& x, double y, int block,
                           double weight) {
-  const auto b = static_cast<std::size_t>(std::clamp(block, 0, static_cast<int>(block_rows_.size()) - 1));
+  const auto b =
+      static_cast<std::size_t>(std::clamp(block, 0, static_cast<int>(block_rows_.size()) - 1));
   const Eigen::VectorXd wx = weight * x;
   xtx_.selfadjointView<Eigen::Lower>().rankUpdate(x, weight);
   block_xtx_[b].selfadjointView<Eigen::Lower>().rankUpdate(x, weight);
@@ -65,7 +66,8 @@ LinearFit NormalEquations::solve(double relative_tolerance) const {
       eig.eigenvectors() * inv_ev.asDiagonal() * eig.eigenvectors().transpose();
   const Eigen::MatrixXd bread = scale.asDiagonal() * pinv_s * scale.asDiagonal();
   fit.parameters = bread * xty_;
-  fit.rss = std::max(0.0, yy_ - 2.0 * fit.parameters.dot(xty_) + fit.parameters.dot(a * fit.parameters));
+  fit.rss =
+      std::max(0.0, yy_ - 2.0 * fit.parameters.dot(xty_) + fit.parameters.dot(a * fit.parameters));
 
   Eigen::MatrixXd meat = Eigen::MatrixXd::Zero(n, n);
   int used = 0;

@@ -48,8 +48,8 @@ Prepared prepare(const OffsetFitInput& in, const std::vector<const RecordedSegme
                         o.smoothing_stages, in.dt_s, qs[static_cast<std::size_t>(j)]);
     }
     for (std::size_t m = 0; m < seg.moving.size(); ++m) {
-      smooth_zero_phase(seg.torque_n_m[m], o.smoothing_omega_rad_per_s, o.smoothing_stages,
-                        in.dt_s, ts[m]);
+      smooth_zero_phase(seg.torque_n_m[m], o.smoothing_omega_rad_per_s, o.smoothing_stages, in.dt_s,
+                        ts[m]);
       const auto j = static_cast<std::size_t>(seg.moving[m]);
       std::vector<double> scaled(qs[j].size());
       for (std::size_t i = 0; i < scaled.size(); ++i) scaled[i] = in.scaling[j].to_scaled(qs[j][i]);
@@ -60,8 +60,8 @@ Prepared prepare(const OffsetFitInput& in, const std::vector<const RecordedSegme
     const std::size_t len = seg.position_v.empty() ? 0 : seg.position_v[0].size();
     const std::size_t begin = std::max(seg.first, edge);
     const std::size_t end = len > edge ? len - edge : 0;
-    const auto reach = static_cast<std::size_t>(4.0 * o.smoothing_stages /
-                                                o.smoothing_omega_rad_per_s / in.dt_s);
+    const auto reach =
+        static_cast<std::size_t>(4.0 * o.smoothing_stages / o.smoothing_omega_rad_per_s / in.dt_s);
     std::size_t last_bad = static_cast<std::size_t>(-1);
     std::vector<std::size_t> next_bad(len, static_cast<std::size_t>(-1));
     std::size_t nb = static_cast<std::size_t>(-1);
@@ -109,7 +109,8 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
   }
   std::vector<double> beta_rad(static_cast<std::size_t>(n));
   for (int j = 0; j < n; ++j) {
-    beta_rad[static_cast<std::size_t>(j)] = in.initial_offset_deg[static_cast<std::size_t>(j)] * kRad;
+    beta_rad[static_cast<std::size_t>(j)] =
+        in.initial_offset_deg[static_cast<std::size_t>(j)] * kRad;
   }
   Eigen::VectorXd x = Eigen::VectorXd::Zero(ng);
   ChainData cd;
@@ -198,9 +199,8 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
     const int c = ng + nn + f;
     const auto j = static_cast<std::size_t>(free[static_cast<std::size_t>(f)]);
     fit.offset_sd_deg[j] = std::sqrt(std::max(0.0, last.covariance(c, c))) / kRad;
-    fit.offset_identifiable[j] =
-        std::find(last.unidentifiable.begin(), last.unidentifiable.end(), c) ==
-        last.unidentifiable.end();
+    fit.offset_identifiable[j] = std::find(last.unidentifiable.begin(), last.unidentifiable.end(),
+                                           c) == last.unidentifiable.end();
   }
   fit.first_moment_kg_m.assign(x.data(), x.data() + x.size());
   // Residual RMS per joint at the solution.
@@ -239,7 +239,8 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
   fit.residual_rms_n_m.assign(static_cast<std::size_t>(n), 0.0);
   for (int j = 0; j < n; ++j) {
     const auto uj = static_cast<std::size_t>(j);
-    fit.residual_rms_n_m[uj] = cnt[uj] > 0 ? std::sqrt(sum[uj] / static_cast<double>(cnt[uj])) : 0.0;
+    fit.residual_rms_n_m[uj] =
+        cnt[uj] > 0 ? std::sqrt(sum[uj] / static_cast<double>(cnt[uj])) : 0.0;
   }
   return fit;
 }

@@ -18,9 +18,9 @@ namespace gravitas::estimator {
 /// One recorded segment: positions of every joint (locked ones constant), torques of the moving
 /// ones, all at the same sampling period.
 struct RecordedSegment {
-  std::vector<int> moving;                       ///< 0-based joints that moved
-  std::vector<std::vector<double>> position_v;   ///< [joint][sample]
-  std::vector<std::vector<double>> torque_n_m;   ///< [index in moving][sample], towards +q
+  std::vector<int> moving;                      ///< 0-based joints that moved
+  std::vector<std::vector<double>> position_v;  ///< [joint][sample]
+  std::vector<std::vector<double>> torque_n_m;  ///< [index in moving][sample], towards +q
   std::vector<std::uint8_t> valid;
   std::size_t first = 0;
 };
@@ -28,9 +28,9 @@ struct RecordedSegment {
 struct OffsetFitInput {
   const ChainModel* chain = nullptr;
   std::vector<SensorScaling> scaling;
-  std::vector<double> gain_deg_per_v;    ///< every joint (0 for unobservable ones: angle stays 0)
+  std::vector<double> gain_deg_per_v;  ///< every joint (0 for unobservable ones: angle stays 0)
   std::vector<double> initial_offset_deg;
-  std::vector<bool> estimate_offset;     ///< which offsets are free
+  std::vector<bool> estimate_offset;  ///< which offsets are free
   double dt_s = 1e-3;
   double block_s = 2.0;
 };

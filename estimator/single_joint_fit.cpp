@@ -19,8 +19,8 @@ struct Smoothed {
 Smoothed prepare(const JointSeries& series, const BatchOptions& o) {
   Smoothed out;
   smooth_zero_phase(series.s, o.smoothing_omega_rad_per_s, o.smoothing_stages, series.dt_s, out.y);
-  smooth_zero_phase(series.torque_n_m, o.smoothing_omega_rad_per_s, o.smoothing_stages,
-                    series.dt_s, out.tau);
+  smooth_zero_phase(series.torque_n_m, o.smoothing_omega_rad_per_s, o.smoothing_stages, series.dt_s,
+                    out.tau);
   differentiate(out.y, series.dt_s, out.yd, out.ydd);
   const std::size_t n = series.s.size();
   const auto edge = static_cast<std::size_t>(o.edge_s / series.dt_s);
@@ -28,8 +28,8 @@ Smoothed prepare(const JointSeries& series, const BatchOptions& o) {
   const std::size_t end = n > edge ? n - edge : 0;
   const auto step = static_cast<std::size_t>(std::max(1, o.decimation));
   // A sample is usable only if no invalid sample lies within the smoothing reach.
-  const auto reach = static_cast<std::size_t>(4.0 * o.smoothing_stages / o.smoothing_omega_rad_per_s /
-                                              series.dt_s);
+  const auto reach = static_cast<std::size_t>(4.0 * o.smoothing_stages /
+                                              o.smoothing_omega_rad_per_s / series.dt_s);
   std::vector<std::size_t> last_bad(n, static_cast<std::size_t>(-1));
   std::size_t bad = static_cast<std::size_t>(-1);
   for (std::size_t i = 0; i < n; ++i) {
@@ -44,8 +44,9 @@ Smoothed prepare(const JointSeries& series, const BatchOptions& o) {
   }
   const auto block_len = static_cast<std::size_t>(std::max(1.0, series.block_s / series.dt_s));
   for (std::size_t i = begin; i < end; i += step) {
-    const bool near_bad = (last_bad[i] != static_cast<std::size_t>(-1) && i - last_bad[i] <= reach) ||
-                          (next[i] != static_cast<std::size_t>(-1) && next[i] - i <= reach);
+    const bool near_bad =
+        (last_bad[i] != static_cast<std::size_t>(-1) && i - last_bad[i] <= reach) ||
+        (next[i] != static_cast<std::size_t>(-1) && next[i] - i <= reach);
     if (near_bad) continue;
     out.rows.push_back(i);
     out.block.push_back(static_cast<int>((i - begin) / block_len));
@@ -81,8 +82,10 @@ FrictionFit fit_friction(const JointSeries& series, const BatchOptions& options,
   fit.ok = true;
   fit.viscous_n_m_s = lf.parameters(gravity_degree + 2);
   fit.coulomb_n_m = lf.parameters(gravity_degree + 3);
-  fit.viscous_sd_n_m_s = std::sqrt(std::max(0.0, lf.covariance(gravity_degree + 2, gravity_degree + 2)));
-  fit.coulomb_sd_n_m = std::sqrt(std::max(0.0, lf.covariance(gravity_degree + 3, gravity_degree + 3)));
+  fit.viscous_sd_n_m_s =
+      std::sqrt(std::max(0.0, lf.covariance(gravity_degree + 2, gravity_degree + 2)));
+  fit.coulomb_sd_n_m =
+      std::sqrt(std::max(0.0, lf.covariance(gravity_degree + 3, gravity_degree + 3)));
   fit.residual_rms_n_m = std::sqrt(lf.rss / static_cast<double>(lf.rows));
   return fit;
 }

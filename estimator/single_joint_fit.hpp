@@ -16,19 +16,19 @@ namespace gravitas::estimator {
 
 struct JointSeries {
   double dt_s = 1e-3;
-  std::vector<double> s;           ///< scaled sensor value
-  std::vector<double> torque_n_m;  ///< applied torque towards +q (after clipping)
+  std::vector<double> s;            ///< scaled sensor value
+  std::vector<double> torque_n_m;   ///< applied torque towards +q (after clipping)
   std::vector<std::uint8_t> valid;  ///< 0 where the sample must not be used
-  std::size_t first = 0;           ///< first sample to fit (after the soft start)
-  double block_s = 2.0;            ///< block length of the covariance
+  std::size_t first = 0;            ///< first sample to fit (after the soft start)
+  double block_s = 2.0;             ///< block length of the covariance
 };
 
 struct BatchOptions {
   double smoothing_omega_rad_per_s = 60.0;  ///< zero-phase smoothing bandwidth
   int smoothing_stages = 2;
-  int decimation = 5;                       ///< use every n-th sample
-  double edge_s = 0.3;                      ///< dropped at both ends (smoothing transients)
-  double coulomb_velocity_scale = 0.02;     ///< tanh(v / scale), scaled units per second
+  int decimation = 5;                    ///< use every n-th sample
+  double edge_s = 0.3;                   ///< dropped at both ends (smoothing transients)
+  double coulomb_velocity_scale = 0.02;  ///< tanh(v / scale), scaled units per second
 };
 
 struct FrictionFit {
@@ -47,9 +47,9 @@ struct CosineFit {
   bool ok = false;
   double rate_rad_per_unit = 0.0;  ///< |k| in cos(k s - psi): |alpha| h in rad per scaled unit
   double rate_sd = 0.0;
-  double amplitude_n_m = 0.0;  ///< A = m l_c g
-  double phase_rad = 0.0;      ///< psi
-  double sign_alpha = 1.0;     ///< sign of the holding torque at the centre of the range
+  double amplitude_n_m = 0.0;   ///< A = m l_c g
+  double phase_rad = 0.0;       ///< psi
+  double sign_alpha = 1.0;      ///< sign of the holding torque at the centre of the range
   double inertia_n_m_s2 = 0.0;  ///< per scaled unit per second squared
   double viscous_n_m_s = 0.0;
   double coulomb_n_m = 0.0;

@@ -7,13 +7,13 @@
 namespace gravitas::estimator {
 
 struct TriangleExcitation {
-  double low = -0.8;            ///< scaled sensor value of the lower turning point
-  double high = 0.8;            ///< of the upper turning point
-  double period_s = 4.0;        ///< one full up-and-down cycle
+  double low = -0.8;             ///< scaled sensor value of the lower turning point
+  double high = 0.8;             ///< of the upper turning point
+  double period_s = 4.0;         ///< one full up-and-down cycle
   double corner_blend_s = 0.05;  ///< the velocity reverses linearly over this time
-  double soft_start_s = 3.0;    ///< quintic ramp from `start` to the full wave
-  double start = 0.0;           ///< scaled sensor value where the joint rests at t = 0
-  double phase = 0.0;           ///< fraction of a period to advance the wave (0..1)
+  double soft_start_s = 3.0;     ///< quintic ramp from `start` to the full wave
+  double start = 0.0;            ///< scaled sensor value where the joint rests at t = 0
+  double phase = 0.0;            ///< fraction of a period to advance the wave (0..1)
 };
 
 struct ReferenceSample {

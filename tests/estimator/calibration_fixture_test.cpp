@@ -15,12 +15,13 @@ TEST(CalibrationOnFixture, DefaultMethodRecoversTruth) {
   const CalibrationResult r = calibrate(hw, options_for(Method::kDefault));
   for (const auto& j : r.joints) {
     const int i = j.joint - 1;
-    std::printf("joint %d status %d (%s) gain %.4f (%.4f) [%.4f %.4f] offset %.4f (%.4f) [%.4f %.4f] settle %.2f A %.4f res %.4f cf %.4f\n",
-                j.joint, static_cast<int>(j.status), j.reason.c_str(), j.gain_deg_per_v,
-                truth.gain_deg_per_v[i], j.gain_ci95_deg_per_v[0], j.gain_ci95_deg_per_v[1],
-                j.offset_deg, truth.offset_deg[i], j.offset_ci95_deg[0], j.offset_ci95_deg[1],
-                j.converged_after_s, j.gravity_moment_n_m, j.torque_residual_rms_n_m,
-                j.coulomb_friction_n_m);
+    std::printf(
+        "joint %d status %d (%s) gain %.4f (%.4f) [%.4f %.4f] offset %.4f (%.4f) [%.4f %.4f] "
+        "settle %.2f A %.4f res %.4f cf %.4f\n",
+        j.joint, static_cast<int>(j.status), j.reason.c_str(), j.gain_deg_per_v,
+        truth.gain_deg_per_v[i], j.gain_ci95_deg_per_v[0], j.gain_ci95_deg_per_v[1], j.offset_deg,
+        truth.offset_deg[i], j.offset_ci95_deg[0], j.offset_ci95_deg[1], j.converged_after_s,
+        j.gravity_moment_n_m, j.torque_residual_rms_n_m, j.coulomb_friction_n_m);
     EXPECT_NEAR(j.gain_deg_per_v / truth.gain_deg_per_v[i], 1.0, 0.003);
     EXPECT_NEAR(j.offset_deg, truth.offset_deg[i], 0.2);
   }

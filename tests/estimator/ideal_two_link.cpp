@@ -67,8 +67,8 @@ plant::ReturnType IdealTwoLink::write(const plant::MotorCommand& c) {
     const double lim = t.current_limit_a;
     const double ia = std::clamp(c.current_a_amp(j), 0.0, lim);
     const double ib = std::clamp(c.current_b_amp(j), 0.0, lim);
-    const double tau_q = (ia - ib) * t.torque_constant_n_m_per_a / t.motor_capstan_radius_m *
-                         t.joint_drum_radius_m;
+    const double tau_q =
+        (ia - ib) * t.torque_constant_n_m_per_a / t.motor_capstan_radius_m * t.joint_drum_radius_m;
     tau_theta[j] = (truth_.gain_deg_per_v[j] > 0 ? 1.0 : -1.0) * tau_q;
   }
   const double g = 9.81;
@@ -79,19 +79,21 @@ plant::ReturnType IdealTwoLink::write(const plant::MotorCommand& c) {
     const double c2 = std::cos(theta_[1] + p2), s2 = std::sin(theta_[1] + p2);
     const double k = m2 * L1 * l2;
     Eigen::Matrix2d m;
-    m(0, 0) = truth_.inertia_kg_m2[0] + m1 * l1 * l1 + truth_.inertia_kg_m2[1] + m2 * (L1 * L1 + l2 * l2) +
-              2 * k * c2;
+    m(0, 0) = truth_.inertia_kg_m2[0] + m1 * l1 * l1 + truth_.inertia_kg_m2[1] +
+              m2 * (L1 * L1 + l2 * l2) + 2 * k * c2;
     m(0, 1) = truth_.inertia_kg_m2[1] + m2 * l2 * l2 + k * c2;
     m(1, 0) = m(0, 1);
     m(1, 1) = truth_.inertia_kg_m2[1] + m2 * l2 * l2;
     Eigen::Vector2d rhs;
     const double a1 = theta_[0], a12 = theta_[0] + theta_[1];
-    const double g1 = g * (m1 * l1 * std::cos(a1 + p1) + m2 * L1 * std::cos(a1) + m2 * l2 * std::cos(a12 + p2));
+    const double g1 =
+        g * (m1 * l1 * std::cos(a1 + p1) + m2 * L1 * std::cos(a1) + m2 * l2 * std::cos(a12 + p2));
     const double g2 = g * m2 * l2 * std::cos(a12 + p2);
     rhs(0) = tau_theta[0] - g1 + k * s2 * (2 * omega_[0] * omega_[1] + omega_[1] * omega_[1]);
     rhs(1) = tau_theta[1] - g2 - k * s2 * omega_[0] * omega_[0];
     for (int j = 0; j < 2; ++j) {
-      rhs(j) -= truth_.coulomb_n_m[j] * std::tanh(omega_[j] / 0.01) + truth_.viscous_n_m_s[j] * omega_[j];
+      rhs(j) -=
+          truth_.coulomb_n_m[j] * std::tanh(omega_[j] / 0.01) + truth_.viscous_n_m_s[j] * omega_[j];
     }
     Eigen::Vector2d acc;
     if (locked_[0] && locked_[1]) {

@@ -26,7 +26,8 @@ TEST(LagFilter, DerivativeOutputsMatchFilteredDerivatives) {
       in << std::sin(w * t), w * std::cos(w * t), -w * w * std::sin(w * t);
       step(m, d, in);
       if (t > 2.0) {
-        max_rate_err = std::max(max_rate_err, std::abs(output_rate(m, d, 0, in(0)) - output(m, d, 1)));
+        max_rate_err =
+            std::max(max_rate_err, std::abs(output_rate(m, d, 0, in(0)) - output(m, d, 1)));
         max_acc_err =
             std::max(max_acc_err, std::abs(output_acceleration(m, d, 0, in(0)) - output(m, d, 2)));
       }
