@@ -1,6 +1,7 @@
 # gravitas_cli: the subcommands of the `gravitas` executable (one file each) and their helpers.
 # Add a subcommand: put its file here and one add_*_command call in main.cpp.
 add_library(gravitas_cli
+  calibrate_command.cpp
   cli_common.cpp
   drift_command.cpp
   faults_command.cpp
@@ -13,7 +14,7 @@ add_library(gravitas_cli
   time_parse.cpp)
 target_include_directories(gravitas_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_cli
-  PUBLIC gravitas_store gravitas_report CLI11::CLI11 nlohmann_json::nlohmann_json
+  PUBLIC gravitas_store gravitas_report gravitas_estimator gravitas_plant CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE gravitas_warnings)
 
 add_executable(gravitas main.cpp)

@@ -1,6 +1,7 @@
 // gravitas: the command-line interface. One subcommand per file; add yours to the list.
 #include <CLI/CLI.hpp>
 
+#include "daemon/cli/calibrate_command.hpp"
 #include "daemon/cli/cli_common.hpp"
 #include "daemon/cli/drift_command.hpp"
 #include "daemon/cli/faults_command.hpp"
@@ -13,6 +14,7 @@ int main(int argc, char** argv) {
       "gravitas: self-calibration and health of a tendon-driven hand-controller. Every command "
       "takes --help."};
   app.require_subcommand(1);
+  gravitas::daemon::cli::add_calibrate_command(app);
   gravitas::daemon::cli::add_history_command(app);
   gravitas::daemon::cli::add_show_command(app);
   gravitas::daemon::cli::add_drift_command(app);

@@ -3,3 +3,7 @@ find_package(benchmark REQUIRED)
 
 add_executable(plant_bench plant_bench.cpp)
 target_link_libraries(plant_bench PRIVATE gravitas_plant benchmark::benchmark gravitas_warnings)
+
+add_executable(estimator_bench estimator_bench.cpp)
+target_link_libraries(estimator_bench PRIVATE gravitas_estimator gravitas_plant benchmark::benchmark
+                                              gravitas_warnings)

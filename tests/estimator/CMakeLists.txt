@@ -1,4 +1,5 @@
 add_executable(estimator_tests
+  calibration_test.cpp
   calibration_fixture_test.cpp
   ideal_two_link.cpp
   composite_adaptive_test.cpp

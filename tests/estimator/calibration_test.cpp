@@ -1,0 +1,139 @@
+// Acceptance tests of issue 3 on the real simulator (plant::SimulatedHand), fixed seeds. Each full
+// calibration simulates about 90 s of device time; in an unoptimised build that takes minutes, so
+// these tests run in optimised builds (the release preset, which CI uses) and skip otherwise.
+#include "estimator/calibration.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "plant/device_loader.hpp"
+#include "plant/fault.hpp"
+#include "plant/simulated_hand.hpp"
+
+namespace gravitas::estimator {
+namespace {
+
+#ifdef NDEBUG
+#define REQUIRE_OPTIMISED_BUILD()
+#else
+#define REQUIRE_OPTIMISED_BUILD() \
+  GTEST_SKIP() << "full calibrations need an optimised build (cmake --preset release)"
+#endif
+
+CalibrationResult run(const char* device, Method method, std::uint64_t seed,
+                      plant::SimulatedHand** out_hand = nullptr) {
+  static thread_local std::unique_ptr<plant::SimulatedHand> hand;
+  hand = std::make_unique<plant::SimulatedHand>(plant::load_device(device), seed);
+  if (out_hand != nullptr) *out_hand = hand.get();
+  CalibrationResult r = calibrate(*hand, options_for(method));
+  for (auto& j : r.joints) {
+    j.true_gain_deg_per_v = hand->true_gain_deg_per_v(j.joint - 1);
+    j.true_offset_deg = hand->true_offset_deg(j.joint - 1);
+  }
+  return r;
+}
+
+double gain_error(const JointResult& j) { return j.gain_deg_per_v / j.true_gain_deg_per_v - 1.0; }
+double offset_error(const JointResult& j) { return j.offset_deg - j.true_offset_deg; }
+
+TEST(CalibrationAcceptance, PaperModeWithinPaperEnvelope) {
+  REQUIRE_OPTIMISED_BUILD();
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const CalibrationResult r = run("two-link", Method::kPaper, seed);
+    for (const auto& j : r.joints) {
+      EXPECT_LT(std::abs(gain_error(j)), 0.05) << "seed " << seed << " joint " << j.joint;
+      EXPECT_LT(std::abs(offset_error(j)), 1.0) << "seed " << seed << " joint " << j.joint;
+    }
+  }
+}
+
+TEST(CalibrationAcceptance, DefaultModeFiveTimesInsideThePaper) {
+  REQUIRE_OPTIMISED_BUILD();
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const CalibrationResult r = run("two-link", Method::kDefault, seed);
+    EXPECT_EQ(r.status, "ok") << "seed " << seed;
+    for (const auto& j : r.joints) {
+      EXPECT_EQ(j.status, JointStatus::kConverged) << "seed " << seed << ": " << j.reason;
+      EXPECT_LE(std::abs(gain_error(j)), 0.003) << "seed " << seed << " joint " << j.joint;
+      EXPECT_LE(std::abs(offset_error(j)), 0.2) << "seed " << seed << " joint " << j.joint;
+      EXPECT_LE(j.converged_after_s, 15.0) << "seed " << seed << " joint " << j.joint;
+    }
+  }
+}
+
+TEST(CalibrationAcceptance, IntervalsCoverTheTruth) {
+  REQUIRE_OPTIMISED_BUILD();
+  int trials = 0;
+  int covered[2][2] = {{0, 0}, {0, 0}};
+  for (std::uint64_t seed = 101; seed <= 200; ++seed, ++trials) {
+    const CalibrationResult r = run("two-link", Method::kDefault, seed);
+    for (const auto& j : r.joints) {
+      const auto i = static_cast<std::size_t>(j.joint - 1);
+      if (j.gain_ci95_deg_per_v[0] <= j.true_gain_deg_per_v &&
+          j.true_gain_deg_per_v <= j.gain_ci95_deg_per_v[1]) {
+        ++covered[i][0];
+      }
+      if (j.offset_ci95_deg[0] <= j.true_offset_deg && j.true_offset_deg <= j.offset_ci95_deg[1]) {
+        ++covered[i][1];
+      }
+    }
+  }
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_GE(covered[i][0], 90) << "alpha" << i + 1 << " covered in " << covered[i][0] << " of "
+                                 << trials << " (seeds 101..200)";
+    EXPECT_GE(covered[i][1], 90) << "beta" << i + 1 << " covered in " << covered[i][1] << " of "
+                                 << trials << " (seeds 101..200)";
+  }
+}
+
+TEST(CalibrationAcceptance, SixDofObservableJointsWithinBounds) {
+  REQUIRE_OPTIMISED_BUILD();
+  const CalibrationResult r = run("six-dof", Method::kDefault, 1);
+  int unobservable = 0;
+  for (const auto& j : r.joints) {
+    if (j.status == JointStatus::kUnobservable) {
+      ++unobservable;
+      EXPECT_FALSE(j.reason.empty()) << "joint " << j.joint;
+      continue;
+    }
+    EXPECT_EQ(j.status, JointStatus::kConverged) << "joint " << j.joint << ": " << j.reason;
+    EXPECT_LE(std::abs(gain_error(j)), 0.003) << "joint " << j.joint;
+    EXPECT_LE(std::abs(offset_error(j)), 0.2) << "joint " << j.joint;
+  }
+  EXPECT_GE(unobservable, 1) << "the base yaw joint is unobservable by design";
+  EXPECT_EQ(r.joints.front().status, JointStatus::kUnobservable);
+}
+
+struct FaultCase {
+  plant::FaultKind kind;
+  int joint;
+  double magnitude;
+};
+
+TEST(CalibrationAcceptance, FaultsGiveNonConvergedVerdict) {
+  REQUIRE_OPTIMISED_BUILD();
+  const FaultCase cases[] = {
+      {plant::FaultKind::kSensorStuck, 0, 0.0}, {plant::FaultKind::kSensorStuck, 1, 0.0},
+      {plant::FaultKind::kTendonBreak, 0, 0.0}, {plant::FaultKind::kTendonBreak, 1, 0.0},
+      {plant::FaultKind::kMotorTorque, 0, 1.0}, {plant::FaultKind::kMotorTorque, 1, 1.0}};
+  for (const FaultCase& c : cases) {
+    plant::SimulatedHand hand(plant::load_device("two-link"), 5);
+    plant::FaultSpec f;
+    f.kind = c.kind;
+    f.joint = c.joint;
+    f.magnitude = c.magnitude;
+    f.onset_s = 0.0;
+    hand.inject(f);
+    const CalibrationResult r = calibrate(hand, options_for(Method::kDefault));
+    const JointResult& j = r.joints[static_cast<std::size_t>(c.joint)];
+    EXPECT_NE(j.status, JointStatus::kConverged)
+        << plant::to_string(c.kind) << " on joint " << c.joint + 1 << " (seed 5)";
+    EXPECT_FALSE(j.reason.empty());
+    EXPECT_EQ(r.status, "failed");
+  }
+}
+
+}  // namespace
+}  // namespace gravitas::estimator
