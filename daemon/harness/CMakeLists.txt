@@ -1,5 +1,5 @@
 # gravitas_harness: scenarios, in-process runs and reports; gravitas-harness: its command.
-add_library(gravitas_harness scenario.cpp harness_run.cpp harness_report.cpp)
+add_library(gravitas_harness scenario.cpp harness_run.cpp harness_report.cpp signature_measurement.cpp)
 target_include_directories(gravitas_harness PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_harness
   PUBLIC gravitas_cycle gravitas_diagnostics nlohmann_json::nlohmann_json

@@ -46,7 +46,11 @@ ScenarioOutcome run_scenario(const Scenario& scenario, const HarnessOptions& opt
   diagnostics::DiagnosticsData data;
   ScenarioOutcome out;
   out.scenario = scenario;
-  for (const ScenarioFault& f : scenario.faults) out.faults.push_back({f});
+  for (const ScenarioFault& f : scenario.faults) {
+    FaultOutcome fo;
+    fo.fault = f;
+    out.faults.push_back(fo);
+  }
   int first_onset = scenario.cycles;
   for (const ScenarioFault& f : scenario.faults) first_onset = std::min(first_onset, f.onset_cycle);
   std::vector<diagnostics::Level> previous(static_cast<std::size_t>(n), diagnostics::Level::kOk);

@@ -8,6 +8,7 @@
 
 #include "daemon/harness/harness_report.hpp"
 #include "daemon/harness/harness_run.hpp"
+#include "daemon/harness/signature_measurement.hpp"
 
 int main(int argc, char** argv) {
   using namespace gravitas::daemon::harness;
@@ -23,8 +24,24 @@ int main(int argc, char** argv) {
   run->add_option("--method", method, "calibration method: default or paper")
       ->check(CLI::IsMember({"default", "paper"}));
   run->add_option("--jobs", jobs, "scenarios run in parallel")->check(CLI::Range(1, 64));
+  CLI::App* sig = app.add_subcommand(
+      "signatures", "measure fault signatures on the simulated plant and print them as C++");
+  SignatureMeasurement measurement;
+  sig->add_option("--device", measurement.device, "embedded device or file");
+  sig->add_option("--healthy-seeds", measurement.healthy_seeds)->check(CLI::Range(3, 1000));
+  sig->add_option("--fault-seeds", measurement.fault_seeds)->check(CLI::Range(1, 1000));
+  sig->add_option("--seed", measurement.seed);
+  sig->add_option("--jobs", jobs, "calibrations run in parallel")->check(CLI::Range(1, 64));
   CLI11_PARSE(app, argc, argv);
   try {
+    if (sig->parsed()) {
+      measurement.jobs = jobs;
+      measurement.calibration = gravitas::estimator::options_for(gravitas::estimator::Method::kDefault);
+      std::string command = "gravitas-harness signatures";
+      for (int i = 2; i < argc; ++i) command += std::string(" ") + argv[i];
+      std::cout << signatures_as_cpp(measurement.device, measure_signatures(measurement), command);
+      return 0;
+    }
     std::vector<Scenario> scenarios;
     for (const std::string& f : files) scenarios.push_back(load_scenario(f));
     HarnessOptions options;

@@ -24,14 +24,16 @@ void allow_only(const toml::table& t, std::string_view source, std::string_view 
   }
 }
 
-std::int64_t integer(const toml::table& t, std::string_view source, std::string_view key,
-                     std::int64_t min, std::int64_t max) {
+/// Reads t[key]; errors name the key as prefix + key.
+std::int64_t integer(const toml::table& t, std::string_view source, std::string_view prefix,
+                     std::string_view key, std::int64_t min, std::int64_t max) {
+  const std::string name = std::string(prefix) + std::string(key);
   const toml::node* n = t.get(key);
-  if (n == nullptr) fail(source, key, "is missing");
+  if (n == nullptr) fail(source, name, "is missing");
   const auto v = n->value_exact<std::int64_t>();
-  if (!v) fail(source, key, "must be an integer");
+  if (!v) fail(source, name, "must be an integer");
   if (*v < min || *v > max) {
-    fail(source, key, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+    fail(source, name, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
   }
   return *v;
 }
@@ -54,8 +56,8 @@ Scenario parse_scenario(std::string_view toml_text, std::string_view source) {
   const auto device = root["device"].value<std::string>();
   if (!device || device->empty()) fail(source, "device", "must name a device model or file");
   s.device = *device;
-  s.seed = static_cast<std::uint64_t>(integer(root, source, "seed", 0, INT64_MAX));
-  s.cycles = static_cast<int>(integer(root, source, "cycles", 1, 1000000));
+  s.seed = static_cast<std::uint64_t>(integer(root, source, "", "seed", 0, INT64_MAX));
+  s.cycles = static_cast<int>(integer(root, source, "", "cycles", 1, 1000000));
   if (const toml::node* faults = root.get("fault")) {
     const toml::array* list = faults->as_array();
     if (list == nullptr) fail(source, "fault", "must be a list of [[fault]] tables");
@@ -77,14 +79,14 @@ Scenario parse_scenario(std::string_view toml_text, std::string_view source) {
                  "tendon_slack, tendon_stiffness, tendon_friction, tendon_break, motor_torque)");
       }
       f.kind = *kind;
-      f.joint = static_cast<int>(integer(*t, source, key("joint"), 1, 6));
-      f.onset_cycle = static_cast<int>(integer(*t, source, key("onset_cycle"), 0, s.cycles - 1));
+      f.joint = static_cast<int>(integer(*t, source, prefix, "joint", 1, 6));
+      f.onset_cycle = static_cast<int>(integer(*t, source, prefix, "onset_cycle", 0, s.cycles - 1));
       const std::string profile = (*t)["profile"].value_or(std::string("step"));
       if (profile == "step") {
         f.profile = plant::FaultProfile::kStep;
       } else if (profile == "ramp") {
         f.profile = plant::FaultProfile::kRamp;
-        f.ramp_cycles = static_cast<int>(integer(*t, source, key("ramp_cycles"), 1, 1000000));
+        f.ramp_cycles = static_cast<int>(integer(*t, source, prefix, "ramp_cycles", 1, 1000000));
       } else {
         fail(source, key("profile"), "must be \"step\" or \"ramp\"");
       }

@@ -1,0 +1,5 @@
+add_executable(harness_tests scenario_test.cpp)
+target_link_libraries(harness_tests PRIVATE gravitas_harness GTest::gtest_main gravitas_warnings)
+target_compile_definitions(harness_tests PRIVATE
+  GRAVITAS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/tests/scenarios")
+gtest_discover_tests(harness_tests DISCOVERY_TIMEOUT 60)

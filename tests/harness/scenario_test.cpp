@@ -1,0 +1,101 @@
+// Scenario files: the documented keys parse, mistakes are refused with the file, key and reason,
+// and ramps reach their magnitude at onset + ramp_cycles.
+#include "daemon/harness/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace gravitas::daemon::harness {
+namespace {
+
+const char* kRamp = R"(
+device = "two-link"
+seed = 7
+cycles = 40
+[[fault]]
+joint = 2
+kind = "sensor_gain"
+onset_cycle = 25
+profile = "ramp"
+magnitude = 0.01
+ramp_cycles = 5
+)";
+
+std::string error_of(const std::string& text) {
+  try {
+    (void)parse_scenario(text, "s.toml");
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scenario, ParsesTheDocumentedKeys) {
+  const Scenario s = parse_scenario(kRamp, "s.toml");
+  EXPECT_EQ(s.device, "two-link");
+  EXPECT_EQ(s.seed, 7u);
+  EXPECT_EQ(s.cycles, 40);
+  ASSERT_EQ(s.faults.size(), 1u);
+  EXPECT_EQ(s.faults[0].joint, 2);
+  EXPECT_EQ(s.faults[0].kind, plant::FaultKind::kSensorGain);
+  EXPECT_EQ(s.faults[0].ramp_cycles, 5);
+  EXPECT_FALSE(magnitude_at(s.faults[0], 24).has_value());
+  EXPECT_DOUBLE_EQ(*magnitude_at(s.faults[0], 25), 0.0);
+  EXPECT_DOUBLE_EQ(*magnitude_at(s.faults[0], 27), 0.004);
+  EXPECT_DOUBLE_EQ(*magnitude_at(s.faults[0], 30), 0.01);
+  EXPECT_DOUBLE_EQ(*magnitude_at(s.faults[0], 39), 0.01);
+}
+
+TEST(Scenario, NoiseRampsFromTheNominalNoise) {
+  ScenarioFault f;
+  f.kind = plant::FaultKind::kSensorNoise;
+  f.profile = plant::FaultProfile::kRamp;
+  f.magnitude = 5.0;
+  f.onset_cycle = 10;
+  f.ramp_cycles = 4;
+  EXPECT_DOUBLE_EQ(*magnitude_at(f, 10), 1.0);
+  EXPECT_DOUBLE_EQ(*magnitude_at(f, 12), 3.0);
+  EXPECT_DOUBLE_EQ(*magnitude_at(f, 20), 5.0);
+}
+
+TEST(Scenario, MistakesAreRefusedWithFileKeyAndReason) {
+  std::string e = error_of(std::string(kRamp).replace(std::string(kRamp).find("sensor_gain"), 11,
+                                                      "sensor_gian"));
+  EXPECT_NE(e.find("s.toml"), std::string::npos) << e;
+  EXPECT_NE(e.find("fault[1].kind"), std::string::npos) << e;
+  EXPECT_NE(e.find("sensor_gian"), std::string::npos) << e;
+
+  e = error_of("device = \"two-link\"\nseed = 1\ncycles = 10\n[[fault]]\njoint = 1\n"
+               "kind = \"sensor_stuck\"\nonset_cycle = 3\nmagnitude = 2.0\n");
+  EXPECT_NE(e.find("is not taken by sensor_stuck"), std::string::npos) << e;
+
+  e = error_of("device = \"two-link\"\nseed = 1\ncycles = 10\n[[fault]]\njoint = 1\n"
+               "kind = \"sensor_gain\"\nonset_cycle = 30\nmagnitude = 0.1\n");
+  EXPECT_NE(e.find("onset_cycle"), std::string::npos) << e;
+
+  e = error_of("device = \"two-link\"\nseed = 1\ncycles = 10\n[[fault]]\njoint = 1\n"
+               "kind = \"sensor_gain\"\nonset_cycle = 3\nprofile = \"ramp\"\nmagnitude = 0.1\n");
+  EXPECT_NE(e.find("ramp_cycles"), std::string::npos) << e;
+
+  e = error_of("device = \"two-link\"\nseeds = 1\ncycles = 10\n");
+  EXPECT_NE(e.find("'seeds' is not a known key"), std::string::npos) << e;
+
+  e = error_of("device = \"two-link\"\nseed = 1\ncycles = [\n");
+  EXPECT_NE(e.find("not valid TOML"), std::string::npos) << e;
+}
+
+TEST(Scenario, TheLibraryParses) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(GRAVITAS_SCENARIO_DIR)) {
+    if (entry.path().extension() != ".toml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const Scenario s = load_scenario(entry.path().string());
+    EXPECT_EQ(s.device, "two-link");
+    ++count;
+  }
+  EXPECT_GE(count, 40);
+}
+
+}  // namespace
+}  // namespace gravitas::daemon::harness
