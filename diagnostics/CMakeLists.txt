@@ -3,6 +3,7 @@ add_library(gravitas_diagnostics
   change_detector.cpp
   features.cpp
   health.cpp
+  measured_signatures.cpp
   monitor.cpp
   signatures.cpp
 )

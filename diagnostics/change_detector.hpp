@@ -56,7 +56,7 @@ struct ChangeDetectorData {
 
 /// Feeds one observation (NaN is ignored; `reported_sigma` may be NaN). Returns the new state.
 /// The spread is the sample standard deviation widened by one standard error of itself
-/// (1 + 1/sqrt(2 (n - 1))), and never below the estimator's own reported sigma.
+/// (1 + 1/sqrt(2 (n - 1))); the estimator's reported sigma is used only if that is zero.
 /// WARN and ALARM latch until the stream has been quiet for clear_cycles, then detection
 /// restarts against the same baseline.
 ChangeState update(const ChangeDetectorModel& model, ChangeDetectorData& data, double value,

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "diagnostics/measured_signatures.hpp"
+
 namespace gravitas::diagnostics {
 namespace {
 
@@ -41,7 +43,7 @@ std::vector<Signature> generic_signatures(int joint_count) {
 }
 
 std::vector<Signature> signatures_for(std::string_view device, int joint_count) {
-  (void)device;
+  if (device == "two-link" && joint_count == 2) return measured_two_link_signatures();
   return generic_signatures(joint_count);
 }
 

@@ -93,7 +93,8 @@ json report_json(const std::vector<ScenarioOutcome>& outcomes) {
   const Summary s = summarise(outcomes);
   json delay = json::object();
   for (const auto& [kind, v] : s.delays) {
-    delay[kind] = {{"median", median(v)}, {"worst", *std::max_element(v.begin(), v.end())},
+    delay[kind] = {{"median", median(v)},
+                   {"worst", *std::max_element(v.begin(), v.end())},
                    {"count", v.size()}};
   }
   json confusion = json::object();
@@ -142,7 +143,8 @@ std::string report_table(const std::vector<ScenarioOutcome>& outcomes) {
                 "1000), kind isolated %.1f %%, joint isolated %.1f %%\n",
                 s.detected, s.faults, 100.0 * ratio(s.detected, s.faults), s.false_alarms,
                 s.healthy_joint_cycles, 1000.0 * ratio(s.false_alarms, s.healthy_joint_cycles),
-                100.0 * ratio(s.kind_correct, s.detected), 100.0 * ratio(s.joint_correct, s.detected));
+                100.0 * ratio(s.kind_correct, s.detected),
+                100.0 * ratio(s.joint_correct, s.detected));
   out << line;
   out << "delay (cycles) per kind: ";
   for (const auto& [kind, v] : s.delays) {

@@ -59,9 +59,8 @@ ScenarioOutcome run_scenario(const Scenario& scenario, const HarnessOptions& opt
     for (const ScenarioFault& f : scenario.faults) {
       const auto m = magnitude_at(f, c);
       if (!m) continue;
-      const bool healthy_value =
-          plant::fault_takes_magnitude(f.kind) &&
-          *m == (f.kind == plant::FaultKind::kSensorNoise ? 1.0 : 0.0);
+      const bool healthy_value = plant::fault_takes_magnitude(f.kind) &&
+                                 *m == (f.kind == plant::FaultKind::kSensorNoise ? 1.0 : 0.0);
       if (!healthy_value) active.push_back({f.kind, f.joint - 1, *m});
     }
     const estimator::CalibrationResult result = cycle::run_simulated_cycle(

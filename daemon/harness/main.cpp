@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
   try {
     if (sig->parsed()) {
       measurement.jobs = jobs;
-      measurement.calibration = gravitas::estimator::options_for(gravitas::estimator::Method::kDefault);
+      measurement.calibration =
+          gravitas::estimator::options_for(gravitas::estimator::Method::kDefault);
       std::string command = "gravitas-harness signatures";
       for (int i = 2; i < argc; ++i) command += std::string(" ") + argv[i];
       std::cout << signatures_as_cpp(measurement.device, measure_signatures(measurement), command);
@@ -45,8 +46,8 @@ int main(int argc, char** argv) {
     std::vector<Scenario> scenarios;
     for (const std::string& f : files) scenarios.push_back(load_scenario(f));
     HarnessOptions options;
-    options.calibration = gravitas::estimator::options_for(
-        *gravitas::estimator::method_from_string(method));
+    options.calibration =
+        gravitas::estimator::options_for(*gravitas::estimator::method_from_string(method));
     options.jobs = jobs;
     const auto outcomes = run_scenarios(scenarios, options);
     if (format == "json") {

@@ -1,10 +1,11 @@
 #include "daemon/harness/scenario.hpp"
 
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-#include <toml++/toml.h>
 
 namespace gravitas::daemon::harness {
 namespace {

@@ -17,16 +17,18 @@ namespace {
 using diagnostics::FeatureVector;
 using diagnostics::kFeatureCount;
 
-/// Reference magnitudes: twice the minimum detectable fault, well inside the linear range.
+/// Reference magnitudes: the minimum detectable faults (noise: 3x). Larger ones push some
+/// joints out of convergence (measured: motor_torque 0.1 on joint 1), which is a different
+/// symptom, handled by the self-test verdicts.
 struct Probe {
   plant::FaultKind kind;
   double magnitude;
 };
 constexpr Probe kProbes[] = {
-    {plant::FaultKind::kSensorGain, 0.01},     {plant::FaultKind::kSensorOffset, 0.4},
-    {plant::FaultKind::kSensorNoise, 4.0},     {plant::FaultKind::kTendonSlack, 0.6},
-    {plant::FaultKind::kTendonStiffness, 0.6}, {plant::FaultKind::kTendonFriction, 0.6},
-    {plant::FaultKind::kMotorTorque, 0.1},
+    {plant::FaultKind::kSensorGain, 0.005},    {plant::FaultKind::kSensorOffset, 0.2},
+    {plant::FaultKind::kSensorNoise, 3.0},     {plant::FaultKind::kTendonSlack, 0.3},
+    {plant::FaultKind::kTendonStiffness, 0.5}, {plant::FaultKind::kTendonFriction, 0.3},
+    {plant::FaultKind::kMotorTorque, 0.05},
 };
 
 using Features = std::vector<FeatureVector>;  // one per joint
@@ -96,8 +98,8 @@ std::vector<diagnostics::Signature> measure_signatures(const SignatureMeasuremen
       }
       const auto jj = static_cast<std::size_t>(j);
       mean[jj][f] = count > 0 ? sum / count : NAN;
-      sd[jj][f] = count > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / count) / (count - 1)))
-                            : NAN;
+      sd[jj][f] =
+          count > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / count) / (count - 1))) : NAN;
     }
   }
   std::vector<diagnostics::Signature> table;
@@ -118,8 +120,8 @@ std::vector<diagnostics::Signature> measure_signatures(const SignatureMeasuremen
             sum += v;
             count += 1;
           }
-          const double shift = count > 0 && sd[jj][f] > 0 ? (sum / count - mean[jj][f]) / sd[jj][f]
-                                                          : 0.0;
+          const double shift =
+              count > 0 && sd[jj][f] > 0 ? (sum / count - mean[jj][f]) / sd[jj][f] : 0.0;
           sig.shift[jj][f] = std::isfinite(shift) ? shift : 0.0;
         }
       }
@@ -134,7 +136,8 @@ std::string signatures_as_cpp(const std::string& device,
                               const std::string& command) {
   std::ostringstream out;
   out << "// Measured on the simulated " << device << " with:\n//   " << command << "\n";
-  out << "// Each row: kind, faulty joint, then per joint the standardised shift of every feature\n";
+  out << "// Each row: kind, faulty joint, then per joint the standardised shift of every "
+         "feature\n";
   out << "// (";
   for (std::size_t f = 0; f < kFeatureCount; ++f) {
     out << (f ? ", " : "") << diagnostics::to_string(static_cast<diagnostics::Feature>(f));

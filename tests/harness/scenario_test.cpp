@@ -60,22 +60,25 @@ TEST(Scenario, NoiseRampsFromTheNominalNoise) {
 }
 
 TEST(Scenario, MistakesAreRefusedWithFileKeyAndReason) {
-  std::string e = error_of(std::string(kRamp).replace(std::string(kRamp).find("sensor_gain"), 11,
-                                                      "sensor_gian"));
+  std::string e = error_of(
+      std::string(kRamp).replace(std::string(kRamp).find("sensor_gain"), 11, "sensor_gian"));
   EXPECT_NE(e.find("s.toml"), std::string::npos) << e;
   EXPECT_NE(e.find("fault[1].kind"), std::string::npos) << e;
   EXPECT_NE(e.find("sensor_gian"), std::string::npos) << e;
 
-  e = error_of("device = \"two-link\"\nseed = 1\ncycles = 10\n[[fault]]\njoint = 1\n"
-               "kind = \"sensor_stuck\"\nonset_cycle = 3\nmagnitude = 2.0\n");
+  e = error_of(
+      "device = \"two-link\"\nseed = 1\ncycles = 10\n[[fault]]\njoint = 1\n"
+      "kind = \"sensor_stuck\"\nonset_cycle = 3\nmagnitude = 2.0\n");
   EXPECT_NE(e.find("is not taken by sensor_stuck"), std::string::npos) << e;
 
-  e = error_of("device = \"two-link\"\nseed = 1\ncycles = 10\n[[fault]]\njoint = 1\n"
-               "kind = \"sensor_gain\"\nonset_cycle = 30\nmagnitude = 0.1\n");
+  e = error_of(
+      "device = \"two-link\"\nseed = 1\ncycles = 10\n[[fault]]\njoint = 1\n"
+      "kind = \"sensor_gain\"\nonset_cycle = 30\nmagnitude = 0.1\n");
   EXPECT_NE(e.find("onset_cycle"), std::string::npos) << e;
 
-  e = error_of("device = \"two-link\"\nseed = 1\ncycles = 10\n[[fault]]\njoint = 1\n"
-               "kind = \"sensor_gain\"\nonset_cycle = 3\nprofile = \"ramp\"\nmagnitude = 0.1\n");
+  e = error_of(
+      "device = \"two-link\"\nseed = 1\ncycles = 10\n[[fault]]\njoint = 1\n"
+      "kind = \"sensor_gain\"\nonset_cycle = 3\nprofile = \"ramp\"\nmagnitude = 0.1\n");
   EXPECT_NE(e.find("ramp_cycles"), std::string::npos) << e;
 
   e = error_of("device = \"two-link\"\nseeds = 1\ncycles = 10\n");
