@@ -8,20 +8,29 @@ namespace {
 
 void recompute(const ChangeDetectorModel& model, ChangeDetectorData& data) {
   const double n = data.samples;
-  data.mean = data.baseline_sum / n;
+  // Sums are kept relative to the first sample, so the variance does not cancel catastrophically
+  // for a parameter whose spread is tiny against its mean.
+  const double shifted_mean = data.baseline_sum / n;
+  data.mean = data.reference + shifted_mean;
   const double variance =
-      std::max(0.0, (data.baseline_sum_sq - n * data.mean * data.mean) / (n - 1.0));
+      std::max(0.0, (data.baseline_sum_sq - n * shifted_mean * shifted_mean) / (n - 1.0));
+  // The scale is the spread between cycles. The estimator's own interval is only a fallback for
+  // a degenerate (zero) spread: it also carries the estimator's constant bias, which does not
+  // vary between cycles, and is far wider than the spread (measured: gain interval +/-0.05 deg/V
+  // against a cycle-to-cycle spread of 0.0004 deg/V on two-link).
   const double reported =
       data.reported_sigma_count > 0 ? data.reported_sigma_sum / data.reported_sigma_count : 0.0;
-  const double widen = 1.0 + 1.0 / std::sqrt(2.0 * (n - 1.0));
+  const double spread = (1.0 + 1.0 / std::sqrt(2.0 * (n - 1.0))) * std::sqrt(variance);
   data.sigma = std::max(
-      {widen * std::sqrt(variance), reported, model.relative_floor * std::abs(data.mean), 1e-300});
+      {spread > 0.0 ? spread : reported, model.relative_floor * std::abs(data.mean), 1e-300});
 }
 
 void accumulate(ChangeDetectorData& data, double value, double reported_sigma) {
+  if (data.samples == 0) data.reference = value;
   ++data.samples;
-  data.baseline_sum += value;
-  data.baseline_sum_sq += value * value;
+  const double x = value - data.reference;
+  data.baseline_sum += x;
+  data.baseline_sum_sq += x * x;
   if (std::isfinite(reported_sigma) && reported_sigma > 0.0) {
     data.reported_sigma_sum += reported_sigma;
     ++data.reported_sigma_count;

@@ -20,7 +20,7 @@ struct ChangeDetectorModel {
   /// In-control cycles (|z| < 3) keep refining the baseline up to this many samples, so that the
   /// small-sample error of the first baseline does not drive the CUSUM into false alarms.
   int max_baseline_cycles = 200;
-  double relative_floor = 1e-4;  ///< sigma never below this fraction of |baseline mean|
+  double relative_floor = 2e-5;  ///< sigma never below this fraction of |baseline mean|
   double cusum_k = 0.75;         ///< CUSUM reference value, sigma
   double cusum_warn = 10.0;      ///< CUSUM level that opens a WARN, sigma
   double cusum_error = 20.0;     ///< CUSUM level that escalates to ERROR, sigma
@@ -36,7 +36,8 @@ enum class ChangeState : std::uint8_t { kLearning, kInControl, kWarn, kAlarm };
 
 /// Running state of one stream. Plain data, updated by update().
 struct ChangeDetectorData {
-  int samples = 0;  ///< baseline samples so far
+  int samples = 0;         ///< baseline samples so far
+  double reference = 0.0;  ///< first sample: the sums below are of value - reference
   double baseline_sum = 0.0;
   double baseline_sum_sq = 0.0;
   double reported_sigma_sum = 0.0;
