@@ -50,7 +50,7 @@ struct CalibrationOptions {
 
   // Excitation (paper section 4.1).
   double range_fraction = 0.85;  ///< triangle turning points at +/- this
-  double corner_blend_s = 0.04;
+  double corner_blend_s = 0.2;   ///< 0.04 excited the drive (alpha2 -0.32 %), 0.3 slowed settling
   double soft_start_s = 3.0;
   double gain_period_s = 4.0;
   double gain_phase_s = 20.0;

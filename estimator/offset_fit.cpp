@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "estimator/batch_signals.hpp"
@@ -69,6 +70,16 @@ Prepared prepare(const OffsetFitInput& in, const std::vector<const RecordedSegme
       if (!seg.valid.empty() && seg.valid[i] == 0) nb = i;
       next_bad[i] = nb;
     }
+    // Corner samples (slow) carry the drive dynamics the model lacks: keep the fast ones.
+    std::vector<double> min_speed(seg.moving.size(), 0.0);
+    for (std::size_t m = 0; m < seg.moving.size() && begin < end; ++m) {
+      std::vector<std::size_t> candidates;
+      for (std::size_t i = begin; i < end; i += step) candidates.push_back(i);
+      const std::vector<std::size_t> fast = fast_rows(candidates, vs[m], o.min_speed_fraction);
+      double lowest = std::numeric_limits<double>::infinity();
+      for (std::size_t i : fast) lowest = std::min(lowest, std::abs(vs[m][i]));
+      min_speed[m] = fast.size() == candidates.size() ? 0.0 : lowest;
+    }
     int max_block = -1;
     for (std::size_t i = 0; i < end; ++i) {
       if (!seg.valid.empty() && seg.valid[i] == 0) last_bad = i;
@@ -77,6 +88,11 @@ Prepared prepare(const OffsetFitInput& in, const std::vector<const RecordedSegme
           (next_bad[i] != static_cast<std::size_t>(-1) && next_bad[i] - i <= reach)) {
         continue;
       }
+      bool slow = false;
+      for (std::size_t m = 0; m < seg.moving.size(); ++m) {
+        slow = slow || std::abs(vs[m][i]) < min_speed[m];
+      }
+      if (slow) continue;
       const int block = p.blocks + static_cast<int>((i - begin) / block_len);
       max_block = std::max(max_block, block);
       for (std::size_t m = 0; m < seg.moving.size(); ++m) {

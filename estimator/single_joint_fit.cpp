@@ -16,7 +16,7 @@ struct Smoothed {
   int blocks = 1;
 };
 
-Smoothed prepare(const JointSeries& series, const BatchOptions& o) {
+Smoothed prepare(const JointSeries& series, const BatchOptions& o, double min_speed_fraction) {
   Smoothed out;
   smooth_zero_phase(series.s, o.smoothing_omega_rad_per_s, o.smoothing_stages, series.dt_s, out.y);
   smooth_zero_phase(series.torque_n_m, o.smoothing_omega_rad_per_s, o.smoothing_stages, series.dt_s,
@@ -51,16 +51,48 @@ Smoothed prepare(const JointSeries& series, const BatchOptions& o) {
     out.rows.push_back(i);
     out.block.push_back(static_cast<int>((i - begin) / block_len));
   }
+  if (min_speed_fraction > 0.0) {
+    std::vector<std::size_t> all(out.rows.size());
+    for (std::size_t r = 0; r < all.size(); ++r) all[r] = out.rows[r];
+    const std::vector<std::size_t> keep = fast_rows(all, out.yd, min_speed_fraction);
+    std::vector<std::size_t> rows;
+    std::vector<int> block;
+    std::size_t r = 0;
+    for (std::size_t i : keep) {
+      while (out.rows[r] != i) ++r;
+      rows.push_back(i);
+      block.push_back(out.block[r]);
+    }
+    out.rows = std::move(rows);
+    out.block = std::move(block);
+  }
   out.blocks = out.block.empty() ? 1 : out.block.back() + 1;
   return out;
 }
 
 }  // namespace
 
+std::vector<std::size_t> fast_rows(const std::vector<std::size_t>& rows,
+                                   const std::vector<double>& rate, double fraction) {
+  if (!(fraction > 0.0) || rows.empty()) return rows;
+  std::vector<double> speed(rows.size());
+  for (std::size_t r = 0; r < rows.size(); ++r) speed[r] = std::abs(rate[rows[r]]);
+  std::vector<double> sorted = speed;
+  const auto at = static_cast<std::ptrdiff_t>(0.9 * static_cast<double>(sorted.size() - 1));
+  std::nth_element(sorted.begin(), sorted.begin() + at, sorted.end());
+  const double threshold = fraction * sorted[static_cast<std::size_t>(at)];
+  std::vector<std::size_t> out;
+  out.reserve(rows.size());
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    if (speed[r] >= threshold) out.push_back(rows[r]);
+  }
+  return out;
+}
+
 FrictionFit fit_friction(const JointSeries& series, const BatchOptions& options,
                          int gravity_degree) {
   FrictionFit fit;
-  const Smoothed d = prepare(series, options);
+  const Smoothed d = prepare(series, options, 0.0);
   const int cols = gravity_degree + 1 + 3;
   if (d.rows.size() < static_cast<std::size_t>(4 * cols)) return fit;
   NormalEquations ne(cols, d.blocks);
@@ -118,7 +150,7 @@ CosineFit fit_cosine(const JointSeries& series, const BatchOptions& options, dou
                      double search_ratio) {
   CosineFit fit;
   if (!(initial_rate > 0.0) || !std::isfinite(initial_rate)) return fit;
-  const Smoothed d = prepare(series, options);
+  const Smoothed d = prepare(series, options, options.min_speed_fraction);
   if (d.rows.size() < 60) return fit;
   auto rss = [&](double k) {
     const LinearFit f = cosine_inner(d, options, k, false, 0.0, 0.0);

@@ -29,7 +29,17 @@ struct BatchOptions {
   int decimation = 5;                    ///< use every n-th sample
   double edge_s = 0.3;                   ///< dropped at both ends (smoothing transients)
   double coulomb_velocity_scale = 0.02;  ///< tanh(v / scale), scaled units per second
+  /// Gravity fits (cosine, offsets) drop samples slower than this fraction of the sweep speed
+  /// (the 90th percentile of |ds/dt|): around the triangle's corners the drive's own dynamics
+  /// (rotor inertia behind the tendons, motor friction) are not in the model and bent the
+  /// fitted cosine (alpha2 -0.32 % on two-link). 0 keeps every sample.
+  double min_speed_fraction = 0.5;
 };
+
+/// Indices of `rows` whose |rate[i]| is at least `fraction` times the 90th percentile of |rate|
+/// over `rows` (all of them when fraction <= 0).
+[[nodiscard]] std::vector<std::size_t> fast_rows(const std::vector<std::size_t>& rows,
+                                                 const std::vector<double>& rate, double fraction);
 
 struct FrictionFit {
   bool ok = false;
