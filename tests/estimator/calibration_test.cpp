@@ -115,9 +115,9 @@ struct FaultCase {
 TEST(CalibrationAcceptance, FaultsGiveNonConvergedVerdict) {
   REQUIRE_OPTIMISED_BUILD();
   const FaultCase cases[] = {
-      {plant::FaultKind::kSensorStuck, 0, 0.0}, {plant::FaultKind::kSensorStuck, 1, 0.0},
-      {plant::FaultKind::kTendonBreak, 0, 0.0}, {plant::FaultKind::kTendonBreak, 1, 0.0},
-      {plant::FaultKind::kMotorTorque, 0, 1.0}, {plant::FaultKind::kMotorTorque, 1, 1.0}};
+      {plant::FaultKind::kSensorStuck, 0, 0.0},  {plant::FaultKind::kSensorStuck, 1, 0.0},
+      {plant::FaultKind::kTendonBreak, 0, 0.0},  {plant::FaultKind::kTendonBreak, 1, 0.0},
+      {plant::FaultKind::kMotorTorque, 0, 0.95}, {plant::FaultKind::kMotorTorque, 1, 0.95}};
   for (const FaultCase& c : cases) {
     plant::SimulatedHand hand(plant::load_device("two-link"), 5);
     plant::FaultSpec f;
