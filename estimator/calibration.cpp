@@ -75,7 +75,7 @@ CalibrationModel make_calibration_model(const plant::DeviceDescription& descript
     throw std::invalid_argument("calibration: range_fraction must lie in (0.1, 1)");
   }
   if (!(o.gain_phase_s > o.soft_start_s + 2.0 * o.gain_period_s) ||
-      !(o.offset_phase_s > o.soft_start_s + o.offset_period_s) || !(o.move_s > 0.0) ||
+      !(o.offset_phase_s > o.offset_soft_start_s + o.offset_period_s) || !(o.move_s > 0.0) ||
       !(o.stiffness_fraction > 0.0) || !(o.sliding_bandwidth_rad_per_s > 0.0) ||
       !(o.block_s > 0.0) || !(o.trace_rate_hz > 0.0)) {
     throw std::invalid_argument(
@@ -588,13 +588,16 @@ OffsetFit run_paper_offset_phase(const CalibrationModel& m, CalibrationData& dat
     ex[j].low = -o.range_fraction;
     ex[j].high = o.range_fraction;
     ex[j].period_s = o.offset_period_s * (1.0 + 0.29 * j);
-    ex[j].corner_blend_s = o.corner_blend_s;
-    ex[j].soft_start_s = o.soft_start_s;
+    ex[j].corner_blend_s = o.offset_corner_blend_s;
+    ex[j].soft_start_s = o.offset_soft_start_s;
     ex[j].start = io.scaled(j);
   }
   constexpr int p = 9;
+  CompositeAdaptiveModel law_model = o.law;
+  law_model.initial_gain = o.offset_initial_gain;
+  law_model.validate(p);
   CompositeAdaptiveData law;
-  initialise(o.law, law, p);
+  initialise(law_model, law, p);
   const LagFilterModel fm =
       LagFilterModel::make(o.regressor_filter_omega_rad_per_s, o.regressor_filter_stages, dt);
   LagFilterData fd;
@@ -685,7 +688,7 @@ OffsetFit run_paper_offset_phase(const CalibrationModel& m, CalibrationData& dat
     w(1, 8) = -sign[1] * output(fm, fd, 5);
     tau_f << output(fm, fd, 6), output(fm, fd, 7);
     if (io.valid(0) && io.valid(1) && k > 50) {
-      if (!update(o.law, law, y, sigma, w, tau_f) || law.estimate.norm() > 1e6) {
+      if (!update(law_model, law, y, sigma, w, tau_f) || law.estimate.norm() > 1e6) {
         io.stats(0).diverged = io.stats(1).diverged = true;
         io.stats(0).abort_reason = io.stats(1).abort_reason =
             "the adaptive offset estimates grew without bound";
@@ -1016,9 +1019,15 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     }
     if (final_fit.ok && J.phase1_ok) {
       jr.offset_deg = final_fit.offset_deg[u];
+      if (u < final_fit.offset_split_deg.size())
+        jr.offset_split_deg = final_fit.offset_split_deg[u];
       if (o.refine && final_fit.blocks > 1) {
         const double t = student_t_975(std::max(1, final_fit.blocks - 1));
-        const double sd = final_fit.offset_sd_deg[u];
+        // The up/down half-difference is a standard uncertainty of the model error (GUM type B),
+        // combined with the statistical one: without it beta1's interval covered the truth in
+        // 81 of 100 seeds (a +0.013 deg model bias), with it 99.
+        const double split = std::isfinite(jr.offset_split_deg) ? jr.offset_split_deg : 0.0;
+        const double sd = std::hypot(final_fit.offset_sd_deg[u], 0.5 * split);
         jr.offset_ci95_deg = {jr.offset_deg - t * sd, jr.offset_deg + t * sd};
       }
     }

@@ -53,13 +53,17 @@ struct CalibrationOptions {
   double corner_blend_s = 0.2;   ///< 0.04 excited the drive (alpha2 -0.32 %), 0.3 slowed settling
   double soft_start_s = 3.0;
   double gain_period_s = 4.0;
-  double gain_phase_s = 20.0;
+  double gain_phase_s =
+      24.0;  ///< 3 s soft start + 5 periods: at 20 s (4 periods) 2/100 seeds not converged
   double friction_slow_period_s = 8.0;
   double friction_fast_period_s = 3.0;
   double friction_soft_start_s = 1.5;
   double offset_period_s = 8.0;  ///< paper offset phase: joint j uses this * (1 + 0.29 j)
   double offset_phase_s = 30.0;
-  double move_s = 1.0;  ///< return to mid-range before locking
+  double offset_soft_start_s = 3.0;    ///< paper offset phase: soft start of both joints
+  double offset_corner_blend_s = 0.2;  ///< paper offset phase: triangle corner blend
+  double offset_initial_gain = 1e3;    ///< paper offset phase: P(0) = this * I
+  double move_s = 1.0;                 ///< return to mid-range before locking
 
   BatchOptions batch{};
   double block_s = 2.0;  ///< covariance block length (a half period of the gain wave)

@@ -35,6 +35,9 @@ struct JointResult {
   Interval gain_ci95_deg_per_v{kNotAvailable, kNotAvailable};
   Interval offset_ci95_deg{kNotAvailable, kNotAvailable};
   double converged_after_s = kNotAvailable;  ///< simulated time from phase start to settling
+  /// Offset fitted on the up-sweeps alone minus on the down-sweeps alone, degrees: model error the
+  /// statistical spread does not see; it widens offset_ci95_deg. Added field.
+  double offset_split_deg = kNotAvailable;
 
   // Dynamic parameters of the single-joint equivalent (other joints locked), in joint units.
   double gravity_moment_n_m = kNotAvailable;  ///< m * l_c * g: peak gravity torque

@@ -137,8 +137,9 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
   LinearFit last;
   const int cols_with_beta = ng + nn + nf;
   const double scale_v = o.coulomb_velocity_scale;
-  for (int iter = 0; iter <= max_iterations; ++iter) {
-    const bool with_beta = iter > 0;
+  // Normal equations of one Gauss-Newton step at the current offsets; `direction` keeps only the
+  // rows whose moving joint sweeps up (+1) or down (-1), 0 keeps all.
+  auto build = [&](bool with_beta, int direction) {
     const int cols = with_beta ? cols_with_beta : ng + nn;
     NormalEquations ne(cols, p.blocks);
     col.resize(cols);
@@ -167,6 +168,7 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
       col.setZero();
       for (int c = 0; c < ng; ++c) col(c) = sign * a(r.joint, c);
       const auto m = static_cast<std::size_t>(r.moving_index);
+      if (direction * p.yd[s][m][r.sample] < 0.0) continue;
       int nuis = 0;
       {
         int count = 0;
@@ -185,7 +187,11 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
       }
       ne.add(col, target, r.block);
     }
-    last = ne.solve();
+    return ne;
+  };
+  for (int iter = 0; iter <= max_iterations; ++iter) {
+    const bool with_beta = iter > 0;
+    last = build(with_beta, 0).solve();
     if (!last.ok) {
       fit.reason = "the offset least-squares problem is singular";
       return fit;
@@ -217,6 +223,21 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
     fit.offset_sd_deg[j] = std::sqrt(std::max(0.0, last.covariance(c, c))) / kRad;
     fit.offset_identifiable[j] = std::find(last.unidentifiable.begin(), last.unidentifiable.end(),
                                            c) == last.unidentifiable.end();
+  }
+  // Model error seen in the data: the same fit on the up-sweeps alone and on the down-sweeps
+  // alone (one Gauss-Newton step from the joint solution). Friction or drive dynamics the model
+  // lacks act differently in the two directions and pull the two apart.
+  fit.offset_split_deg.assign(static_cast<std::size_t>(n), 0.0);
+  {
+    const LinearFit up = build(true, 1).solve();
+    const LinearFit down = build(true, -1).solve();
+    if (up.ok && down.ok) {
+      for (int f = 0; f < nf; ++f) {
+        const int c = ng + nn + f;
+        const auto j = static_cast<std::size_t>(free[static_cast<std::size_t>(f)]);
+        fit.offset_split_deg[j] = (up.parameters(c) - down.parameters(c)) / kRad;
+      }
+    }
   }
   fit.first_moment_kg_m.assign(x.data(), x.data() + x.size());
   // Residual RMS per joint at the solution.

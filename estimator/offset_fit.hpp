@@ -40,6 +40,9 @@ struct OffsetFit {
   std::string reason;
   std::vector<double> offset_deg;
   std::vector<double> offset_sd_deg;
+  /// Offset from the up-sweeps minus offset from the down-sweeps, each fitted alone: a measure of
+  /// the model error the statistical spread does not see.
+  std::vector<double> offset_split_deg;
   std::vector<double> first_moment_kg_m;  ///< one per chain gravity term
   std::vector<double> residual_rms_n_m;   ///< per joint, over the rows of that joint
   std::vector<bool> offset_identifiable;
