@@ -53,8 +53,9 @@ struct CalibrationOptions {
   double corner_blend_s = 0.2;   ///< 0.04 excited the drive (alpha2 -0.32 %), 0.3 slowed settling
   double soft_start_s = 3.0;
   double gain_period_s = 4.0;
-  double gain_phase_s =
-      24.0;  ///< 3 s soft start + 5 periods: at 20 s (4 periods) 2/100 seeds not converged
+  // 24 s (5 periods) let seeds 141, 188 converge but also let a broken tendon on joint 1 (seed 5)
+  // converge to a gain 20 % off: that fault is caught only by its slow settling. Kept at 20 s.
+  double gain_phase_s = 20.0;
   double friction_slow_period_s = 8.0;
   double friction_fast_period_s = 3.0;
   double friction_soft_start_s = 1.5;
@@ -62,8 +63,9 @@ struct CalibrationOptions {
   double offset_phase_s = 30.0;
   double offset_soft_start_s = 3.0;    ///< paper offset phase: soft start of both joints
   double offset_corner_blend_s = 0.2;  ///< paper offset phase: triangle corner blend
-  double offset_initial_gain = 1e3;    ///< paper offset phase: P(0) = this * I
-  double move_s = 1.0;                 ///< return to mid-range before locking
+  // Paper offset phase P(0) = this * I: 1e3 saturated 4 of seeds 1-10; 30, 100, 300 none of 1-30.
+  double offset_initial_gain = 1e2;
+  double move_s = 1.0;  ///< return to mid-range before locking
 
   BatchOptions batch{};
   double block_s = 2.0;  ///< covariance block length (a half period of the gain wave)
