@@ -21,6 +21,7 @@ struct DriftOptions {
   std::string since;
   std::string until;
   int baseline = 20;
+  int recent = 5;
   double threshold = 3.0;
   std::string format;
 };
@@ -65,6 +66,7 @@ void run_drift(const DriftOptions& options, std::ostream& out) {
   request.since_unix_s = optional_time(options.since, now);
   request.until_unix_s = optional_time(options.until, now);
   request.settings.baseline_cycles = options.baseline;
+  request.settings.recent_cycles = options.recent;
   request.settings.threshold_sigma = options.threshold;
   const auto format = parse_output_format(options.format);
 
@@ -106,8 +108,9 @@ void run_drift(const DriftOptions& options, std::ostream& out) {
                                                       {"parameter", Align::kLeft},
                                                       {"n", Align::kRight},
                                                       {"baseline", Align::kRight},
-                                                      {"+/-std", Align::kRight},
+                                                      {"sigma", Align::kRight},
                                                       {"latest", Align::kRight},
+                                                      {"recent", Align::kRight},
                                                       {"change", Align::kRight},
                                                       {"z", Align::kRight},
                                                       {"slope/day", Align::kRight},
@@ -118,8 +121,8 @@ void run_drift(const DriftOptions& options, std::ostream& out) {
       for (const auto& t : trends) {
         table.add_row({t.device_id, std::to_string(t.joint),
                        std::string(store::drift_parameter_name(t.parameter)),
-                       std::to_string(t.count), significant(t.baseline),
-                       significant(t.baseline_std), significant(t.latest), significant(t.change),
+                       std::to_string(t.count), significant(t.baseline), significant(t.sigma),
+                       significant(t.latest), significant(t.recent), significant(t.change),
                        report::format_fixed(t.z, 1), significant(t.slope_per_day),
                        t.beyond_noise ? "YES" : "no",
                        t.drift_onset_unix_s ? iso_utc(*t.drift_onset_unix_s) : "-"});
@@ -158,6 +161,11 @@ void add_drift_command(CLI::App& app) {
   command
       ->add_option("--baseline", options->baseline,
                    "Number of first converged cycles that define the baseline")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command
+      ->add_option("--recent", options->recent,
+                   "Number of last converged cycles whose mean is compared with the baseline")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   command

@@ -76,8 +76,9 @@ DriftParameter parse_drift_parameter(std::string_view name) {
 DriftAccumulator::DriftAccumulator(std::string device_id, int joint, DriftParameter parameter,
                                    DriftSettings settings)
     : settings_(settings) {
-  if (settings.baseline_cycles < 1) {
-    throw std::invalid_argument("drift: the baseline needs at least one cycle");
+  if (settings.baseline_cycles < 1 || settings.recent_cycles < 1) {
+    throw std::invalid_argument(
+        "drift: the baseline and the recent window need at least one cycle");
   }
   trend_.device_id = std::move(device_id);
   trend_.joint = joint;
@@ -105,8 +106,20 @@ void DriftAccumulator::add(double time_unix_s, double value, double ci95_half_wi
   m_xx_ += d_x * (value - mean_x_);
   m_tx_ += d_t * (value - mean_x_);
 
+  if (std::isfinite(previous_value_)) {
+    successive_squares_ += (value - previous_value_) * (value - previous_value_);
+  }
+  previous_value_ = value;
   trend_.latest = value;
   trend_.latest_ci95_half_width = ci95_half_width;
+  if (recent_values_.size() < static_cast<std::size_t>(settings_.recent_cycles)) {
+    recent_values_.push_back(value);
+    recent_ci_.push_back(ci95_half_width);
+  } else {
+    recent_values_[recent_next_] = value;
+    recent_ci_[recent_next_] = ci95_half_width;
+    recent_next_ = (recent_next_ + 1) % recent_values_.size();
+  }
   trend_.latest_unix_s = time_unix_s;
   trend_.latest_cycle = cycle;
 
@@ -167,16 +180,34 @@ DriftTrend DriftAccumulator::finish() const {
   if (trend.count == 0) {
     return trend;
   }
-  trend.change = trend.latest - trend.baseline;
+  double recent_sum = 0.0;
+  double recent_ci_sum = 0.0;
+  int recent_ci_count = 0;
+  for (std::size_t i = 0; i < recent_values_.size(); ++i) {
+    recent_sum += recent_values_[i];
+    if (std::isfinite(recent_ci_[i])) {
+      recent_ci_sum += recent_ci_[i];
+      ++recent_ci_count;
+    }
+  }
+  trend.recent_count = static_cast<int>(recent_values_.size());
+  trend.recent = recent_sum / trend.recent_count;
+  trend.change = trend.recent - trend.baseline;
   const double n_baseline = trend.baseline_count;
-  if (std::isfinite(trend.baseline_std) && trend.baseline_std > 0.0) {
-    trend.noise = trend.baseline_std * std::sqrt(1.0 + 1.0 / n_baseline);
-  } else if (std::isfinite(trend.latest_ci95_half_width)) {
-    const double latest_sigma = trend.latest_ci95_half_width / kZ95;
+  const double n_recent = trend.recent_count;
+  trend.sigma = trend.baseline_std;
+  if (trend.count >= 3) {
+    const double successive = std::sqrt(successive_squares_ / (2.0 * (trend.count - 1)));
+    trend.sigma = std::isfinite(trend.sigma) ? std::max(trend.sigma, successive) : successive;
+  }
+  if (std::isfinite(trend.sigma) && trend.sigma > 0.0) {
+    trend.noise = trend.sigma * std::sqrt(1.0 / n_recent + 1.0 / n_baseline);
+  } else if (recent_ci_count > 0) {
+    const double recent_sigma = recent_ci_sum / recent_ci_count / kZ95 / std::sqrt(n_recent);
     const double baseline_sigma = baseline_ci_count_ > 0 ? baseline_ci_sum_ / baseline_ci_count_ /
                                                                kZ95 / std::sqrt(n_baseline)
                                                          : 0.0;
-    trend.noise = std::hypot(latest_sigma, baseline_sigma);
+    trend.noise = std::hypot(recent_sigma, baseline_sigma);
   }
   if (std::isfinite(trend.noise) && trend.noise > 0.0) {
     trend.z = trend.change / trend.noise;

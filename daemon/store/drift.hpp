@@ -39,13 +39,16 @@ inline constexpr DriftParameter kAllDriftParameters[] = {
 struct DriftSettings {
   /// The first N converged cycles of the window define the healthy baseline.
   int baseline_cycles = 20;
-  /// |latest - baseline| > threshold_sigma * noise is "beyond noise".
+  /// The mean of the last N converged cycles is compared with the baseline: one noisy cycle
+  /// neither hides nor fakes a persistent change.
+  int recent_cycles = 5;
+  /// |recent - baseline| > threshold_sigma * noise is "beyond noise".
   double threshold_sigma = 3.0;
   /// Two-sided CUSUM on the baseline-standardised values with reference k and decision interval
   /// h (in baseline standard deviations), evaluated at the end of the window: a drift is reported
-  /// when the latest value is beyond noise and the CUSUM in that direction ends above h. Where it
+  /// when the recent mean is beyond noise and the CUSUM in that direction ends above h. Where it
   /// last left zero is the maximum-likelihood start of a persistent shift.
-  double cusum_k = 0.5;
+  double cusum_k = 1.0;
   double cusum_h = 5.0;
 };
 
@@ -63,9 +66,16 @@ struct DriftTrend {
   double latest_ci95_half_width = estimator::kNotAvailable;  ///< NaN for parameters without CI
   double latest_unix_s = estimator::kNotAvailable;
   CycleId latest_cycle = 0;
-  double change = estimator::kNotAvailable;  ///< latest - baseline
-  /// Standard deviation of `change` without drift: baseline_std * sqrt(1 + 1/N); from the
-  /// estimator's intervals when the baseline spread is unknown (fewer than two cycles) or zero.
+  int recent_count = 0;
+  double recent = estimator::kNotAvailable;  ///< mean of the last recent_count values
+  double change = estimator::kNotAvailable;  ///< recent - baseline
+  /// Cycle-to-cycle noise of the parameter: the larger of baseline_std and the whole window's
+  /// successive-difference estimate (sqrt of the mean squared successive difference / 2, which a
+  /// slow drift barely inflates), so a short, lucky baseline cannot make ordinary noise look
+  /// like drift.
+  double sigma = estimator::kNotAvailable;
+  /// Standard deviation of `change` without drift: sigma * sqrt(1/n_recent + 1/n_baseline);
+  /// from the estimator's intervals when sigma is unknown (fewer than two cycles) or zero.
   double noise = estimator::kNotAvailable;
   double z = estimator::kNotAvailable;  ///< change / noise
   bool beyond_noise = false;
@@ -98,7 +108,13 @@ class DriftAccumulator {
   std::vector<double> baseline_values_;
   double baseline_ci_sum_ = 0.0;
   int baseline_ci_count_ = 0;
+  // The last recent_cycles values and interval half-widths, as a ring.
+  std::vector<double> recent_values_;
+  std::vector<double> recent_ci_;
+  std::size_t recent_next_ = 0;
   double cusum_sigma_ = estimator::kNotAvailable;
+  double previous_value_ = estimator::kNotAvailable;
+  double successive_squares_ = 0.0;
   bool baseline_closed_ = false;
   // Welford-style running moments of (t, x), t in days since the first point.
   double t0_unix_s_ = 0.0;

@@ -17,3 +17,28 @@ add_executable(store_test history_store_test.cpp)
 target_link_libraries(store_test PRIVATE
   gravitas_store gravitas_store_test_support gravitas_warnings GTest::gtest_main)
 gtest_discover_tests(store_test)
+
+add_executable(time_parse_test time_parse_test.cpp)
+target_link_libraries(time_parse_test PRIVATE gravitas_cli gravitas_warnings GTest::gtest_main)
+gtest_discover_tests(time_parse_test)
+
+find_package(SQLite3 REQUIRED)
+add_executable(store_open_test open_test.cpp)
+target_link_libraries(store_open_test PRIVATE
+  gravitas_store gravitas_store_test_support SQLite::SQLite3 gravitas_warnings GTest::gtest_main)
+gtest_discover_tests(store_open_test)
+
+add_executable(store_drift_test drift_test.cpp)
+target_link_libraries(store_drift_test PRIVATE
+  gravitas_store gravitas_store_test_support gravitas_warnings GTest::gtest_main)
+gtest_discover_tests(store_drift_test)
+
+add_executable(store_retention_test retention_test.cpp)
+target_link_libraries(store_retention_test PRIVATE
+  gravitas_store gravitas_store_test_support gravitas_warnings GTest::gtest_main)
+gtest_discover_tests(store_retention_test)
+
+add_executable(store_crash_test crash_test.cpp)
+target_link_libraries(store_crash_test PRIVATE
+  gravitas_store gravitas_store_test_support SQLite::SQLite3 gravitas_warnings GTest::gtest_main)
+gtest_discover_tests(store_crash_test)

@@ -17,7 +17,7 @@ struct GainDrift {
 };
 
 struct FillSpec {
-  std::string device_id;  ///< empty: the model name
+  std::string device_id{};  ///< empty: the model name
   int cycles = 100;
   int joints = 2;  ///< 2 gives "two-link", otherwise "six-dof"
   double first_start_unix_s = 1.7e9;

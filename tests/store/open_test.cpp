@@ -1,0 +1,281 @@
+// Opening real files: creation and migrations, and refusing what is not ours to touch.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <fstream>
+#include <iterator>
+#include <random>
+
+#include "daemon/store/database_path.hpp"
+#include "daemon/store/history_store.hpp"
+#include "daemon/store/schema.hpp"
+#include "tests/store/history_fill.hpp"
+#include "tests/store/temp_dir.hpp"
+
+namespace gravitas::daemon::store {
+namespace {
+
+std::string contents(const std::filesystem::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+}
+
+std::string error_of(const std::function<void()>& open) {
+  try {
+    open();
+  } catch (const StoreError& error) {
+    return error.what();
+  }
+  return "(no error)";
+}
+
+std::vector<std::string> table_names(const Connection& connection) {
+  Statement select(connection, "SELECT name FROM sqlite_schema WHERE type = 'table' ORDER BY name");
+  std::vector<std::string> names;
+  while (select.step()) {
+    names.push_back(select.column_text(0));
+  }
+  return names;
+}
+
+TEST(Open, CreatesAndMigratesAMissingFile) {
+  test::TempDir dir;
+  const auto path = dir.file("new.db");
+  {
+    auto store = HistoryStore::open_writer(path);
+    EXPECT_EQ(store.schema_version(), kSchemaVersion);
+    EXPECT_EQ(table_names(store.connection()),
+              (std::vector<std::string>{"cycles", "daemon_runs", "devices", "fault_events",
+                                        "health_verdicts", "joint_results", "trace_points"}));
+  }
+  auto again = HistoryStore::open_writer(path);
+  EXPECT_EQ(again.schema_version(), kSchemaVersion);
+  EXPECT_EQ(again.integrity_check(), "ok");
+}
+
+TEST(Open, MigratesAnEmptyFile) {
+  test::TempDir dir;
+  const auto path = dir.file("empty.db");
+  std::ofstream(path).close();
+  ASSERT_EQ(std::filesystem::file_size(path), 0U);
+  auto store = HistoryStore::open_writer(path);
+  EXPECT_EQ(store.connection().query_int("PRAGMA user_version", "t"), kSchemaVersion);
+  EXPECT_EQ(store.connection().query_int("PRAGMA application_id", "t"), kApplicationId);
+}
+
+// A database as the previous binary (schema version 1) left it, with data written through the
+// version-1 tables only.
+void make_version_1(const std::filesystem::path& path) {
+  Connection connection(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  connection.execute("PRAGMA journal_mode = WAL", "t");
+  migrate(connection, 1);
+  connection.execute(R"sql(
+    INSERT INTO devices(id, device_id, model, first_seen_unix_s) VALUES (1, 'old', 'two-link', 1e9);
+    INSERT INTO cycles(id, device_ref, started_unix_s, ended_unix_s, seed, method, status,
+                       sim_time_s, wall_time_s, joint_count, trace_point_count)
+      VALUES (1, 1, 1e9, 1e9 + 60, 7, 'paper', 'ok', 61.5, 0.04, 1, 1);
+    INSERT INTO joint_results(device_ref, joint, started_unix_s, cycle_ref, status, reason,
+                              gain_deg_per_v, offset_deg, polynomial_json)
+      VALUES (1, 1, 1e9, 1, 'converged', '', -7.6, -17.5, '[0.1,0.2]');
+    INSERT INTO trace_points(cycle_ref, seq, time_s, joint, phase, parameters_json)
+      VALUES (1, 0, 0.5, 1, 'gain', '[1.0,2.0]');
+  )sql",
+                     "t");
+}
+
+TEST(Open, MigratesFromThePreviousVersionKeepingItsData) {
+  test::TempDir dir;
+  const auto path = dir.file("v1.db");
+  make_version_1(path);
+  {
+    auto reader = HistoryStore::open_reader(path);
+    EXPECT_EQ(reader.schema_version(), 1);
+    EXPECT_EQ(reader.history({}).size(), 1U);
+    EXPECT_TRUE(reader.faults({}).empty());  // the fault tables arrive with version 2
+  }
+  auto store = HistoryStore::open_writer(path);
+  EXPECT_EQ(store.schema_version(), 2);
+  EXPECT_EQ(store.connection().query_int("PRAGMA user_version", "t"), 2);
+  const auto rows = store.history({});
+  ASSERT_EQ(rows.size(), 1U);
+  EXPECT_EQ(rows[0].device_id, "old");
+  EXPECT_EQ(rows[0].result.gain_deg_per_v, -7.6);
+  EXPECT_EQ(rows[0].result.polynomial, (std::vector<double>{0.1, 0.2}));
+  EXPECT_TRUE(std::isnan(rows[0].result.inertia_kg_m2));
+  const auto cycle = store.cycle(1);
+  ASSERT_TRUE(cycle.has_value());
+  EXPECT_EQ(cycle->result.trace.size(), 1U);
+  EXPECT_EQ(cycle->result.seed, 7U);
+  const auto fault = store.open_fault(
+      {.device_id = "old", .joint = 1, .kind = "sensor_gain", .opened_unix_s = 1e9 + 100});
+  EXPECT_EQ(store.faults({.open_only = true}).at(0).id, fault);
+  EXPECT_EQ(store.integrity_check(), "ok");
+  EXPECT_EQ(store.connection().query_int("SELECT count(*) FROM pragma_foreign_key_check", "t"), 0);
+}
+
+TEST(Open, RefusesANewerDatabaseWithoutTouchingIt) {
+  test::TempDir dir;
+  const auto path = dir.file("newer.db");
+  {
+    (void)HistoryStore::open_writer(path);
+    Connection raw(path, SQLITE_OPEN_READWRITE);
+    raw.execute("PRAGMA user_version = 99", "t");
+  }
+  const auto before = contents(path);
+  const auto writer = error_of([&] { (void)HistoryStore::open_writer(path); });
+  EXPECT_NE(writer.find("schema version 99, newer"), std::string::npos) << writer;
+  EXPECT_NE(writer.find("upgrade gravitas"), std::string::npos) << writer;
+  const auto reader = error_of([&] { (void)HistoryStore::open_reader(path); });
+  EXPECT_NE(reader.find("newer"), std::string::npos) << reader;
+  EXPECT_EQ(contents(path), before);
+}
+
+TEST(Open, RefusesAForeignSqliteDatabaseWithoutTouchingIt) {
+  test::TempDir dir;
+  const auto path = dir.file("foreign.db");
+  {
+    Connection raw(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    raw.execute("CREATE TABLE customers(id INTEGER PRIMARY KEY, name TEXT)", "t");
+  }
+  const auto before = contents(path);
+  const auto writer = error_of([&] { (void)HistoryStore::open_writer(path); });
+  EXPECT_NE(writer.find("not a gravitas history"), std::string::npos) << writer;
+  const auto reader = error_of([&] { (void)HistoryStore::open_reader(path); });
+  EXPECT_NE(reader.find("not a gravitas history"), std::string::npos) << reader;
+  EXPECT_EQ(contents(path), before);
+
+  const auto other = dir.file("other-app.db");
+  {
+    Connection raw(other, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    raw.execute("PRAGMA application_id = 1234", "t");
+  }
+  EXPECT_NE(error_of([&] { (void)HistoryStore::open_writer(other); }).find("application_id"),
+            std::string::npos);
+}
+
+TEST(Open, RefusesAFileThatIsNotADatabase) {
+  test::TempDir dir;
+  const auto path = dir.file("garbage.db");
+  {
+    std::ofstream file(path, std::ios::binary);
+    std::mt19937 rng(3);
+    for (int i = 0; i < 8192; ++i) {
+      file.put(static_cast<char>(rng() & 0xff));
+    }
+  }
+  const auto before = contents(path);
+  const auto writer = error_of([&] { (void)HistoryStore::open_writer(path); });
+  EXPECT_NE(writer.find("not a SQLite database"), std::string::npos) << writer;
+  const auto reader = error_of([&] { (void)HistoryStore::open_reader(path); });
+  EXPECT_NE(reader.find("not a SQLite database"), std::string::npos) << reader;
+  EXPECT_EQ(contents(path), before);
+}
+
+TEST(Open, ReportsCorruptionClearly) {
+  test::TempDir dir;
+  const auto path = dir.file("corrupt.db");
+  {
+    auto store = HistoryStore::open_writer(path);
+    (void)test::fill_history(store, {.cycles = 400, .joints = 6, .trace_points = 50});
+  }
+  ASSERT_FALSE(std::filesystem::exists(dir.file("corrupt.db-wal")));
+  {
+    // Overwrite pages in the middle of the file, keeping the header and schema page intact.
+    std::fstream file(path, std::ios::binary | std::ios::in | std::ios::out);
+    const auto size = static_cast<std::streamoff>(std::filesystem::file_size(path));
+    std::mt19937 rng(11);
+    for (std::streamoff offset = 4 * 4096; offset < size - 4096; offset += 4096 * 3) {
+      file.seekp(offset);
+      for (int i = 0; i < 4096; ++i) {
+        file.put(static_cast<char>(rng() & 0xff));
+      }
+    }
+  }
+  const auto message = error_of([&] {
+    auto store = HistoryStore::open_reader(path);
+    (void)store.history({});
+    (void)store.drift({});
+    for (store::CycleId id = 1; id <= 400; ++id) {
+      (void)store.cycle(id);
+    }
+  });
+  EXPECT_NE(message.find("corrupt"), std::string::npos) << message;
+  auto store = HistoryStore::open_reader(path);
+  EXPECT_NE(store.integrity_check(), "ok");
+}
+
+TEST(Open, ReaderRefusesMissingAndEmptyFilesAndCreatesNothing) {
+  test::TempDir dir;
+  const auto missing = dir.file("missing.db");
+  const auto message = error_of([&] { (void)HistoryStore::open_reader(missing); });
+  EXPECT_NE(message.find("does not exist"), std::string::npos) << message;
+  EXPECT_NE(message.find("--db"), std::string::npos) << message;
+  EXPECT_FALSE(std::filesystem::exists(missing));
+  const auto empty = dir.file("empty.db");
+  std::ofstream(empty).close();
+  EXPECT_NE(error_of([&] { (void)HistoryStore::open_reader(empty); }).find("is empty"),
+            std::string::npos);
+  EXPECT_EQ(std::filesystem::file_size(empty), 0U);
+  EXPECT_NE(error_of([&] { (void)HistoryStore::open_reader(dir.path()); }).find("directory"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] {
+              (void)HistoryStore::open_writer(dir.file("no/such/dir/h.db"));
+            }).find("does not exist"),
+            std::string::npos);
+}
+
+TEST(Open, ReaderNeverChangesTheFile) {
+  test::TempDir dir;
+  const auto path = dir.file("h.db");
+  {
+    auto store = HistoryStore::open_writer(path);
+    (void)test::fill_history(
+        store,
+        {.cycles = 50, .trace_points = 30, .drift = test::GainDrift{2, 20, 0.01}, .faults = true});
+  }
+  const auto before = contents(path);
+  {
+    auto reader = HistoryStore::open_reader(path);
+    EXPECT_TRUE(reader.read_only());
+    EXPECT_EQ(reader.history({}).size(), 100U);
+    (void)reader.drift({});
+    (void)reader.faults({});
+    (void)reader.cycle(3);
+    EXPECT_THROW((void)reader.insert_cycle({}), StoreError);
+    EXPECT_THROW(reader.connection().execute("DELETE FROM cycles", "t"), StoreError);
+    EXPECT_THROW(reader.connection().execute("PRAGMA user_version = 5", "t"), StoreError);
+  }
+  EXPECT_EQ(contents(path), before);
+}
+
+TEST(Open, ReadersSeeCommittedDataWhileTheWriterHoldsItsLock) {
+  test::TempDir dir;
+  const auto path = dir.file("h.db");
+  auto writer = HistoryStore::open_writer(path);
+  (void)test::fill_history(writer, {.cycles = 3});
+  auto reader = HistoryStore::open_reader(path, {.busy_timeout = std::chrono::milliseconds(0)});
+  writer.in_transaction([&] {
+    (void)test::fill_history(writer, {.cycles = 5, .first_start_unix_s = 1.8e9});
+    // Even with no busy timeout at all, WAL lets the reader through, at the last commit.
+    EXPECT_EQ(reader.cycle_count(), 3);
+    EXPECT_EQ(reader.history({.joint = 1}).size(), 3U);
+  });
+  EXPECT_EQ(reader.cycle_count(), 8);
+}
+
+TEST(DatabasePath, ExplicitThenEnvironmentThenStateDirectoryThenDefault) {
+  unsetenv("GRAVITAS_DB");
+  unsetenv("STATE_DIRECTORY");
+  EXPECT_EQ(resolve_database_path(std::nullopt), "/var/lib/gravitas/history.db");
+  setenv("STATE_DIRECTORY", "/run/state/gravitas:/other", 1);
+  EXPECT_EQ(resolve_database_path(std::nullopt), "/run/state/gravitas/history.db");
+  setenv("GRAVITAS_DB", "/tmp/env.db", 1);
+  EXPECT_EQ(resolve_database_path(std::nullopt), "/tmp/env.db");
+  EXPECT_EQ(resolve_database_path(std::string("/tmp/flag.db")), "/tmp/flag.db");
+  EXPECT_EQ(resolve_database_path(std::string()), "/tmp/env.db");
+  unsetenv("GRAVITAS_DB");
+  unsetenv("STATE_DIRECTORY");
+}
+
+}  // namespace
+}  // namespace gravitas::daemon::store
