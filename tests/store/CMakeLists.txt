@@ -1,5 +1,5 @@
 # Tests of the calibration report, the SQLite history store and the `gravitas` history CLI.
-add_library(gravitas_store_test_support STATIC history_fill.cpp random_result.cpp)
+add_library(gravitas_store_test_support STATIC history_fill.cpp process.cpp random_result.cpp)
 target_include_directories(gravitas_store_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_store_test_support
   PUBLIC gravitas_estimator gravitas_store PRIVATE gravitas_warnings)
@@ -42,3 +42,12 @@ add_executable(store_crash_test crash_test.cpp)
 target_link_libraries(store_crash_test PRIVATE
   gravitas_store gravitas_store_test_support SQLite::SQLite3 gravitas_warnings GTest::gtest_main)
 gtest_discover_tests(store_crash_test)
+
+find_package(tinyxml2 REQUIRED)
+add_executable(cli_test cli_test.cpp)
+target_compile_definitions(cli_test PRIVATE GRAVITAS_CLI_PATH="$<TARGET_FILE:gravitas>")
+target_link_libraries(cli_test PRIVATE
+  gravitas_store gravitas_store_test_support SQLite::SQLite3 tinyxml2::tinyxml2
+  nlohmann_json::nlohmann_json gravitas_warnings GTest::gtest_main)
+add_dependencies(cli_test gravitas)
+gtest_discover_tests(cli_test)
