@@ -58,6 +58,8 @@ void require_known_device(const store::HistoryStore& store,
 }
 
 int run_cli(CLI::App& app, int argc, char** argv) {
+  // Large outputs (a year of history as JSON) are written through iostreams only.
+  std::ios::sync_with_stdio(false);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -61,8 +61,10 @@ void render_with_gnuplot(const std::string& body, const std::filesystem::path& o
     throw std::invalid_argument("--out " + out.string() + ": directory " + directory.string() +
                                 " does not exist");
   }
-  const auto partial =
-      directory / ("." + out.filename().string() + ".partial-" + std::to_string(getpid()));
+  // Hidden and unique beside the target, so the rename is atomic and never clobbers.
+  std::string partial_name(".");
+  partial_name.append(out.filename().string()).append(".partial-").append(std::to_string(getpid()));
+  const auto partial = directory / partial_name;
   std::ostringstream script;
   script << (format == PictureFormat::kSvg
                  ? "set terminal svg size 1000,560 dynamic enhanced font 'Sans,11' background "

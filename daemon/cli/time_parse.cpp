@@ -198,35 +198,41 @@ bool read_clock(std::string_view text, std::size_t& pos, std::tm& tm, double& fr
   return tm.tm_hour <= 23 && tm.tm_min <= 59 && tm.tm_sec <= 60;
 }
 
-/// Zone suffix at `pos` (Z, UTC, +HH, +HHMM, +HH:MM); offset in seconds east of UTC.
-std::optional<std::optional<int>> read_zone(std::string_view text, std::size_t pos) {
+struct Zone {
+  bool valid = false;
+  bool local = true;  ///< no zone given: local time
+  int offset_s = 0;   ///< seconds east of UTC when not local
+};
+
+/// Zone suffix at `pos`: nothing (local), Z, UTC, +HH, +HHMM or +HH:MM.
+Zone read_zone(std::string_view text, std::size_t pos) {
   auto rest = trim(text.substr(pos));
   if (rest.empty()) {
-    return std::optional<int>{};  // local time
+    return {.valid = true, .local = true, .offset_s = 0};
   }
   if (rest == "Z" || rest == "z" || rest == "UTC" || rest == "utc") {
-    return std::optional<int>{0};
+    return {.valid = true, .local = false, .offset_s = 0};
   }
   if (rest.front() != '+' && rest.front() != '-') {
-    return std::nullopt;
+    return {};
   }
   const int sign = rest.front() == '-' ? -1 : 1;
   std::size_t p = 1;
   int hours = 0;
   int minutes = 0;
   if (!read_int(rest, p, 2, hours)) {
-    return std::nullopt;
+    return {};
   }
   if (p < rest.size() && rest[p] == ':') {
     ++p;
   }
   if (p < rest.size() && !read_int(rest, p, 2, minutes)) {
-    return std::nullopt;
+    return {};
   }
   if (p != rest.size() || hours > 14 || minutes > 59) {
-    return std::nullopt;
+    return {};
   }
-  return std::optional<int>{sign * (hours * 3600 + minutes * 60)};
+  return {.valid = true, .local = false, .offset_s = sign * (hours * 3600 + minutes * 60)};
 }
 
 std::optional<double> parse_absolute(std::string_view text, double now) {
@@ -268,7 +274,7 @@ std::optional<double> parse_absolute(std::string_view text, double now) {
     }
   }
   const auto zone = read_zone(text, pos);
-  if (!zone) {
+  if (!zone.valid) {
     return std::nullopt;
   }
   // Reject days that do not exist (2024-02-30) by round-tripping through timegm.
@@ -277,8 +283,8 @@ std::optional<double> parse_absolute(std::string_view text, double now) {
   if (check.tm_mday != tm.tm_mday || check.tm_mon != tm.tm_mon) {
     return std::nullopt;
   }
-  if (zone->has_value()) {
-    return static_cast<double>(as_utc) - **zone + fraction;
+  if (!zone.local) {
+    return static_cast<double>(as_utc) - zone.offset_s + fraction;
   }
   tm.tm_isdst = -1;
   return static_cast<double>(std::mktime(&tm)) + fraction;

@@ -169,7 +169,7 @@ class HistoryFilters : public ::testing::Test {
     for (int i = 0; i < 100; ++i) {
       auto record =
           make_record(static_cast<std::uint64_t>(i) + 1, i % 2 == 0 ? 2 : 6, 0, kT0 + 3600.0 * i);
-      record.device_id = i % 2 == 0 ? "a" : "b";
+      record.device_id = std::string(i % 2 == 0 ? "a" : "b");
       (void)store_->insert_cycle(record);
     }
   }
