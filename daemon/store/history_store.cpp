@@ -1,10 +1,12 @@
 #include "daemon/store/history_store.hpp"
 
 #include <sqlite3.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <set>
@@ -272,6 +274,27 @@ void check_path(const std::filesystem::path& path, bool must_exist) {
   }
 }
 
+/// A read-only connection to a WAL database needs its -shm file, or the right to create it.
+/// gravitasd keeps the side files (SQLITE_FCNTL_PERSIST_WAL); this catches files written
+/// otherwise, with a message instead of SQLite's "attempt to write a readonly database".
+void check_wal_side_files(const std::filesystem::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  char header[20] = {};
+  if (!file.read(header, sizeof header)) {
+    return;  // too short to be WAL; inspect() reports what it is
+  }
+  const bool wal = header[18] == 2 && header[19] == 2;
+  const auto shm = path.string() + "-shm";
+  const auto parent = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  if (wal && !std::filesystem::exists(shm) && access(parent.c_str(), W_OK) != 0) {
+    throw StoreError("history database " + path.string() + " is in WAL mode but " + shm +
+                         " is missing and " + parent.string() +
+                         " is not writable for you: run gravitas as the daemon's user, or let "
+                         "gravitasd open the file once (it keeps its -wal/-shm files)",
+                     SQLITE_CANTOPEN);
+  }
+}
+
 }  // namespace
 
 HistoryStore::HistoryStore(Connection connection, bool read_only, int schema_version,
@@ -302,6 +325,11 @@ HistoryStore HistoryStore::open_writer(const std::filesystem::path& path,
   connection.execute("PRAGMA synchronous = FULL", "setting synchronous");
   connection.execute("PRAGMA foreign_keys = ON", "enabling foreign keys");
   connection.execute("PRAGMA journal_size_limit = 67108864", "limiting the WAL size");
+  // Keep the -wal and -shm files when the daemon closes the database: a reader without write
+  // access to the directory (an operator running `gravitas history`) can only open a WAL
+  // database whose side files already exist.
+  int persist = 1;
+  sqlite3_file_control(connection.handle(), "main", SQLITE_FCNTL_PERSIST_WAL, &persist);
   if (version < kSchemaVersion) {
     migrate(connection, kSchemaVersion);
   }
@@ -311,6 +339,7 @@ HistoryStore HistoryStore::open_writer(const std::filesystem::path& path,
 HistoryStore HistoryStore::open_reader(const std::filesystem::path& path,
                                        const StoreOptions& options) {
   check_path(path, true);
+  check_wal_side_files(path);
   Connection connection(path, SQLITE_OPEN_READONLY);
   sqlite3_busy_timeout(connection.handle(), static_cast<int>(options.busy_timeout.count()));
   connection.execute("PRAGMA query_only = ON", "making the connection read-only");

@@ -421,6 +421,37 @@ TEST_F(Cli, DatabaseComesFromTheEnvironmentWhenNoFlagIsGiven) {
   EXPECT_EQ(json::parse(run.out).size(), 2U);
 }
 
+TEST_F(Cli, AnOperatorWithoutWriteAccessCanRead) {
+  const std::string setpriv = "/usr/bin/setpriv";
+  if (geteuid() != 0 || !std::filesystem::exists(setpriv)) {
+    GTEST_SKIP() << "needs root and setpriv to run the CLI as user nobody";
+  }
+  TempDir shared;
+  std::filesystem::permissions(shared.path(), std::filesystem::perms(0755));
+  const auto path = shared.file("history.db");
+  {
+    auto history = store::HistoryStore::open_writer(path);
+    (void)fill_history(history, {.cycles = 20});
+  }
+  const std::vector<std::string> as_nobody{"--reuid=65534", "--regid=65534", "--clear-groups",
+                                           kGravitas};
+  const auto before = contents(path);
+  auto arguments = as_nobody;
+  for (const char* argument : {"history", "--db", path.c_str(), "--format", "json"}) {
+    arguments.emplace_back(argument);
+  }
+  auto run = run_process(setpriv, arguments);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(json::parse(run.out).size(), 40U);
+  EXPECT_EQ(contents(path), before);
+  // A WAL file whose side files are gone cannot be read without write access: say so.
+  std::filesystem::remove(path.string() + "-shm");
+  std::filesystem::remove(path.string() + "-wal");
+  run = run_process(setpriv, arguments);
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("-shm is missing"), std::string::npos) << run.err;
+}
+
 TEST_F(Cli, ReadingNeverChangesTheDatabaseFile) {
   ASSERT_FALSE(std::filesystem::exists(db_.string() + "-wal") &&
                std::filesystem::file_size(db_.string() + "-wal") > 0);

@@ -178,7 +178,8 @@ TEST(Open, ReportsCorruptionClearly) {
     auto store = HistoryStore::open_writer(path);
     (void)test::fill_history(store, {.cycles = 400, .joints = 6, .trace_points = 50});
   }
-  ASSERT_FALSE(std::filesystem::exists(dir.file("corrupt.db-wal")));
+  // Closed cleanly: everything is in the main file (the kept WAL is empty).
+  ASSERT_EQ(std::filesystem::file_size(dir.file("corrupt.db-wal")), 0U);
   {
     // Overwrite pages in the middle of the file, keeping the header and schema page intact.
     std::fstream file(path, std::ios::binary | std::ios::in | std::ios::out);
