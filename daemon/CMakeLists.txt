@@ -2,3 +2,6 @@
 add_subdirectory(report)
 add_subdirectory(store)
 add_subdirectory(cli)
+add_subdirectory(cycle)
+add_subdirectory(harness)
+add_subdirectory(gravitasd)

@@ -1,6 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
+add_subdirectory(plant)
 add_subdirectory(store)
+add_subdirectory(estimator)
+add_subdirectory(diagnostics)
+add_subdirectory(harness)
 if(GRAVITAS_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

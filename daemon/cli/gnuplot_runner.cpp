@@ -61,9 +61,11 @@ void render_with_gnuplot(const std::string& body, const std::filesystem::path& o
     throw std::invalid_argument("--out " + out.string() + ": directory " + directory.string() +
                                 " does not exist");
   }
-  // Hidden and unique beside the target, so the rename is atomic and never clobbers.
-  std::string partial_name(".");
-  partial_name.append(out.filename().string()).append(".partial-").append(std::to_string(getpid()));
+  // Built by appending: GCC 12 at -O3 reports a false -Wrestrict on "." + std::string.
+  std::string partial_name = ".";
+  partial_name += out.filename().string();
+  partial_name += ".partial-";
+  partial_name += std::to_string(getpid());
   const auto partial = directory / partial_name;
   std::ostringstream script;
   script << (format == PictureFormat::kSvg

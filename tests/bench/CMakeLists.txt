@@ -1,6 +1,14 @@
-# Google Benchmark binaries (not run by ctest); each area appends its own, named <area>_bench*.
+# Benchmarks: not run by ctest. Build with the release preset and run the binaries directly.
 find_package(benchmark REQUIRED)
 
+add_executable(plant_bench plant_bench.cpp)
+target_link_libraries(plant_bench PRIVATE gravitas_plant benchmark::benchmark gravitas_warnings)
+
+add_executable(estimator_bench estimator_bench.cpp)
+target_link_libraries(estimator_bench PRIVATE gravitas_estimator gravitas_plant benchmark::benchmark
+                                              gravitas_warnings)
+
+# store_bench: 1,000,000 stored joint results; times the real `gravitas` CLI end to end.
 add_executable(store_bench store_bench.cpp)
 target_compile_definitions(store_bench PRIVATE
   GRAVITAS_CLI_PATH="$<TARGET_FILE:gravitas>"
