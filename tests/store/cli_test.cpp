@@ -79,7 +79,7 @@ std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
   return rows;
 }
 
-class Cli : public ::testing::Test {
+class HistoryCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir();
@@ -128,12 +128,12 @@ class Cli : public ::testing::Test {
   static store::CycleId awkward_cycle_;
 };
 
-TempDir* Cli::dir_ = nullptr;
-std::filesystem::path Cli::db_;
-double Cli::now_ = 0.0;
-store::CycleId Cli::awkward_cycle_ = 0;
+TempDir* HistoryCli::dir_ = nullptr;
+std::filesystem::path HistoryCli::db_;
+double HistoryCli::now_ = 0.0;
+store::CycleId HistoryCli::awkward_cycle_ = 0;
 
-TEST_F(Cli, HistoryJsonIsOneValidArrayWithTheContractKeys) {
+TEST_F(HistoryCli, HistoryJsonIsOneValidArrayWithTheContractKeys) {
   const auto run =
       gravitas(with_db({"history", "--joint", "2", "--since", "1 day ago", "--format", "json"}));
   ASSERT_EQ(run.exit_code, 0) << run.err;
@@ -158,7 +158,7 @@ TEST_F(Cli, HistoryJsonIsOneValidArrayWithTheContractKeys) {
   }
 }
 
-TEST_F(Cli, HistoryJsonlIsOneObjectPerLine) {
+TEST_F(HistoryCli, HistoryJsonlIsOneObjectPerLine) {
   const auto run = gravitas(with_db({"history", "--format", "jsonl", "--limit", "50"}));
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto all = lines(run.out);
@@ -174,7 +174,7 @@ TEST_F(Cli, HistoryJsonlIsOneObjectPerLine) {
   EXPECT_EQ(json::parse(empty_json.out), json::array());
 }
 
-TEST_F(Cli, HistoryCsvHasAHeaderAndQuotesAwkwardText) {
+TEST_F(HistoryCli, HistoryCsvHasAHeaderAndQuotesAwkwardText) {
   const auto run = gravitas(with_db({"history", "--format", "csv", "--status", "saturated"}));
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto rows = parse_csv(run.out);
@@ -191,7 +191,7 @@ TEST_F(Cli, HistoryCsvHasAHeaderAndQuotesAwkwardText) {
   EXPECT_TRUE(found);
 }
 
-TEST_F(Cli, HistoryTableAndFilters) {
+TEST_F(HistoryCli, HistoryTableAndFilters) {
   const auto run = gravitas(with_db({"history", "--joint", "1", "--limit", "3"}));
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto all = lines(run.out);
@@ -205,7 +205,7 @@ TEST_F(Cli, HistoryTableAndFilters) {
   EXPECT_EQ(json::parse(device.out).size(), 6U);
 }
 
-TEST_F(Cli, ShowPrintsOneCycleInFull) {
+TEST_F(HistoryCli, ShowPrintsOneCycleInFull) {
   const auto run =
       gravitas(with_db({"show", std::to_string(awkward_cycle_), "--format", "json", "--trace"}));
   ASSERT_EQ(run.exit_code, 0) << run.err;
@@ -227,7 +227,7 @@ TEST_F(Cli, ShowPrintsOneCycleInFull) {
   EXPECT_NE(missing.err.find("no cycle 999999"), std::string::npos) << missing.err;
 }
 
-TEST_F(Cli, DriftFindsTheDriftingJoint) {
+TEST_F(HistoryCli, DriftFindsTheDriftingJoint) {
   const auto run =
       gravitas(with_db({"drift", "--joint", "2", "--param", "gain,offset", "--format", "json"}));
   ASSERT_EQ(run.exit_code, 0) << run.err;
@@ -256,7 +256,7 @@ TEST_F(Cli, DriftFindsTheDriftingJoint) {
   EXPECT_NE(table.out.find("YES"), std::string::npos);
 }
 
-TEST_F(Cli, FaultsOpenAndAll) {
+TEST_F(HistoryCli, FaultsOpenAndAll) {
   const auto open = gravitas(with_db({"faults", "--open", "--format", "json"}));
   ASSERT_EQ(open.exit_code, 0) << open.err;
   const json events = json::parse(open.out);
@@ -298,7 +298,7 @@ void expect_png(const std::filesystem::path& path) {
   EXPECT_EQ(bytes.substr(bytes.size() - 8, 4), "IEND");
 }
 
-TEST_F(Cli, PlotsAreValidSvgAndPng) {
+TEST_F(HistoryCli, PlotsAreValidSvgAndPng) {
   const auto svg = dir_->file("drift.svg");
   auto run = gravitas(with_db({"plot", "drift", "--joint", "2", "--out", svg.string()}));
   ASSERT_EQ(run.exit_code, 0) << run.err;
@@ -325,7 +325,7 @@ TEST_F(Cli, PlotsAreValidSvgAndPng) {
   expect_png(convergence_png);
 }
 
-TEST_F(Cli, PlotRefusesWhatItCannotDraw) {
+TEST_F(HistoryCli, PlotRefusesWhatItCannotDraw) {
   auto run = gravitas(with_db({"plot", "drift", "--joint", "2", "--out", "x.pdf"}));
   EXPECT_NE(run.exit_code, 0);
   EXPECT_NE(run.err.find(".svg or .png"), std::string::npos) << run.err;
@@ -340,7 +340,7 @@ TEST_F(Cli, PlotRefusesWhatItCannotDraw) {
   EXPECT_NE(run.err.find("it has:"), std::string::npos) << run.err;
 }
 
-TEST_F(Cli, BadArgumentsAreRefusedWithAReason) {
+TEST_F(HistoryCli, BadArgumentsAreRefusedWithAReason) {
   auto run = gravitas(with_db({"history", "--since", "last tuesday"}));
   EXPECT_NE(run.exit_code, 0);
   EXPECT_NE(run.err.find("ISO 8601"), std::string::npos) << run.err;
@@ -370,7 +370,7 @@ TEST_F(Cli, BadArgumentsAreRefusedWithAReason) {
   EXPECT_NE(run.out.find("convergence"), std::string::npos);
 }
 
-TEST_F(Cli, MissingCorruptForeignAndNewerDatabasesFailClearly) {
+TEST_F(HistoryCli, MissingCorruptForeignAndNewerDatabasesFailClearly) {
   const auto check = [](const std::filesystem::path& path, const std::string& expected) {
     SCOPED_TRACE(path.string());
     for (const char* command : {"history", "drift", "faults"}) {
@@ -408,7 +408,7 @@ TEST_F(Cli, MissingCorruptForeignAndNewerDatabasesFailClearly) {
   check(bad.file("empty.db"), "is empty");
 }
 
-TEST_F(Cli, DatabaseComesFromTheEnvironmentWhenNoFlagIsGiven) {
+TEST_F(HistoryCli, DatabaseComesFromTheEnvironmentWhenNoFlagIsGiven) {
   auto run = run_process(kGravitas, {"history", "--format", "json", "--limit", "1"},
                          {{"GRAVITAS_DB", db_.string()}, {"STATE_DIRECTORY", ""}});
   ASSERT_EQ(run.exit_code, 0) << run.err;
@@ -421,7 +421,7 @@ TEST_F(Cli, DatabaseComesFromTheEnvironmentWhenNoFlagIsGiven) {
   EXPECT_EQ(json::parse(run.out).size(), 2U);
 }
 
-TEST_F(Cli, AnOperatorWithoutWriteAccessCanRead) {
+TEST_F(HistoryCli, AnOperatorWithoutWriteAccessCanRead) {
   const std::string setpriv = "/usr/bin/setpriv";
   if (geteuid() != 0 || !std::filesystem::exists(setpriv)) {
     GTEST_SKIP() << "needs root and setpriv to run the CLI as user nobody";
@@ -452,7 +452,7 @@ TEST_F(Cli, AnOperatorWithoutWriteAccessCanRead) {
   EXPECT_NE(run.err.find("-shm is missing"), std::string::npos) << run.err;
 }
 
-TEST_F(Cli, ReadingNeverChangesTheDatabaseFile) {
+TEST_F(HistoryCli, ReadingNeverChangesTheDatabaseFile) {
   ASSERT_FALSE(std::filesystem::exists(db_.string() + "-wal") &&
                std::filesystem::file_size(db_.string() + "-wal") > 0);
   const auto before = contents(db_);
@@ -469,7 +469,7 @@ TEST_F(Cli, ReadingNeverChangesTheDatabaseFile) {
   EXPECT_EQ(contents(db_), before);
 }
 
-TEST_F(Cli, ReadersNeverFailWhileAWriterCommits) {
+TEST_F(HistoryCli, ReadersNeverFailWhileAWriterCommits) {
   TempDir busy;
   const auto path = busy.file("busy.db");
   {

@@ -16,7 +16,7 @@ namespace {
 constexpr double kHour = 3600.0;
 constexpr double kT0 = 1.7e9;
 
-TEST(Drift, ExactSlopeAndChangeOnALine) {
+TEST(StoreDrift, ExactSlopeAndChangeOnALine) {
   DriftAccumulator accumulator("d", 1, DriftParameter::kGain, {.baseline_cycles = 5});
   for (int i = 0; i < 48; ++i) {
     accumulator.add(kT0 + kHour * i, 2.0 + 0.024 * i, 0.01, i + 1);
@@ -34,7 +34,7 @@ TEST(Drift, ExactSlopeAndChangeOnALine) {
   EXPECT_EQ(trend.baseline_until_unix_s, kT0 + 4 * kHour);
 }
 
-TEST(Drift, NonFiniteValuesAreSkippedAndFewPointsAreHandled) {
+TEST(StoreDrift, NonFiniteValuesAreSkippedAndFewPointsAreHandled) {
   DriftAccumulator accumulator("d", 1, DriftParameter::kOffset, {});
   EXPECT_EQ(accumulator.finish().count, 0);
   EXPECT_FALSE(accumulator.finish().beyond_noise);
@@ -50,7 +50,7 @@ TEST(Drift, NonFiniteValuesAreSkippedAndFewPointsAreHandled) {
                std::invalid_argument);
 }
 
-TEST(Drift, StableSeriesRarelyLookBeyondNoise) {
+TEST(StoreDrift, StableSeriesRarelyLookBeyondNoise) {
   // 300 seeded healthy histories of 200 cycles: the |z| > 3 test on the latest value should
   // fire for well under 5 % of them (about 0.7 % expected with a 20-cycle baseline).
   int beyond = 0;
@@ -70,7 +70,7 @@ TEST(Drift, StableSeriesRarelyLookBeyondNoise) {
   EXPECT_LE(drifting, beyond);
 }
 
-TEST(Drift, StepIsFlaggedWithItsOnset) {
+TEST(StoreDrift, StepIsFlaggedWithItsOnset) {
   // A 5-sigma step at cycle 150 of 200, over 200 seeds: always beyond noise, confirmed as a drift
   // in at least 98 % of histories, the onset within 3 cycles of the step in at least 90 %.
   int drifting = 0;
@@ -97,7 +97,7 @@ TEST(Drift, StepIsFlaggedWithItsOnset) {
   EXPECT_GE(onset_close, 180);
 }
 
-TEST(Drift, StoreFindsTheDriftingJointOnly) {
+TEST(StoreDrift, StoreFindsTheDriftingJointOnly) {
   test::TempDir dir;
   auto store = HistoryStore::open_writer(dir.file("h.db"));
   (void)test::fill_history(
@@ -131,7 +131,7 @@ TEST(Drift, StoreFindsTheDriftingJointOnly) {
   EXPECT_TRUE(store.drift({.device_id = "nobody"}).empty());
 }
 
-TEST(Drift, ParameterNamesRoundTrip) {
+TEST(StoreDrift, ParameterNamesRoundTrip) {
   for (const auto parameter : kAllDriftParameters) {
     EXPECT_EQ(parse_drift_parameter(drift_parameter_name(parameter)), parameter);
     EXPECT_EQ(parse_drift_parameter(drift_parameter_field(parameter)), parameter);

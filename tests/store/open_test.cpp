@@ -38,7 +38,7 @@ std::vector<std::string> table_names(const Connection& connection) {
   return names;
 }
 
-TEST(Open, CreatesAndMigratesAMissingFile) {
+TEST(StoreOpen, CreatesAndMigratesAMissingFile) {
   test::TempDir dir;
   const auto path = dir.file("new.db");
   {
@@ -53,7 +53,7 @@ TEST(Open, CreatesAndMigratesAMissingFile) {
   EXPECT_EQ(again.integrity_check(), "ok");
 }
 
-TEST(Open, MigratesAnEmptyFile) {
+TEST(StoreOpen, MigratesAnEmptyFile) {
   test::TempDir dir;
   const auto path = dir.file("empty.db");
   std::ofstream(path).close();
@@ -83,7 +83,7 @@ void make_version_1(const std::filesystem::path& path) {
                      "t");
 }
 
-TEST(Open, MigratesFromThePreviousVersionKeepingItsData) {
+TEST(StoreOpen, MigratesFromThePreviousVersionKeepingItsData) {
   test::TempDir dir;
   const auto path = dir.file("v1.db");
   make_version_1(path);
@@ -113,7 +113,7 @@ TEST(Open, MigratesFromThePreviousVersionKeepingItsData) {
   EXPECT_EQ(store.connection().query_int("SELECT count(*) FROM pragma_foreign_key_check", "t"), 0);
 }
 
-TEST(Open, RefusesANewerDatabaseWithoutTouchingIt) {
+TEST(StoreOpen, RefusesANewerDatabaseWithoutTouchingIt) {
   test::TempDir dir;
   const auto path = dir.file("newer.db");
   {
@@ -130,7 +130,7 @@ TEST(Open, RefusesANewerDatabaseWithoutTouchingIt) {
   EXPECT_EQ(contents(path), before);
 }
 
-TEST(Open, RefusesAForeignSqliteDatabaseWithoutTouchingIt) {
+TEST(StoreOpen, RefusesAForeignSqliteDatabaseWithoutTouchingIt) {
   test::TempDir dir;
   const auto path = dir.file("foreign.db");
   {
@@ -153,7 +153,7 @@ TEST(Open, RefusesAForeignSqliteDatabaseWithoutTouchingIt) {
             std::string::npos);
 }
 
-TEST(Open, RefusesAFileThatIsNotADatabase) {
+TEST(StoreOpen, RefusesAFileThatIsNotADatabase) {
   test::TempDir dir;
   const auto path = dir.file("garbage.db");
   {
@@ -171,7 +171,7 @@ TEST(Open, RefusesAFileThatIsNotADatabase) {
   EXPECT_EQ(contents(path), before);
 }
 
-TEST(Open, ReportsCorruptionClearly) {
+TEST(StoreOpen, ReportsCorruptionClearly) {
   test::TempDir dir;
   const auto path = dir.file("corrupt.db");
   {
@@ -205,7 +205,7 @@ TEST(Open, ReportsCorruptionClearly) {
   EXPECT_NE(store.integrity_check(), "ok");
 }
 
-TEST(Open, ReaderRefusesMissingAndEmptyFilesAndCreatesNothing) {
+TEST(StoreOpen, ReaderRefusesMissingAndEmptyFilesAndCreatesNothing) {
   test::TempDir dir;
   const auto missing = dir.file("missing.db");
   const auto message = error_of([&] { (void)HistoryStore::open_reader(missing); });
@@ -225,7 +225,7 @@ TEST(Open, ReaderRefusesMissingAndEmptyFilesAndCreatesNothing) {
             std::string::npos);
 }
 
-TEST(Open, ReaderNeverChangesTheFile) {
+TEST(StoreOpen, ReaderNeverChangesTheFile) {
   test::TempDir dir;
   const auto path = dir.file("h.db");
   {
@@ -249,7 +249,7 @@ TEST(Open, ReaderNeverChangesTheFile) {
   EXPECT_EQ(contents(path), before);
 }
 
-TEST(Open, ReadersSeeCommittedDataWhileTheWriterHoldsItsLock) {
+TEST(StoreOpen, ReadersSeeCommittedDataWhileTheWriterHoldsItsLock) {
   test::TempDir dir;
   const auto path = dir.file("h.db");
   auto writer = HistoryStore::open_writer(path);
@@ -264,7 +264,7 @@ TEST(Open, ReadersSeeCommittedDataWhileTheWriterHoldsItsLock) {
   EXPECT_EQ(reader.cycle_count(), 8);
 }
 
-TEST(DatabasePath, ExplicitThenEnvironmentThenStateDirectoryThenDefault) {
+TEST(StoreDatabasePath, ExplicitThenEnvironmentThenStateDirectoryThenDefault) {
   unsetenv("GRAVITAS_DB");
   unsetenv("STATE_DIRECTORY");
   EXPECT_EQ(resolve_database_path(std::nullopt), "/var/lib/gravitas/history.db");

@@ -18,7 +18,7 @@ namespace {
 constexpr double kDay = 86400.0;
 constexpr double kNow = 1.8e9;
 
-TEST(Retention, DropsOldTracesAndKeepsResults) {
+TEST(StoreRetention, DropsOldTracesAndKeepsResults) {
   test::TempDir dir;
   auto store = HistoryStore::open_writer(dir.file("h.db"));
   // 100 days of cycles, 4 a day, 60 trace points each.
@@ -42,7 +42,7 @@ TEST(Retention, DropsOldTracesAndKeepsResults) {
   EXPECT_EQ(store.integrity_check(), "ok");
 }
 
-TEST(Retention, OptionalCycleAndVerdictLimitsKeepFaultEvents) {
+TEST(StoreRetention, OptionalCycleAndVerdictLimitsKeepFaultEvents) {
   test::TempDir dir;
   auto store = HistoryStore::open_writer(dir.file("h.db"));
   const auto first = test::fill_history(
@@ -76,7 +76,7 @@ TEST(Retention, OptionalCycleAndVerdictLimitsKeepFaultEvents) {
                std::invalid_argument);
 }
 
-TEST(Retention, BackgroundWorkerNeverFailsAConcurrentWriter) {
+TEST(StoreRetention, BackgroundWorkerNeverFailsAConcurrentWriter) {
   test::TempDir dir;
   const auto path = dir.file("h.db");
   // The worker uses the real clock.
@@ -121,7 +121,7 @@ TEST(Retention, BackgroundWorkerNeverFailsAConcurrentWriter) {
   EXPECT_EQ(store.integrity_check(), "ok");
 }
 
-TEST(Retention, WorkerRefusesABadPolicyAtConfigurationTime) {
+TEST(StoreRetention, WorkerRefusesABadPolicyAtConfigurationTime) {
   test::TempDir dir;
   EXPECT_THROW(RetentionWorker(dir.file("h.db"), {.batch_size = 0}, std::chrono::seconds(1)),
                std::invalid_argument);
