@@ -128,7 +128,20 @@ CREATE INDEX fault_events_by_opened_cycle ON fault_events(opened_cycle_ref);
 CREATE INDEX fault_events_by_cleared_cycle ON fault_events(cleared_cycle_ref);
 )sql";
 
-constexpr std::array<const char*, kSchemaVersion> kMigrations{kMigration1, kMigration2};
+// Version 3: a covering index for trends. `gravitas drift` reads every converged result of a
+// joint; this index holds just the trend columns with the converged rows of one joint
+// contiguous in time order, about half the pages of the table itself.
+constexpr const char* kMigration3 = R"sql(
+CREATE INDEX joint_results_trend ON joint_results(
+  device_ref, joint, status, started_unix_s,
+  gain_deg_per_v, gain_ci95_low_deg_per_v, gain_ci95_high_deg_per_v,
+  offset_deg, offset_ci95_low_deg, offset_ci95_high_deg,
+  gravity_moment_n_m, inertia_kg_m2, coulomb_friction_n_m, viscous_friction_n_m_s_per_rad,
+  torque_residual_rms_n_m);
+)sql";
+
+constexpr std::array<const char*, kSchemaVersion> kMigrations{kMigration1, kMigration2,
+                                                              kMigration3};
 
 }  // namespace
 

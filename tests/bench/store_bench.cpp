@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "daemon/store/history_store.hpp"
+#include "daemon/store/schema.hpp"
 #include "tests/store/history_fill.hpp"
 #include "tests/store/random_result.hpp"
 #include "tests/store/temp_dir.hpp"
@@ -44,8 +45,16 @@ const std::string& database() {
     const std::string file = database_path();
     bool ready = false;
     if (std::filesystem::exists(file)) {
-      auto reader = store::HistoryStore::open_reader(file);
-      ready = reader.cycle_count() == kCycles;
+      bool current = false;
+      {
+        auto reader = store::HistoryStore::open_reader(file);
+        ready = reader.cycle_count() == kCycles;
+        current = reader.schema_version() == store::kSchemaVersion;
+      }
+      if (ready && !current) {
+        std::cerr << "store_bench: migrating " << file << " to the current schema...\n";
+        (void)store::HistoryStore::open_writer(file);
+      }
     }
     if (!ready) {
       std::filesystem::remove(file);

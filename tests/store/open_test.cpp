@@ -44,6 +44,9 @@ TEST(StoreOpen, CreatesAndMigratesAMissingFile) {
   {
     auto store = HistoryStore::open_writer(path);
     EXPECT_EQ(store.schema_version(), kSchemaVersion);
+    EXPECT_EQ(store.connection().query_int(
+                  "SELECT count(*) FROM sqlite_schema WHERE name = 'joint_results_trend'", "t"),
+              1);
     EXPECT_EQ(table_names(store.connection()),
               (std::vector<std::string>{"cycles", "daemon_runs", "devices", "fault_events",
                                         "health_verdicts", "joint_results", "trace_points"}));
@@ -63,12 +66,12 @@ TEST(StoreOpen, MigratesAnEmptyFile) {
   EXPECT_EQ(store.connection().query_int("PRAGMA application_id", "t"), kApplicationId);
 }
 
-// A database as the previous binary (schema version 1) left it, with data written through the
+// A database as an older binary (schema `version`) left it, with data written through the
 // version-1 tables only.
-void make_version_1(const std::filesystem::path& path) {
+void make_old_version(const std::filesystem::path& path, int version) {
   Connection connection(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   connection.execute("PRAGMA journal_mode = WAL", "t");
-  migrate(connection, 1);
+  migrate(connection, version);
   connection.execute(R"sql(
     INSERT INTO devices(id, device_id, model, first_seen_unix_s) VALUES (1, 'old', 'two-link', 1e9);
     INSERT INTO cycles(id, device_ref, started_unix_s, ended_unix_s, seed, method, status,
@@ -83,19 +86,36 @@ void make_version_1(const std::filesystem::path& path) {
                      "t");
 }
 
-TEST(StoreOpen, MigratesFromThePreviousVersionKeepingItsData) {
+std::string drift_query_plan(const Connection& connection) {
+  Statement plan(connection,
+                 "EXPLAIN QUERY PLAN SELECT started_unix_s, cycle_ref, gain_deg_per_v, "
+                 "torque_residual_rms_n_m FROM joint_results WHERE device_ref = 1 AND joint = 1 "
+                 "AND started_unix_s >= 0 AND started_unix_s <= 1e300 AND status = 'converged' "
+                 "ORDER BY started_unix_s");
+  std::string text;
+  while (plan.step()) {
+    text += plan.column_text(3) + "\n";
+  }
+  return text;
+}
+
+class StoreMigration : public ::testing::TestWithParam<int> {};
+
+TEST_P(StoreMigration, FromAnOlderVersionKeepsItsData) {
+  const int old_version = GetParam();
   test::TempDir dir;
-  const auto path = dir.file("v1.db");
-  make_version_1(path);
+  const auto path = dir.file("old.db");
+  make_old_version(path, old_version);
   {
     auto reader = HistoryStore::open_reader(path);
-    EXPECT_EQ(reader.schema_version(), 1);
+    EXPECT_EQ(reader.schema_version(), old_version);
     EXPECT_EQ(reader.history({}).size(), 1U);
-    EXPECT_TRUE(reader.faults({}).empty());  // the fault tables arrive with version 2
+    EXPECT_EQ(reader.drift({}).size(), std::size(kAllDriftParameters));
+    EXPECT_TRUE(reader.faults({}).empty());
   }
   auto store = HistoryStore::open_writer(path);
-  EXPECT_EQ(store.schema_version(), 2);
-  EXPECT_EQ(store.connection().query_int("PRAGMA user_version", "t"), 2);
+  EXPECT_EQ(store.schema_version(), kSchemaVersion);
+  EXPECT_EQ(store.connection().query_int("PRAGMA user_version", "t"), kSchemaVersion);
   const auto rows = store.history({});
   ASSERT_EQ(rows.size(), 1U);
   EXPECT_EQ(rows[0].device_id, "old");
@@ -109,9 +129,19 @@ TEST(StoreOpen, MigratesFromThePreviousVersionKeepingItsData) {
   const auto fault = store.open_fault(
       {.device_id = "old", .joint = 1, .kind = "sensor_gain", .opened_unix_s = 1e9 + 100});
   EXPECT_EQ(store.faults({.open_only = true}).at(0).id, fault);
+  (void)test::fill_history(store, {.device_id = "old", .cycles = 30, .first_start_unix_s = 1.1e9});
+  const auto trend = store.drift({.joint = 1, .parameters = {DriftParameter::kGain}});
+  ASSERT_EQ(trend.size(), 1U);
+  EXPECT_GT(trend[0].count, 20);
   EXPECT_EQ(store.integrity_check(), "ok");
   EXPECT_EQ(store.connection().query_int("SELECT count(*) FROM pragma_foreign_key_check", "t"), 0);
+  // Version 3's index serves the trend scan (the benchmark's drift figure depends on it).
+  EXPECT_NE(drift_query_plan(store.connection()).find("COVERING INDEX joint_results_trend"),
+            std::string::npos)
+      << drift_query_plan(store.connection());
 }
+
+INSTANTIATE_TEST_SUITE_P(EveryOlderVersion, StoreMigration, ::testing::Range(1, kSchemaVersion));
 
 TEST(StoreOpen, RefusesANewerDatabaseWithoutTouchingIt) {
   test::TempDir dir;
