@@ -1,5 +1,6 @@
 #include "daemon/cli/plot_command.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -77,6 +78,8 @@ void run_drift_plot(const DriftPlotOptions& options) {
   std::size_t estimate_count = 0;
   std::size_t failure_count = 0;
   bool has_interval = false;
+  double lowest = estimator::kNotAvailable;
+  double highest = estimator::kNotAvailable;
   store.for_each_history_row(
       {.device_id = device, .joint = options.joint, .since_unix_s = since, .until_unix_s = until},
       [&](const store::HistoryRow& row) {
@@ -117,6 +120,10 @@ void run_drift_plot(const DriftPlotOptions& options) {
           return;
         }
         const bool band = std::isfinite(interval[0]) && std::isfinite(interval[1]);
+        const double low = band ? std::min(value, interval[0]) : value;
+        const double high = band ? std::max(value, interval[1]) : value;
+        lowest = std::isfinite(lowest) ? std::min(lowest, low) : low;
+        highest = std::isfinite(highest) ? std::max(highest, high) : high;
         has_interval = has_interval || band;
         estimates << number(row.started_unix_s) << ' ' << number(value) << ' '
                   << (band ? number(interval[0]) : number(value)) << ' '
@@ -171,8 +178,12 @@ void run_drift_plot(const DriftPlotOptions& options) {
         "'estimates.dat' using 1:3:4 with filledcurves lc rgb '#9ecae1' fs "
         "transparent solid 0.5 title '95 % interval'");
   }
-  plots.push_back(
-      "'estimates.dat' using 1:2 with linespoints pt 7 ps 0.4 lc rgb '#1f77b4' title 'estimate'");
+  // Thousands of cycles read better as a cloud of dots than as a zig-zag line.
+  plots.push_back(estimate_count > 1500
+                      ? "'estimates.dat' using 1:2 with points pt 7 ps 0.15 lc rgb '#1f77b4' "
+                        "title 'estimate'"
+                      : "'estimates.dat' using 1:2 with linespoints pt 7 ps 0.4 lc rgb '#1f77b4' "
+                        "title 'estimate'");
   if (!trends.empty() && std::isfinite(trends.front().baseline)) {
     const auto& trend = trends.front();
     plots.push_back(
@@ -181,7 +192,8 @@ void run_drift_plot(const DriftPlotOptions& options) {
     if (std::isfinite(trend.noise)) {
       const double band = options.threshold * trend.noise;
       plots.push_back(number(trend.baseline + band) + " with lines dt 3 lc rgb '#7f7f7f' title " +
-                      gnuplot_quote("baseline +/- " + number(options.threshold) + " noise"));
+                      gnuplot_quote("drift threshold for the mean of " +
+                                    std::to_string(trend.recent_count) + " cycles"));
       plots.push_back(number(trend.baseline - band) + " with lines dt 3 lc rgb '#7f7f7f' notitle");
     }
     if (trend.drift_onset_unix_s) {
@@ -191,10 +203,13 @@ void run_drift_plot(const DriftPlotOptions& options) {
            << "set label 'drift onset' at " << number(*trend.drift_onset_unix_s)
            << ", graph 0.02 left offset 0.5,0 textcolor rgb '#9467bd' front\n";
     }
-    if (failure_count > 0) {
-      plots.push_back("'failures.dat' using 1:(" + number(trend.baseline) +
-                      ") with points pt 2 ps 0.8 lc rgb '#d62728' title 'not converged'");
-    }
+  }
+  if (failure_count > 0) {
+    // Along the bottom edge, below every estimate, so they hide nothing.
+    const double range = highest - lowest;
+    const double at = lowest - (range > 0.0 ? 0.04 * range : 1e-3 * std::abs(lowest) + 1e-9);
+    plots.push_back("'failures.dat' using 1:(" + number(at) +
+                    ") with points pt 2 ps 0.6 lc rgb '#d62728' title 'not converged'");
   }
   body << "cd " << gnuplot_quote(scratch.file("").string()) << "\nplot ";
   for (std::size_t i = 0; i < plots.size(); ++i) {

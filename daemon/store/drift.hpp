@@ -47,7 +47,9 @@ struct DriftSettings {
   /// Two-sided CUSUM on the baseline-standardised values with reference k and decision interval
   /// h (in baseline standard deviations), evaluated at the end of the window: a drift is reported
   /// when the recent mean is beyond noise and the CUSUM in that direction ends above h. Where it
-  /// last left zero is the maximum-likelihood start of a persistent shift.
+  /// last left zero is the maximum-likelihood start of a persistent shift. k = 1 suits shifts
+  /// of about two standard deviations and keeps pre-change excursions short, so a step's onset
+  /// is placed within a few cycles; a slow ramp's onset lags to where it crosses about one.
   double cusum_k = 1.0;
   double cusum_h = 5.0;
 };
