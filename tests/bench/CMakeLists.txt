@@ -7,3 +7,12 @@ target_link_libraries(plant_bench PRIVATE gravitas_plant benchmark::benchmark gr
 add_executable(estimator_bench estimator_bench.cpp)
 target_link_libraries(estimator_bench PRIVATE gravitas_estimator gravitas_plant benchmark::benchmark
                                               gravitas_warnings)
+
+# store_bench: 1,000,000 stored joint results; times the real `gravitas` CLI end to end.
+add_executable(store_bench store_bench.cpp)
+target_compile_definitions(store_bench PRIVATE
+  GRAVITAS_CLI_PATH="$<TARGET_FILE:gravitas>"
+  GRAVITAS_BENCH_DEFAULT_DB="${CMAKE_CURRENT_BINARY_DIR}/store_bench.db")
+target_link_libraries(store_bench PRIVATE
+  gravitas_store gravitas_store_test_support benchmark::benchmark gravitas_warnings)
+add_dependencies(store_bench gravitas)

@@ -1,5 +1,5 @@
 # Tests of the calibration report, the SQLite history store and the `gravitas` history CLI.
-add_library(gravitas_store_test_support STATIC history_fill.cpp random_result.cpp)
+add_library(gravitas_store_test_support STATIC history_fill.cpp process.cpp random_result.cpp)
 target_include_directories(gravitas_store_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_store_test_support
   PUBLIC gravitas_estimator gravitas_store PRIVATE gravitas_warnings)
@@ -17,3 +17,37 @@ add_executable(store_test history_store_test.cpp)
 target_link_libraries(store_test PRIVATE
   gravitas_store gravitas_store_test_support gravitas_warnings GTest::gtest_main)
 gtest_discover_tests(store_test)
+
+add_executable(time_parse_test time_parse_test.cpp)
+target_link_libraries(time_parse_test PRIVATE gravitas_cli gravitas_warnings GTest::gtest_main)
+gtest_discover_tests(time_parse_test)
+
+find_package(SQLite3 REQUIRED)
+add_executable(store_open_test open_test.cpp)
+target_link_libraries(store_open_test PRIVATE
+  gravitas_store gravitas_store_test_support SQLite::SQLite3 gravitas_warnings GTest::gtest_main)
+gtest_discover_tests(store_open_test)
+
+add_executable(store_drift_test drift_test.cpp)
+target_link_libraries(store_drift_test PRIVATE
+  gravitas_store gravitas_store_test_support gravitas_warnings GTest::gtest_main)
+gtest_discover_tests(store_drift_test)
+
+add_executable(store_retention_test retention_test.cpp)
+target_link_libraries(store_retention_test PRIVATE
+  gravitas_store gravitas_store_test_support gravitas_warnings GTest::gtest_main)
+gtest_discover_tests(store_retention_test)
+
+add_executable(store_crash_test crash_test.cpp)
+target_link_libraries(store_crash_test PRIVATE
+  gravitas_store gravitas_store_test_support SQLite::SQLite3 gravitas_warnings GTest::gtest_main)
+gtest_discover_tests(store_crash_test)
+
+find_package(tinyxml2 REQUIRED)
+add_executable(cli_test cli_test.cpp)
+target_compile_definitions(cli_test PRIVATE GRAVITAS_CLI_PATH="$<TARGET_FILE:gravitas>")
+target_link_libraries(cli_test PRIVATE
+  gravitas_store gravitas_store_test_support SQLite::SQLite3 tinyxml2::tinyxml2
+  nlohmann_json::nlohmann_json gravitas_warnings GTest::gtest_main)
+add_dependencies(cli_test gravitas)
+gtest_discover_tests(cli_test)
