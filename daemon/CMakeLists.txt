@@ -1,1 +1,8 @@
 # daemon/: the only place with I/O. One library target per subfolder.
+# DDS types, DDS, the service and the daemon (issue 5). idl/ and systemd/ sit at the top level but
+# are only used by the daemon.
+add_subdirectory(${PROJECT_SOURCE_DIR}/idl ${PROJECT_BINARY_DIR}/idl)
+add_subdirectory(dds)
+add_subdirectory(service)
+add_subdirectory(gravitasd)
+add_subdirectory(${PROJECT_SOURCE_DIR}/systemd ${PROJECT_BINARY_DIR}/systemd)

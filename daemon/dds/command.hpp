@@ -1,0 +1,60 @@
+#pragma once
+// The command interface's vocabulary and its validation. A request is accepted only when it is
+// well formed, carries the configured token (when one is set) and asks for something the daemon
+// may do; otherwise the reply says why it was refused.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "idl/gravitas.h"
+
+namespace gravitas::daemon::dds {
+
+enum class CommandKind {
+  kCalibrate,    ///< "calibrate": run a calibration cycle now
+  kSelfTest,     ///< "self_test": run a cycle now and reply with its verdict when published
+  kGetState,     ///< "get_state": reply with the latest health of the device(s)
+  kInjectFault,  ///< "inject_fault": test mode only; arguments joint, kind, magnitude, ...
+  kClearFaults,  ///< "clear_faults": test mode only
+};
+
+/// A fault to inject, as the command carries it (the plant's FaultSpec vocabulary; times are
+/// device time relative to the start of the next cycle).
+struct FaultArguments {
+  std::string kind;  ///< plant fault name, e.g. "sensor_gain"
+  int joint = 1;     ///< 1-based
+  double magnitude = 0.0;
+  std::string profile = "step";  ///< "step" or "ramp"
+  double onset_s = 0.0;
+  double ramp_s = 0.0;
+};
+
+struct Command {
+  CommandKind kind = CommandKind::kGetState;
+  std::string device_id;  ///< empty: every device
+  std::optional<FaultArguments> fault;
+};
+
+struct CommandPolicy {
+  std::string token;  ///< required token; empty: none required
+  bool test_mode = false;
+  std::vector<std::string> device_ids;  ///< the supervised devices
+  std::vector<int> joint_counts;        ///< joints of each device, same order as device_ids
+};
+
+/// Either a command or the reason it was refused.
+struct CommandCheck {
+  std::optional<Command> command;
+  std::string reason;
+};
+
+[[nodiscard]] CommandCheck check_command(const gravitas::msg::CommandRequest& request,
+                                         const CommandPolicy& policy);
+
+/// The fault names the command accepts (the plant's fault hooks).
+[[nodiscard]] const std::vector<std::string>& fault_kind_names();
+
+[[nodiscard]] const char* command_name(CommandKind kind);
+
+}  // namespace gravitas::daemon::dds

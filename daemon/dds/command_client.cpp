@@ -1,0 +1,65 @@
+#include "daemon/dds/command_client.hpp"
+
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+#include <stdexcept>
+#include <thread>
+
+namespace gravitas::daemon::dds {
+
+CommandClient::CommandClient(Participant& participant, std::string client_id)
+    : client_id_(std::move(client_id)),
+      requests_(&participant.create_writer(Channel::kCommandRequest, TopicSettings{})),
+      replies_(participant, Channel::kCommandReply) {}
+
+bool CommandClient::wait_for_server(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (true) {
+    eprosima::fastdds::dds::PublicationMatchedStatus requests_matched;
+    requests_->get_publication_matched_status(requests_matched);
+    eprosima::fastdds::dds::SubscriptionMatchedStatus replies_matched;
+    replies_.reader().get_subscription_matched_status(replies_matched);
+    if (requests_matched.current_count > 0 && replies_matched.current_count > 0) {
+      return true;
+    }
+    if (std::chrono::steady_clock::now() >= deadline) {
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+std::optional<gravitas::msg::CommandReply> CommandClient::call(
+    const std::string& command, const std::string& device_id,
+    const std::map<std::string, std::string>& arguments, const std::string& token,
+    std::chrono::milliseconds timeout) {
+  gravitas::msg::CommandRequest request;
+  request.client_id(client_id_);
+  request.request_id(next_request_id_++);
+  request.token(token);
+  request.command(command);
+  request.device_id(device_id);
+  for (const auto& [key, value] : arguments) {
+    gravitas::msg::Argument argument;
+    argument.key(key);
+    argument.value(value);
+    request.arguments().push_back(argument);
+  }
+  if (!requests_->write(&request)) {
+    throw std::runtime_error("DDS: writing a command request failed");
+  }
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (true) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) {
+      return std::nullopt;
+    }
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now);
+    for (auto& reply : replies_.wait_and_take(left)) {
+      if (reply.client_id() == client_id_ && reply.request_id() == request.request_id()) {
+        return reply;
+      }
+    }
+  }
+}
+
+}  // namespace gravitas::daemon::dds

@@ -1,0 +1,152 @@
+#include "daemon/dds/conversions.hpp"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+
+namespace gravitas::daemon::dds {
+
+namespace {
+
+const char* status_name(estimator::JointStatus status) {
+  switch (status) {
+    case estimator::JointStatus::kConverged:
+      return "converged";
+    case estimator::JointStatus::kNotConverged:
+      return "not_converged";
+    case estimator::JointStatus::kDiverged:
+      return "diverged";
+    case estimator::JointStatus::kSaturated:
+      return "saturated";
+    case estimator::JointStatus::kUnobservable:
+      return "unobservable";
+  }
+  return "unknown";
+}
+
+diagnostic_msgs::msg::dds_::KeyValue_ key_value(std::string key, std::string value) {
+  diagnostic_msgs::msg::dds_::KeyValue_ kv;
+  kv.key(std::move(key));
+  kv.value(std::move(value));
+  return kv;
+}
+
+}  // namespace
+
+std::string format_number(double value) {
+  if (std::isnan(value)) {
+    return "nan";
+  }
+  std::array<char, 64> buffer{};
+  const auto [end, error] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+  if (error != std::errc{}) {
+    return "nan";
+  }
+  return {buffer.data(), end};
+}
+
+const char* level_name(std::uint8_t level) {
+  switch (level) {
+    case 0:
+      return "OK";
+    case 1:
+      return "WARN";
+    case 2:
+      return "ERROR";
+    case 3:
+      return "STALE";
+    default:
+      return "UNKNOWN";
+  }
+}
+
+gravitas::msg::CalibrationResult to_msg(const estimator::CalibrationResult& result,
+                                        const CycleStamp& stamp) {
+  gravitas::msg::CalibrationResult out;
+  out.device_id(stamp.device_id);
+  out.model(result.device);
+  out.cycle(stamp.cycle);
+  out.stamp_ns(stamp.stamp_ns);
+  out.seed(result.seed);
+  out.method(result.method);
+  out.status(result.status);
+  out.sim_time_s(result.sim_time_s);
+  out.wall_time_s(result.wall_time_s);
+  for (const auto& joint : result.joints) {
+    gravitas::msg::JointCalibration j;
+    j.joint(static_cast<std::uint16_t>(joint.joint));
+    j.status(status_name(joint.status));
+    j.reason(joint.reason);
+    j.gain_deg_per_v(joint.gain_deg_per_v);
+    j.offset_deg(joint.offset_deg);
+    j.gain_ci95_low_deg_per_v(joint.gain_ci95_deg_per_v[0]);
+    j.gain_ci95_high_deg_per_v(joint.gain_ci95_deg_per_v[1]);
+    j.offset_ci95_low_deg(joint.offset_ci95_deg[0]);
+    j.offset_ci95_high_deg(joint.offset_ci95_deg[1]);
+    j.converged_after_s(joint.converged_after_s);
+    j.gravity_moment_n_m(joint.gravity_moment_n_m);
+    j.inertia_kg_m2(joint.inertia_kg_m2);
+    j.coulomb_friction_n_m(joint.coulomb_friction_n_m);
+    j.viscous_friction_n_m_s_per_rad(joint.viscous_friction_n_m_s_per_rad);
+    j.polynomial(joint.polynomial);
+    j.torque_residual_rms_n_m(joint.torque_residual_rms_n_m);
+    j.max_current_fraction(joint.max_current_fraction);
+    j.true_gain_deg_per_v(joint.true_gain_deg_per_v);
+    j.true_offset_deg(joint.true_offset_deg);
+    out.joints().push_back(std::move(j));
+  }
+  return out;
+}
+
+gravitas::msg::Progress to_msg(const estimator::TracePoint& point, const CycleStamp& stamp) {
+  gravitas::msg::Progress out;
+  out.device_id(stamp.device_id);
+  out.cycle(stamp.cycle);
+  out.time_s(point.time_s);
+  out.joint(static_cast<std::uint16_t>(point.joint));
+  out.phase(point.phase);
+  out.parameters(point.parameters);
+  return out;
+}
+
+diagnostic_msgs::msg::dds_::DiagnosticArray_ to_diagnostics(
+    const std::vector<gravitas::msg::JointHealth>& health, std::int64_t stamp_ns) {
+  diagnostic_msgs::msg::dds_::DiagnosticArray_ array;
+  constexpr std::int64_t kNsPerS = 1000000000;
+  array.header().stamp().sec(static_cast<std::int32_t>(stamp_ns / kNsPerS));
+  array.header().stamp().nanosec(static_cast<std::uint32_t>(stamp_ns % kNsPerS));
+  array.header().frame_id("");
+  for (const auto& joint : health) {
+    diagnostic_msgs::msg::dds_::DiagnosticStatus_ status;
+    status.level(joint.level());
+    status.name("gravitas: " + joint.device_id() + " joint " + std::to_string(joint.joint()));
+    status.message(joint.message());
+    status.hardware_id(joint.device_id());
+    auto& values = status.values();
+    values.push_back(key_value("model", joint.model()));
+    values.push_back(key_value("cycle", std::to_string(joint.cycle())));
+    values.push_back(key_value("calibration_status", joint.calibration_status()));
+    for (const auto& estimate : joint.estimates()) {
+      values.push_back(key_value(estimate.name(), format_number(estimate.value())));
+      values.push_back(
+          key_value(estimate.name() + ".ci95_low", format_number(estimate.ci95_low())));
+      values.push_back(
+          key_value(estimate.name() + ".ci95_high", format_number(estimate.ci95_high())));
+    }
+    for (const auto& trend : joint.trend()) {
+      values.push_back(key_value("trend." + trend.parameter() + ".slope_per_day",
+                                 format_number(trend.slope_per_day())));
+      values.push_back(key_value("trend." + trend.parameter() + ".cycles_to_limit",
+                                 format_number(trend.cycles_to_limit())));
+    }
+    for (const auto& hypothesis : joint.hypotheses()) {
+      values.push_back(
+          key_value("hypothesis." + hypothesis.kind(),
+                    format_number(hypothesis.confidence()) + " " + hypothesis.evidence()));
+    }
+    array.status().push_back(std::move(status));
+  }
+  return array;
+}
+
+}  // namespace gravitas::daemon::dds

@@ -1,0 +1,178 @@
+#include "daemon/dds/health_view.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <sstream>
+
+#include "daemon/dds/conversions.hpp"
+#include "daemon/dds/sample_reader.hpp"
+
+namespace gravitas::daemon::dds {
+
+namespace {
+
+using Key = std::pair<std::string, int>;
+
+nlohmann::json number(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
+nlohmann::json to_json(const gravitas::msg::JointHealth& joint) {
+  nlohmann::json estimates = nlohmann::json::array();
+  for (const auto& e : joint.estimates()) {
+    estimates.push_back({{"name", e.name()},
+                         {"value", number(e.value())},
+                         {"ci95", {number(e.ci95_low()), number(e.ci95_high())}}});
+  }
+  nlohmann::json trend = nlohmann::json::array();
+  for (const auto& t : joint.trend()) {
+    trend.push_back({{"parameter", t.parameter()},
+                     {"slope_per_day", number(t.slope_per_day())},
+                     {"cycles_to_limit", number(t.cycles_to_limit())}});
+  }
+  nlohmann::json hypotheses = nlohmann::json::array();
+  for (const auto& h : joint.hypotheses()) {
+    hypotheses.push_back(
+        {{"kind", h.kind()}, {"confidence", number(h.confidence())}, {"evidence", h.evidence()}});
+  }
+  return {{"device_id", joint.device_id()},
+          {"joint", joint.joint()},
+          {"level", level_name(joint.level())},
+          {"message", joint.message()},
+          {"model", joint.model()},
+          {"cycle", joint.cycle()},
+          {"stamp_ns", joint.stamp_ns()},
+          {"calibration_status", joint.calibration_status()},
+          {"estimates", estimates},
+          {"trend", trend},
+          {"hypotheses", hypotheses}};
+}
+
+std::string estimate_text(const gravitas::msg::JointHealth& joint, const std::string& name) {
+  for (const auto& e : joint.estimates()) {
+    if (e.name() == name) {
+      char buffer[96];
+      if (std::isfinite(e.ci95_low()) && std::isfinite(e.ci95_high())) {
+        std::snprintf(buffer, sizeof buffer, "%.4f [%.4f, %.4f]", e.value(), e.ci95_low(),
+                      e.ci95_high());
+      } else {
+        std::snprintf(buffer, sizeof buffer, "%.4f", e.value());
+      }
+      return buffer;
+    }
+  }
+  return "-";
+}
+
+gravitas::msg::JointHealth as_stale(gravitas::msg::JointHealth joint) {
+  joint.level(3);
+  joint.message("daemon not alive (liveliness lost); last verdict: " + joint.message());
+  return joint;
+}
+
+}  // namespace
+
+std::string health_json(const gravitas::msg::JointHealth& joint) { return to_json(joint).dump(); }
+
+std::string health_table(const std::vector<gravitas::msg::JointHealth>& health) {
+  std::ostringstream out;
+  char line[512];
+  std::snprintf(line, sizeof line, "%-16s %5s %-5s %6s %-14s %-32s %-32s %s\n", "DEVICE", "JOINT",
+                "LEVEL", "CYCLE", "CALIBRATION", "GAIN deg/V [95% CI]", "OFFSET deg [95% CI]",
+                "MESSAGE");
+  out << line;
+  for (const auto& joint : health) {
+    std::snprintf(line, sizeof line, "%-16s %5u %-5s %6llu %-14s %-32s %-32s %s\n",
+                  joint.device_id().c_str(), static_cast<unsigned>(joint.joint()),
+                  level_name(joint.level()), static_cast<unsigned long long>(joint.cycle()),
+                  joint.calibration_status().c_str(),
+                  estimate_text(joint, "gain_deg_per_v").c_str(),
+                  estimate_text(joint, "offset_deg").c_str(), joint.message().c_str());
+    out << line;
+  }
+  return out.str();
+}
+
+int run_health_view(const HealthViewOptions& options, std::ostream& out, std::ostream& err,
+                    const std::atomic<bool>& stop) {
+  if (options.format != "table" && options.format != "json") {
+    err << "gravitas health: --format must be table or json, not '" << options.format << "'\n";
+    return 2;
+  }
+  Participant participant(options.domain_id, options.network, "gravitas-health");
+  SampleReader<gravitas::msg::JointHealth> reader(participant, Channel::kHealth);
+  std::map<Key, gravitas::msg::JointHealth> state;
+  const bool json = options.format == "json";
+
+  if (!options.follow) {
+    // TRANSIENT_LOCAL hands a new reader every instance's latest sample right after discovery;
+    // collect until a short quiet spell follows the first sample.
+    const auto deadline = std::chrono::steady_clock::now() + options.discovery_timeout;
+    auto quiet_until = std::chrono::steady_clock::time_point::max();
+    while (!stop.load()) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now >= deadline && state.empty()) {
+        break;
+      }
+      if (now >= quiet_until) {
+        break;
+      }
+      for (auto& joint : reader.wait_and_take(std::chrono::milliseconds(100))) {
+        state[{joint.device_id(), joint.joint()}] = joint;
+        quiet_until = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
+      }
+    }
+    if (state.empty()) {
+      err << "gravitas health: no health received on DDS domain " << options.domain_id << " within "
+          << options.discovery_timeout.count()
+          << " ms: is gravitasd running with the same --domain and network settings?\n";
+      return 1;
+    }
+    std::vector<gravitas::msg::JointHealth> all;
+    for (const auto& [key, joint] : state) {
+      all.push_back(joint);
+    }
+    if (json) {
+      nlohmann::json array = nlohmann::json::array();
+      for (const auto& joint : all) {
+        array.push_back(to_json(joint));
+      }
+      out << nlohmann::json{{"health", array}}.dump(2) << "\n";
+    } else {
+      out << health_table(all);
+    }
+    return 0;
+  }
+
+  bool header_printed = false;
+  const auto print = [&](const gravitas::msg::JointHealth& joint) {
+    if (json) {
+      out << health_json(joint) << "\n";
+    } else {
+      const std::string table = health_table({joint});
+      // The header once, then one line per change.
+      out << (header_printed ? table.substr(table.find('\n') + 1) : table);
+      header_printed = true;
+    }
+    out.flush();
+  };
+  while (!stop.load()) {
+    for (auto& joint : reader.wait_and_take(std::chrono::milliseconds(200))) {
+      state[{joint.device_id(), joint.joint()}] = joint;
+      print(joint);
+    }
+    const auto events = reader.events();
+    if (events.liveliness_changed && events.alive_writers == 0) {
+      for (auto& [key, joint] : state) {
+        joint = as_stale(joint);
+        print(joint);
+      }
+    }
+  }
+  return 0;
+}
+
+}  // namespace gravitas::daemon::dds

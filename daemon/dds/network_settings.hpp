@@ -1,0 +1,31 @@
+#pragma once
+// Where the daemon's DDS traffic may go. The default keeps everything on the loopback interface,
+// like ROS 2's localhost-only mode; publishing on other interfaces is an explicit choice.
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+namespace gravitas::daemon::dds {
+
+struct NetworkSettings {
+  /// true: UDPv4 on 127.0.0.1 only, builtin transports (shared memory, other interfaces) off,
+  /// discovery by unicast to peers on 127.0.0.1, no multicast.
+  /// false: also publish on the machine's other interfaces (multicast discovery as DDS does by
+  /// default), restricted to `interfaces` when that is not empty.
+  bool localhost_only = true;
+  /// IPv4 addresses of the interfaces to use when localhost_only is false (empty: all).
+  std::vector<std::string> interfaces;
+  /// Extra unicast discovery peers (IPv4 addresses), e.g. hosts across a router.
+  std::vector<std::string> peers;
+};
+
+/// Settings of the daemon's topics that depend on its schedule.
+struct TopicSettings {
+  /// Health samples are promised at least this often per instance (deadline QoS). Zero: none.
+  std::chrono::milliseconds health_deadline{0};
+  /// A writer not asserted for this long is considered dead by its readers (liveliness lease).
+  std::chrono::milliseconds liveliness_lease{3000};
+};
+
+}  // namespace gravitas::daemon::dds

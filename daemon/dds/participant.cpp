@@ -1,0 +1,104 @@
+#include "daemon/dds/participant.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <stdexcept>
+
+#include "idl/gravitasPubSubTypes.h"
+#include "idl/ros2_diagnosticsPubSubTypes.h"
+
+namespace gravitas::daemon::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+
+// Other vendors drop a writer whose discovery data carries Fast DDS 2.9's type information, so
+// none is sent.
+template <typename PubSubType>
+void register_type(fdds::DomainParticipant& participant) {
+  fdds::TypeSupport type(new PubSubType());
+  type->auto_fill_type_information(false);
+  type->auto_fill_type_object(false);
+  if (type.register_type(&participant) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error(std::string("DDS: cannot register type ") + type.get_type_name());
+  }
+}
+
+}  // namespace
+
+Participant::Participant(int domain_id, const NetworkSettings& network, const std::string& name)
+    : domain_id_(domain_id) {
+  // 232 is the largest domain id whose ports fit in 16 bits with the standard port mapping.
+  if (domain_id < 0 || domain_id > 232) {
+    throw std::invalid_argument("DDS domain id " + std::to_string(domain_id) +
+                                " is out of range: use 0..232");
+  }
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id),
+                                             participant_qos(network, name));
+  if (participant_ == nullptr) {
+    throw std::runtime_error("DDS: cannot create a participant on domain " +
+                             std::to_string(domain_id) +
+                             " (are the UDP ports of that domain in use or blocked?)");
+  }
+  try {
+    register_type<gravitas::msg::JointHealthPubSubType>(*participant_);
+    register_type<gravitas::msg::CalibrationResultPubSubType>(*participant_);
+    register_type<gravitas::msg::ProgressPubSubType>(*participant_);
+    register_type<gravitas::msg::CommandRequestPubSubType>(*participant_);
+    register_type<gravitas::msg::CommandReplyPubSubType>(*participant_);
+    register_type<diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType>(*participant_);
+    publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    if (publisher_ == nullptr || subscriber_ == nullptr) {
+      throw std::runtime_error("DDS: cannot create a publisher or subscriber");
+    }
+  } catch (...) {
+    participant_->delete_contained_entities();
+    factory->delete_participant(participant_);
+    throw;
+  }
+}
+
+Participant::~Participant() {
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic& Participant::topic(Channel channel) {
+  auto it = topics_.find(channel);
+  if (it != topics_.end()) {
+    return *it->second;
+  }
+  fdds::Topic* created =
+      participant_->create_topic(topic_name(channel), type_name(channel), fdds::TOPIC_QOS_DEFAULT);
+  if (created == nullptr) {
+    throw std::runtime_error(std::string("DDS: cannot create topic ") + topic_name(channel));
+  }
+  topics_.emplace(channel, created);
+  return *created;
+}
+
+fdds::DataWriter& Participant::create_writer(Channel channel, const TopicSettings& settings) {
+  fdds::DataWriter* writer =
+      publisher_->create_datawriter(&topic(channel), writer_qos(channel, settings));
+  if (writer == nullptr) {
+    throw std::runtime_error(std::string("DDS: cannot create a writer on ") + topic_name(channel));
+  }
+  return *writer;
+}
+
+fdds::DataReader& Participant::create_reader(Channel channel, fdds::DataReaderListener* listener) {
+  fdds::DataReader* reader = subscriber_->create_datareader(
+      &topic(channel), reader_qos(channel), listener,
+      listener == nullptr ? fdds::StatusMask::none() : fdds::StatusMask::data_available());
+  if (reader == nullptr) {
+    throw std::runtime_error(std::string("DDS: cannot create a reader on ") + topic_name(channel));
+  }
+  return *reader;
+}
+
+void Participant::assert_liveliness() { participant_->assert_liveliness(); }
+
+}  // namespace gravitas::daemon::dds

@@ -1,0 +1,193 @@
+#include "daemon/dds/qos.hpp"
+
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <memory>
+#include <stdexcept>
+
+#include "daemon/dds/topic_names.hpp"
+
+namespace gravitas::daemon::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::Duration_t;
+using eprosima::fastrtps::rtps::IPLocator;
+using eprosima::fastrtps::rtps::Locator_t;
+
+namespace {
+
+// Enough unicast discovery ports for the daemon, `gravitas health`, the harness and tests on one
+// host and domain (each participant id needs its own port pair).
+constexpr std::uint32_t kMaxParticipantsPerHost = 32;
+
+Duration_t to_duration(std::chrono::milliseconds ms) {
+  const auto count = ms.count();
+  return Duration_t{static_cast<std::int32_t>(count / 1000),
+                    static_cast<std::uint32_t>((count % 1000) * 1000000)};
+}
+
+Locator_t udpv4_locator(const std::string& address) {
+  Locator_t locator;
+  locator.kind = LOCATOR_KIND_UDPv4;
+  if (!IPLocator::setIPv4(locator, address) || !IPLocator::isIPv4(address)) {
+    throw std::invalid_argument("DDS network: '" + address +
+                                "' is not an IPv4 address (use dotted form, e.g. 192.168.1.10)");
+  }
+  locator.port = 0;  // 0: the discovery ports of every participant id on that host
+  return locator;
+}
+
+// A 100 ms heartbeat lets a late-joining reader get TRANSIENT_LOCAL data promptly.
+void set_fast_heartbeat(fdds::DataWriterQos& qos) {
+  qos.reliable_writer_qos().times.heartbeatPeriod = Duration_t{0, 100000000};
+}
+
+// Sizes of strings and sequences vary; let the history grow beyond the generated maximum.
+template <typename Qos>
+void set_realloc(Qos& qos) {
+  qos.endpoint().history_memory_policy =
+      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+}
+
+}  // namespace
+
+const char* topic_name(Channel channel) {
+  switch (channel) {
+    case Channel::kHealth:
+      return kHealthTopic;
+    case Channel::kCalibrationResult:
+      return kCalibrationResultTopic;
+    case Channel::kProgress:
+      return kProgressTopic;
+    case Channel::kCommandRequest:
+      return kCommandRequestTopic;
+    case Channel::kCommandReply:
+      return kCommandReplyTopic;
+    case Channel::kDiagnostics:
+      return kDiagnosticsTopic;
+  }
+  throw std::invalid_argument("unknown DDS channel");
+}
+
+const char* type_name(Channel channel) {
+  switch (channel) {
+    case Channel::kHealth:
+      return "gravitas::msg::JointHealth";
+    case Channel::kCalibrationResult:
+      return "gravitas::msg::CalibrationResult";
+    case Channel::kProgress:
+      return "gravitas::msg::Progress";
+    case Channel::kCommandRequest:
+      return "gravitas::msg::CommandRequest";
+    case Channel::kCommandReply:
+      return "gravitas::msg::CommandReply";
+    case Channel::kDiagnostics:
+      return "diagnostic_msgs::msg::dds_::DiagnosticArray_";
+  }
+  throw std::invalid_argument("unknown DDS channel");
+}
+
+fdds::DomainParticipantQos participant_qos(const NetworkSettings& network,
+                                           const std::string& name) {
+  fdds::DomainParticipantQos qos;
+  qos.name(name);
+  auto& builtin = qos.wire_protocol().builtin;
+  // Announce often enough that a restarted daemon is found within a second or two.
+  builtin.discovery_config.leaseDuration = Duration_t{10, 0};
+  builtin.discovery_config.leaseDuration_announcementperiod = Duration_t{1, 0};
+
+  for (const auto& peer : network.peers) {
+    builtin.initialPeersList.push_back(udpv4_locator(peer));
+  }
+
+  if (network.localhost_only) {
+    qos.transport().use_builtin_transports = false;
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    udp->interfaceWhiteList.emplace_back("127.0.0.1");
+    udp->maxInitialPeersRange = kMaxParticipantsPerHost;
+    qos.transport().user_transports.push_back(udp);
+
+    const Locator_t loopback = udpv4_locator("127.0.0.1");
+    builtin.initialPeersList.push_back(loopback);
+    // Explicit unicast locators and no multicast ones: discovery and data stay on 127.0.0.1.
+    builtin.metatrafficUnicastLocatorList.push_back(loopback);
+    builtin.metatrafficMulticastLocatorList.clear();
+    qos.wire_protocol().default_unicast_locator_list.push_back(loopback);
+    qos.wire_protocol().default_multicast_locator_list.clear();
+  } else if (!network.interfaces.empty()) {
+    qos.transport().use_builtin_transports = false;
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    for (const auto& address : network.interfaces) {
+      (void)udpv4_locator(address);  // validates the address
+      udp->interfaceWhiteList.push_back(address);
+    }
+    udp->maxInitialPeersRange = kMaxParticipantsPerHost;
+    qos.transport().user_transports.push_back(udp);
+  }
+  return qos;
+}
+
+fdds::DataWriterQos writer_qos(Channel channel, const TopicSettings& settings) {
+  fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
+  set_realloc(qos);
+  qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 1;
+  set_fast_heartbeat(qos);
+  switch (channel) {
+    case Channel::kHealth:
+      qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      if (settings.health_deadline.count() > 0) {
+        qos.deadline().period = to_duration(settings.health_deadline);
+      }
+      // Asserted by the daemon's main loop, so a hung loop looks dead, not only a dead process.
+      qos.liveliness().kind = fdds::MANUAL_BY_PARTICIPANT_LIVELINESS_QOS;
+      qos.liveliness().lease_duration = to_duration(settings.liveliness_lease);
+      qos.liveliness().announcement_period = to_duration(settings.liveliness_lease / 3);
+      break;
+    case Channel::kCalibrationResult:
+    case Channel::kDiagnostics:
+      qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      break;
+    case Channel::kProgress:
+      qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+      qos.history().depth = 64;
+      break;
+    case Channel::kCommandRequest:
+    case Channel::kCommandReply:
+      qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+      break;
+  }
+  return qos;
+}
+
+fdds::DataReaderQos reader_qos(Channel channel) {
+  fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+  set_realloc(qos);
+  qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 1;
+  switch (channel) {
+    case Channel::kHealth:
+    case Channel::kCalibrationResult:
+    case Channel::kDiagnostics:
+      qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      // Keep every instance's latest sample until it is taken, so a slow reader sees each cycle.
+      qos.history().depth = 16;
+      break;
+    case Channel::kProgress:
+      qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+      qos.history().depth = 256;
+      break;
+    case Channel::kCommandRequest:
+    case Channel::kCommandReply:
+      qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+      break;
+  }
+  return qos;
+}
+
+}  // namespace gravitas::daemon::dds

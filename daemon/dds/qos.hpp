@@ -1,0 +1,35 @@
+#pragma once
+// Every QoS the daemon and its clients use, in one place, so that writers and readers always
+// match and the interoperability rules (issue 5) are applied once.
+
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <string>
+
+#include "daemon/dds/network_settings.hpp"
+
+namespace gravitas::daemon::dds {
+
+/// The daemon's topics.
+enum class Channel {
+  kHealth,             ///< keyed (device, joint); RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1
+  kCalibrationResult,  ///< keyed (device); one sample per cycle; RELIABLE, TRANSIENT_LOCAL
+  kProgress,           ///< keyed (device); BEST_EFFORT, VOLATILE stream during a cycle
+  kCommandRequest,     ///< RELIABLE, VOLATILE, KEEP_ALL
+  kCommandReply,       ///< RELIABLE, VOLATILE, KEEP_ALL
+  kDiagnostics,        ///< ROS 2 rt/diagnostics; RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1
+};
+
+[[nodiscard]] const char* topic_name(Channel channel);
+[[nodiscard]] const char* type_name(Channel channel);
+
+/// Participant QoS: transports and discovery per `network` (localhost only by default).
+[[nodiscard]] eprosima::fastdds::dds::DomainParticipantQos participant_qos(
+    const NetworkSettings& network, const std::string& name);
+
+[[nodiscard]] eprosima::fastdds::dds::DataWriterQos writer_qos(Channel channel,
+                                                               const TopicSettings& settings);
+[[nodiscard]] eprosima::fastdds::dds::DataReaderQos reader_qos(Channel channel);
+
+}  // namespace gravitas::daemon::dds

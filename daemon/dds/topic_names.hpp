@@ -1,0 +1,15 @@
+#pragma once
+// DDS topic names: contracts (issue 5) shared by the daemon, the CLI, the harness and any DDS
+// application that reads gravitas.
+
+namespace gravitas::daemon::dds {
+
+inline constexpr const char* kHealthTopic = "gravitas/health";
+inline constexpr const char* kCalibrationResultTopic = "gravitas/calibration_result";
+inline constexpr const char* kProgressTopic = "gravitas/progress";
+inline constexpr const char* kCommandRequestTopic = "gravitas/command/request";
+inline constexpr const char* kCommandReplyTopic = "gravitas/command/reply";
+/// ROS 2 maps its topic /diagnostics to the DDS topic rt/diagnostics.
+inline constexpr const char* kDiagnosticsTopic = "rt/diagnostics";
+
+}  // namespace gravitas::daemon::dds
