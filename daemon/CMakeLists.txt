@@ -4,5 +4,6 @@
 add_subdirectory(${PROJECT_SOURCE_DIR}/idl ${PROJECT_BINARY_DIR}/idl)
 add_subdirectory(dds)
 add_subdirectory(service)
-add_subdirectory(gravitasd)
+# Its own binary dir, because the executable itself is build/<preset>/daemon/gravitasd.
+add_subdirectory(gravitasd ${PROJECT_BINARY_DIR}/daemon/gravitasd.build)
 add_subdirectory(${PROJECT_SOURCE_DIR}/systemd ${PROJECT_BINARY_DIR}/systemd)

@@ -1,0 +1,47 @@
+#include "daemon/gravitasd/options.hpp"
+
+#include "daemon/service/duration.hpp"
+
+namespace gravitas::daemon {
+
+service::DaemonConfig resolve_config(const DaemonOptions& options) {
+  service::DaemonConfig config =
+      options.config_file.empty()
+          ? service::parse_config(service::embedded_config(), "embedded default configuration")
+          : service::load_config_file(options.config_file);
+  if (options.db) {
+    config.storage_path = *options.db;
+  }
+  if (options.domain) {
+    if (*options.domain < 0 || *options.domain > 232) {
+      throw std::invalid_argument("--domain " + std::to_string(*options.domain) +
+                                  " is out of range: use 0..232");
+    }
+    config.domain_id = *options.domain;
+  }
+  if (options.interval) {
+    config.interval = service::parse_duration(*options.interval);
+  }
+  if (options.cycles) {
+    config.cycles = *options.cycles;
+  }
+  if (!options.devices.empty()) {
+    config.devices.clear();
+    for (std::size_t i = 0; i < options.devices.size(); ++i) {
+      config.devices.push_back(service::parse_device_flag(options.devices[i], i));
+    }
+  }
+  if (options.test_mode) {
+    config.test_mode = true;
+  }
+  if (options.runner) {
+    config.runner = *options.runner;
+  }
+  if (config.storage_path.empty()) {
+    config.storage_path = service::default_storage_path();
+  }
+  service::validate(config);
+  return config;
+}
+
+}  // namespace gravitas::daemon

@@ -1,0 +1,17 @@
+# gravitas_service: configuration, main loop, systemd notification, signals, logging.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+
+add_library(gravitas_service STATIC
+  config.cpp
+  duration.cpp
+  health_assessment.cpp
+  log.cpp
+  notifier.cpp
+  service.cpp
+  signals.cpp
+  synthetic_cycle_runner.cpp)
+target_include_directories(gravitas_service PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gravitas_service
+  PUBLIC gravitas_dds gravitas_estimator tomlplusplus::tomlplusplus
+  PRIVATE gravitas_warnings PkgConfig::LIBSYSTEMD)

@@ -1,0 +1,385 @@
+#include "daemon/service/config.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "daemon/service/duration.hpp"
+
+namespace gravitas::daemon::service {
+
+namespace {
+
+constexpr std::string_view kEmbedded =
+    R"toml(# gravitasd configuration. Every key is optional; this text is the embedded default that
+# gravitasd uses when it is given no --config file. Flags override the file.
+
+[daemon]
+# What a cycle runs: "estimator" calibrates the simulated device with the estimator;
+# "synthetic" produces a deterministic, seeded result after `synthetic.cycle_time` (for tests
+# of the service itself: signals, storage, DDS; never for health decisions).
+runner = "synthetic"
+# Accept fault injection (inject_fault, clear_faults) on the DDS command topic. Tests and the
+# harness only; same as --test-mode.
+test_mode = false
+# Stop after this many cycles of every device and exit 0 (0: run until stopped). --cycles.
+cycles = 0
+
+[schedule]
+# Time between the starts of two cycles of a device: "0" (back to back), "500ms", "30s", "5m",
+# "1h", "1h30m". --interval.
+interval = "30s"
+
+# One [[device]] table per supervised hand-controller. --device replaces the list.
+[[device]]
+id = "hand-1"       # unique in this daemon: the DDS key and the store's device id
+model = "two-link"  # embedded model ("two-link", "six-dof") or a device TOML file
+seed = 1            # simulator seed of this instance
+method = "default"  # calibration method: "default" or "paper"
+
+[thresholds]
+# Per-cycle self-test verdicts (WARN) before diagnostics sees the history.
+max_current_fraction_warn = 0.9         # peak |current| / limit during the cycle
+gain_ci95_halfwidth_warn_percent = 0.5  # 95 % interval half-width of the gain, % of the gain
+offset_ci95_halfwidth_warn_deg = 0.2    # 95 % interval half-width of the offset, degrees
+# A device whose last completed cycle is older than this many intervals is STALE.
+stale_after_intervals = 3
+
+[storage]
+# SQLite history. Empty: $STATE_DIRECTORY/history.db (systemd), else
+# /var/lib/gravitas/history.db. --db.
+path = ""
+
+[dds]
+domain = 0             # DDS domain id, 0..232. --domain.
+localhost_only = true  # UDPv4 on 127.0.0.1 only, unicast discovery, no multicast
+interfaces = []        # with localhost_only = false: IPv4 addresses to use (empty: all)
+peers = []             # extra unicast discovery peers (IPv4 addresses)
+liveliness_lease = "3s"  # readers declare the daemon dead after this long without a sign
+
+[commands]
+# When not empty, every DDS command must carry this token.
+token = ""
+
+[synthetic]
+cycle_time = "200ms"  # wall time a synthetic cycle takes (it can be interrupted)
+)toml";
+
+[[noreturn]] void fail(std::string_view source, const std::string& key, const std::string& what) {
+  throw std::invalid_argument(std::string(source) + ": " + key + ": " + what);
+}
+
+void check_keys(const toml::table& table, std::string_view source, const std::string& where,
+                const std::set<std::string>& allowed) {
+  for (const auto& [key, value] : table) {
+    if (allowed.count(std::string(key.str())) == 0) {
+      std::string list;
+      for (const auto& name : allowed) {
+        list += (list.empty() ? "" : ", ") + name;
+      }
+      fail(source, where.empty() ? std::string(key.str()) : where + "." + std::string(key.str()),
+           "unknown key (known here: " + list + ")");
+    }
+  }
+}
+
+const toml::table* subtable(const toml::table& root, std::string_view source,
+                            const std::string& name) {
+  const auto* node = root.get(name);
+  if (node == nullptr) {
+    return nullptr;
+  }
+  if (!node->is_table()) {
+    fail(source, name, "must be a table ([" + name + "])");
+  }
+  return node->as_table();
+}
+
+template <typename T>
+void read_value(const toml::table* table, std::string_view source, const std::string& prefix,
+                const std::string& key, T& out, const char* type_name) {
+  if (table == nullptr) {
+    return;
+  }
+  const auto* node = table->get(key);
+  if (node == nullptr) {
+    return;
+  }
+  const auto value = node->value<T>();
+  if constexpr (std::is_same_v<T, double>) {
+    if (!node->is_number()) {
+      fail(source, prefix + key, std::string("must be a ") + type_name);
+    }
+  } else if constexpr (std::is_same_v<T, std::int64_t>) {
+    if (!node->is_integer()) {
+      fail(source, prefix + key, std::string("must be a ") + type_name);
+    }
+  } else if constexpr (std::is_same_v<T, bool>) {
+    if (!node->is_boolean()) {
+      fail(source, prefix + key, std::string("must be a ") + type_name);
+    }
+  } else {
+    if (!node->is_string()) {
+      fail(source, prefix + key, std::string("must be a ") + type_name);
+    }
+  }
+  out = *value;
+}
+
+std::chrono::milliseconds read_duration(const toml::table* table, std::string_view source,
+                                        const std::string& prefix, const std::string& key,
+                                        std::chrono::milliseconds fallback) {
+  std::string text;
+  read_value(table, source, prefix, key, text, "duration string such as \"30s\"");
+  if (text.empty()) {
+    return fallback;
+  }
+  try {
+    return parse_duration(text);
+  } catch (const std::invalid_argument& e) {
+    fail(source, prefix + key, e.what());
+  }
+}
+
+std::vector<std::string> read_strings(const toml::table* table, std::string_view source,
+                                      const std::string& prefix, const std::string& key) {
+  std::vector<std::string> out;
+  if (table == nullptr || table->get(key) == nullptr) {
+    return out;
+  }
+  const auto* array = table->get(key)->as_array();
+  if (array == nullptr) {
+    fail(source, prefix + key, "must be an array of strings");
+  }
+  for (const auto& element : *array) {
+    if (!element.is_string()) {
+      fail(source, prefix + key, "must be an array of strings");
+    }
+    out.push_back(*element.value<std::string>());
+  }
+  return out;
+}
+
+std::uint64_t to_unsigned(std::int64_t value, std::string_view source, const std::string& key) {
+  if (value < 0) {
+    fail(source, key, "must not be negative (got " + std::to_string(value) + ")");
+  }
+  return static_cast<std::uint64_t>(value);
+}
+
+}  // namespace
+
+std::string_view embedded_config() { return kEmbedded; }
+
+std::string default_storage_path() {
+  if (const char* state = std::getenv("STATE_DIRECTORY"); state != nullptr && *state != '\0') {
+    std::string first(state);
+    first = first.substr(0, first.find(':'));  // several StateDirectory= entries are ':'-joined
+    return first + "/history.db";
+  }
+  return "/var/lib/gravitas/history.db";
+}
+
+DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, source);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream what;
+    what << source << ":" << e.source().begin.line << ":" << e.source().begin.column
+         << ": TOML syntax error: " << e.description();
+    throw std::invalid_argument(what.str());
+  }
+  check_keys(
+      root, source, "",
+      {"daemon", "schedule", "device", "thresholds", "storage", "dds", "commands", "synthetic"});
+
+  DaemonConfig config;
+  config.source = std::string(source);
+
+  const auto* daemon = subtable(root, source, "daemon");
+  if (daemon != nullptr) {
+    check_keys(*daemon, source, "daemon", {"runner", "test_mode", "cycles"});
+  }
+  read_value(daemon, source, "daemon.", "runner", config.runner, "string");
+  read_value(daemon, source, "daemon.", "test_mode", config.test_mode, "boolean");
+  std::int64_t cycles = 0;
+  read_value(daemon, source, "daemon.", "cycles", cycles, "integer");
+  config.cycles = to_unsigned(cycles, source, "daemon.cycles");
+
+  const auto* schedule = subtable(root, source, "schedule");
+  if (schedule != nullptr) {
+    check_keys(*schedule, source, "schedule", {"interval"});
+  }
+  config.interval = read_duration(schedule, source, "schedule.", "interval", config.interval);
+
+  if (const auto* devices = root.get("device"); devices != nullptr) {
+    const auto* array = devices->as_array();
+    if (array == nullptr) {
+      fail(source, "device", "must be an array of tables ([[device]])");
+    }
+    std::size_t index = 0;
+    for (const auto& element : *array) {
+      const std::string prefix = "device[" + std::to_string(index) + "].";
+      const auto* table = element.as_table();
+      if (table == nullptr) {
+        fail(source, "device[" + std::to_string(index) + "]", "must be a table");
+      }
+      check_keys(*table, source, "device[" + std::to_string(index) + "]",
+                 {"id", "model", "seed", "method"});
+      DeviceConfig device;
+      read_value(table, source, prefix, "id", device.id, "string");
+      read_value(table, source, prefix, "model", device.model, "string");
+      std::int64_t seed = 1;
+      read_value(table, source, prefix, "seed", seed, "integer");
+      device.seed = to_unsigned(seed, source, prefix + "seed");
+      read_value(table, source, prefix, "method", device.method, "string");
+      if (device.id.empty()) {
+        fail(source, prefix + "id", "is missing or empty (give each device a unique id)");
+      }
+      if (device.model.empty()) {
+        fail(source, prefix + "model", "is missing or empty (e.g. \"two-link\")");
+      }
+      config.devices.push_back(device);
+      ++index;
+    }
+  }
+
+  const auto* thresholds = subtable(root, source, "thresholds");
+  if (thresholds != nullptr) {
+    check_keys(*thresholds, source, "thresholds",
+               {"max_current_fraction_warn", "gain_ci95_halfwidth_warn_percent",
+                "offset_ci95_halfwidth_warn_deg", "stale_after_intervals"});
+  }
+  auto& t = config.thresholds;
+  read_value(thresholds, source, "thresholds.", "max_current_fraction_warn",
+             t.max_current_fraction_warn, "number");
+  read_value(thresholds, source, "thresholds.", "gain_ci95_halfwidth_warn_percent",
+             t.gain_ci95_halfwidth_warn_percent, "number");
+  read_value(thresholds, source, "thresholds.", "offset_ci95_halfwidth_warn_deg",
+             t.offset_ci95_halfwidth_warn_deg, "number");
+  std::int64_t stale = t.stale_after_intervals;
+  read_value(thresholds, source, "thresholds.", "stale_after_intervals", stale, "integer");
+  if (stale < 1 || stale > 1000) {
+    fail(source, "thresholds.stale_after_intervals", "must be 1..1000");
+  }
+  t.stale_after_intervals = static_cast<int>(stale);
+  for (const auto& [key, value] :
+       {std::pair<const char*, double>{"max_current_fraction_warn", t.max_current_fraction_warn},
+        {"gain_ci95_halfwidth_warn_percent", t.gain_ci95_halfwidth_warn_percent},
+        {"offset_ci95_halfwidth_warn_deg", t.offset_ci95_halfwidth_warn_deg}}) {
+    if (!(value > 0.0)) {
+      fail(source, std::string("thresholds.") + key, "must be a positive number");
+    }
+  }
+
+  const auto* storage = subtable(root, source, "storage");
+  if (storage != nullptr) {
+    check_keys(*storage, source, "storage", {"path"});
+  }
+  read_value(storage, source, "storage.", "path", config.storage_path, "string");
+
+  const auto* dds = subtable(root, source, "dds");
+  if (dds != nullptr) {
+    check_keys(*dds, source, "dds",
+               {"domain", "localhost_only", "interfaces", "peers", "liveliness_lease"});
+  }
+  std::int64_t domain = 0;
+  read_value(dds, source, "dds.", "domain", domain, "integer");
+  if (domain < 0 || domain > 232) {
+    fail(source, "dds.domain", "must be 0..232 (got " + std::to_string(domain) + ")");
+  }
+  config.domain_id = static_cast<int>(domain);
+  read_value(dds, source, "dds.", "localhost_only", config.network.localhost_only, "boolean");
+  config.network.interfaces = read_strings(dds, source, "dds.", "interfaces");
+  config.network.peers = read_strings(dds, source, "dds.", "peers");
+  config.liveliness_lease =
+      read_duration(dds, source, "dds.", "liveliness_lease", config.liveliness_lease);
+  if (config.liveliness_lease < std::chrono::milliseconds(300)) {
+    fail(source, "dds.liveliness_lease", "must be at least 300ms");
+  }
+
+  const auto* commands = subtable(root, source, "commands");
+  if (commands != nullptr) {
+    check_keys(*commands, source, "commands", {"token"});
+  }
+  read_value(commands, source, "commands.", "token", config.command_token, "string");
+
+  const auto* synthetic = subtable(root, source, "synthetic");
+  if (synthetic != nullptr) {
+    check_keys(*synthetic, source, "synthetic", {"cycle_time"});
+  }
+  config.synthetic_cycle_time =
+      read_duration(synthetic, source, "synthetic.", "cycle_time", config.synthetic_cycle_time);
+  return config;
+}
+
+DaemonConfig load_config_file(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) {
+    throw std::invalid_argument("cannot read config file '" + path +
+                                "' (check the path and permissions, or omit --config to use the "
+                                "embedded default)");
+  }
+  std::ostringstream text;
+  text << file.rdbuf();
+  return parse_config(text.str(), path);
+}
+
+DeviceConfig parse_device_flag(std::string_view text, std::size_t index) {
+  DeviceConfig device;
+  std::string_view rest = text;
+  if (const auto eq = rest.find('='); eq != std::string_view::npos) {
+    device.id = std::string(rest.substr(0, eq));
+    rest = rest.substr(eq + 1);
+  }
+  if (const auto colon = rest.rfind(':'); colon != std::string_view::npos) {
+    const std::string seed(rest.substr(colon + 1));
+    if (seed.empty() || seed.find_first_not_of("0123456789") != std::string::npos ||
+        seed.size() > 19) {
+      throw std::invalid_argument("--device '" + std::string(text) + "': seed '" + seed +
+                                  "' is not a non-negative integer (form: ID=MODEL:SEED)");
+    }
+    device.seed = std::stoull(seed);
+    rest = rest.substr(0, colon);
+  } else {
+    device.seed = index + 1;
+  }
+  device.model = std::string(rest);
+  if (device.model.empty()) {
+    throw std::invalid_argument("--device '" + std::string(text) +
+                                "': the model is empty (forms: MODEL, ID=MODEL, ID=MODEL:SEED)");
+  }
+  if (device.id.empty()) {
+    device.id = "hand-" + std::to_string(index + 1);
+  }
+  return device;
+}
+
+void validate(const DaemonConfig& config) {
+  const std::string& source = config.source;
+  if (config.runner != "estimator" && config.runner != "synthetic") {
+    fail(source, "daemon.runner",
+         "must be \"estimator\" or \"synthetic\", not \"" + config.runner + "\"");
+  }
+  if (config.devices.empty()) {
+    fail(source, "device", "no device configured (add a [[device]] table or --device)");
+  }
+  std::set<std::string> ids;
+  for (const auto& device : config.devices) {
+    if (!ids.insert(device.id).second) {
+      fail(source, "device", "id '" + device.id + "' is used twice (ids must be unique)");
+    }
+    if (device.method != "default" && device.method != "paper") {
+      fail(source, "device " + device.id + ".method",
+           "must be \"default\" or \"paper\", not \"" + device.method + "\"");
+    }
+  }
+}
+
+}  // namespace gravitas::daemon::service

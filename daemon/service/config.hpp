@@ -1,0 +1,66 @@
+#pragma once
+// gravitasd's configuration: TOML with an embedded default (embedded_config(), which documents
+// every key), overridden by command-line flags.
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "daemon/dds/network_settings.hpp"
+
+namespace gravitas::daemon::service {
+
+struct DeviceConfig {
+  std::string id;     ///< unique per daemon: DDS key and store id
+  std::string model;  ///< embedded model name ("two-link", "six-dof") or a device TOML file
+  std::uint64_t seed = 1;
+  std::string method = "default";  ///< "default" or "paper"
+};
+
+struct Thresholds {
+  double max_current_fraction_warn = 0.9;  ///< WARN above this peak |current| / limit
+  double gain_ci95_halfwidth_warn_percent = 0.5;
+  double offset_ci95_halfwidth_warn_deg = 0.2;
+  int stale_after_intervals = 3;  ///< STALE when no cycle completed for this many intervals
+};
+
+struct DaemonConfig {
+  std::string runner = "synthetic";  ///< "estimator" or "synthetic" (see embedded_config())
+  bool test_mode = false;
+  std::uint64_t cycles = 0;  ///< per device; 0: run until stopped
+  std::chrono::milliseconds interval{30000};
+  std::vector<DeviceConfig> devices;
+  Thresholds thresholds;
+  std::string storage_path;  ///< empty: default_storage_path()
+  int domain_id = 0;
+  dds::NetworkSettings network;
+  std::chrono::milliseconds liveliness_lease{3000};
+  std::string command_token;
+  std::chrono::milliseconds synthetic_cycle_time{200};
+  std::string source;  ///< where it came from, for messages
+};
+
+/// The embedded default configuration (TOML, with a comment on every key).
+[[nodiscard]] std::string_view embedded_config();
+
+/// Parses TOML text (call validate() once flags are applied); `source` names it in messages.
+/// Throws std::invalid_argument naming the
+/// source, the key and what is wrong (unknown keys are errors, so typos do not pass silently).
+[[nodiscard]] DaemonConfig parse_config(std::string_view toml_text, std::string_view source);
+
+/// Reads and parses a file (throws std::invalid_argument when it cannot be read).
+[[nodiscard]] DaemonConfig load_config_file(const std::string& path);
+
+/// $STATE_DIRECTORY/history.db (first entry, as systemd sets it), else
+/// /var/lib/gravitas/history.db.
+[[nodiscard]] std::string default_storage_path();
+
+/// Parses a --device flag: "MODEL", "ID=MODEL" or "ID=MODEL:SEED". Throws std::invalid_argument.
+[[nodiscard]] DeviceConfig parse_device_flag(std::string_view text, std::size_t index);
+
+/// Checks cross-field rules (unique ids, known runner, ...). Throws std::invalid_argument.
+void validate(const DaemonConfig& config);
+
+}  // namespace gravitas::daemon::service

@@ -1,0 +1,51 @@
+#pragma once
+// What the service asks of a calibration: run one cycle of one device, report progress, honour
+// a stop request. One runner per supervised device (it owns that device's simulator).
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <stop_token>
+#include <string>
+
+#include "daemon/dds/command.hpp"
+#include "daemon/service/config.hpp"
+#include "estimator/calibration_result.hpp"
+
+namespace gravitas::daemon::service {
+
+/// Called from the cycle's thread with points of the parameter evolution.
+using ProgressFn = std::function<void(const estimator::TracePoint&)>;
+
+class CycleRunner {
+ public:
+  virtual ~CycleRunner() = default;
+  CycleRunner(const CycleRunner&) = delete;
+  CycleRunner& operator=(const CycleRunner&) = delete;
+
+  /// Runs one cycle in the calling (worker) thread. Returns nullopt when `stop` was requested
+  /// before the cycle completed: the cycle is abandoned and nothing of it may be stored. Must
+  /// return within a few hundred milliseconds of a stop request.
+  virtual std::optional<estimator::CalibrationResult> run(std::uint64_t cycle,
+                                                          const std::stop_token& stop,
+                                                          const ProgressFn& progress) = 0;
+
+  /// Queues a fault for the device, applied at the start of the next cycle. Thread-safe.
+  /// Returns an empty string when accepted, else why not.
+  virtual std::string inject_fault(const dds::FaultArguments& fault) = 0;
+  /// Queues removal of every injected fault. Thread-safe.
+  virtual void clear_faults() = 0;
+
+ protected:
+  CycleRunner() = default;
+};
+
+/// Makes the runner `config.runner` names for one device. Throws std::invalid_argument when the
+/// device cannot be set up (unknown model, ...).
+using RunnerFactory =
+    std::function<std::unique_ptr<CycleRunner>(const DaemonConfig&, const DeviceConfig&)>;
+
+/// Number of joints of a device model, needed before its first cycle (command validation).
+using JointCountFn = std::function<int(const DeviceConfig&)>;
+
+}  // namespace gravitas::daemon::service

@@ -1,0 +1,27 @@
+#pragma once
+// Per-cycle health verdicts from the calibration's own self-test: the convergence status of
+// each joint, how hard the motors worked and how wide the intervals came out. The drift,
+// isolation and trend of issue 6 (diagnostics/) come on top of this once that library exists.
+
+#include <cstdint>
+#include <vector>
+
+#include "daemon/service/config.hpp"
+#include "estimator/calibration_result.hpp"
+#include "idl/gravitas.h"
+
+namespace gravitas::daemon::service {
+
+/// One JointHealth per joint of `result`: ERROR for a joint that did not converge (diverged,
+/// saturated, not_converged), WARN for an unobservable joint, a peak current above the
+/// threshold or intervals wider than the thresholds, else OK.
+[[nodiscard]] std::vector<gravitas::msg::JointHealth> assess_cycle(
+    const DeviceConfig& device, const estimator::CalibrationResult& result, std::uint64_t cycle,
+    std::int64_t stamp_ns, const Thresholds& thresholds);
+
+/// The same joints marked STALE (level 3) with `reason`, keeping their last estimates.
+[[nodiscard]] std::vector<gravitas::msg::JointHealth> mark_stale(
+    std::vector<gravitas::msg::JointHealth> health, const std::string& reason,
+    std::int64_t stamp_ns);
+
+}  // namespace gravitas::daemon::service

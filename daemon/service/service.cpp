@@ -1,0 +1,542 @@
+#include "daemon/service/service.hpp"
+
+#include <poll.h>
+#include <sys/eventfd.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "daemon/dds/command.hpp"
+#include "daemon/dds/command_server.hpp"
+#include "daemon/dds/conversions.hpp"
+#include "daemon/dds/daemon_publisher.hpp"
+#include "daemon/dds/participant.hpp"
+#include "daemon/service/duration.hpp"
+#include "daemon/service/health_assessment.hpp"
+#include "daemon/service/log.hpp"
+#include "daemon/service/notifier.hpp"
+
+namespace gravitas::daemon::service {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+// A cycle told to stop gets this long before the daemon exits without it; with the rest of the
+// shutdown it keeps SIGTERM-to-exit under 1 s.
+constexpr milliseconds kStopGrace{600};
+
+std::int64_t wall_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+bool same_device(const DeviceConfig& a, const DeviceConfig& b) {
+  return a.id == b.id && a.model == b.model && a.seed == b.seed && a.method == b.method;
+}
+
+bool same_dds(const DaemonConfig& a, const DaemonConfig& b) {
+  return a.domain_id == b.domain_id && a.network.localhost_only == b.network.localhost_only &&
+         a.network.interfaces == b.network.interfaces && a.network.peers == b.network.peers &&
+         a.liveliness_lease == b.liveliness_lease;
+}
+
+class EventFd {
+ public:
+  EventFd() : fd_(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
+    if (fd_ < 0) {
+      throw std::runtime_error(std::string("eventfd: ") + std::strerror(errno));
+    }
+  }
+  ~EventFd() { ::close(fd_); }
+  EventFd(const EventFd&) = delete;
+  EventFd& operator=(const EventFd&) = delete;
+  [[nodiscard]] int fd() const { return fd_; }
+  void signal() const {
+    const std::uint64_t one = 1;
+    [[maybe_unused]] const auto written = ::write(fd_, &one, sizeof one);
+  }
+  void clear() const {
+    std::uint64_t count = 0;
+    [[maybe_unused]] const auto got = ::read(fd_, &count, sizeof count);
+  }
+
+ private:
+  int fd_;
+};
+
+struct DeviceSlot {
+  DeviceConfig config;
+  std::unique_ptr<CycleRunner> runner;
+  int joints = 0;
+  std::uint64_t cycles_done = 0;
+  Clock::time_point next_due;
+  Clock::time_point last_completed;
+  bool stale = false;
+  std::vector<gravitas::msg::JointHealth> last_health;
+};
+
+// What the worker hands back; guarded by Worker::mutex.
+struct Outcome {
+  bool finished = false;
+  std::optional<estimator::CalibrationResult> result;
+  std::exception_ptr error;
+};
+
+struct Worker {
+  std::size_t device = 0;
+  std::uint64_t cycle = 0;
+  std::int64_t started_ns = 0;
+  Clock::time_point started;
+  std::mutex mutex;
+  Outcome outcome;
+  std::jthread thread;
+};
+
+}  // namespace
+
+struct Service::Impl {
+  DaemonConfig config;
+  ServiceHooks hooks;
+  Notifier notifier;
+  std::unique_ptr<dds::Participant> participant;
+  std::unique_ptr<dds::DaemonPublisher> publisher;
+  std::unique_ptr<dds::CommandServer> commands;
+  std::unique_ptr<CycleSink> sink;
+  std::vector<DeviceSlot> devices;
+  EventFd worker_done;
+  std::unique_ptr<Worker> worker;
+  std::optional<DaemonConfig> pending_config;
+  std::uint64_t cycles_completed = 0;
+  std::uint64_t cycles_abandoned = 0;
+
+  Impl(DaemonConfig c, ServiceHooks h) : config(std::move(c)), hooks(std::move(h)) {}
+
+  [[nodiscard]] dds::TopicSettings topic_settings() const {
+    dds::TopicSettings settings;
+    settings.liveliness_lease = config.liveliness_lease;
+    if (config.interval.count() > 0) {
+      settings.health_deadline = config.interval * config.thresholds.stale_after_intervals;
+    }
+    return settings;
+  }
+
+  DeviceSlot make_slot(const DeviceConfig& device) {
+    DeviceSlot slot;
+    slot.config = device;
+    slot.runner = hooks.make_runner(config, device);
+    slot.joints = hooks.joint_count(device);
+    slot.next_due = Clock::now();
+    slot.last_completed = Clock::now();
+    return slot;
+  }
+
+  [[nodiscard]] bool device_finished(const DeviceSlot& slot) const {
+    return config.cycles > 0 && slot.cycles_done >= config.cycles;
+  }
+
+  [[nodiscard]] bool all_finished() const {
+    return config.cycles > 0 &&
+           std::all_of(devices.begin(), devices.end(),
+                       [&](const DeviceSlot& slot) { return device_finished(slot); });
+  }
+
+  void start() {
+    participant = std::make_unique<dds::Participant>(config.domain_id, config.network, "gravitasd");
+    publisher = std::make_unique<dds::DaemonPublisher>(*participant, topic_settings());
+    commands = std::make_unique<dds::CommandServer>(*participant);
+    sink = hooks.make_sink(config);
+    for (const auto& device : config.devices) {
+      devices.push_back(make_slot(device));
+    }
+    const std::string summary = std::to_string(devices.size()) + " device(s), DDS domain " +
+                                std::to_string(config.domain_id) + ", interval " +
+                                format_duration(config.interval);
+    log(Priority::kInfo, "gravitasd ready: " + summary +
+                             (config.network.localhost_only ? ", localhost only" : ", network") +
+                             (config.test_mode ? ", TEST MODE (fault injection accepted)" : ""));
+    notifier.ready("ready: " + summary);
+  }
+
+  void start_cycle(std::size_t index) {
+    auto& slot = devices[index];
+    worker = std::make_unique<Worker>();
+    worker->device = index;
+    worker->cycle = slot.cycles_done + 1;
+    worker->started_ns = wall_ns();
+    worker->started = Clock::now();
+    Worker* w = worker.get();
+    CycleRunner* runner = slot.runner.get();
+    const dds::CycleStamp stamp{slot.config.id, w->cycle, w->started_ns};
+    dds::DaemonPublisher* pub = publisher.get();
+    const int done_fd = worker_done.fd();
+    log(Priority::kDebug,
+        "cycle " + std::to_string(w->cycle) + " of " + slot.config.id + " started");
+    w->thread = std::jthread([w, runner, stamp, pub, done_fd](std::stop_token stop) {
+      Outcome outcome;
+      try {
+        // DataWriter::write is thread-safe; publish_progress touches nothing else.
+        outcome.result = runner->run(stamp.cycle, stop, [&](const estimator::TracePoint& point) {
+          pub->publish_progress(dds::to_msg(point, stamp));
+        });
+      } catch (...) {
+        outcome.error = std::current_exception();
+      }
+      outcome.finished = true;
+      {
+        std::lock_guard lock(w->mutex);
+        w->outcome = std::move(outcome);
+      }
+      const std::uint64_t one = 1;
+      [[maybe_unused]] const auto written = ::write(done_fd, &one, sizeof one);
+    });
+  }
+
+  // Joins a finished worker and stores + publishes its cycle.
+  void finish_cycle() {
+    worker_done.clear();
+    Outcome outcome;
+    {
+      std::lock_guard lock(worker->mutex);
+      if (!worker->outcome.finished) {
+        return;
+      }
+      outcome = std::move(worker->outcome);
+    }
+    worker->thread.join();
+    std::unique_ptr<Worker> w = std::move(worker);
+    if (outcome.error) {
+      std::rethrow_exception(outcome.error);
+    }
+    auto& slot = devices[w->device];
+    if (!outcome.result) {
+      ++cycles_abandoned;
+      log(Priority::kNotice, "cycle " + std::to_string(w->cycle) + " of " + slot.config.id +
+                                 " abandoned (stop requested); nothing stored");
+      return;
+    }
+    auto& result = *outcome.result;
+    result.wall_time_s = std::chrono::duration<double>(Clock::now() - w->started).count();
+    const std::int64_t finished_ns = wall_ns();
+    auto health = assess_cycle(slot.config, result, w->cycle, finished_ns, config.thresholds);
+
+    CompletedCycle completed;
+    completed.device = &slot.config;
+    completed.cycle = w->cycle;
+    completed.started_ns = w->started_ns;
+    completed.finished_ns = finished_ns;
+    completed.result = &result;
+    completed.health = &health;
+    sink->store(completed);  // stored first: what is published is in the history
+
+    publisher->publish_result(
+        dds::to_msg(result, dds::CycleStamp{slot.config.id, w->cycle, finished_ns}));
+    publisher->publish_health(health);
+
+    slot.cycles_done = w->cycle;
+    slot.last_completed = Clock::now();
+    slot.stale = false;
+    slot.last_health = health;
+    ++cycles_completed;
+
+    int worst = 0;
+    for (const auto& joint : health) {
+      worst = std::max(worst, static_cast<int>(joint.level()));
+    }
+    const std::string line = slot.config.id + " cycle " + std::to_string(w->cycle) + ": " +
+                             result.status + ", worst joint " +
+                             dds::level_name(static_cast<std::uint8_t>(worst)) + " (" +
+                             std::to_string(cycles_completed) + " cycles completed)";
+    log(worst >= 2 ? Priority::kWarning : Priority::kInfo, line);
+    notifier.status(line);
+  }
+
+  std::optional<std::size_t> next_device_due(Clock::time_point now) const {
+    std::optional<std::size_t> best;
+    for (std::size_t i = 0; i < devices.size(); ++i) {
+      const auto& slot = devices[i];
+      if (device_finished(slot) || slot.next_due > now) {
+        continue;
+      }
+      if (!best || slot.next_due < devices[*best].next_due) {
+        best = i;
+      }
+    }
+    return best;
+  }
+
+  dds::CommandPolicy command_policy() const {
+    dds::CommandPolicy policy;
+    policy.token = config.command_token;
+    policy.test_mode = config.test_mode;
+    for (const auto& slot : devices) {
+      policy.device_ids.push_back(slot.config.id);
+      policy.joint_counts.push_back(slot.joints);
+    }
+    return policy;
+  }
+
+  void handle_commands() {
+    const auto policy = command_policy();
+    for (const auto& request : commands->take()) {
+      gravitas::msg::CommandReply reply;
+      reply.client_id(request.client_id());
+      reply.request_id(request.request_id());
+      const auto check = dds::check_command(request, policy);
+      if (!check.command) {
+        reply.accepted(false);
+        reply.reason(check.reason);
+        log(Priority::kNotice, "command '" + request.command() + "' from '" + request.client_id() +
+                                   "' refused: " + check.reason);
+        commands->reply(reply);
+        continue;
+      }
+      const auto& command = *check.command;
+      reply.accepted(true);
+      std::vector<DeviceSlot*> targets;
+      for (auto& slot : devices) {
+        if (command.device_id.empty() || slot.config.id == command.device_id) {
+          targets.push_back(&slot);
+        }
+      }
+      switch (command.kind) {
+        case dds::CommandKind::kCalibrate:
+        case dds::CommandKind::kSelfTest:
+          for (auto* slot : targets) {
+            slot->next_due = Clock::now();
+          }
+          reply.reason(std::string(dds::command_name(command.kind)) + " queued for " +
+                       std::to_string(targets.size()) + " device(s); verdicts follow on " +
+                       dds::topic_name(dds::Channel::kHealth));
+          break;
+        case dds::CommandKind::kGetState:
+          for (const auto& [key, joint] : publisher->latest()) {
+            if (command.device_id.empty() || key.first == command.device_id) {
+              reply.state().push_back(joint);
+            }
+          }
+          reply.reason(std::to_string(reply.state().size()) + " joint(s)");
+          break;
+        case dds::CommandKind::kInjectFault: {
+          const std::string refused = targets.front()->runner->inject_fault(*command.fault);
+          if (!refused.empty()) {
+            reply.accepted(false);
+            reply.reason(refused);
+          } else {
+            reply.reason("fault " + command.fault->kind + " on joint " +
+                         std::to_string(command.fault->joint) + " of " + command.device_id +
+                         " takes effect from the next cycle");
+            log(Priority::kWarning, "TEST MODE: " + reply.reason());
+          }
+          break;
+        }
+        case dds::CommandKind::kClearFaults:
+          targets.front()->runner->clear_faults();
+          reply.reason("faults of " + command.device_id + " cleared from the next cycle");
+          log(Priority::kWarning, "TEST MODE: " + reply.reason());
+          break;
+      }
+      log(Priority::kInfo, "command '" + request.command() + "' from '" + request.client_id() +
+                               "': " + reply.reason());
+      commands->reply(reply);
+    }
+  }
+
+  void request_reload() {
+    try {
+      auto fresh = hooks.reload();
+      validate(fresh);
+      pending_config = std::move(fresh);
+      log(Priority::kInfo, "SIGHUP: configuration re-read from " + pending_config->source +
+                               (worker ? "; applied after the running cycle" : ""));
+    } catch (const std::exception& e) {
+      log(Priority::kError,
+          std::string("SIGHUP: configuration not reloaded, keeping the old one: ") + e.what());
+    }
+  }
+
+  void apply_pending_config() {
+    if (!pending_config || worker) {
+      return;
+    }
+    DaemonConfig fresh = std::move(*pending_config);
+    pending_config.reset();
+    if (!same_dds(config, fresh)) {
+      log(Priority::kWarning,
+          "SIGHUP: DDS domain/network settings changed; they apply after a "
+          "restart (keeping the running ones)");
+      fresh.domain_id = config.domain_id;
+      fresh.network = config.network;
+      fresh.liveliness_lease = config.liveliness_lease;
+    }
+    if (fresh.storage_path != config.storage_path) {
+      log(Priority::kWarning, "SIGHUP: storage path changed; it applies after a restart");
+      fresh.storage_path = config.storage_path;
+    }
+    std::vector<DeviceSlot> kept;
+    for (const auto& device : fresh.devices) {
+      auto it = std::find_if(devices.begin(), devices.end(), [&](const DeviceSlot& slot) {
+        return same_device(slot.config, device);
+      });
+      if (it != devices.end()) {
+        kept.push_back(std::move(*it));
+      } else {
+        config = fresh;  // the runner factory reads the new settings
+        kept.push_back(make_slot(device));
+        log(Priority::kInfo, "SIGHUP: now supervising " + device.id + " (" + device.model + ")");
+      }
+    }
+    config = std::move(fresh);
+    devices = std::move(kept);
+    log(Priority::kInfo, "SIGHUP: configuration applied: " + std::to_string(devices.size()) +
+                             " device(s), interval " + format_duration(config.interval));
+    notifier.status("reloaded: " + std::to_string(devices.size()) + " device(s)");
+  }
+
+  void check_stale(Clock::time_point now) {
+    if (config.interval.count() == 0) {
+      return;
+    }
+    const auto limit = config.interval * config.thresholds.stale_after_intervals;
+    for (auto& slot : devices) {
+      if (!slot.stale && !slot.last_health.empty() && now - slot.last_completed > limit) {
+        slot.stale = true;
+        slot.last_health = mark_stale(
+            slot.last_health, "no completed cycle for " + format_duration(limit), wall_ns());
+        publisher->publish_health(slot.last_health);
+        log(Priority::kWarning,
+            slot.config.id + " is STALE: no completed cycle for " + format_duration(limit));
+      }
+    }
+  }
+
+  // Stops the running cycle; returns false if it did not stop within the grace period.
+  bool stop_worker() {
+    if (!worker) {
+      return true;
+    }
+    worker->thread.request_stop();
+    const auto deadline = Clock::now() + kStopGrace;
+    while (Clock::now() < deadline) {
+      pollfd fd{worker_done.fd(), POLLIN, 0};
+      const auto left = std::chrono::duration_cast<milliseconds>(deadline - Clock::now()).count();
+      ::poll(&fd, 1, static_cast<int>(std::max<std::int64_t>(left, 1)));
+      bool finished = false;
+      {
+        std::lock_guard lock(worker->mutex);
+        finished = worker->outcome.finished;
+      }
+      if (finished) {
+        worker->thread.join();
+        if (worker->outcome.result) {
+          ++cycles_abandoned;
+          log(Priority::kNotice, "cycle " + std::to_string(worker->cycle) + " of " +
+                                     devices[worker->device].config.id +
+                                     " abandoned at stop; nothing of it stored");
+        }
+        worker.reset();
+        return true;
+      }
+    }
+    return false;
+  }
+
+  int run(SignalFd& signals) {
+    start();
+    auto next_watchdog = Clock::now();
+    auto next_liveliness = Clock::now();
+    const milliseconds liveliness_period = config.liveliness_lease / 3;
+    while (true) {
+      auto now = Clock::now();
+      if (!worker) {
+        apply_pending_config();
+        if (all_finished()) {
+          log(Priority::kInfo,
+              "completed " + std::to_string(config.cycles) + " cycle(s) per device; exiting");
+          notifier.stopping("done: " + std::to_string(cycles_completed) + " cycles completed");
+          return 0;
+        }
+        if (const auto due = next_device_due(now)) {
+          devices[*due].next_due = now + config.interval;  // interval between cycle starts
+          start_cycle(*due);
+        }
+      }
+      check_stale(now);
+      if (now >= next_liveliness) {
+        participant->assert_liveliness();
+        next_liveliness = now + liveliness_period;
+      }
+      if (notifier.watchdog_period() && now >= next_watchdog) {
+        notifier.watchdog();
+        next_watchdog = now + *notifier.watchdog_period();
+      }
+
+      auto wake = next_liveliness;
+      if (notifier.watchdog_period()) {
+        wake = std::min(wake, next_watchdog);
+      }
+      if (!worker) {
+        for (const auto& slot : devices) {
+          if (!device_finished(slot)) {
+            wake = std::min(wake, slot.next_due);
+          }
+        }
+      }
+      const auto timeout_ms = std::clamp<std::int64_t>(
+          std::chrono::duration_cast<milliseconds>(wake - Clock::now()).count() + 1, 0, 1000);
+
+      pollfd fds[3] = {
+          {signals.fd(), POLLIN, 0}, {commands->fd(), POLLIN, 0}, {worker_done.fd(), POLLIN, 0}};
+      const int ready = ::poll(fds, 3, static_cast<int>(timeout_ms));
+      if (ready < 0 && errno != EINTR) {
+        throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
+      }
+      if ((fds[0].revents & POLLIN) != 0) {
+        for (auto event = signals.read(); event != SignalEvent::kNone; event = signals.read()) {
+          if (event == SignalEvent::kStop) {
+            log(Priority::kInfo, "stop requested; stopping");
+            notifier.stopping("stopping: " + std::to_string(cycles_completed) +
+                              " cycles completed");
+            if (!stop_worker()) {
+              log(Priority::kWarning, "the running cycle did not stop within " +
+                                          format_duration(kStopGrace) +
+                                          "; exiting without it (nothing of it was stored)");
+              sink.reset();
+              std::_Exit(0);
+            }
+            return 0;
+          }
+          request_reload();
+        }
+      }
+      if ((fds[2].revents & POLLIN) != 0 && worker) {
+        finish_cycle();
+      }
+      if ((fds[1].revents & POLLIN) != 0) {
+        handle_commands();
+      }
+    }
+  }
+};
+
+Service::Service(DaemonConfig config, ServiceHooks hooks)
+    : impl_(std::make_unique<Impl>(std::move(config), std::move(hooks))) {}
+
+// A running worker's jthread asks its cycle to stop and joins it.
+Service::~Service() = default;
+
+int Service::run(SignalFd& signals) { return impl_->run(signals); }
+
+}  // namespace gravitas::daemon::service

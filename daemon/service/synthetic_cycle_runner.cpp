@@ -1,0 +1,151 @@
+#include "daemon/service/synthetic_cycle_runner.hpp"
+
+#include <array>
+#include <chrono>
+#include <mutex>
+#include <random>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+namespace gravitas::daemon::service {
+
+namespace {
+
+// The paper's Table 1 manual calibration for the two links; the rest of a six-dof plausible.
+constexpr std::array<double, 6> kGainDegPerV{-7.638, -9.052, -8.0, -8.5, -9.0, -9.5};
+constexpr std::array<double, 6> kOffsetDeg{-17.544, 26.299, 5.0, -3.0, 10.0, -12.0};
+
+class SyntheticCycleRunner final : public CycleRunner {
+ public:
+  SyntheticCycleRunner(const DaemonConfig& config, const DeviceConfig& device)
+      : device_(device),
+        joints_(synthetic_joint_count(device)),
+        cycle_time_(config.synthetic_cycle_time) {}
+
+  std::optional<estimator::CalibrationResult> run(std::uint64_t cycle, const std::stop_token& stop,
+                                                  const ProgressFn& progress) override {
+    std::vector<dds::FaultArguments> faults;
+    {
+      std::lock_guard lock(mutex_);
+      faults = faults_;
+    }
+    std::mt19937_64 random(device_.seed * 1000003ULL + cycle);
+    std::normal_distribution<double> noise(0.0, 1.0);
+
+    const auto start = std::chrono::steady_clock::now();
+    const auto end = start + cycle_time_;
+    double sim_time_s = 0.0;
+    estimator::CalibrationResult result;
+    while (std::chrono::steady_clock::now() < end) {
+      if (stop.stop_requested()) {
+        return std::nullopt;
+      }
+      sim_time_s += 0.5;
+      estimator::TracePoint point;
+      point.time_s = sim_time_s;
+      point.joint = 1 + static_cast<int>(sim_time_s) % joints_;
+      point.phase = "gain";
+      point.parameters = {noise(random), noise(random), noise(random)};
+      progress(point);
+      if (result.trace.size() < 256) {
+        result.trace.push_back(point);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    if (stop.stop_requested()) {
+      return std::nullopt;
+    }
+
+    result.device = device_.model;
+    result.seed = device_.seed;
+    result.method = device_.method;
+    result.status = "ok";
+    result.sim_time_s = sim_time_s;
+    for (int j = 0; j < joints_; ++j) {
+      const auto index = static_cast<std::size_t>(j);
+      estimator::JointResult joint;
+      joint.joint = j + 1;
+      joint.status = estimator::JointStatus::kConverged;
+      double gain = kGainDegPerV[index];
+      double offset = kOffsetDeg[index];
+      for (const auto& fault : faults) {
+        if (fault.joint != j + 1) {
+          continue;
+        }
+        if (fault.kind == "sensor_gain") {
+          gain *= 1.0 + fault.magnitude;
+        } else if (fault.kind == "sensor_offset") {
+          offset += fault.magnitude;
+        } else if (fault.kind == "sensor_stuck" || fault.kind == "tendon_break") {
+          joint.status = estimator::JointStatus::kNotConverged;
+          joint.reason = "synthetic " + fault.kind;
+          result.status = "failed";
+        }
+      }
+      joint.true_gain_deg_per_v = gain;
+      joint.true_offset_deg = offset;
+      joint.gain_deg_per_v = gain * (1.0 + 2e-4 * noise(random));
+      joint.offset_deg = offset + 0.01 * noise(random);
+      const double gain_hw = std::abs(gain) * 1e-3;
+      joint.gain_ci95_deg_per_v = {joint.gain_deg_per_v - gain_hw, joint.gain_deg_per_v + gain_hw};
+      joint.offset_ci95_deg = {joint.offset_deg - 0.03, joint.offset_deg + 0.03};
+      joint.converged_after_s = 8.0 + noise(random);
+      joint.gravity_moment_n_m = 0.12 / (j + 1);
+      joint.inertia_kg_m2 = 1.5e-3 / (j + 1);
+      joint.coulomb_friction_n_m = 4e-3;
+      joint.viscous_friction_n_m_s_per_rad = 1e-4;
+      joint.polynomial = {0.0, 0.1, -0.05};
+      joint.torque_residual_rms_n_m = 1e-3;
+      joint.max_current_fraction = 0.5;
+      result.joints.push_back(joint);
+    }
+    return result;
+  }
+
+  std::string inject_fault(const dds::FaultArguments& fault) override {
+    if (fault.joint < 1 || fault.joint > joints_) {
+      return "joint " + std::to_string(fault.joint) + " is not a joint of " + device_.id;
+    }
+    std::lock_guard lock(mutex_);
+    std::erase_if(faults_, [&](const dds::FaultArguments& f) {
+      return f.kind == fault.kind && f.joint == fault.joint;
+    });
+    faults_.push_back(fault);
+    return {};
+  }
+
+  void clear_faults() override {
+    std::lock_guard lock(mutex_);
+    faults_.clear();
+  }
+
+ private:
+  DeviceConfig device_;
+  int joints_;
+  std::chrono::milliseconds cycle_time_;
+  std::mutex mutex_;
+  std::vector<dds::FaultArguments> faults_;
+};
+
+}  // namespace
+
+int synthetic_joint_count(const DeviceConfig& device) {
+  if (device.model == "two-link") {
+    return 2;
+  }
+  if (device.model == "six-dof") {
+    return 6;
+  }
+  throw std::invalid_argument("device " + device.id +
+                              ": the synthetic runner knows only the "
+                              "embedded models two-link and six-dof, not '" +
+                              device.model + "'");
+}
+
+std::unique_ptr<CycleRunner> make_synthetic_runner(const DaemonConfig& config,
+                                                   const DeviceConfig& device) {
+  return std::make_unique<SyntheticCycleRunner>(config, device);
+}
+
+}  // namespace gravitas::daemon::service
