@@ -31,7 +31,7 @@ void CommandServer::Listener::on_data_available(eprosima::fastdds::dds::DataRead
 CommandServer::CommandServer(Participant& participant)
     : event_fd_(make_event_fd()),
       listener_(event_fd_),
-      requests_(&participant.create_reader(Channel::kCommandRequest, &listener_)),
+      requests_(&participant.create_reader(Channel::kCommandRequest, TopicSettings{}, &listener_)),
       replies_(&participant.create_writer(Channel::kCommandReply, TopicSettings{})) {}
 
 CommandServer::~CommandServer() {

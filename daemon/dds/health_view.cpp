@@ -165,7 +165,7 @@ int run_health_view(const HealthViewOptions& options, std::ostream& out, std::os
       print(joint);
     }
     const auto events = reader.events();
-    if (events.liveliness_changed && events.alive_writers == 0) {
+    if (SampleReader<gravitas::msg::JointHealth>::writers_lost(events)) {
       for (auto& [key, joint] : state) {
         joint = as_stale(joint);
         print(joint);

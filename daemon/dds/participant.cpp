@@ -89,9 +89,10 @@ fdds::DataWriter& Participant::create_writer(Channel channel, const TopicSetting
   return *writer;
 }
 
-fdds::DataReader& Participant::create_reader(Channel channel, fdds::DataReaderListener* listener) {
+fdds::DataReader& Participant::create_reader(Channel channel, const TopicSettings& settings,
+                                             fdds::DataReaderListener* listener) {
   fdds::DataReader* reader = subscriber_->create_datareader(
-      &topic(channel), reader_qos(channel), listener,
+      &topic(channel), reader_qos(channel, settings), listener,
       listener == nullptr ? fdds::StatusMask::none() : fdds::StatusMask::data_available());
   if (reader == nullptr) {
     throw std::runtime_error(std::string("DDS: cannot create a reader on ") + topic_name(channel));

@@ -33,7 +33,8 @@ class Participant {
   /// `listener` (may be null) must outlive the reader.
   eprosima::fastdds::dds::DataWriter& create_writer(Channel channel, const TopicSettings& settings);
   eprosima::fastdds::dds::DataReader& create_reader(
-      Channel channel, eprosima::fastdds::dds::DataReaderListener* listener = nullptr);
+      Channel channel, const TopicSettings& settings = TopicSettings{},
+      eprosima::fastdds::dds::DataReaderListener* listener = nullptr);
 
   /// Tells readers of MANUAL_BY_PARTICIPANT writers (health) that this process is alive.
   void assert_liveliness();

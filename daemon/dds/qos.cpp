@@ -163,7 +163,7 @@ fdds::DataWriterQos writer_qos(Channel channel, const TopicSettings& settings) {
   return qos;
 }
 
-fdds::DataReaderQos reader_qos(Channel channel) {
+fdds::DataReaderQos reader_qos(Channel channel, const TopicSettings& settings) {
   fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
   set_realloc(qos);
   qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
@@ -177,6 +177,12 @@ fdds::DataReaderQos reader_qos(Channel channel) {
       qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
       // Keep every instance's latest sample until it is taken, so a slow reader sees each cycle.
       qos.history().depth = 16;
+      if (channel == Channel::kHealth) {
+        // Fast DDS times a writer's liveliness with the reader's requested lease, so readers
+        // request the daemon's (which must not exceed it for the two to match).
+        qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+        qos.liveliness().lease_duration = to_duration(settings.liveliness_lease);
+      }
       break;
     case Channel::kProgress:
       qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;

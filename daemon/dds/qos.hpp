@@ -30,6 +30,9 @@ enum class Channel {
 
 [[nodiscard]] eprosima::fastdds::dds::DataWriterQos writer_qos(Channel channel,
                                                                const TopicSettings& settings);
-[[nodiscard]] eprosima::fastdds::dds::DataReaderQos reader_qos(Channel channel);
+/// Readers of health declare the writer dead after settings.liveliness_lease; a daemon offering a
+/// longer lease than its readers request does not match them.
+[[nodiscard]] eprosima::fastdds::dds::DataReaderQos reader_qos(Channel channel,
+                                                               const TopicSettings& settings);
 
 }  // namespace gravitas::daemon::dds

@@ -16,16 +16,18 @@ namespace gravitas::daemon::dds {
 
 /// What happened to the writers of a reader's topic since the previous look.
 struct WriterEvents {
-  bool liveliness_changed = false;
+  bool liveliness_changed = false;  ///< a writer became alive or not alive (lease expired)
   std::int32_t alive_writers = 0;
+  bool matched_changed = false;  ///< a writer appeared or went away (e.g. its process ended)
   std::int32_t matched_writers = 0;
 };
 
 template <typename Sample>
 class SampleReader {
  public:
-  SampleReader(Participant& participant, Channel channel)
-      : reader_(&participant.create_reader(channel)) {
+  SampleReader(Participant& participant, Channel channel,
+               const TopicSettings& settings = TopicSettings{})
+      : reader_(&participant.create_reader(channel, settings)) {
     auto& condition = reader_->get_statuscondition();
     condition.set_enabled_statuses(eprosima::fastdds::dds::StatusMask::data_available()
                                    << eprosima::fastdds::dds::StatusMask::liveliness_changed()
@@ -57,11 +59,18 @@ class SampleReader {
     return samples;
   }
 
-  /// Writer events gathered by the last wait/take; liveliness_changed is reset by reading.
+  /// Writer events gathered by the last wait/take; the *_changed flags are reset by reading.
   WriterEvents events() {
     WriterEvents copy = events_;
     events_.liveliness_changed = false;
+    events_.matched_changed = false;
     return copy;
+  }
+
+  /// True when the last events say no writer is alive any more.
+  static bool writers_lost(const WriterEvents& events) {
+    return (events.liveliness_changed && events.alive_writers == 0) ||
+           (events.matched_changed && events.matched_writers == 0);
   }
 
   [[nodiscard]] eprosima::fastdds::dds::DataReader& reader() { return *reader_; }
@@ -78,6 +87,7 @@ class SampleReader {
     if (changes.is_active(eprosima::fastdds::dds::StatusMask::subscription_matched())) {
       eprosima::fastdds::dds::SubscriptionMatchedStatus status;
       reader_->get_subscription_matched_status(status);
+      events_.matched_changed = true;
       events_.matched_writers = status.current_count;
     }
   }

@@ -60,7 +60,7 @@ domain = 0             # DDS domain id, 0..232. --domain.
 localhost_only = true  # UDPv4 on 127.0.0.1 only, unicast discovery, no multicast
 interfaces = []        # with localhost_only = false: IPv4 addresses to use (empty: all)
 peers = []             # extra unicast discovery peers (IPv4 addresses)
-liveliness_lease = "3s"  # readers declare the daemon dead after this long without a sign
+liveliness_lease = "3s"  # 300ms..3s: readers declare the daemon dead after this long silent
 
 [commands]
 # When not empty, every DDS command must carry this token.
@@ -300,8 +300,10 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
   config.network.peers = read_strings(dds, source, "dds.", "peers");
   config.liveliness_lease =
       read_duration(dds, source, "dds.", "liveliness_lease", config.liveliness_lease);
-  if (config.liveliness_lease < std::chrono::milliseconds(300)) {
-    fail(source, "dds.liveliness_lease", "must be at least 300ms");
+  // Readers (gravitas health, the harness) request 3 s; a longer offer would not match them.
+  if (config.liveliness_lease < std::chrono::milliseconds(300) ||
+      config.liveliness_lease > std::chrono::milliseconds(3000)) {
+    fail(source, "dds.liveliness_lease", "must be 300ms..3s");
   }
 
   const auto* commands = subtable(root, source, "commands");

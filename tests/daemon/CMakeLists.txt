@@ -1,0 +1,33 @@
+# Daemon tests (issue 5): unit tests of the service and DDS layers, and acceptance tests that
+# start the real gravitasd.
+add_library(gravitas_test_process STATIC child_process.cpp)
+target_include_directories(gravitas_test_process PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gravitas_test_process PRIVATE gravitas_warnings)
+
+add_executable(gravitas_daemon_unit_tests service_config_test.cpp dds_command_test.cpp)
+target_link_libraries(gravitas_daemon_unit_tests
+  PRIVATE gravitas_service GTest::gtest_main gravitas_warnings)
+gtest_discover_tests(gravitas_daemon_unit_tests)
+
+add_executable(gravitas_dds_tests dds_pubsub_test.cpp)
+target_link_libraries(gravitas_dds_tests
+  PRIVATE gravitas_service gravitas_dds GTest::gtest_main gravitas_warnings)
+gtest_discover_tests(gravitas_dds_tests PROPERTIES TIMEOUT 120)
+
+add_executable(gravitasd_tests gravitasd_process_test.cpp)
+target_link_libraries(gravitasd_tests
+  PRIVATE gravitas_dds gravitas_test_process GTest::gtest_main gravitas_warnings)
+target_compile_definitions(gravitasd_tests PRIVATE GRAVITASD_PATH="$<TARGET_FILE:gravitasd>")
+add_dependencies(gravitasd_tests gravitasd)
+gtest_discover_tests(gravitasd_tests PROPERTIES TIMEOUT 120)
+
+add_executable(gravitas_systemd_tests systemd_unit_test.cpp)
+target_link_libraries(gravitas_systemd_tests
+  PRIVATE gravitas_test_process GTest::gtest_main gravitas_warnings)
+target_compile_definitions(gravitas_systemd_tests PRIVATE
+  GRAVITASD_PATH="$<TARGET_FILE:gravitasd>"
+  INSTALLED_UNIT_PATH="${PROJECT_BINARY_DIR}/systemd/gravitas.service"
+  BUILD_TREE_UNIT_PATH="${PROJECT_BINARY_DIR}/systemd/build-tree/gravitas.service"
+  GRAVITAS_INSTALL_BINDIR="${CMAKE_INSTALL_FULL_BINDIR}")
+add_dependencies(gravitas_systemd_tests gravitasd)
+gtest_discover_tests(gravitas_systemd_tests)

@@ -1,0 +1,389 @@
+// Acceptance tests that start the real gravitasd: cycles and DDS health (live and late-joining
+// subscribers), sd_notify over a real NOTIFY_SOCKET, SIGTERM in the middle of a cycle, SIGHUP
+// reload, the command interface and `gravitas health`. Loopback only, one DDS domain per test.
+
+#include <gtest/gtest.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "daemon/dds/command_client.hpp"
+#include "daemon/dds/health_view.hpp"
+#include "daemon/dds/sample_reader.hpp"
+#include "tests/daemon/child_process.hpp"
+
+namespace gravitas::test {
+namespace {
+
+using std::chrono::milliseconds;
+using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
+namespace gdds = gravitas::daemon::dds;
+
+class GravitasdTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("gravitasd-test-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  std::string write_config(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name)) << text;
+    return path(name);
+  }
+
+  std::unique_ptr<ChildProcess> start(std::vector<std::string> args,
+                                      std::map<std::string, std::string> env = {}) {
+    args.insert(args.begin(), GRAVITASD_PATH);
+    args.push_back("--db");
+    args.push_back(path("history.db"));
+    env.emplace("FASTRTPS_DEFAULT_PROFILES_FILE", "");
+    return std::make_unique<ChildProcess>(args, env, path("gravitasd.log"));
+  }
+
+  fs::path dir_;
+};
+
+template <typename Sample, typename Done>
+std::vector<Sample> collect(gdds::SampleReader<Sample>& reader, Done done,
+                            milliseconds timeout = milliseconds(10000)) {
+  std::vector<Sample> all;
+  const auto deadline = Clock::now() + timeout;
+  while (!done(all) && Clock::now() < deadline) {
+    for (auto& s : reader.wait_and_take(milliseconds(50))) {
+      all.push_back(std::move(s));
+    }
+  }
+  return all;
+}
+
+std::set<std::pair<std::string, int>> keys_of(const std::vector<gravitas::msg::JointHealth>& all) {
+  std::set<std::pair<std::string, int>> keys;
+  for (const auto& h : all) {
+    keys.insert({h.device_id(), h.joint()});
+  }
+  return keys;
+}
+
+TEST_F(GravitasdTest, RunsCyclesForAFleetAndServesLiveAndLateSubscribers) {
+  constexpr int kDomain = 181;
+  gdds::Participant live_p(kDomain, gdds::NetworkSettings{}, "test-live");
+  gdds::SampleReader<gravitas::msg::JointHealth> live(live_p, gdds::Channel::kHealth);
+  gdds::SampleReader<gravitas::msg::CalibrationResult> results(live_p,
+                                                               gdds::Channel::kCalibrationResult);
+  gdds::SampleReader<gravitas::msg::Progress> progress(live_p, gdds::Channel::kProgress);
+
+  auto daemon = start({"--domain", std::to_string(kDomain), "--interval", "300ms", "--device",
+                       "left=two-link:5", "--device", "right=six-dof:6"});
+  // Results of at least 3 cycles of each device.
+  const auto got = collect(results, [](const auto& all) {
+    std::map<std::string, int> per_device;
+    for (const auto& r : all) {
+      ++per_device[r.device_id()];
+    }
+    return per_device["left"] >= 3 && per_device["right"] >= 3;
+  });
+  std::map<std::string, std::set<std::uint64_t>> cycles;
+  for (const auto& r : got) {
+    cycles[r.device_id()].insert(r.cycle());
+  }
+  ASSERT_GE(cycles["left"].size(), 3U) << daemon->stderr_text();
+  ASSERT_GE(cycles["right"].size(), 3U) << daemon->stderr_text();
+  EXPECT_EQ(*cycles["left"].begin(), 1U);  // every cycle published, numbered from 1
+
+  // Health for every joint of every device.
+  const auto health = collect(live, [](const auto& all) { return keys_of(all).size() >= 8; });
+  EXPECT_EQ(keys_of(health).size(), 8U) << daemon->stderr_text();
+  EXPECT_FALSE(collect(progress, [](const auto& all) { return all.size() >= 5; }).empty());
+
+  // A subscriber that joins now receives the current state of all 8 joints at once.
+  gdds::Participant late_p(kDomain, gdds::NetworkSettings{}, "test-late");
+  gdds::SampleReader<gravitas::msg::JointHealth> late(late_p, gdds::Channel::kHealth);
+  const auto t0 = Clock::now();
+  const auto late_health = collect(late, [](const auto& all) { return keys_of(all).size() >= 8; });
+  EXPECT_EQ(keys_of(late_health).size(), 8U);
+  EXPECT_LT(std::chrono::duration_cast<milliseconds>(Clock::now() - t0).count(), 5000);
+  for (const auto& h : late_health) {
+    EXPECT_GE(h.cycle(), 1U);
+    EXPECT_EQ(h.level(), 0) << h.message();
+  }
+
+  // `gravitas health` (its implementation) prints every device and joint.
+  std::ostringstream out;
+  std::ostringstream err;
+  std::atomic<bool> stop{false};
+  gdds::HealthViewOptions view;
+  view.domain_id = kDomain;
+  view.format = "json";
+  ASSERT_EQ(gdds::run_health_view(view, out, err, stop), 0) << err.str();
+  const auto json = nlohmann::json::parse(out.str());
+  EXPECT_EQ(json["health"].size(), 8U);
+
+  daemon->signal(SIGTERM);
+  EXPECT_EQ(daemon->wait(milliseconds(3000)), 0) << daemon->stderr_text();
+}
+
+TEST_F(GravitasdTest, CyclesFlagRunsNCyclesAndExitsZero) {
+  constexpr int kDomain = 182;
+  gdds::Participant p(kDomain, gdds::NetworkSettings{}, "test-live");
+  gdds::SampleReader<gravitas::msg::CalibrationResult> results(p,
+                                                               gdds::Channel::kCalibrationResult);
+  // Wait until the daemon's writer is matched, so no result is published before we listen.
+  auto daemon = start({"--domain", std::to_string(kDomain), "--interval", "0", "--cycles", "4",
+                       "--runner", "synthetic"});
+  const auto code = daemon->wait(milliseconds(20000));
+  ASSERT_EQ(code, 0) << daemon->stderr_text();
+  const std::string log = daemon->stderr_text();
+  EXPECT_NE(log.find("<6>completed 4 cycle(s) per device"), std::string::npos) << log;
+  EXPECT_NE(log.find("hand-1 cycle 4: ok"), std::string::npos) << log;
+  EXPECT_EQ(log.find("hand-1 cycle 5"), std::string::npos) << log;
+}
+
+class NotifySocket {
+ public:
+  explicit NotifySocket(std::string path) : path_(std::move(path)) {
+    fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    path_.copy(addr.sun_path, sizeof addr.sun_path - 1);
+    ::unlink(path_.c_str());
+    if (::bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+      throw std::runtime_error("bind " + path_);
+    }
+    timeval tv{0, 50000};
+    ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  }
+  ~NotifySocket() {
+    ::close(fd_);
+    ::unlink(path_.c_str());
+  }
+  // Datagrams received within `timeout` (stops early once `until` is in one).
+  std::vector<std::string> receive(milliseconds timeout, const std::string& until = "") {
+    std::vector<std::string> out;
+    const auto deadline = Clock::now() + timeout;
+    char buffer[4096];
+    while (Clock::now() < deadline) {
+      const auto n = ::recv(fd_, buffer, sizeof buffer, 0);
+      if (n > 0) {
+        out.emplace_back(buffer, static_cast<std::size_t>(n));
+        if (!until.empty() && out.back().find(until) != std::string::npos) {
+          break;
+        }
+      }
+    }
+    return out;
+  }
+
+ private:
+  std::string path_;
+  int fd_;
+};
+
+std::size_t count_with(const std::vector<std::string>& messages, const std::string& needle) {
+  std::size_t n = 0;
+  for (const auto& m : messages) {
+    n += m.find(needle) != std::string::npos ? 1 : 0;
+  }
+  return n;
+}
+
+TEST_F(GravitasdTest, NotifiesReadyWatchdogAndStopping) {
+  NotifySocket socket(path("notify.sock"));
+  auto daemon = start({"--domain", "183", "--interval", "1s"},
+                      {{"NOTIFY_SOCKET", path("notify.sock")}, {"WATCHDOG_USEC", "200000"}});
+  const auto first = socket.receive(milliseconds(10000), "READY=1");
+  ASSERT_EQ(count_with(first, "READY=1"), 1U) << daemon->stderr_text();
+  EXPECT_EQ(count_with(first, "STATUS=ready"), 1U);
+  // Half of 200 ms: about 10 keep-alives in 1 s; ask for at least 5.
+  const auto during = socket.receive(milliseconds(1000));
+  EXPECT_GE(count_with(during, "WATCHDOG=1"), 5U);
+  daemon->signal(SIGTERM);
+  const auto last = socket.receive(milliseconds(3000), "STOPPING=1");
+  EXPECT_EQ(count_with(last, "STOPPING=1"), 1U);
+  EXPECT_EQ(daemon->wait(milliseconds(3000)), 0) << daemon->stderr_text();
+}
+
+TEST_F(GravitasdTest, NoWatchdogWithoutWatchdogUsec) {
+  NotifySocket socket(path("notify.sock"));
+  auto daemon = start({"--domain", "184"}, {{"NOTIFY_SOCKET", path("notify.sock")}});
+  ASSERT_EQ(count_with(socket.receive(milliseconds(10000), "READY=1"), "READY=1"), 1U);
+  EXPECT_EQ(count_with(socket.receive(milliseconds(600)), "WATCHDOG=1"), 0U);
+  daemon->signal(SIGINT);
+  EXPECT_EQ(daemon->wait(milliseconds(3000)), 0);
+}
+
+TEST_F(GravitasdTest, SigtermMidCycleExitsZeroWithinOneSecondAndStoresNothingOfIt) {
+  constexpr int kDomain = 185;
+  const auto config = write_config("slow.toml", R"(
+[daemon]
+runner = "synthetic"
+[schedule]
+interval = "0"
+[[device]]
+id = "slow"
+model = "two-link"
+[synthetic]
+cycle_time = "10s"
+)");
+  gdds::Participant p(kDomain, gdds::NetworkSettings{}, "test-progress");
+  gdds::SampleReader<gravitas::msg::Progress> progress(p, gdds::Channel::kProgress);
+  auto daemon = start({"--config", config, "--domain", std::to_string(kDomain)});
+  // The cycle is running once its progress stream arrives.
+  ASSERT_FALSE(collect(progress, [](const auto& all) { return all.size() >= 3; }).empty())
+      << daemon->stderr_text();
+  const auto t0 = Clock::now();
+  daemon->signal(SIGTERM);
+  const auto code = daemon->wait(milliseconds(3000));
+  const auto took = std::chrono::duration_cast<milliseconds>(Clock::now() - t0).count();
+  ASSERT_EQ(code, 0) << daemon->stderr_text();
+  EXPECT_LT(took, 1000);
+  const std::string log = daemon->stderr_text();
+  EXPECT_NE(log.find("abandoned at stop; nothing of it stored"), std::string::npos) << log;
+  EXPECT_EQ(log.find("slow cycle 1:"), std::string::npos) << log;
+}
+
+TEST_F(GravitasdTest, SighupReloadsTheDeviceList) {
+  constexpr int kDomain = 186;
+  const std::string base =
+      "[daemon]\nrunner = \"synthetic\"\n[schedule]\ninterval = \"300ms\"\n"
+      "[synthetic]\ncycle_time = \"50ms\"\n";
+  const auto config =
+      write_config("fleet.toml", base + "[[device]]\nid = \"a\"\nmodel = \"two-link\"\n");
+  gdds::Participant p(kDomain, gdds::NetworkSettings{}, "test-reload");
+  gdds::SampleReader<gravitas::msg::JointHealth> health(p, gdds::Channel::kHealth);
+  auto daemon = start({"--config", config, "--domain", std::to_string(kDomain)});
+  ASSERT_EQ(
+      keys_of(collect(health, [](const auto& all) { return keys_of(all).size() >= 2; })).size(), 2U)
+      << daemon->stderr_text();
+
+  // A broken file is refused and the daemon keeps running on the old one.
+  write_config("fleet.toml", base + "[[device]]\nid = \"a\"\nmodel = \n");
+  daemon->signal(SIGHUP);
+  std::this_thread::sleep_for(milliseconds(300));
+  EXPECT_FALSE(daemon->wait(milliseconds(1)).has_value());
+
+  write_config("fleet.toml", base + "[[device]]\nid = \"a\"\nmodel = \"two-link\"\n" +
+                                 "[[device]]\nid = \"b\"\nmodel = \"six-dof\"\n");
+  daemon->signal(SIGHUP);
+  const auto after = collect(health, [](const auto& all) {
+    return keys_of(all).count({"b", 6}) > 0;
+  });
+  EXPECT_EQ(keys_of(after).count({"b", 6}), 1U) << daemon->stderr_text();
+  daemon->signal(SIGTERM);
+  ASSERT_EQ(daemon->wait(milliseconds(3000)), 0);
+  const std::string log = daemon->stderr_text();
+  EXPECT_NE(log.find("<3>SIGHUP: configuration not reloaded"), std::string::npos) << log;
+  EXPECT_NE(log.find("now supervising b"), std::string::npos) << log;
+}
+
+TEST_F(GravitasdTest, CommandsAreValidatedAndFaultInjectionNeedsTestMode) {
+  constexpr int kDomain = 187;
+  gdds::Participant p(kDomain, gdds::NetworkSettings{}, "test-client");
+  gdds::CommandClient client(p, "tester-" + std::to_string(::getpid()));
+  gdds::SampleReader<gravitas::msg::JointHealth> health(p, gdds::Channel::kHealth);
+  const auto config = write_config("token.toml", R"(
+[daemon]
+runner = "synthetic"
+[schedule]
+interval = "1h"
+[[device]]
+id = "hand-1"
+model = "two-link"
+[commands]
+token = "let-me-in"
+[synthetic]
+cycle_time = "50ms"
+)");
+  {
+    auto daemon = start({"--config", config, "--domain", std::to_string(kDomain)});
+    ASSERT_TRUE(client.wait_for_server(milliseconds(10000))) << daemon->stderr_text();
+    auto reply = client.call("get_state", "", {}, "wrong", milliseconds(5000));
+    ASSERT_TRUE(reply);
+    EXPECT_FALSE(reply->accepted());
+    EXPECT_NE(reply->reason().find("unauthorised"), std::string::npos) << reply->reason();
+    reply = client.call("inject_fault", "hand-1", {{"kind", "sensor_stuck"}, {"joint", "2"}},
+                        "let-me-in", milliseconds(5000));
+    ASSERT_TRUE(reply);
+    EXPECT_FALSE(reply->accepted());
+    EXPECT_NE(reply->reason().find("--test-mode"), std::string::npos) << reply->reason();
+    reply = client.call("launch", "", {}, "let-me-in", milliseconds(5000));
+    ASSERT_TRUE(reply);
+    EXPECT_FALSE(reply->accepted());
+    reply = client.call("get_state", "", {}, "let-me-in", milliseconds(5000));
+    ASSERT_TRUE(reply);
+    EXPECT_TRUE(reply->accepted()) << reply->reason();
+    daemon->signal(SIGTERM);
+    ASSERT_EQ(daemon->wait(milliseconds(3000)), 0);
+  }
+  {
+    auto daemon = start({"--config", config, "--domain", std::to_string(kDomain), "--test-mode"});
+    ASSERT_TRUE(client.wait_for_server(milliseconds(10000))) << daemon->stderr_text();
+    // First cycle (interval 1h: the only scheduled one) then a stuck sensor on joint 2.
+    ASSERT_EQ(
+        keys_of(collect(health, [](const auto& all) { return keys_of(all).size() >= 2; })).size(),
+        2U);
+    auto reply = client.call("inject_fault", "hand-1", {{"kind", "sensor_stuck"}, {"joint", "2"}},
+                             "let-me-in", milliseconds(5000));
+    ASSERT_TRUE(reply);
+    EXPECT_TRUE(reply->accepted()) << reply->reason();
+    reply = client.call("self_test", "hand-1", {}, "let-me-in", milliseconds(5000));
+    ASSERT_TRUE(reply);
+    EXPECT_TRUE(reply->accepted()) << reply->reason();
+    const auto after = collect(health, [](const auto& all) {
+      return !all.empty() && all.back().cycle() >= 2 && all.back().joint() == 2;
+    });
+    ASSERT_FALSE(after.empty());
+    EXPECT_EQ(after.back().level(), 2) << after.back().message();
+    reply = client.call("get_state", "hand-1", {}, "let-me-in", milliseconds(5000));
+    ASSERT_TRUE(reply);
+    ASSERT_EQ(reply->state().size(), 2U);
+    EXPECT_EQ(reply->state()[1].level(), 2);
+    daemon->signal(SIGTERM);
+    ASSERT_EQ(daemon->wait(milliseconds(3000)), 0);
+    EXPECT_NE(daemon->stderr_text().find("<4>TEST MODE"), std::string::npos);
+  }
+}
+
+TEST_F(GravitasdTest, BadConfigurationExitsNonZeroWithAMessage) {
+  const auto config = write_config("bad.toml", "[schedule]\ninterval = \"soon\"\n");
+  auto daemon = start({"--config", config});
+  EXPECT_EQ(daemon->wait(milliseconds(5000)), 2);
+  const std::string log = daemon->stderr_text();
+  EXPECT_NE(log.find("<3>gravitasd: "), std::string::npos) << log;
+  EXPECT_NE(log.find("schedule.interval"), std::string::npos) << log;
+
+  auto bad_domain = start({"--domain", "999"});
+  EXPECT_EQ(bad_domain->wait(milliseconds(5000)), 2);
+  EXPECT_NE(bad_domain->stderr_text().find("0..232"), std::string::npos);
+}
+
+TEST_F(GravitasdTest, HealthViewSaysSoWhenNoDaemonRuns) {
+  std::ostringstream out;
+  std::ostringstream err;
+  std::atomic<bool> stop{false};
+  gdds::HealthViewOptions view;
+  view.domain_id = 188;
+  view.discovery_timeout = milliseconds(800);
+  EXPECT_EQ(gdds::run_health_view(view, out, err, stop), 1);
+  EXPECT_NE(err.str().find("no health received on DDS domain 188"), std::string::npos);
+  view.format = "yaml";
+  EXPECT_EQ(gdds::run_health_view(view, out, err, stop), 2);
+}
+
+}  // namespace
+}  // namespace gravitas::test

@@ -1,0 +1,161 @@
+// Configuration, durations, --device flags: the user-facing parsing of gravitasd.
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <stdexcept>
+
+#include "daemon/service/config.hpp"
+#include "daemon/service/duration.hpp"
+
+namespace gravitas::daemon::service {
+namespace {
+
+using std::chrono::milliseconds;
+
+TEST(Duration, ParsesTheDocumentedForms) {
+  EXPECT_EQ(parse_duration("0"), milliseconds(0));
+  EXPECT_EQ(parse_duration("500ms"), milliseconds(500));
+  EXPECT_EQ(parse_duration("30s"), milliseconds(30000));
+  EXPECT_EQ(parse_duration("5m"), milliseconds(300000));
+  EXPECT_EQ(parse_duration("1h"), milliseconds(3600000));
+  EXPECT_EQ(parse_duration("1h30m"), milliseconds(5400000));
+}
+
+TEST(Duration, RejectsBadTextWithTheAcceptedForms) {
+  for (const char* bad : {"", "5", "-1s", "1.5s", "10x", "s", "1 s", "99999999999h"}) {
+    try {
+      (void)parse_duration(bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("500ms"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Duration, FormatReadsBackOverManySeededValues) {
+  const std::uint64_t seed = 20240501;
+  std::mt19937_64 random(seed);
+  std::uniform_int_distribution<std::int64_t> ms(0, 48LL * 3600 * 1000);
+  for (int i = 0; i < 2000; ++i) {
+    const milliseconds value(ms(random));
+    ASSERT_EQ(parse_duration(format_duration(value)), value)
+        << "seed " << seed << " value " << value.count() << " text " << format_duration(value);
+  }
+}
+
+TEST(Config, EmbeddedDefaultParsesAndValidates) {
+  const auto config = parse_config(embedded_config(), "embedded");
+  validate(config);
+  ASSERT_EQ(config.devices.size(), 1U);
+  EXPECT_EQ(config.devices[0].model, "two-link");
+  EXPECT_EQ(config.interval, milliseconds(30000));
+  EXPECT_TRUE(config.network.localhost_only);
+  EXPECT_FALSE(config.test_mode);
+  EXPECT_EQ(config.domain_id, 0);
+}
+
+TEST(Config, ReadsEveryKeyOfAFleet) {
+  const auto config = parse_config(R"(
+[daemon]
+runner = "synthetic"
+test_mode = true
+cycles = 4
+[schedule]
+interval = "5m"
+[[device]]
+id = "a"
+model = "two-link"
+seed = 7
+[[device]]
+id = "b"
+model = "six-dof"
+seed = 8
+method = "paper"
+[thresholds]
+max_current_fraction_warn = 0.8
+stale_after_intervals = 5
+[storage]
+path = "/tmp/x.db"
+[dds]
+domain = 12
+localhost_only = false
+interfaces = ["10.0.0.2"]
+peers = ["10.0.0.3"]
+liveliness_lease = "2s"
+[commands]
+token = "secret"
+)",
+                                   "fleet.toml");
+  validate(config);
+  EXPECT_TRUE(config.test_mode);
+  EXPECT_EQ(config.cycles, 4U);
+  EXPECT_EQ(config.interval, milliseconds(300000));
+  ASSERT_EQ(config.devices.size(), 2U);
+  EXPECT_EQ(config.devices[1].id, "b");
+  EXPECT_EQ(config.devices[1].seed, 8U);
+  EXPECT_EQ(config.devices[1].method, "paper");
+  EXPECT_DOUBLE_EQ(config.thresholds.max_current_fraction_warn, 0.8);
+  EXPECT_EQ(config.thresholds.stale_after_intervals, 5);
+  EXPECT_EQ(config.storage_path, "/tmp/x.db");
+  EXPECT_EQ(config.domain_id, 12);
+  EXPECT_FALSE(config.network.localhost_only);
+  EXPECT_EQ(config.network.interfaces, std::vector<std::string>{"10.0.0.2"});
+  EXPECT_EQ(config.network.peers, std::vector<std::string>{"10.0.0.3"});
+  EXPECT_EQ(config.liveliness_lease, milliseconds(2000));
+  EXPECT_EQ(config.command_token, "secret");
+}
+
+void expect_rejected(const std::string& text, const std::string& needle) {
+  try {
+    auto config = parse_config(text, "bad.toml");
+    validate(config);
+    ADD_FAILURE() << "accepted:\n" << text;
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("bad.toml"), std::string::npos) << what;
+    EXPECT_NE(what.find(needle), std::string::npos) << "expected '" << needle << "' in: " << what;
+  }
+}
+
+TEST(Config, BadFilesNameTheKeyAndTheProblem) {
+  const std::string device = "[[device]]\nid = \"a\"\nmodel = \"two-link\"\n";
+  expect_rejected("[schedule]\ninterval = \"5\"\n" + device, "schedule.interval");
+  expect_rejected("[schedule]\nintervall = \"5s\"\n" + device, "schedule.intervall");
+  expect_rejected("[dds]\ndomain = 500\n" + device, "dds.domain");
+  expect_rejected("[dds]\ndomain = \"x\"\n" + device, "dds.domain");
+  expect_rejected("[daemon]\nrunner = \"magic\"\n" + device, "daemon.runner");
+  expect_rejected("[[device]]\nmodel = \"two-link\"\n", "device[0].id");
+  expect_rejected(device + device, "used twice");
+  expect_rejected("[[device]]\nid = \"a\"\nmodel = \"two-link\"\nseed = -3\n", "seed");
+  expect_rejected("[thresholds]\nmax_current_fraction_warn = -1\n" + device,
+                  "max_current_fraction_warn");
+  expect_rejected("this is = = not toml", "TOML syntax error");
+  expect_rejected("[daemon]\ncycles = 1\n", "no device configured");
+}
+
+TEST(Config, DeviceFlagForms) {
+  auto d = parse_device_flag("six-dof", 0);
+  EXPECT_EQ(d.id, "hand-1");
+  EXPECT_EQ(d.model, "six-dof");
+  EXPECT_EQ(d.seed, 1U);
+  d = parse_device_flag("left=two-link:42", 3);
+  EXPECT_EQ(d.id, "left");
+  EXPECT_EQ(d.model, "two-link");
+  EXPECT_EQ(d.seed, 42U);
+  EXPECT_THROW((void)parse_device_flag("a=two-link:x", 0), std::invalid_argument);
+  EXPECT_THROW((void)parse_device_flag("a=", 0), std::invalid_argument);
+}
+
+TEST(Config, StorageFollowsStateDirectory) {
+  ::setenv("STATE_DIRECTORY", "/var/lib/gravitas:/var/lib/other", 1);
+  EXPECT_EQ(default_storage_path(), "/var/lib/gravitas/history.db");
+  ::unsetenv("STATE_DIRECTORY");
+  EXPECT_EQ(default_storage_path(), "/var/lib/gravitas/history.db");
+  ::setenv("STATE_DIRECTORY", "/srv/state", 1);
+  EXPECT_EQ(default_storage_path(), "/srv/state/history.db");
+  ::unsetenv("STATE_DIRECTORY");
+}
+
+}  // namespace
+}  // namespace gravitas::daemon::service

@@ -1,0 +1,69 @@
+// The installed unit passes `systemd-analyze verify` and scores an exposure <= 2.0 in
+// `systemd-analyze security --offline=yes`.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "tests/daemon/child_process.hpp"
+
+namespace gravitas::test {
+namespace {
+
+const char* systemd_analyze() {
+  for (const char* candidate : {"/usr/bin/systemd-analyze", "/bin/systemd-analyze"}) {
+    if (::access(candidate, X_OK) == 0) {
+      return candidate;
+    }
+  }
+  return nullptr;
+}
+
+TEST(SystemdUnit, VerifyPasses) {
+  const char* tool = systemd_analyze();
+  if (tool == nullptr) {
+    GTEST_SKIP() << "systemd-analyze is not installed (Debian package systemd)";
+  }
+  ASSERT_TRUE(std::filesystem::exists(GRAVITASD_PATH)) << "build gravitasd first";
+  const auto [code, output] =
+      run_capture({tool, "verify", BUILD_TREE_UNIT_PATH}, std::chrono::seconds(60));
+  EXPECT_EQ(code, 0) << output;
+  EXPECT_EQ(output.find("gravitas.service"), std::string::npos) << output;  // no complaints
+}
+
+TEST(SystemdUnit, SecurityExposureAtMostTwo) {
+  const char* tool = systemd_analyze();
+  if (tool == nullptr) {
+    GTEST_SKIP() << "systemd-analyze is not installed (Debian package systemd)";
+  }
+  for (const char* unit : {INSTALLED_UNIT_PATH, BUILD_TREE_UNIT_PATH}) {
+    const auto [code, output] = run_capture({tool, "security", "--offline=yes", "--no-pager", unit},
+                                            std::chrono::seconds(60));
+    ASSERT_EQ(code, 0) << output;
+    std::smatch match;
+    const std::regex overall(R"(Overall exposure level for gravitas\.service: ([0-9.]+))");
+    ASSERT_TRUE(std::regex_search(output, match, overall)) << output;
+    EXPECT_LE(std::stod(match[1].str()), 2.0) << output;
+  }
+}
+
+TEST(SystemdUnit, DeclaresTheServiceContract) {
+  std::ifstream file(INSTALLED_UNIT_PATH);
+  std::stringstream text;
+  text << file.rdbuf();
+  for (const char* line :
+       {"Type=notify", "WatchdogSec=", "Restart=on-failure", "StateDirectory=gravitas",
+        "DynamicUser=yes", "ProtectSystem=strict", "NoNewPrivileges=yes", "PrivateTmp=yes",
+        "PrivateDevices=yes", "ProtectKernelTunables=yes", "ProtectKernelModules=yes",
+        "RestrictAddressFamilies=", "SystemCallFilter=", "MemoryDenyWriteExecute=yes",
+        "ExecStart=" GRAVITAS_INSTALL_BINDIR "/gravitasd"}) {
+    EXPECT_NE(text.str().find(line), std::string::npos) << line;
+  }
+}
+
+}  // namespace
+}  // namespace gravitas::test
