@@ -108,21 +108,23 @@ int run_health_view(const HealthViewOptions& options, std::ostream& out, std::os
   const bool json = options.format == "json";
 
   if (!options.follow) {
-    // TRANSIENT_LOCAL hands a new reader every instance's latest sample right after discovery;
-    // collect until a short quiet spell follows the first sample.
+    // TRANSIENT_LOCAL hands a new reader every instance's latest sample right after discovery,
+    // in one burst: collect until a short quiet spell, or at most 2 s after the first sample
+    // (a daemon with a short interval never falls quiet).
     const auto deadline = std::chrono::steady_clock::now() + options.discovery_timeout;
+    auto stop_at = std::chrono::steady_clock::time_point::max();
     auto quiet_until = std::chrono::steady_clock::time_point::max();
     while (!stop.load()) {
       const auto now = std::chrono::steady_clock::now();
-      if (now >= deadline && state.empty()) {
+      if ((now >= deadline && state.empty()) || now >= quiet_until || now >= stop_at) {
         break;
       }
-      if (now >= quiet_until) {
-        break;
-      }
-      for (auto& joint : reader.wait_and_take(std::chrono::milliseconds(100))) {
+      for (auto& joint : reader.wait_and_take(std::chrono::milliseconds(50))) {
+        if (state.empty()) {
+          stop_at = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+        }
         state[{joint.device_id(), joint.joint()}] = joint;
-        quiet_until = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
+        quiet_until = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
       }
     }
     if (state.empty()) {

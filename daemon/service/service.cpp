@@ -440,12 +440,11 @@ struct Service::Impl {
       }
       if (finished) {
         worker->thread.join();
-        if (worker->outcome.result) {
-          ++cycles_abandoned;
-          log(Priority::kNotice, "cycle " + std::to_string(worker->cycle) + " of " +
-                                     devices[worker->device].config.id +
-                                     " abandoned at stop; nothing of it stored");
-        }
+        // Even a cycle that completed just now is dropped: shutdown never starts a store.
+        ++cycles_abandoned;
+        log(Priority::kNotice, "cycle " + std::to_string(worker->cycle) + " of " +
+                                   devices[worker->device].config.id +
+                                   " abandoned at stop; nothing of it stored");
         worker.reset();
         return true;
       }

@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <cstdlib>
+
+extern char** environ;
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -30,27 +32,39 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv,
                            const std::map<std::string, std::string>& env,
                            const std::string& stderr_path)
     : stderr_path_(stderr_path) {
+  // Everything is prepared before fork: the test process has Fast DDS threads, so the child
+  // may only call async-signal-safe functions until it execs.
   std::vector<std::string> args = argv;
   auto cargs = c_argv(args);
+  std::map<std::string, std::string> merged;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string entry(*e);
+    const auto eq = entry.find('=');
+    merged[entry.substr(0, eq)] = eq == std::string::npos ? "" : entry.substr(eq + 1);
+  }
+  for (const auto& [key, value] : env) {
+    merged[key] = value;
+  }
+  std::vector<std::string> entries;
+  for (const auto& [key, value] : merged) {
+    entries.push_back(key + "=" + value);
+  }
+  auto cenv = c_argv(entries);
+  sigset_t none;
+  sigemptyset(&none);
   pid_ = ::fork();
   if (pid_ < 0) {
     throw std::runtime_error("fork failed");
   }
   if (pid_ == 0) {
-    // The child: nothing but async-signal-safe-ish setup, then exec.
-    sigset_t none;
-    sigemptyset(&none);
     pthread_sigmask(SIG_SETMASK, &none, nullptr);
-    for (const auto& [key, value] : env) {
-      ::setenv(key.c_str(), value.c_str(), 1);
-    }
-    const int fd = ::open(stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int fd = ::open(stderr_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {
       ::dup2(fd, STDERR_FILENO);
       ::dup2(fd, STDOUT_FILENO);
       ::close(fd);
     }
-    ::execv(cargs[0], cargs.data());
+    ::execve(cargs[0], cargs.data(), cenv.data());
     ::_exit(127);
   }
 }

@@ -12,6 +12,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -52,7 +53,6 @@ class GravitasdTest : public ::testing::Test {
     args.insert(args.begin(), GRAVITASD_PATH);
     args.push_back("--db");
     args.push_back(path("history.db"));
-    env.emplace("FASTRTPS_DEFAULT_PROFILES_FILE", "");
     return std::make_unique<ChildProcess>(args, env, path("gravitasd.log"));
   }
 
@@ -197,7 +197,7 @@ class NotifySocket {
 std::size_t count_with(const std::vector<std::string>& messages, const std::string& needle) {
   std::size_t n = 0;
   for (const auto& m : messages) {
-    n += m.find(needle) != std::string::npos ? 1 : 0;
+    n += m.find(needle) != std::string::npos ? 1U : 0U;
   }
   return n;
 }
