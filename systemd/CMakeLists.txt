@@ -4,9 +4,9 @@
 set(GRAVITAS_SYSTEMD_UNIT_DIR "lib/systemd/system" CACHE STRING
     "Where cmake --install puts gravitas.service (relative to the prefix)")
 
-set(GRAVITASD_PATH ${CMAKE_INSTALL_FULL_BINDIR}/gravitasd)
+set(GRAVITASD_PATH ${CMAKE_INSTALL_FULL_SBINDIR}/gravitasd)
 configure_file(gravitas.service.in ${CMAKE_CURRENT_BINARY_DIR}/gravitas.service @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/gravitas.service DESTINATION ${GRAVITAS_SYSTEMD_UNIT_DIR})
 
-set(GRAVITASD_PATH ${PROJECT_BINARY_DIR}/daemon/gravitasd)
+set(GRAVITASD_PATH ${PROJECT_BINARY_DIR}/bin/gravitasd)
 configure_file(gravitas.service.in ${CMAKE_CURRENT_BINARY_DIR}/build-tree/gravitas.service @ONLY)

@@ -1,6 +1,7 @@
 #include "daemon/gravitasd/options.hpp"
 
 #include "daemon/service/duration.hpp"
+#include "daemon/store/database_path.hpp"
 
 namespace gravitas::daemon {
 
@@ -37,9 +38,12 @@ service::DaemonConfig resolve_config(const DaemonOptions& options) {
   if (options.runner) {
     config.runner = *options.runner;
   }
-  if (config.storage_path.empty()) {
-    config.storage_path = service::default_storage_path();
-  }
+  // --db, else storage.path, else $GRAVITAS_DB, $STATE_DIRECTORY/history.db, /var/lib/gravitas.
+  config.storage_path =
+      store::resolve_database_path(config.storage_path.empty()
+                                       ? std::nullopt
+                                       : std::optional<std::string>(config.storage_path))
+          .string();
   service::validate(config);
   return config;
 }

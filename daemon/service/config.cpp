@@ -51,7 +51,7 @@ offset_ci95_halfwidth_warn_deg = 0.2    # 95 % interval half-width of the offset
 stale_after_intervals = 3
 
 [storage]
-# SQLite history. Empty: $STATE_DIRECTORY/history.db (systemd), else
+# SQLite history. Empty: $GRAVITAS_DB, else $STATE_DIRECTORY/history.db (systemd), else
 # /var/lib/gravitas/history.db. --db.
 path = ""
 
@@ -175,15 +175,6 @@ std::uint64_t to_unsigned(std::int64_t value, std::string_view source, const std
 }  // namespace
 
 std::string_view embedded_config() { return kEmbedded; }
-
-std::string default_storage_path() {
-  if (const char* state = std::getenv("STATE_DIRECTORY"); state != nullptr && *state != '\0') {
-    std::string first(state);
-    first = first.substr(0, first.find(':'));  // several StateDirectory= entries are ':'-joined
-    return first + "/history.db";
-  }
-  return "/var/lib/gravitas/history.db";
-}
 
 DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
   toml::table root;

@@ -33,7 +33,7 @@ struct DaemonConfig {
   std::chrono::milliseconds interval{30000};
   std::vector<DeviceConfig> devices;
   Thresholds thresholds;
-  std::string storage_path;  ///< empty: default_storage_path()
+  std::string storage_path;  ///< empty: the store's default (store/database_path.hpp)
   int domain_id = 0;
   dds::NetworkSettings network;
   std::chrono::milliseconds liveliness_lease{3000};
@@ -52,10 +52,6 @@ struct DaemonConfig {
 
 /// Reads and parses a file (throws std::invalid_argument when it cannot be read).
 [[nodiscard]] DaemonConfig load_config_file(const std::string& path);
-
-/// $STATE_DIRECTORY/history.db (first entry, as systemd sets it), else
-/// /var/lib/gravitas/history.db.
-[[nodiscard]] std::string default_storage_path();
 
 /// Parses a --device flag: "MODEL", "ID=MODEL" or "ID=MODEL:SEED". Throws std::invalid_argument.
 [[nodiscard]] DeviceConfig parse_device_flag(std::string_view text, std::size_t index);

@@ -16,9 +16,10 @@ gtest_discover_tests(gravitas_dds_tests PROPERTIES TIMEOUT 120)
 
 add_executable(gravitasd_tests gravitasd_process_test.cpp)
 target_link_libraries(gravitasd_tests
-  PRIVATE gravitas_dds gravitas_test_process GTest::gtest_main gravitas_warnings)
-target_compile_definitions(gravitasd_tests PRIVATE GRAVITASD_PATH="$<TARGET_FILE:gravitasd>")
-add_dependencies(gravitasd_tests gravitasd)
+  PRIVATE gravitas_dds gravitas_store gravitas_test_process GTest::gtest_main gravitas_warnings)
+target_compile_definitions(gravitasd_tests PRIVATE
+  GRAVITASD_PATH="$<TARGET_FILE:gravitasd>" GRAVITAS_CLI_PATH="$<TARGET_FILE:gravitas>")
+add_dependencies(gravitasd_tests gravitasd gravitas)
 gtest_discover_tests(gravitasd_tests PROPERTIES TIMEOUT 120)
 
 add_executable(gravitas_systemd_tests systemd_unit_test.cpp)
@@ -28,6 +29,6 @@ target_compile_definitions(gravitas_systemd_tests PRIVATE
   GRAVITASD_PATH="$<TARGET_FILE:gravitasd>"
   INSTALLED_UNIT_PATH="${PROJECT_BINARY_DIR}/systemd/gravitas.service"
   BUILD_TREE_UNIT_PATH="${PROJECT_BINARY_DIR}/systemd/build-tree/gravitas.service"
-  GRAVITAS_INSTALL_BINDIR="${CMAKE_INSTALL_FULL_BINDIR}")
+  GRAVITAS_INSTALL_SBINDIR="${CMAKE_INSTALL_FULL_SBINDIR}")
 add_dependencies(gravitas_systemd_tests gravitasd)
 gtest_discover_tests(gravitas_systemd_tests)

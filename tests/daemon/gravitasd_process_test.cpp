@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -20,6 +21,7 @@
 #include "daemon/dds/command_client.hpp"
 #include "daemon/dds/health_view.hpp"
 #include "daemon/dds/sample_reader.hpp"
+#include "daemon/store/history_store.hpp"
 #include "tests/daemon/child_process.hpp"
 
 namespace gravitas::test {
@@ -138,12 +140,11 @@ TEST_F(GravitasdTest, RunsCyclesForAFleetAndServesLiveAndLateSubscribers) {
   EXPECT_EQ(daemon->wait(milliseconds(3000)), 0) << daemon->stderr_text();
 }
 
-TEST_F(GravitasdTest, CyclesFlagRunsNCyclesAndExitsZero) {
+TEST_F(GravitasdTest, CyclesFlagRunsNCyclesStoresThemAndExitsZero) {
   constexpr int kDomain = 182;
   gdds::Participant p(kDomain, gdds::NetworkSettings{}, "test-live");
   gdds::SampleReader<gravitas::msg::CalibrationResult> results(p,
                                                                gdds::Channel::kCalibrationResult);
-  // Wait until the daemon's writer is matched, so no result is published before we listen.
   auto daemon = start({"--domain", std::to_string(kDomain), "--interval", "0", "--cycles", "4",
                        "--runner", "synthetic"});
   const auto code = daemon->wait(milliseconds(20000));
@@ -152,6 +153,33 @@ TEST_F(GravitasdTest, CyclesFlagRunsNCyclesAndExitsZero) {
   EXPECT_NE(log.find("<6>completed 4 cycle(s) per device"), std::string::npos) << log;
   EXPECT_NE(log.find("hand-1 cycle 4: ok"), std::string::npos) << log;
   EXPECT_EQ(log.find("hand-1 cycle 5"), std::string::npos) << log;
+
+  // The database holds exactly the 4 cycles, with a verdict per joint.
+  auto history = daemon::store::HistoryStore::open_reader(path("history.db"));
+  EXPECT_EQ(history.cycle_count(), 4);
+  EXPECT_EQ(history.integrity_check(), "ok");
+  daemon::store::VerdictFilter verdicts;
+  verdicts.device_id = "hand-1";
+  EXPECT_EQ(history.verdicts(verdicts).size(), 8U);
+
+  // `gravitas history` shows them: 4 cycles x 2 joints.
+  const auto [cli_code, output] =
+      run_capture({GRAVITAS_CLI_PATH, "history", "--db", path("history.db"), "--format", "jsonl"},
+                  milliseconds(20000));
+  ASSERT_EQ(cli_code, 0) << output;
+  std::set<std::int64_t> cycles;
+  std::size_t rows = 0;
+  std::istringstream lines(output);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty()) {
+      continue;
+    }
+    const auto row = nlohmann::json::parse(line);
+    cycles.insert(row.at("cycle").get<std::int64_t>());
+    ++rows;
+  }
+  EXPECT_EQ(cycles.size(), 4U) << output;
+  EXPECT_EQ(rows, 8U) << output;
 }
 
 class NotifySocket {
@@ -255,6 +283,99 @@ cycle_time = "10s"
   const std::string log = daemon->stderr_text();
   EXPECT_NE(log.find("abandoned at stop; nothing of it stored"), std::string::npos) << log;
   EXPECT_EQ(log.find("slow cycle 1:"), std::string::npos) << log;
+  // The database is intact and holds no half cycle.
+  auto history = daemon::store::HistoryStore::open_reader(path("history.db"));
+  EXPECT_EQ(history.integrity_check(), "ok");
+  EXPECT_EQ(history.cycle_count(), 0);
+  EXPECT_TRUE(history.verdicts({}).empty());
+}
+
+TEST_F(GravitasdTest, SigtermBetweenCyclesKeepsEveryCompletedCycle) {
+  const auto config = write_config("cycles.toml", R"(
+[daemon]
+runner = "synthetic"
+[schedule]
+interval = "0"
+[[device]]
+id = "d"
+model = "two-link"
+[synthetic]
+cycle_time = "120ms"
+)");
+  // Seeded stop times, so that some land mid-cycle and some between cycles.
+  const std::uint64_t seed = 77;
+  std::mt19937_64 random(seed);
+  std::uniform_int_distribution<int> delay_ms(200, 900);
+  std::int64_t stored_before = 0;
+  for (int run = 0; run < 3; ++run) {
+    auto daemon = start({"--config", config, "--domain", std::to_string(189)});
+    const int delay = delay_ms(random);
+    std::this_thread::sleep_for(milliseconds(delay));
+    const auto t0 = Clock::now();
+    daemon->signal(SIGTERM);
+    ASSERT_EQ(daemon->wait(milliseconds(3000)), 0) << "seed " << seed << " run " << run;
+    EXPECT_LT(std::chrono::duration_cast<milliseconds>(Clock::now() - t0).count(), 1000);
+    const std::string log = daemon->stderr_text();
+    std::size_t completed = 0;
+    for (auto at = log.find("<6>d cycle "); at != std::string::npos;
+         at = log.find("<6>d cycle ", at + 1)) {
+      ++completed;
+    }
+    // Every cycle the log reports as completed is in the database, nothing else is.
+    auto history = daemon::store::HistoryStore::open_reader(path("history.db"));
+    EXPECT_EQ(history.integrity_check(), "ok");
+    EXPECT_EQ(history.cycle_count() - stored_before, static_cast<std::int64_t>(completed))
+        << "seed " << seed << " run " << run << " delay " << delay << "\n"
+        << log;
+    stored_before = history.cycle_count();
+  }
+}
+
+TEST_F(GravitasdTest, SubscribersNoticeAHungDaemon) {
+  constexpr int kDomain = 190;
+  gdds::TopicSettings settings;
+  settings.liveliness_lease = milliseconds(1000);
+  gdds::Participant p(kDomain, gdds::NetworkSettings{}, "test-liveliness");
+  gdds::SampleReader<gravitas::msg::JointHealth> health(p, gdds::Channel::kHealth, settings);
+  const auto config = write_config("lease.toml", R"(
+[daemon]
+runner = "synthetic"
+[schedule]
+interval = "1h"
+[[device]]
+id = "d"
+model = "two-link"
+[dds]
+liveliness_lease = "1s"
+[synthetic]
+cycle_time = "20ms"
+)");
+  auto daemon = start({"--config", config, "--domain", std::to_string(kDomain)});
+  ASSERT_EQ(collect(health, [](const auto& all) { return all.size() >= 2; }).size(), 2U)
+      << daemon->stderr_text();
+  // Alive while idle between cycles: the main loop keeps asserting liveliness.
+  const auto idle_until = Clock::now() + milliseconds(2500);
+  while (Clock::now() < idle_until) {
+    health.wait_and_take(milliseconds(100));
+    const auto events = health.events();
+    ASSERT_FALSE(events.liveliness_changed && events.alive_writers == 0)
+        << "liveliness lost while the daemon was idle";
+  }
+  // Frozen (as a hung main loop would be): readers see it dead within about the lease.
+  daemon->signal(SIGSTOP);
+  const auto t0 = Clock::now();
+  bool lost = false;
+  while (!lost && Clock::now() - t0 < milliseconds(5000)) {
+    health.wait_and_take(milliseconds(100));
+    const auto events = health.events();
+    lost = events.liveliness_changed && events.alive_writers == 0;
+  }
+  const auto took = std::chrono::duration_cast<milliseconds>(Clock::now() - t0).count();
+  daemon->signal(SIGCONT);
+  EXPECT_TRUE(lost);
+  EXPECT_LT(took, 2500);
+  daemon->signal(SIGTERM);
+  EXPECT_EQ(daemon->wait(milliseconds(3000)), 0);
 }
 
 TEST_F(GravitasdTest, SighupReloadsTheDeviceList) {

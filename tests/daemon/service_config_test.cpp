@@ -147,15 +147,5 @@ TEST(Config, DeviceFlagForms) {
   EXPECT_THROW((void)parse_device_flag("a=", 0), std::invalid_argument);
 }
 
-TEST(Config, StorageFollowsStateDirectory) {
-  ::setenv("STATE_DIRECTORY", "/var/lib/gravitas:/var/lib/other", 1);
-  EXPECT_EQ(default_storage_path(), "/var/lib/gravitas/history.db");
-  ::unsetenv("STATE_DIRECTORY");
-  EXPECT_EQ(default_storage_path(), "/var/lib/gravitas/history.db");
-  ::setenv("STATE_DIRECTORY", "/srv/state", 1);
-  EXPECT_EQ(default_storage_path(), "/srv/state/history.db");
-  ::unsetenv("STATE_DIRECTORY");
-}
-
 }  // namespace
 }  // namespace gravitas::daemon::service

@@ -60,7 +60,7 @@ TEST(SystemdUnit, DeclaresTheServiceContract) {
         "DynamicUser=yes", "ProtectSystem=strict", "NoNewPrivileges=yes", "PrivateTmp=yes",
         "PrivateDevices=yes", "ProtectKernelTunables=yes", "ProtectKernelModules=yes",
         "RestrictAddressFamilies=", "SystemCallFilter=", "MemoryDenyWriteExecute=yes",
-        "ExecStart=" GRAVITAS_INSTALL_BINDIR "/gravitasd"}) {
+        "ExecStart=" GRAVITAS_INSTALL_SBINDIR "/gravitasd"}) {
     EXPECT_NE(text.str().find(line), std::string::npos) << line;
   }
 }

@@ -1,0 +1,71 @@
+#include "daemon/cli/health_command.hpp"
+
+#include <atomic>
+#include <csignal>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "daemon/dds/health_view.hpp"
+
+namespace gravitas::daemon::cli {
+
+namespace {
+
+std::atomic<bool> stop_requested{false};
+
+// Only sets the flag; the view polls it between waits (at most 200 ms apart).
+extern "C" void request_stop(int /*signo*/) { stop_requested.store(true); }
+
+struct HealthOptions {
+  int domain = 0;
+  bool follow = false;
+  std::string format = "table";
+  bool network = false;
+};
+
+void run_health(const HealthOptions& options) {
+  dds::HealthViewOptions view;
+  view.domain_id = options.domain;
+  view.follow = options.follow;
+  view.format = options.format;
+  view.network.localhost_only = !options.network;
+  if (options.follow) {
+    std::signal(SIGINT, request_stop);
+    std::signal(SIGTERM, request_stop);
+  }
+  std::ostringstream err;
+  const int code = dds::run_health_view(view, std::cout, err, stop_requested);
+  if (code != 0) {
+    std::string message = err.str();
+    const std::string prefix = "gravitas health: ";
+    if (message.rfind(prefix, 0) == 0) {
+      message = message.substr(prefix.size());
+    }
+    while (!message.empty() && message.back() == '\n') {
+      message.pop_back();
+    }
+    throw std::runtime_error(message);
+  }
+}
+
+}  // namespace
+
+void add_health_command(CLI::App& app) {
+  auto options = std::make_shared<HealthOptions>();
+  auto* command = app.add_subcommand(
+      "health", "Live health of every device and joint, from gravitasd over DDS");
+  command->add_option("--domain", options->domain, "DDS domain id of the daemon (0..232)")
+      ->check(CLI::Range(0, 232));
+  command->add_flag("--follow,-f", options->follow,
+                    "keep printing every change (and STALE when the daemon dies) until Ctrl-C");
+  command
+      ->add_option("--format", options->format, "table or json (one object per line with --follow)")
+      ->check(CLI::IsMember({"table", "json"}));
+  command->add_flag("--network", options->network,
+                    "also look beyond localhost (for a daemon with dds.localhost_only = false)");
+  command->callback([options] { run_health(*options); });
+}
+
+}  // namespace gravitas::daemon::cli
