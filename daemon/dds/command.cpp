@@ -5,6 +5,8 @@
 #include <cmath>
 #include <map>
 
+#include "plant/fault.hpp"
+
 namespace gravitas::daemon::dds {
 
 namespace {
@@ -39,9 +41,14 @@ bool takes_no_magnitude(const std::string& kind) {
 }  // namespace
 
 const std::vector<std::string>& fault_kind_names() {
-  static const std::vector<std::string> names{
-      "sensor_gain",  "sensor_offset",    "sensor_noise",    "sensor_stuck", "sensor_nonlinearity",
-      "tendon_slack", "tendon_stiffness", "tendon_friction", "tendon_break", "motor_torque"};
+  // The plant's fault hooks, in its order (its names are the contract).
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (int k = 0; k <= static_cast<int>(plant::FaultKind::kMotorTorque); ++k) {
+      out.emplace_back(plant::to_string(static_cast<plant::FaultKind>(k)));
+    }
+    return out;
+  }();
   return names;
 }
 
@@ -137,8 +144,7 @@ CommandCheck check_command(const gravitas::msg::CommandRequest& request,
     return it == arguments.end() ? nullptr : &it->second;
   };
   if (const auto* kind_text = get("kind"); kind_text != nullptr) {
-    const auto& names = fault_kind_names();
-    if (std::find(names.begin(), names.end(), *kind_text) == names.end()) {
+    if (!plant::fault_kind_from_string(*kind_text)) {
       return refuse("malformed request: unknown fault kind '" + *kind_text + "'");
     }
     fault.kind = *kind_text;

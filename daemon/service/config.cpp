@@ -33,7 +33,7 @@ cycles = 0
 [schedule]
 # Time between the starts of two cycles of a device: "0" (back to back), "500ms", "30s", "5m",
 # "1h", "1h30m". --interval.
-interval = "30s"
+interval = "10s"
 
 # One [[device]] table per supervised hand-controller. --device replaces the list.
 [[device]]

@@ -30,7 +30,7 @@ struct DaemonConfig {
   std::string runner = "synthetic";  ///< "estimator" or "synthetic" (see embedded_config())
   bool test_mode = false;
   std::uint64_t cycles = 0;  ///< per device; 0: run until stopped
-  std::chrono::milliseconds interval{30000};
+  std::chrono::milliseconds interval{10000};
   std::vector<DeviceConfig> devices;
   Thresholds thresholds;
   std::string storage_path;  ///< empty: the store's default (store/database_path.hpp)

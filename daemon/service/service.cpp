@@ -154,13 +154,14 @@ struct Service::Impl {
   }
 
   void start() {
+    // Devices first: a bad model is refused before anything is opened or announced.
+    for (const auto& device : config.devices) {
+      devices.push_back(make_slot(device));
+    }
     participant = std::make_unique<dds::Participant>(config.domain_id, config.network, "gravitasd");
     publisher = std::make_unique<dds::DaemonPublisher>(*participant, topic_settings());
     commands = std::make_unique<dds::CommandServer>(*participant);
     sink = hooks.make_sink(config);
-    for (const auto& device : config.devices) {
-      devices.push_back(make_slot(device));
-    }
     const std::string summary = std::to_string(devices.size()) + " device(s), DDS domain " +
                                 std::to_string(config.domain_id) + ", interval " +
                                 format_duration(config.interval);
@@ -245,6 +246,7 @@ struct Service::Impl {
         dds::to_msg(result, dds::CycleStamp{slot.config.id, w->cycle, finished_ns}));
     publisher->publish_health(health);
 
+    log_changes(slot, health);
     slot.cycles_done = w->cycle;
     slot.last_completed = Clock::now();
     slot.stale = false;
@@ -261,6 +263,26 @@ struct Service::Impl {
                              std::to_string(cycles_completed) + " cycles completed)";
     log(worst >= 2 ? Priority::kWarning : Priority::kInfo, line);
     notifier.status(line);
+  }
+
+  // The journal shows health as it changes: one record per joint whose level moved.
+  static void log_changes(const DeviceSlot& slot,
+                          const std::vector<gravitas::msg::JointHealth>& health) {
+    for (const auto& joint : health) {
+      std::optional<std::uint8_t> before;
+      for (const auto& old : slot.last_health) {
+        if (old.joint() == joint.joint()) {
+          before = old.level();
+        }
+      }
+      if (before && *before == joint.level()) {
+        continue;
+      }
+      log(joint.level() >= 2 ? Priority::kWarning : Priority::kNotice,
+          slot.config.id + " joint " + std::to_string(joint.joint()) + ": " +
+              (before ? std::string(dds::level_name(*before)) + " -> " : std::string()) +
+              dds::level_name(joint.level()) + ": " + joint.message());
+    }
   }
 
   std::optional<std::size_t> next_device_due(Clock::time_point now) const {

@@ -8,6 +8,8 @@
 #include <thread>
 #include <vector>
 
+#include "plant/device_loader.hpp"
+
 namespace gravitas::daemon::service {
 
 namespace {
@@ -131,16 +133,11 @@ class SyntheticCycleRunner final : public CycleRunner {
 }  // namespace
 
 int synthetic_joint_count(const DeviceConfig& device) {
-  if (device.model == "two-link") {
-    return 2;
+  try {
+    return plant::load_device(device.model).description.joint_count();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("device " + device.id + ": " + e.what());
   }
-  if (device.model == "six-dof") {
-    return 6;
-  }
-  throw std::invalid_argument("device " + device.id +
-                              ": the synthetic runner knows only the "
-                              "embedded models two-link and six-dof, not '" +
-                              device.model + "'");
 }
 
 std::unique_ptr<CycleRunner> make_synthetic_runner(const DaemonConfig& config,

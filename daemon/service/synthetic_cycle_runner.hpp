@@ -12,11 +12,12 @@
 
 namespace gravitas::daemon::service {
 
-/// Throws std::invalid_argument for a model it does not know (only the embedded names).
+/// Throws std::invalid_argument for a model the plant cannot load.
 [[nodiscard]] std::unique_ptr<CycleRunner> make_synthetic_runner(const DaemonConfig& config,
                                                                  const DeviceConfig& device);
 
-/// Joints of an embedded model name ("two-link": 2, "six-dof": 6); throws otherwise.
+/// Joints of the device's model (embedded name or TOML file), via the plant's loader; throws
+/// std::invalid_argument naming the device when the model cannot be loaded.
 [[nodiscard]] int synthetic_joint_count(const DeviceConfig& device);
 
 }  // namespace gravitas::daemon::service

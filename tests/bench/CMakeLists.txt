@@ -3,3 +3,10 @@ find_package(benchmark REQUIRED)
 
 add_executable(plant_bench plant_bench.cpp)
 target_link_libraries(plant_bench PRIVATE gravitas_plant benchmark::benchmark gravitas_warnings)
+
+# Issue 5: DDS latency on loopback, gravitasd idle CPU and RSS.
+add_executable(dds_bench dds_bench.cpp)
+target_link_libraries(dds_bench
+  PRIVATE gravitas_dds gravitas_test_process benchmark::benchmark gravitas_warnings)
+target_compile_definitions(dds_bench PRIVATE GRAVITASD_PATH="$<TARGET_FILE:gravitasd>")
+add_dependencies(dds_bench gravitasd)

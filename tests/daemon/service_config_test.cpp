@@ -49,7 +49,7 @@ TEST(Config, EmbeddedDefaultParsesAndValidates) {
   validate(config);
   ASSERT_EQ(config.devices.size(), 1U);
   EXPECT_EQ(config.devices[0].model, "two-link");
-  EXPECT_EQ(config.interval, milliseconds(30000));
+  EXPECT_EQ(config.interval, milliseconds(10000));
   EXPECT_TRUE(config.network.localhost_only);
   EXPECT_FALSE(config.test_mode);
   EXPECT_EQ(config.domain_id, 0);
