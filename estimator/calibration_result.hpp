@@ -45,6 +45,8 @@ struct JointResult {
 
   double torque_residual_rms_n_m = kNotAvailable;  ///< filtered-torque prediction error, RMS
   double max_current_fraction = kNotAvailable;     ///< peak |current| / limit during the cycle
+  /// Free play seen when the load torque on the joint reversed (backlash test), degrees.
+  double backlash_deg = kNotAvailable;
 
   // Known only because the plant is simulated; NaN on real hardware.
   double true_gain_deg_per_v = kNotAvailable;
@@ -59,6 +61,14 @@ struct TracePoint {
   std::vector<double> parameters;  ///< the adaptive estimate vector at that time
 };
 
+/// One term of the gravity-compensation model (estimator/gravity_compensation.hpp): a first
+/// moment along a CAD direction fixed in a joint's frame. Added by the estimator.
+struct GravityTerm {
+  int joint = 0;                      ///< 1-based joint whose frame carries the direction
+  std::array<double, 3> direction{};  ///< unit vector in that joint's frame
+  double first_moment_kg_m = kNotAvailable;
+};
+
 struct CalibrationResult {
   std::string device;  ///< device model name, e.g. "two-link"
   std::uint64_t seed = 0;
@@ -68,6 +78,8 @@ struct CalibrationResult {
   double wall_time_s = 0.0;  ///< filled by the caller that owns a clock
   std::vector<JointResult> joints;
   std::vector<TracePoint> trace;
+  /// Gravity-compensation model (empty when the offsets could not be fitted). Added field.
+  std::vector<GravityTerm> gravity_model;
 };
 
 }  // namespace gravitas::estimator
