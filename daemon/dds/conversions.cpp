@@ -134,8 +134,8 @@ diagnostic_msgs::msg::dds_::DiagnosticArray_ to_diagnostics(
           key_value(estimate.name() + ".ci95_high", format_number(estimate.ci95_high())));
     }
     for (const auto& trend : joint.trend()) {
-      values.push_back(key_value("trend." + trend.parameter() + ".slope_per_day",
-                                 format_number(trend.slope_per_day())));
+      values.push_back(key_value("trend." + trend.parameter() + ".slope_per_cycle",
+                                 format_number(trend.slope_per_cycle())));
       values.push_back(key_value("trend." + trend.parameter() + ".cycles_to_limit",
                                  format_number(trend.cycles_to_limit())));
     }

@@ -30,7 +30,8 @@ nlohmann::json to_json(const gravitas::msg::JointHealth& joint) {
   nlohmann::json trend = nlohmann::json::array();
   for (const auto& t : joint.trend()) {
     trend.push_back({{"parameter", t.parameter()},
-                     {"slope_per_day", number(t.slope_per_day())},
+                     {"slope_per_cycle", number(t.slope_per_cycle())},
+                     {"sigma_per_cycle", number(t.sigma_per_cycle())},
                      {"cycles_to_limit", number(t.cycles_to_limit())}});
   }
   nlohmann::json hypotheses = nlohmann::json::array();

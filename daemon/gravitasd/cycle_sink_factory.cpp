@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "daemon/gravitasd/estimator_cycle_runner.hpp"
 #include "daemon/service/log.hpp"
 #include "daemon/service/synthetic_cycle_runner.hpp"
 #include "daemon/store/history_store.hpp"
@@ -121,9 +122,7 @@ std::unique_ptr<service::CycleRunner> make_cycle_runner(const service::DaemonCon
   if (config.runner == "synthetic") {
     return service::make_synthetic_runner(config, device);
   }
-  throw std::invalid_argument(
-      "daemon.runner = \"estimator\": the estimator's calibration is not built into this "
-      "gravitasd yet; use runner = \"synthetic\" (or --runner synthetic) until it is");
+  return make_estimator_runner(config, device);
 }
 
 int device_joint_count(const service::DeviceConfig& device) {

@@ -22,8 +22,8 @@ constexpr std::string_view kEmbedded =
 [daemon]
 # What a cycle runs: "estimator" calibrates the simulated device with the estimator;
 # "synthetic" produces a deterministic, seeded result after `synthetic.cycle_time` (for tests
-# of the service itself: signals, storage, DDS; never for health decisions).
-runner = "synthetic"
+# of the service itself: signals, storage, DDS; never for health decisions). --runner.
+runner = "estimator"
 # Accept fault injection (inject_fault, clear_faults) on the DDS command topic. Tests and the
 # harness only; same as --test-mode.
 test_mode = false

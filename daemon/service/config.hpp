@@ -27,7 +27,7 @@ struct Thresholds {
 };
 
 struct DaemonConfig {
-  std::string runner = "synthetic";  ///< "estimator" or "synthetic" (see embedded_config())
+  std::string runner = "estimator";  ///< "estimator" or "synthetic" (see embedded_config())
   bool test_mode = false;
   std::uint64_t cycles = 0;  ///< per device; 0: run until stopped
   std::chrono::milliseconds interval{10000};

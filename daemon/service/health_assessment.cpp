@@ -122,6 +122,46 @@ std::vector<gravitas::msg::JointHealth> assess_cycle(const DeviceConfig& device,
   return out;
 }
 
+void apply_diagnostics(std::vector<gravitas::msg::JointHealth>& health,
+                       const diagnostics::DeviceHealth& verdict) {
+  for (auto& joint : health) {
+    for (const auto& diag : verdict.joints) {
+      if (diag.joint != joint.joint()) {
+        continue;
+      }
+      const auto level = static_cast<std::uint8_t>(diag.level);
+      if (level > joint.level() || (level == joint.level() && level > kOk)) {
+        joint.level(level);
+        if (!diag.message.empty()) {
+          joint.message(diag.message);
+        }
+      }
+      joint.hypotheses().clear();
+      for (const auto& h : diag.hypotheses) {
+        gravitas::msg::FaultHypothesis out;
+        out.kind(h.kind);
+        out.confidence(h.confidence);
+        std::string evidence;
+        for (const auto& e : h.evidence) {
+          evidence += (evidence.empty() ? "" : "; ") + e.statistic + " = " +
+                      format("%.3g (threshold %.3g)", e.value, e.threshold);
+        }
+        out.evidence(evidence);
+        joint.hypotheses().push_back(std::move(out));
+      }
+      joint.trend().clear();
+      if (diag.trend) {
+        gravitas::msg::ParameterTrend trend;
+        trend.parameter(diag.trend->parameter);
+        trend.slope_per_cycle(diag.trend->slope_per_cycle);
+        trend.sigma_per_cycle(diag.trend->sigma_per_cycle);
+        trend.cycles_to_limit(diag.trend->cycles_to_limit.value_or(estimator::kNotAvailable));
+        joint.trend().push_back(std::move(trend));
+      }
+    }
+  }
+}
+
 std::vector<gravitas::msg::JointHealth> mark_stale(std::vector<gravitas::msg::JointHealth> health,
                                                    const std::string& reason,
                                                    std::int64_t stamp_ns) {

@@ -1,12 +1,13 @@
 #pragma once
 // Per-cycle health verdicts from the calibration's own self-test: the convergence status of
 // each joint, how hard the motors worked and how wide the intervals came out. The drift,
-// isolation and trend of issue 6 (diagnostics/) come on top of this once that library exists.
+// isolation and trend of issue 6 (diagnostics/) are folded in by apply_diagnostics().
 
 #include <cstdint>
 #include <vector>
 
 #include "daemon/service/config.hpp"
+#include "diagnostics/health.hpp"
 #include "estimator/calibration_result.hpp"
 #include "idl/gravitas.h"
 
@@ -18,6 +19,11 @@ namespace gravitas::daemon::service {
 [[nodiscard]] std::vector<gravitas::msg::JointHealth> assess_cycle(
     const DeviceConfig& device, const estimator::CalibrationResult& result, std::uint64_t cycle,
     std::int64_t stamp_ns, const Thresholds& thresholds);
+
+/// Folds the diagnostics verdict (drift, isolation, trend; issue 6) into the per-cycle health:
+/// the worse level wins (with its message); hypotheses and trend come from diagnostics.
+void apply_diagnostics(std::vector<gravitas::msg::JointHealth>& health,
+                       const diagnostics::DeviceHealth& verdict);
 
 /// The same joints marked STALE (level 3) with `reason`, keeping their last estimates.
 [[nodiscard]] std::vector<gravitas::msg::JointHealth> mark_stale(

@@ -25,6 +25,7 @@
 #include "daemon/service/health_assessment.hpp"
 #include "daemon/service/log.hpp"
 #include "daemon/service/notifier.hpp"
+#include "diagnostics/monitor.hpp"
 
 namespace gravitas::daemon::service {
 
@@ -86,6 +87,8 @@ struct DeviceSlot {
   Clock::time_point last_completed;
   bool stale = false;
   std::vector<gravitas::msg::JointHealth> last_health;
+  diagnostics::DiagnosticsModel diagnostics_model;
+  diagnostics::DiagnosticsData diagnostics_data;  ///< this run's history of the device
 };
 
 // What the worker hands back; guarded by Worker::mutex.
@@ -138,6 +141,7 @@ struct Service::Impl {
     slot.config = device;
     slot.runner = hooks.make_runner(config, device);
     slot.joints = hooks.joint_count(device);
+    slot.diagnostics_model = diagnostics::make_diagnostics_model(device.model, slot.joints);
     slot.next_due = Clock::now();
     slot.last_completed = Clock::now();
     return slot;
@@ -232,6 +236,8 @@ struct Service::Impl {
     result.wall_time_s = std::chrono::duration<double>(Clock::now() - w->started).count();
     const std::int64_t finished_ns = wall_ns();
     auto health = assess_cycle(slot.config, result, w->cycle, finished_ns, config.thresholds);
+    apply_diagnostics(health, diagnostics::assess(slot.diagnostics_model, slot.diagnostics_data,
+                                                  slot.config.id, result));
 
     CompletedCycle completed;
     completed.device = &slot.config;

@@ -19,6 +19,7 @@
 #include "daemon/dds/health_view.hpp"
 #include "daemon/dds/sample_reader.hpp"
 #include "daemon/service/health_assessment.hpp"
+#include "diagnostics/health.hpp"
 #include "idl/ros2_diagnosticsPubSubTypes.h"
 
 namespace gravitas::daemon::dds {
@@ -95,6 +96,35 @@ TEST(HealthAssessment, VerdictPerJointStatus) {
   auto stale = service::mark_stale(health, "gone", 5);
   EXPECT_EQ(stale[0].level(), 3);
   EXPECT_EQ(stale[0].message(), "gone");
+}
+
+TEST(HealthAssessment, DiagnosticsVerdictIsFoldedIn) {
+  auto health = health_for("hand-1", 7);
+  diagnostics::DeviceHealth verdict;
+  verdict.device_id = "hand-1";
+  diagnostics::JointHealth j2;
+  j2.joint = 2;
+  j2.level = diagnostics::Level::kWarn;
+  j2.message = "gain drifting";
+  j2.hypotheses.push_back({"sensor_gain", 2, 0.8, {{"cusum_up(gain_deg_per_v)", 9.5, 5.0}}});
+  j2.trend = diagnostics::Trend{"gain_deg_per_v", 0.01, 0.5, 12.0};
+  verdict.joints.push_back(j2);
+  service::apply_diagnostics(health, verdict);
+  EXPECT_EQ(health[0].level(), 0);  // joint 1 untouched
+  EXPECT_TRUE(health[0].hypotheses().empty());
+  EXPECT_EQ(health[1].level(), 1);
+  EXPECT_EQ(health[1].message(), "gain drifting");
+  ASSERT_EQ(health[1].hypotheses().size(), 1U);
+  EXPECT_EQ(health[1].hypotheses()[0].kind(), "sensor_gain");
+  EXPECT_NE(health[1].hypotheses()[0].evidence().find("cusum_up(gain_deg_per_v) = 9.5"),
+            std::string::npos);
+  ASSERT_EQ(health[1].trend().size(), 1U);
+  EXPECT_DOUBLE_EQ(health[1].trend()[0].cycles_to_limit(), 12.0);
+
+  // A self-test ERROR is not lowered by a milder diagnostics verdict.
+  health = health_for("hand-1", 8, estimator::JointStatus::kDiverged);
+  service::apply_diagnostics(health, verdict);
+  EXPECT_EQ(health[1].level(), 2);
 }
 
 TEST(Conversions, DiagnosticsFollowTheRosMessage) {

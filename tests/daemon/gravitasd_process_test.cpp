@@ -90,8 +90,8 @@ TEST_F(GravitasdTest, RunsCyclesForAFleetAndServesLiveAndLateSubscribers) {
                                                                gdds::Channel::kCalibrationResult);
   gdds::SampleReader<gravitas::msg::Progress> progress(live_p, gdds::Channel::kProgress);
 
-  auto daemon = start({"--domain", std::to_string(kDomain), "--interval", "300ms", "--device",
-                       "left=two-link:5", "--device", "right=six-dof:6"});
+  auto daemon = start({"--runner", "synthetic", "--domain", std::to_string(kDomain), "--interval",
+                       "300ms", "--device", "left=two-link:5", "--device", "right=six-dof:6"});
   // Results of at least 3 cycles of each device.
   const auto got = collect(results, [](const auto& all) {
     std::map<std::string, int> per_device;
@@ -234,7 +234,7 @@ std::size_t count_with(const std::vector<std::string>& messages, const std::stri
 
 TEST_F(GravitasdTest, NotifiesReadyWatchdogAndStopping) {
   NotifySocket socket(path("notify.sock"));
-  auto daemon = start({"--domain", "183", "--interval", "1s"},
+  auto daemon = start({"--runner", "synthetic", "--domain", "183", "--interval", "1s"},
                       {{"NOTIFY_SOCKET", path("notify.sock")}, {"WATCHDOG_USEC", "200000"}});
   const auto first = socket.receive(milliseconds(10000), "READY=1");
   ASSERT_EQ(count_with(first, "READY=1"), 1U) << daemon->stderr_text();
@@ -250,7 +250,8 @@ TEST_F(GravitasdTest, NotifiesReadyWatchdogAndStopping) {
 
 TEST_F(GravitasdTest, NoWatchdogWithoutWatchdogUsec) {
   NotifySocket socket(path("notify.sock"));
-  auto daemon = start({"--domain", "184"}, {{"NOTIFY_SOCKET", path("notify.sock")}});
+  auto daemon =
+      start({"--runner", "synthetic", "--domain", "184"}, {{"NOTIFY_SOCKET", path("notify.sock")}});
   ASSERT_EQ(count_with(socket.receive(milliseconds(10000), "READY=1"), "READY=1"), 1U);
   EXPECT_EQ(count_with(socket.receive(milliseconds(600)), "WATCHDOG=1"), 0U);
   daemon->signal(SIGINT);
@@ -290,6 +291,29 @@ cycle_time = "10s"
   EXPECT_EQ(history.integrity_check(), "ok");
   EXPECT_EQ(history.cycle_count(), 0);
   EXPECT_TRUE(history.verdicts({}).empty());
+}
+
+TEST_F(GravitasdTest, SigtermDuringAnEstimatorCalibrationExitsZeroWithinOneSecond) {
+  // The real runner: the estimator calibrating the simulated two-link (which has no stop hook;
+  // the daemon exits without waiting for it and stores nothing of it).
+  NotifySocket socket(path("notify.sock"));
+  auto daemon = start({"--runner", "estimator", "--domain", "191", "--interval", "0"},
+                      {{"NOTIFY_SOCKET", path("notify.sock")}});
+  ASSERT_EQ(count_with(socket.receive(milliseconds(10000), "READY=1"), "READY=1"), 1U)
+      << daemon->stderr_text();
+  std::this_thread::sleep_for(milliseconds(30));  // the first cycle starts right after READY
+  const auto t0 = Clock::now();
+  daemon->signal(SIGTERM);
+  const auto code = daemon->wait(milliseconds(3000));
+  const auto took = std::chrono::duration_cast<milliseconds>(Clock::now() - t0).count();
+  ASSERT_EQ(code, 0) << daemon->stderr_text();
+  EXPECT_LT(took, 1000);
+  auto history = daemon::store::HistoryStore::open_reader(path("history.db"));
+  EXPECT_EQ(history.integrity_check(), "ok");
+  const std::string log = daemon->stderr_text();
+  // Either the calibration finished before the signal (and was stored whole) or it was dropped.
+  const bool completed = log.find("hand-1 cycle 1:") != std::string::npos;
+  EXPECT_EQ(history.cycle_count(), completed ? 1 : 0) << log;
 }
 
 TEST_F(GravitasdTest, SigtermBetweenCyclesKeepsEveryCompletedCycle) {

@@ -1,0 +1,98 @@
+#include "daemon/gravitasd/estimator_cycle_runner.hpp"
+
+#include <mutex>
+#include <stdexcept>
+
+#include "daemon/cycle/simulated_cycle.hpp"
+#include "estimator/calibration.hpp"
+#include "plant/device_loader.hpp"
+
+namespace gravitas::daemon {
+
+namespace {
+
+class EstimatorCycleRunner final : public service::CycleRunner {
+ public:
+  EstimatorCycleRunner(const service::DeviceConfig& device)
+      : device_(device), model_(plant::load_device(device.model)), options_(options(device)) {}
+
+  std::optional<estimator::CalibrationResult> run(std::uint64_t cycle, const std::stop_token& stop,
+                                                  const service::ProgressFn& progress) override {
+    std::vector<cycle::ActiveFault> faults;
+    {
+      std::lock_guard lock(mutex_);
+      faults = faults_;
+    }
+    // The estimator has no stop hook: a stop during the calibration is honoured when it returns
+    // (two-link: well under the daemon's 600 ms grace; see the report for six-dof).
+    auto result = cycle::run_simulated_cycle(
+        model_, cycle::cycle_seed(device_.seed, static_cast<std::int64_t>(cycle)), faults,
+        options_);
+    if (stop.stop_requested()) {
+      return std::nullopt;
+    }
+    // The estimator reports its parameter evolution with the result, so the stream follows the
+    // calibration instead of accompanying it.
+    for (const auto& point : result.trace) {
+      if (stop.stop_requested()) {
+        return std::nullopt;
+      }
+      progress(point);
+    }
+    return result;
+  }
+
+  std::string inject_fault(const dds::FaultArguments& fault) override {
+    const auto kind = plant::fault_kind_from_string(fault.kind);
+    if (!kind) {
+      return "unknown fault kind '" + fault.kind + "'";
+    }
+    if (fault.profile != "step" || fault.onset_s != 0.0) {
+      return "gravitasd applies a fault to whole cycles (step from the start of each cycle); "
+             "for a ramp, inject increasing magnitudes cycle by cycle";
+    }
+    if (fault.joint < 1 || fault.joint > model_.description.joint_count()) {
+      return "joint " + std::to_string(fault.joint) + " is not a joint of " + device_.id;
+    }
+    std::lock_guard lock(mutex_);
+    std::erase_if(faults_, [&](const cycle::ActiveFault& f) {
+      return f.kind == *kind && f.joint == fault.joint - 1;
+    });
+    faults_.push_back(cycle::ActiveFault{*kind, fault.joint - 1, fault.magnitude});
+    return {};
+  }
+
+  void clear_faults() override {
+    std::lock_guard lock(mutex_);
+    faults_.clear();
+  }
+
+ private:
+  static estimator::CalibrationOptions options(const service::DeviceConfig& device) {
+    const auto method = estimator::method_from_string(device.method);
+    if (!method) {
+      throw std::invalid_argument("device " + device.id + ": unknown method '" + device.method +
+                                  "' (default or paper)");
+    }
+    return estimator::options_for(*method);
+  }
+
+  service::DeviceConfig device_;
+  plant::DeviceModel model_;
+  estimator::CalibrationOptions options_;
+  std::mutex mutex_;
+  std::vector<cycle::ActiveFault> faults_;
+};
+
+}  // namespace
+
+std::unique_ptr<service::CycleRunner> make_estimator_runner(const service::DaemonConfig& /*config*/,
+                                                            const service::DeviceConfig& device) {
+  try {
+    return std::make_unique<EstimatorCycleRunner>(device);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("device " + device.id + ": " + e.what());
+  }
+}
+
+}  // namespace gravitas::daemon
