@@ -32,6 +32,11 @@ std::optional<gravitas::msg::CommandReply> CommandClient::call(
     const std::string& command, const std::string& device_id,
     const std::map<std::string, std::string>& arguments, const std::string& token,
     std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  // A request written before the daemon's reader is matched would be lost (volatile topic).
+  if (!wait_for_server(timeout)) {
+    return std::nullopt;
+  }
   gravitas::msg::CommandRequest request;
   request.client_id(client_id_);
   request.request_id(next_request_id_++);
@@ -47,7 +52,6 @@ std::optional<gravitas::msg::CommandReply> CommandClient::call(
   if (!requests_->write(&request)) {
     throw std::runtime_error("DDS: writing a command request failed");
   }
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (true) {
     const auto now = std::chrono::steady_clock::now();
     if (now >= deadline) {

@@ -21,7 +21,8 @@ class CommandClient {
   /// Waits (bounded by `timeout`) until the daemon's command reader has matched this client.
   bool wait_for_server(std::chrono::milliseconds timeout);
 
-  /// Sends `command` for `device_id` and waits up to `timeout` for its reply; nullopt on timeout.
+  /// Waits for the daemon, sends `command` for `device_id` and waits for its reply, all within
+  /// `timeout`; nullopt on timeout (no daemon, or no reply).
   std::optional<gravitas::msg::CommandReply> call(
       const std::string& command, const std::string& device_id,
       const std::map<std::string, std::string>& arguments, const std::string& token,

@@ -156,8 +156,14 @@ fdds::DataWriterQos writer_qos(Channel channel, const TopicSettings& settings) {
       qos.history().depth = 64;
       break;
     case Channel::kCommandRequest:
-    case Channel::kCommandReply:
+      // Volatile: a restarted daemon must not re-run old requests.
       qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+      break;
+    case Channel::kCommandReply:
+      // Discovery is asymmetric: the daemon's writer may learn of a client's reader after the
+      // reply is written. Keeping the last replies lets that reader still get its own.
+      qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      qos.history().depth = 32;
       break;
   }
   return qos;
@@ -189,7 +195,10 @@ fdds::DataReaderQos reader_qos(Channel channel, const TopicSettings& settings) {
       qos.history().depth = 256;
       break;
     case Channel::kCommandRequest:
+      qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+      break;
     case Channel::kCommandReply:
+      qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
       qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
       break;
   }

@@ -17,7 +17,7 @@ enum class Channel {
   kCalibrationResult,  ///< keyed (device); one sample per cycle; RELIABLE, TRANSIENT_LOCAL
   kProgress,           ///< keyed (device); BEST_EFFORT, VOLATILE stream during a cycle
   kCommandRequest,     ///< RELIABLE, VOLATILE, KEEP_ALL
-  kCommandReply,       ///< RELIABLE, VOLATILE, KEEP_ALL
+  kCommandReply,       ///< keyless; RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 32
   kDiagnostics,        ///< ROS 2 rt/diagnostics; RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1
 };
 

@@ -44,7 +44,9 @@ method = "default"  # calibration method: "default" or "paper"
 
 [thresholds]
 # Per-cycle self-test verdicts (WARN) before diagnostics sees the history.
-max_current_fraction_warn = 0.9         # peak |current| / limit during the cycle
+# WARN when the peak |current| / limit of the cycle exceeds this. 1.0 (the default) never warns:
+# the estimator's own self-test already fails a joint whose motors saturate for long.
+max_current_fraction_warn = 1.0
 gain_ci95_halfwidth_warn_percent = 0.5  # 95 % interval half-width of the gain, % of the gain
 offset_ci95_halfwidth_warn_deg = 0.2    # 95 % interval half-width of the offset, degrees
 # A device whose last completed cycle is older than this many intervals is STALE.

@@ -2,8 +2,8 @@
 //   cmake --build --preset release --target dds_bench && build/release/bin/dds_bench
 // - health publish-to-receive latency over UDP on 127.0.0.1 (median, p99), between two
 //   participants with Fast DDS's intraprocess shortcut switched off, so the figure is loopback;
-// - gravitasd's CPU share and RSS while idle between cycles, and while running back-to-back
-//   cycles of the synthetic runner (the service's own cost: DDS, storage, scheduling).
+// - gravitasd's CPU share and RSS while idle between cycles, and while it calibrates the
+//   simulated two-link back to back (estimator, storage, DDS).
 
 #include <benchmark/benchmark.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
@@ -148,32 +148,28 @@ void measure_daemon(benchmark::State& state, const std::string& config_text) {
 void BM_GravitasdIdleBetweenCycles(benchmark::State& state) {
   measure_daemon(state, R"(
 [daemon]
-runner = "synthetic"
+runner = "estimator"
 [schedule]
 interval = "1h"
 [[device]]
 id = "hand-1"
 model = "two-link"
-[synthetic]
-cycle_time = "100ms"
 )");
 }
 BENCHMARK(BM_GravitasdIdleBetweenCycles)->Iterations(1)->Unit(benchmark::kSecond);
 
-void BM_GravitasdBackToBackSyntheticCycles(benchmark::State& state) {
+void BM_GravitasdDuringBackToBackCalibrations(benchmark::State& state) {
   measure_daemon(state, R"(
 [daemon]
-runner = "synthetic"
+runner = "estimator"
 [schedule]
 interval = "0"
 [[device]]
 id = "hand-1"
 model = "two-link"
-[synthetic]
-cycle_time = "200ms"
 )");
 }
-BENCHMARK(BM_GravitasdBackToBackSyntheticCycles)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_GravitasdDuringBackToBackCalibrations)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 
