@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "estimator/batch_signals.hpp"
@@ -69,6 +70,16 @@ Prepared prepare(const OffsetFitInput& in, const std::vector<const RecordedSegme
       if (!seg.valid.empty() && seg.valid[i] == 0) nb = i;
       next_bad[i] = nb;
     }
+    // Corner samples (slow) carry the drive dynamics the model lacks: keep the fast ones.
+    std::vector<double> min_speed(seg.moving.size(), 0.0);
+    for (std::size_t m = 0; m < seg.moving.size() && begin < end; ++m) {
+      std::vector<std::size_t> candidates;
+      for (std::size_t i = begin; i < end; i += step) candidates.push_back(i);
+      const std::vector<std::size_t> fast = fast_rows(candidates, vs[m], o.min_speed_fraction);
+      double lowest = std::numeric_limits<double>::infinity();
+      for (std::size_t i : fast) lowest = std::min(lowest, std::abs(vs[m][i]));
+      min_speed[m] = fast.size() == candidates.size() ? 0.0 : lowest;
+    }
     int max_block = -1;
     for (std::size_t i = 0; i < end; ++i) {
       if (!seg.valid.empty() && seg.valid[i] == 0) last_bad = i;
@@ -77,6 +88,11 @@ Prepared prepare(const OffsetFitInput& in, const std::vector<const RecordedSegme
           (next_bad[i] != static_cast<std::size_t>(-1) && next_bad[i] - i <= reach)) {
         continue;
       }
+      bool slow = false;
+      for (std::size_t m = 0; m < seg.moving.size(); ++m) {
+        slow = slow || std::abs(vs[m][i]) < min_speed[m];
+      }
+      if (slow) continue;
       const int block = p.blocks + static_cast<int>((i - begin) / block_len);
       max_block = std::max(max_block, block);
       for (std::size_t m = 0; m < seg.moving.size(); ++m) {
@@ -121,8 +137,9 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
   LinearFit last;
   const int cols_with_beta = ng + nn + nf;
   const double scale_v = o.coulomb_velocity_scale;
-  for (int iter = 0; iter <= max_iterations; ++iter) {
-    const bool with_beta = iter > 0;
+  // Normal equations of one Gauss-Newton step at the current offsets; `direction` keeps only the
+  // rows whose moving joint sweeps up (+1) or down (-1), 0 keeps all.
+  auto build = [&](bool with_beta, int direction) {
     const int cols = with_beta ? cols_with_beta : ng + nn;
     NormalEquations ne(cols, p.blocks);
     col.resize(cols);
@@ -151,6 +168,7 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
       col.setZero();
       for (int c = 0; c < ng; ++c) col(c) = sign * a(r.joint, c);
       const auto m = static_cast<std::size_t>(r.moving_index);
+      if (direction * p.yd[s][m][r.sample] < 0.0) continue;
       int nuis = 0;
       {
         int count = 0;
@@ -169,7 +187,11 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
       }
       ne.add(col, target, r.block);
     }
-    last = ne.solve();
+    return ne;
+  };
+  for (int iter = 0; iter <= max_iterations; ++iter) {
+    const bool with_beta = iter > 0;
+    last = build(with_beta, 0).solve();
     if (!last.ok) {
       fit.reason = "the offset least-squares problem is singular";
       return fit;
@@ -201,6 +223,21 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
     fit.offset_sd_deg[j] = std::sqrt(std::max(0.0, last.covariance(c, c))) / kRad;
     fit.offset_identifiable[j] = std::find(last.unidentifiable.begin(), last.unidentifiable.end(),
                                            c) == last.unidentifiable.end();
+  }
+  // Model error seen in the data: the same fit on the up-sweeps alone and on the down-sweeps
+  // alone (one Gauss-Newton step from the joint solution). Friction or drive dynamics the model
+  // lacks act differently in the two directions and pull the two apart.
+  fit.offset_split_deg.assign(static_cast<std::size_t>(n), 0.0);
+  {
+    const LinearFit up = build(true, 1).solve();
+    const LinearFit down = build(true, -1).solve();
+    if (up.ok && down.ok) {
+      for (int f = 0; f < nf; ++f) {
+        const int c = ng + nn + f;
+        const auto j = static_cast<std::size_t>(free[static_cast<std::size_t>(f)]);
+        fit.offset_split_deg[j] = (up.parameters(c) - down.parameters(c)) / kRad;
+      }
+    }
   }
   fit.first_moment_kg_m.assign(x.data(), x.data() + x.size());
   // Residual RMS per joint at the solution.
