@@ -1,104 +1,65 @@
-// gravitasd, first stage: a short simulated run of the default device that prints what it did.
-// It drives every joint through a PD triangle-wave excitation in sensor volts (the kind of motion
-// a calibration uses) and reports what the sensors and the transmission saw.
-#include <chrono>
-#include <cmath>
-#include <cstdio>
+// gravitasd: the gravitas daemon (issue 5). Recalibrates the supervised devices on a schedule,
+// stores every cycle, publishes health over DDS and runs under systemd as a Type=notify service.
+
+#include <CLI/CLI.hpp>
 #include <exception>
-#include <string>
+#include <iostream>
 
-#include "plant/device_loader.hpp"
-#include "plant/simulated_hand.hpp"
-#include "plant/transmission_map.hpp"
-
-namespace {
-
-double triangle(double t_s, double period_s) {
-  const double phase = std::fmod(t_s / period_s, 1.0);
-  return phase < 0.5 ? 4.0 * phase - 1.0 : 3.0 - 4.0 * phase;
-}
-
-int run(const std::string& device, double duration_s, std::uint64_t seed) {
-  using namespace gravitas::plant;
-  SimulatedHand hand(load_device(device), seed);
-  const DeviceDescription& d = hand.description();
-  const int n = hand.joint_count();
-  JointVector v_min = JointVector::Constant(n, 1e9), v_max = JointVector::Constant(n, -1e9);
-  JointVector peak_tension = JointVector::Zero(n);
-  SensorReading r;
-  MotorCommand command;
-  JointVector torque(n);
-  const auto steps = static_cast<long>(duration_s / hand.period_s());
-  const auto wall_start = std::chrono::steady_clock::now();
-  long saturated = 0;
-  for (long k = 0; k < steps; ++k) {
-    hand.read(r);
-    const double t = r.time_s;
-    for (int j = 0; j < n; ++j) {
-      const JointDescription& jd = d.joints[static_cast<std::size_t>(j)];
-      const double mid = 0.5 * (jd.limit_min_v + jd.limit_max_v);
-      const double half = 0.4 * (jd.limit_max_v - jd.limit_min_v);
-      const double ramp = std::min(1.0, t / 2.0);  // soft start
-      const double target = mid + ramp * half * triangle(t, 4.0 + j);
-      const double max_torque = max_joint_torque_n_m(d, j);
-      torque(j) = std::clamp(
-          0.4 * max_torque * (target - r.position_v(j)) - 0.01 * max_torque * r.velocity_v_per_s(j),
-          -0.9 * max_torque, 0.9 * max_torque);
-      v_min(j) = std::min(v_min(j), r.position_v(j));
-      v_max(j) = std::max(v_max(j), r.position_v(j));
-      if (r.position_status[static_cast<std::size_t>(j)] != ChannelStatus::kOk) ++saturated;
-    }
-    currents_for_torque(d, torque, command);
-    hand.write(command);
-    const PlantState& s = hand.state();
-    for (int j = 0; j < n; ++j) {
-      peak_tension(j) = std::max({peak_tension(j), s.tension_a_n(j), s.tension_b_n(j)});
-    }
-  }
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  std::printf(
-      "gravitasd: simulated %s (seed %llu) for %.1f s (%ld samples at %.0f Hz) in %.3f s "
-      "wall (%.0fx real time)\n",
-      d.name.c_str(), static_cast<unsigned long long>(seed), hand.state().time_s, steps,
-      1.0 / hand.period_s(), wall_s, hand.state().time_s / wall_s);
-  for (int j = 0; j < n; ++j) {
-    const auto i = static_cast<std::size_t>(j);
-    std::printf(
-        "  joint %d %-14s sensor %+6.3f .. %+6.3f V   true angle now %+8.3f deg   "
-        "peak tendon tension %6.2f N\n",
-        j + 1, d.joints[i].name.c_str(), v_min(j), v_max(j),
-        hand.state().theta_rad(j) * 180.0 / M_PI, peak_tension(j));
-  }
-  std::printf("  non-ok ADC samples: %ld\n", saturated);
-  return 0;
-}
-
-}  // namespace
+#include "daemon/gravitasd/cycle_sink_factory.hpp"
+#include "daemon/gravitasd/options.hpp"
+#include "daemon/service/log.hpp"
+#include "daemon/service/service.hpp"
+#include "daemon/service/signals.hpp"
 
 int main(int argc, char** argv) {
-  std::string device = "two-link";
-  double duration_s = 10.0;
-  std::uint64_t seed = 1;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--device" && i + 1 < argc) {
-      device = argv[++i];
-    } else if (arg == "--seconds" && i + 1 < argc) {
-      duration_s = std::stod(argv[++i]);
-    } else if (arg == "--seed" && i + 1 < argc) {
-      seed = std::stoull(argv[++i]);
-    } else {
-      std::fprintf(stderr,
-                   "usage: gravitasd [--device two-link|six-dof|FILE] [--seconds S] "
-                   "[--seed N]\n");
-      return 2;
-    }
+  using namespace gravitas::daemon;
+  CLI::App app{
+      "gravitasd: periodic self-calibration and health of tendon-driven "
+      "hand-controllers, published over DDS"};
+  DaemonOptions options;
+  bool print_config = false;
+  app.add_option("--config", options.config_file,
+                 "TOML configuration file (default: the embedded one, see --print-config)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--db", options.db, "SQLite history database (overrides storage.path)");
+  app.add_option("--domain", options.domain, "DDS domain id 0..232 (overrides dds.domain)");
+  app.add_option("--interval", options.interval,
+                 "time between cycles of a device: 0, 500ms, 30s, 5m, 1h (schedule.interval)");
+  app.add_option("--cycles", options.cycles,
+                 "run this many cycles per device, then exit 0 (0: until stopped)");
+  app.add_option("--device", options.devices,
+                 "supervise this device instead of the configured ones: MODEL, ID=MODEL or "
+                 "ID=MODEL:SEED (repeatable)");
+  app.add_flag("--test-mode", options.test_mode,
+               "accept fault injection over the DDS command topic (tests and the harness only)");
+  app.add_option("--runner", options.runner, "cycle runner: estimator or synthetic");
+  app.add_flag("-v,--verbose", options.verbose, "also log debug records");
+  app.add_flag("--print-config", print_config, "print the embedded default configuration");
+  CLI11_PARSE(app, argc, argv);
+
+  if (print_config) {
+    std::cout << service::embedded_config();
+    return 0;
   }
   try {
-    return run(device, duration_s, seed);
+    // Before any thread exists, so every thread (Fast DDS's too) inherits the blocked signals.
+    service::SignalFd signals;
+    if (options.verbose) {
+      service::set_log_threshold(service::Priority::kDebug);
+    }
+    auto config = resolve_config(options);
+    service::ServiceHooks hooks;
+    hooks.make_runner = make_cycle_runner;
+    hooks.joint_count = device_joint_count;
+    hooks.make_sink = make_cycle_sink;
+    hooks.reload = [options] { return resolve_config(options); };
+    service::Service daemon(std::move(config), std::move(hooks));
+    return daemon.run(signals);
+  } catch (const std::invalid_argument& e) {
+    service::log(service::Priority::kError, std::string("gravitasd: ") + e.what());
+    return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "gravitasd: %s\n", e.what());
+    service::log(service::Priority::kError, std::string("gravitasd: ") + e.what());
     return 1;
   }
 }

@@ -1,0 +1,22 @@
+# gravitas_dds: participants, QoS, the daemon's writers, readers and the command interface.
+add_library(gravitas_dds STATIC
+  command.cpp
+  command_client.cpp
+  command_server.cpp
+  conversions.cpp
+  daemon_publisher.cpp
+  health_view.cpp
+  participant.cpp
+  qos.cpp)
+target_include_directories(gravitas_dds PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gravitas_dds
+  PUBLIC gravitas_idl gravitas_estimator gravitas_plant nlohmann_json::nlohmann_json
+  PRIVATE gravitas_warnings)
+
+# `gravitas health`: the subcommand file lives with the CLI (daemon/cli/), its target here so the
+# CLI's CMakeLists only has to link it.
+add_library(gravitas_health_command STATIC ${PROJECT_SOURCE_DIR}/daemon/cli/health_command.cpp)
+target_include_directories(gravitas_health_command PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gravitas_health_command
+  PUBLIC gravitas_dds CLI11::CLI11
+  PRIVATE gravitas_warnings)

@@ -1,0 +1,547 @@
+// Acceptance tests that start the real gravitasd: cycles and DDS health (live and late-joining
+// subscribers), sd_notify over a real NOTIFY_SOCKET, SIGTERM in the middle of a cycle, SIGHUP
+// reload, the command interface and `gravitas health`. Loopback only, one DDS domain per test.
+
+#include <gtest/gtest.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "daemon/dds/command_client.hpp"
+#include "daemon/dds/health_view.hpp"
+#include "daemon/dds/sample_reader.hpp"
+#include "daemon/store/history_store.hpp"
+#include "tests/daemon/child_process.hpp"
+
+namespace gravitas::test {
+namespace {
+
+using std::chrono::milliseconds;
+using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
+namespace gdds = gravitas::daemon::dds;
+
+class GravitasdTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("gravitasd-test-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  std::string write_config(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name)) << text;
+    return path(name);
+  }
+
+  std::unique_ptr<ChildProcess> start(std::vector<std::string> args,
+                                      std::map<std::string, std::string> env = {}) {
+    args.insert(args.begin(), GRAVITASD_PATH);
+    args.push_back("--db");
+    args.push_back(path("history.db"));
+    return std::make_unique<ChildProcess>(args, env, path("gravitasd.log"));
+  }
+
+  fs::path dir_;
+};
+
+template <typename Sample, typename Done>
+std::vector<Sample> collect(gdds::SampleReader<Sample>& reader, Done done,
+                            milliseconds timeout = milliseconds(10000)) {
+  std::vector<Sample> all;
+  const auto deadline = Clock::now() + timeout;
+  while (!done(all) && Clock::now() < deadline) {
+    for (auto& s : reader.wait_and_take(milliseconds(50))) {
+      all.push_back(std::move(s));
+    }
+  }
+  return all;
+}
+
+std::set<std::pair<std::string, int>> keys_of(const std::vector<gravitas::msg::JointHealth>& all) {
+  std::set<std::pair<std::string, int>> keys;
+  for (const auto& h : all) {
+    keys.insert({h.device_id(), h.joint()});
+  }
+  return keys;
+}
+
+TEST_F(GravitasdTest, RunsCyclesForAFleetAndServesLiveAndLateSubscribers) {
+  constexpr int kDomain = 181;
+  gdds::Participant live_p(kDomain, gdds::NetworkSettings{}, "test-live");
+  gdds::SampleReader<gravitas::msg::JointHealth> live(live_p, gdds::Channel::kHealth);
+  gdds::SampleReader<gravitas::msg::CalibrationResult> results(live_p,
+                                                               gdds::Channel::kCalibrationResult);
+  gdds::SampleReader<gravitas::msg::Progress> progress(live_p, gdds::Channel::kProgress);
+
+  auto daemon = start({"--runner", "synthetic", "--domain", std::to_string(kDomain), "--interval",
+                       "300ms", "--device", "left=two-link:5", "--device", "right=six-dof:6"});
+  // Results of at least 3 cycles of each device.
+  const auto got = collect(results, [](const auto& all) {
+    std::map<std::string, int> per_device;
+    for (const auto& r : all) {
+      ++per_device[r.device_id()];
+    }
+    return per_device["left"] >= 3 && per_device["right"] >= 3;
+  });
+  std::map<std::string, std::set<std::uint64_t>> cycles;
+  for (const auto& r : got) {
+    cycles[r.device_id()].insert(r.cycle());
+  }
+  ASSERT_GE(cycles["left"].size(), 3U) << daemon->stderr_text();
+  ASSERT_GE(cycles["right"].size(), 3U) << daemon->stderr_text();
+  // Cycles are numbered from 1 per device; the first may predate our discovery of the daemon.
+  EXPECT_GE(*cycles["left"].begin(), 1U);
+  EXPECT_LE(*cycles["left"].begin(), 3U);
+
+  // Health for every joint of every device.
+  const auto health = collect(live, [](const auto& all) { return keys_of(all).size() >= 8; });
+  EXPECT_EQ(keys_of(health).size(), 8U) << daemon->stderr_text();
+  EXPECT_FALSE(collect(progress, [](const auto& all) { return all.size() >= 5; }).empty());
+
+  // A subscriber that joins now receives the current state of all 8 joints at once.
+  gdds::Participant late_p(kDomain, gdds::NetworkSettings{}, "test-late");
+  gdds::SampleReader<gravitas::msg::JointHealth> late(late_p, gdds::Channel::kHealth);
+  const auto t0 = Clock::now();
+  const auto late_health = collect(late, [](const auto& all) { return keys_of(all).size() >= 8; });
+  EXPECT_EQ(keys_of(late_health).size(), 8U);
+  EXPECT_LT(std::chrono::duration_cast<milliseconds>(Clock::now() - t0).count(), 5000);
+  for (const auto& h : late_health) {
+    EXPECT_GE(h.cycle(), 1U);
+    EXPECT_EQ(h.level(), 0) << h.message();
+  }
+
+  // `gravitas health` (its implementation) prints every device and joint.
+  std::ostringstream out;
+  std::ostringstream err;
+  std::atomic<bool> stop{false};
+  gdds::HealthViewOptions view;
+  view.domain_id = kDomain;
+  view.format = "json";
+  ASSERT_EQ(gdds::run_health_view(view, out, err, stop), 0) << err.str();
+  const auto json = nlohmann::json::parse(out.str());
+  EXPECT_EQ(json["health"].size(), 8U);
+
+  daemon->signal(SIGTERM);
+  EXPECT_EQ(daemon->wait(milliseconds(3000)), 0) << daemon->stderr_text();
+}
+
+TEST_F(GravitasdTest, CyclesFlagRunsNCyclesStoresThemAndExitsZero) {
+  constexpr int kDomain = 182;
+  gdds::Participant p(kDomain, gdds::NetworkSettings{}, "test-live");
+  gdds::SampleReader<gravitas::msg::CalibrationResult> results(p,
+                                                               gdds::Channel::kCalibrationResult);
+  auto daemon = start({"--domain", std::to_string(kDomain), "--interval", "0", "--cycles", "4",
+                       "--runner", "synthetic"});
+  const auto code = daemon->wait(milliseconds(20000));
+  ASSERT_EQ(code, 0) << daemon->stderr_text();
+  const std::string log = daemon->stderr_text();
+  EXPECT_NE(log.find("<6>completed 4 cycle(s) per device"), std::string::npos) << log;
+  EXPECT_NE(log.find("hand-1 cycle 4: ok"), std::string::npos) << log;
+  EXPECT_EQ(log.find("hand-1 cycle 5"), std::string::npos) << log;
+
+  // The database holds exactly the 4 cycles, with a verdict per joint.
+  auto history = daemon::store::HistoryStore::open_reader(path("history.db"));
+  EXPECT_EQ(history.cycle_count(), 4);
+  EXPECT_EQ(history.integrity_check(), "ok");
+  daemon::store::VerdictFilter verdicts;
+  verdicts.device_id = "hand-1";
+  EXPECT_EQ(history.verdicts(verdicts).size(), 8U);
+
+  // `gravitas history` shows them: 4 cycles x 2 joints.
+  const auto [cli_code, output] =
+      run_capture({GRAVITAS_CLI_PATH, "history", "--db", path("history.db"), "--format", "jsonl"},
+                  milliseconds(20000));
+  ASSERT_EQ(cli_code, 0) << output;
+  std::set<std::int64_t> cycles;
+  std::size_t rows = 0;
+  std::istringstream lines(output);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty()) {
+      continue;
+    }
+    const auto row = nlohmann::json::parse(line);
+    cycles.insert(row.at("cycle").get<std::int64_t>());
+    ++rows;
+  }
+  EXPECT_EQ(cycles.size(), 4U) << output;
+  EXPECT_EQ(rows, 8U) << output;
+}
+
+class NotifySocket {
+ public:
+  explicit NotifySocket(std::string path) : path_(std::move(path)) {
+    fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    path_.copy(addr.sun_path, sizeof addr.sun_path - 1);
+    ::unlink(path_.c_str());
+    if (::bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+      throw std::runtime_error("bind " + path_);
+    }
+    timeval tv{0, 50000};
+    ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  }
+  ~NotifySocket() {
+    ::close(fd_);
+    ::unlink(path_.c_str());
+  }
+  // Datagrams received within `timeout` (stops early once `until` is in one).
+  std::vector<std::string> receive(milliseconds timeout, const std::string& until = "") {
+    std::vector<std::string> out;
+    const auto deadline = Clock::now() + timeout;
+    char buffer[4096];
+    while (Clock::now() < deadline) {
+      const auto n = ::recv(fd_, buffer, sizeof buffer, 0);
+      if (n > 0) {
+        out.emplace_back(buffer, static_cast<std::size_t>(n));
+        if (!until.empty() && out.back().find(until) != std::string::npos) {
+          break;
+        }
+      }
+    }
+    return out;
+  }
+
+ private:
+  std::string path_;
+  int fd_;
+};
+
+std::size_t count_with(const std::vector<std::string>& messages, const std::string& needle) {
+  std::size_t n = 0;
+  for (const auto& m : messages) {
+    n += m.find(needle) != std::string::npos ? 1U : 0U;
+  }
+  return n;
+}
+
+TEST_F(GravitasdTest, NotifiesReadyWatchdogAndStopping) {
+  NotifySocket socket(path("notify.sock"));
+  auto daemon = start({"--runner", "synthetic", "--domain", "183", "--interval", "1s"},
+                      {{"NOTIFY_SOCKET", path("notify.sock")}, {"WATCHDOG_USEC", "200000"}});
+  const auto first = socket.receive(milliseconds(10000), "READY=1");
+  ASSERT_EQ(count_with(first, "READY=1"), 1U) << daemon->stderr_text();
+  EXPECT_EQ(count_with(first, "STATUS=ready"), 1U);
+  // Half of 200 ms: about 10 keep-alives in 1 s; ask for at least 5.
+  const auto during = socket.receive(milliseconds(1000));
+  EXPECT_GE(count_with(during, "WATCHDOG=1"), 5U);
+  daemon->signal(SIGTERM);
+  const auto last = socket.receive(milliseconds(3000), "STOPPING=1");
+  EXPECT_EQ(count_with(last, "STOPPING=1"), 1U);
+  EXPECT_EQ(daemon->wait(milliseconds(3000)), 0) << daemon->stderr_text();
+}
+
+TEST_F(GravitasdTest, NoWatchdogWithoutWatchdogUsec) {
+  NotifySocket socket(path("notify.sock"));
+  auto daemon =
+      start({"--runner", "synthetic", "--domain", "184"}, {{"NOTIFY_SOCKET", path("notify.sock")}});
+  ASSERT_EQ(count_with(socket.receive(milliseconds(10000), "READY=1"), "READY=1"), 1U);
+  EXPECT_EQ(count_with(socket.receive(milliseconds(600)), "WATCHDOG=1"), 0U);
+  daemon->signal(SIGINT);
+  EXPECT_EQ(daemon->wait(milliseconds(3000)), 0);
+}
+
+TEST_F(GravitasdTest, SigtermMidCycleExitsZeroWithinOneSecondAndStoresNothingOfIt) {
+  constexpr int kDomain = 185;
+  const auto config = write_config("slow.toml", R"(
+[daemon]
+runner = "synthetic"
+[schedule]
+interval = "0"
+[[device]]
+id = "slow"
+model = "two-link"
+[synthetic]
+cycle_time = "10s"
+)");
+  gdds::Participant p(kDomain, gdds::NetworkSettings{}, "test-progress");
+  gdds::SampleReader<gravitas::msg::Progress> progress(p, gdds::Channel::kProgress);
+  auto daemon = start({"--config", config, "--domain", std::to_string(kDomain)});
+  // The cycle is running once its progress stream arrives.
+  ASSERT_FALSE(collect(progress, [](const auto& all) { return all.size() >= 3; }).empty())
+      << daemon->stderr_text();
+  const auto t0 = Clock::now();
+  daemon->signal(SIGTERM);
+  const auto code = daemon->wait(milliseconds(3000));
+  const auto took = std::chrono::duration_cast<milliseconds>(Clock::now() - t0).count();
+  ASSERT_EQ(code, 0) << daemon->stderr_text();
+  EXPECT_LT(took, 1000);
+  const std::string log = daemon->stderr_text();
+  EXPECT_NE(log.find("abandoned at stop; nothing of it stored"), std::string::npos) << log;
+  EXPECT_EQ(log.find("slow cycle 1:"), std::string::npos) << log;
+  // The database is intact and holds no half cycle.
+  auto history = daemon::store::HistoryStore::open_reader(path("history.db"));
+  EXPECT_EQ(history.integrity_check(), "ok");
+  EXPECT_EQ(history.cycle_count(), 0);
+  EXPECT_TRUE(history.verdicts({}).empty());
+}
+
+TEST_F(GravitasdTest, SigtermDuringAnEstimatorCalibrationExitsZeroWithinOneSecond) {
+  // The real runner: the estimator calibrating the simulated two-link (which has no stop hook;
+  // the daemon exits without waiting for it and stores nothing of it).
+  NotifySocket socket(path("notify.sock"));
+  auto daemon = start({"--runner", "estimator", "--domain", "191", "--interval", "0"},
+                      {{"NOTIFY_SOCKET", path("notify.sock")}});
+  ASSERT_EQ(count_with(socket.receive(milliseconds(10000), "READY=1"), "READY=1"), 1U)
+      << daemon->stderr_text();
+  std::this_thread::sleep_for(milliseconds(30));  // the first cycle starts right after READY
+  const auto t0 = Clock::now();
+  daemon->signal(SIGTERM);
+  const auto code = daemon->wait(milliseconds(3000));
+  const auto took = std::chrono::duration_cast<milliseconds>(Clock::now() - t0).count();
+  ASSERT_EQ(code, 0) << daemon->stderr_text();
+  EXPECT_LT(took, 1000);
+  auto history = daemon::store::HistoryStore::open_reader(path("history.db"));
+  EXPECT_EQ(history.integrity_check(), "ok");
+  const std::string log = daemon->stderr_text();
+  // Either the calibration finished before the signal (and was stored whole) or it was dropped.
+  const bool completed = log.find("hand-1 cycle 1:") != std::string::npos;
+  EXPECT_EQ(history.cycle_count(), completed ? 1 : 0) << log;
+}
+
+TEST_F(GravitasdTest, SigtermBetweenCyclesKeepsEveryCompletedCycle) {
+  const auto config = write_config("cycles.toml", R"(
+[daemon]
+runner = "synthetic"
+[schedule]
+interval = "0"
+[[device]]
+id = "d"
+model = "two-link"
+[synthetic]
+cycle_time = "120ms"
+)");
+  // Seeded stop times, so that some land mid-cycle and some between cycles.
+  const std::uint64_t seed = 77;
+  std::mt19937_64 random(seed);
+  std::uniform_int_distribution<int> delay_ms(200, 900);
+  std::int64_t stored_before = 0;
+  for (int run = 0; run < 3; ++run) {
+    auto daemon = start({"--config", config, "--domain", std::to_string(189)});
+    const int delay = delay_ms(random);
+    std::this_thread::sleep_for(milliseconds(delay));
+    const auto t0 = Clock::now();
+    daemon->signal(SIGTERM);
+    ASSERT_EQ(daemon->wait(milliseconds(3000)), 0) << "seed " << seed << " run " << run;
+    EXPECT_LT(std::chrono::duration_cast<milliseconds>(Clock::now() - t0).count(), 1000);
+    const std::string log = daemon->stderr_text();
+    std::size_t completed = 0;
+    for (auto at = log.find("<6>d cycle "); at != std::string::npos;
+         at = log.find("<6>d cycle ", at + 1)) {
+      ++completed;
+    }
+    // Every cycle the log reports as completed is in the database, nothing else is.
+    auto history = daemon::store::HistoryStore::open_reader(path("history.db"));
+    EXPECT_EQ(history.integrity_check(), "ok");
+    EXPECT_EQ(history.cycle_count() - stored_before, static_cast<std::int64_t>(completed))
+        << "seed " << seed << " run " << run << " delay " << delay << "\n"
+        << log;
+    stored_before = history.cycle_count();
+  }
+}
+
+TEST_F(GravitasdTest, SubscribersNoticeAHungDaemon) {
+  constexpr int kDomain = 190;
+  gdds::TopicSettings settings;
+  settings.liveliness_lease = milliseconds(1000);
+  gdds::Participant p(kDomain, gdds::NetworkSettings{}, "test-liveliness");
+  gdds::SampleReader<gravitas::msg::JointHealth> health(p, gdds::Channel::kHealth, settings);
+  const auto config = write_config("lease.toml", R"(
+[daemon]
+runner = "synthetic"
+[schedule]
+interval = "1h"
+[[device]]
+id = "d"
+model = "two-link"
+[dds]
+liveliness_lease = "1s"
+[synthetic]
+cycle_time = "20ms"
+)");
+  auto daemon = start({"--config", config, "--domain", std::to_string(kDomain)});
+  ASSERT_EQ(collect(health, [](const auto& all) { return all.size() >= 2; }).size(), 2U)
+      << daemon->stderr_text();
+  // Alive while idle between cycles: the main loop keeps asserting liveliness.
+  const auto idle_until = Clock::now() + milliseconds(2500);
+  while (Clock::now() < idle_until) {
+    health.wait_and_take(milliseconds(100));
+    const auto events = health.events();
+    ASSERT_FALSE(events.liveliness_changed && events.alive_writers == 0)
+        << "liveliness lost while the daemon was idle";
+  }
+  // Frozen (as a hung main loop would be): readers see it dead within about the lease.
+  daemon->signal(SIGSTOP);
+  const auto t0 = Clock::now();
+  bool lost = false;
+  while (!lost && Clock::now() - t0 < milliseconds(5000)) {
+    health.wait_and_take(milliseconds(100));
+    const auto events = health.events();
+    lost = events.liveliness_changed && events.alive_writers == 0;
+  }
+  const auto took = std::chrono::duration_cast<milliseconds>(Clock::now() - t0).count();
+  daemon->signal(SIGCONT);
+  EXPECT_TRUE(lost);
+  EXPECT_LT(took, 2500);
+  daemon->signal(SIGTERM);
+  EXPECT_EQ(daemon->wait(milliseconds(3000)), 0);
+}
+
+TEST_F(GravitasdTest, SighupReloadsTheDeviceList) {
+  constexpr int kDomain = 186;
+  const std::string base =
+      "[daemon]\nrunner = \"synthetic\"\n[schedule]\ninterval = \"300ms\"\n"
+      "[synthetic]\ncycle_time = \"50ms\"\n";
+  const auto config =
+      write_config("fleet.toml", base + "[[device]]\nid = \"a\"\nmodel = \"two-link\"\n");
+  gdds::Participant p(kDomain, gdds::NetworkSettings{}, "test-reload");
+  gdds::SampleReader<gravitas::msg::JointHealth> health(p, gdds::Channel::kHealth);
+  auto daemon = start({"--config", config, "--domain", std::to_string(kDomain)});
+  ASSERT_EQ(
+      keys_of(collect(health, [](const auto& all) { return keys_of(all).size() >= 2; })).size(), 2U)
+      << daemon->stderr_text();
+
+  // A broken file is refused and the daemon keeps running on the old one.
+  write_config("fleet.toml", base + "[[device]]\nid = \"a\"\nmodel = \n");
+  daemon->signal(SIGHUP);
+  std::this_thread::sleep_for(milliseconds(300));
+  EXPECT_FALSE(daemon->wait(milliseconds(1)).has_value());
+
+  write_config("fleet.toml", base + "[[device]]\nid = \"a\"\nmodel = \"two-link\"\n" +
+                                 "[[device]]\nid = \"b\"\nmodel = \"six-dof\"\n");
+  daemon->signal(SIGHUP);
+  const auto after = collect(health, [](const auto& all) {
+    return keys_of(all).count({"b", 6}) > 0;
+  });
+  EXPECT_EQ(keys_of(after).count({"b", 6}), 1U) << daemon->stderr_text();
+  daemon->signal(SIGTERM);
+  ASSERT_EQ(daemon->wait(milliseconds(3000)), 0);
+  const std::string log = daemon->stderr_text();
+  EXPECT_NE(log.find("<3>SIGHUP: configuration not reloaded"), std::string::npos) << log;
+  EXPECT_NE(log.find("now supervising b"), std::string::npos) << log;
+}
+
+TEST_F(GravitasdTest, CommandsAreValidatedAndFaultInjectionNeedsTestMode) {
+  constexpr int kDomain = 187;
+  gdds::Participant p(kDomain, gdds::NetworkSettings{}, "test-client");
+  gdds::CommandClient client(p, "tester-" + std::to_string(::getpid()));
+  gdds::SampleReader<gravitas::msg::JointHealth> health(p, gdds::Channel::kHealth);
+  const auto config = write_config("token.toml", R"(
+[daemon]
+runner = "synthetic"
+[schedule]
+interval = "1h"
+[[device]]
+id = "hand-1"
+model = "two-link"
+[commands]
+token = "let-me-in"
+[synthetic]
+cycle_time = "50ms"
+)");
+  {
+    auto daemon = start({"--config", config, "--domain", std::to_string(kDomain)});
+    ASSERT_TRUE(client.wait_for_server(milliseconds(10000))) << daemon->stderr_text();
+    auto reply = client.call("get_state", "", {}, "wrong", milliseconds(5000));
+    ASSERT_TRUE(reply);
+    EXPECT_FALSE(reply->accepted());
+    EXPECT_NE(reply->reason().find("unauthorised"), std::string::npos) << reply->reason();
+    reply = client.call("inject_fault", "hand-1", {{"kind", "sensor_stuck"}, {"joint", "2"}},
+                        "let-me-in", milliseconds(5000));
+    ASSERT_TRUE(reply);
+    EXPECT_FALSE(reply->accepted());
+    EXPECT_NE(reply->reason().find("--test-mode"), std::string::npos) << reply->reason();
+    reply = client.call("launch", "", {}, "let-me-in", milliseconds(5000));
+    ASSERT_TRUE(reply);
+    EXPECT_FALSE(reply->accepted());
+    reply = client.call("get_state", "", {}, "let-me-in", milliseconds(5000));
+    ASSERT_TRUE(reply);
+    EXPECT_TRUE(reply->accepted()) << reply->reason();
+    daemon->signal(SIGTERM);
+    ASSERT_EQ(daemon->wait(milliseconds(3000)), 0);
+  }
+  // The first daemon is gone once its endpoints are unmatched; forget what it published.
+  const auto gone_by = Clock::now() + milliseconds(10000);
+  while (client.wait_for_server(milliseconds(0)) && Clock::now() < gone_by) {
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  (void)health.take();
+  {
+    auto daemon = start({"--config", config, "--domain", std::to_string(kDomain), "--test-mode"});
+    ASSERT_TRUE(client.wait_for_server(milliseconds(10000))) << daemon->stderr_text();
+    // First cycle (interval 1h: the only scheduled one) then a stuck sensor on joint 2.
+    ASSERT_EQ(
+        keys_of(collect(health, [](const auto& all) { return keys_of(all).size() >= 2; })).size(),
+        2U);
+    auto reply = client.call("inject_fault", "hand-1", {{"kind", "sensor_stuck"}, {"joint", "2"}},
+                             "let-me-in", milliseconds(5000));
+    ASSERT_TRUE(reply);
+    EXPECT_TRUE(reply->accepted()) << reply->reason();
+    reply = client.call("self_test", "hand-1", {}, "let-me-in", milliseconds(5000));
+    ASSERT_TRUE(reply);
+    EXPECT_TRUE(reply->accepted()) << reply->reason();
+    // Samples of different instances are taken in no particular order: look for the one.
+    const auto is_cycle2_joint2 = [](const gravitas::msg::JointHealth& h) {
+      return h.cycle() >= 2 && h.joint() == 2;
+    };
+    const auto after = collect(health, [&](const auto& all) {
+      return std::any_of(all.begin(), all.end(), is_cycle2_joint2);
+    });
+    const auto found = std::find_if(after.begin(), after.end(), is_cycle2_joint2);
+    ASSERT_NE(found, after.end()) << daemon->stderr_text();
+    EXPECT_EQ(found->level(), 2) << found->message() << "\n" << daemon->stderr_text();
+    reply = client.call("get_state", "hand-1", {}, "let-me-in", milliseconds(5000));
+    ASSERT_TRUE(reply);
+    ASSERT_EQ(reply->state().size(), 2U);
+    EXPECT_EQ(reply->state()[1].level(), 2);
+    daemon->signal(SIGTERM);
+    ASSERT_EQ(daemon->wait(milliseconds(3000)), 0);
+    EXPECT_NE(daemon->stderr_text().find("<4>TEST MODE"), std::string::npos);
+  }
+}
+
+TEST_F(GravitasdTest, BadConfigurationExitsNonZeroWithAMessage) {
+  const auto config = write_config("bad.toml", "[schedule]\ninterval = \"soon\"\n");
+  auto daemon = start({"--config", config});
+  EXPECT_EQ(daemon->wait(milliseconds(5000)), 2);
+  const std::string log = daemon->stderr_text();
+  EXPECT_NE(log.find("<3>gravitasd: "), std::string::npos) << log;
+  EXPECT_NE(log.find("schedule.interval"), std::string::npos) << log;
+
+  auto bad_domain = start({"--domain", "999"});
+  EXPECT_EQ(bad_domain->wait(milliseconds(5000)), 2);
+  EXPECT_NE(bad_domain->stderr_text().find("0..232"), std::string::npos);
+}
+
+TEST_F(GravitasdTest, HealthViewSaysSoWhenNoDaemonRuns) {
+  std::ostringstream out;
+  std::ostringstream err;
+  std::atomic<bool> stop{false};
+  gdds::HealthViewOptions view;
+  view.domain_id = 188;
+  view.discovery_timeout = milliseconds(800);
+  EXPECT_EQ(gdds::run_health_view(view, out, err, stop), 1);
+  EXPECT_NE(err.str().find("no health received on DDS domain 188"), std::string::npos);
+  view.format = "yaml";
+  EXPECT_EQ(gdds::run_health_view(view, out, err, stop), 2);
+}
+
+}  // namespace
+}  // namespace gravitas::test
