@@ -530,6 +530,40 @@ TEST_F(GravitasdTest, BadConfigurationExitsNonZeroWithAMessage) {
   EXPECT_NE(bad_domain->stderr_text().find("0..232"), std::string::npos);
 }
 
+TEST_F(GravitasdTest, HealthFollowPrintsChangesAndStaleWhenTheDaemonDies) {
+  constexpr int kDomain = 192;
+  auto daemon =
+      start({"--runner", "synthetic", "--domain", std::to_string(kDomain), "--interval", "500ms"});
+  std::ostringstream out;
+  std::ostringstream err;
+  std::atomic<bool> stop{false};
+  gdds::HealthViewOptions view;
+  view.domain_id = kDomain;
+  view.follow = true;
+  view.format = "json";
+  int code = -1;
+  // `out` is only read after the view's thread has been joined.
+  std::thread viewer([&] { code = gdds::run_health_view(view, out, err, stop); });
+  std::this_thread::sleep_for(milliseconds(2500));
+  daemon->signal(SIGKILL);  // no goodbye: readers must notice by themselves
+  std::this_thread::sleep_for(milliseconds(5000));
+  stop.store(true);
+  viewer.join();
+  EXPECT_EQ(code, 0) << err.str();
+  std::map<std::string, int> levels;
+  std::set<int> stale_joints;
+  std::istringstream lines(out.str());
+  for (std::string line; std::getline(lines, line);) {
+    const auto joint = nlohmann::json::parse(line);
+    ++levels[joint.at("level").get<std::string>()];
+    if (joint.at("level") == "STALE") {
+      stale_joints.insert(joint.at("joint").get<int>());
+    }
+  }
+  EXPECT_GE(levels["OK"], 4) << out.str();  // several cycles' changes, one line each
+  EXPECT_EQ(stale_joints, (std::set<int>{1, 2})) << out.str();
+}
+
 TEST_F(GravitasdTest, HealthViewSaysSoWhenNoDaemonRuns) {
   std::ostringstream out;
   std::ostringstream err;
