@@ -47,7 +47,8 @@ std::vector<FaultHypothesis> self_test_hypotheses(const estimator::JointResult& 
   const auto add = [&](const char* kind, double confidence) {
     out.push_back({kind, jr.joint, confidence, {status}});
   };
-  if (contains(jr.reason, "stuck") || contains(jr.reason, "frozen")) {
+  if (contains(jr.reason, "stuck") || contains(jr.reason, "frozen") ||
+      contains(jr.reason, "did not change")) {
     add("sensor_stuck", 0.9);
     add("tendon_break", 0.1);
   } else if (jr.status == JointStatus::kSaturated && contains(jr.reason, "sensor")) {
@@ -206,7 +207,27 @@ DeviceHealth assess(const DiagnosticsModel& model, DiagnosticsData& data,
                                         : "parameter drift";
     health.joints.push_back(std::move(jh));
   }
-  if (drift_alarm) {
+  // A failed self-test explains itself, and the joint offset fit spreads its damage to the other
+  // joints' estimates in the same cycle: their drift alarms then point at the failed joint.
+  const JointHealth* failed = nullptr;
+  for (const JointHealth& jh : health.joints) {
+    if (jh.level == Level::kError && !jh.hypotheses.empty() &&
+        jh.message.rfind("self-test", 0) == 0 &&
+        (failed == nullptr ||
+         jh.hypotheses.front().confidence > failed->hypotheses.front().confidence)) {
+      failed = &jh;
+    }
+  }
+  if (drift_alarm && failed != nullptr) {
+    const std::vector<FaultHypothesis> inherited = failed->hypotheses;
+    const int failed_joint = failed->joint;
+    for (JointHealth& jh : health.joints) {
+      if (jh.level == Level::kOk || !jh.hypotheses.empty()) continue;
+      jh.hypotheses = inherited;
+      jh.message = "parameter drift, most likely a consequence of joint " +
+                   std::to_string(failed_joint) + "'s self-test failure";
+    }
+  } else if (drift_alarm) {
     const std::vector<FaultHypothesis> ranked = isolate(model, data);
     for (JointHealth& jh : health.joints) {
       if (jh.level == Level::kOk || !jh.hypotheses.empty()) continue;

@@ -133,8 +133,11 @@ void run_history(const HistoryOptions& options, std::ostream& out) {
     case OutputFormat::kJson:
     case OutputFormat::kJsonl: {
       JsonRecordWriter writer(out, format);
+      std::string text;
       store.for_each_history_row(filter, [&](const store::HistoryRow& row) {
-        writer.write(history_row_to_json(row));
+        text.clear();
+        append_history_row_json(text, row);
+        writer.write_text(text);
         ++rows;
       });
       writer.finish();

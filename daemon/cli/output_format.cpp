@@ -91,10 +91,15 @@ JsonRecordWriter::JsonRecordWriter(std::ostream& out, OutputFormat format)
 }
 
 void JsonRecordWriter::write(const nlohmann::json& record) {
+  // A stored string that is not valid UTF-8 must not make the whole listing fail.
+  write_text(record.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+}
+
+void JsonRecordWriter::write_text(std::string_view record) {
   if (array_) {
     *out_ << (first_ ? "\n" : ",\n");
   }
-  *out_ << record.dump();
+  *out_ << record;
   if (!array_) {
     *out_ << '\n';
   }

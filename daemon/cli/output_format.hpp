@@ -11,6 +11,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace gravitas::daemon::cli {
@@ -39,6 +40,8 @@ class JsonRecordWriter {
  public:
   JsonRecordWriter(std::ostream& out, OutputFormat format);
   void write(const nlohmann::json& record);
+  /// Precondition: `record` is the compact text of one JSON object.
+  void write_text(std::string_view record);
   /// Closes the array; precondition: called once, after the last record.
   void finish();
 

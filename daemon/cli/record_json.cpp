@@ -1,7 +1,12 @@
 #include "daemon/cli/record_json.hpp"
 
+#include <charconv>
+#include <cmath>
+#include <string_view>
+
 #include "daemon/cli/output_format.hpp"
 #include "daemon/report/calibration_json.hpp"
+#include "daemon/report/joint_status_name.hpp"
 
 namespace gravitas::daemon::cli {
 
@@ -16,7 +21,157 @@ json optional_number(const std::optional<double>& value) {
   return value ? number_or_null(*value) : json(nullptr);
 }
 
+void append_string(std::string& out, std::string_view text) {
+  // As nlohmann::json writes strings: escapes for quotes, backslashes and control characters,
+  // UTF-8 passed through; invalid UTF-8 becomes U+FFFD (error_handler_t::replace).
+  out += '"';
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += static_cast<char>(c);
+      ++i;
+    } else if (c < 0x20) {
+      static constexpr char kHex[] = "0123456789abcdef";
+      switch (c) {
+        case '\b':
+          out += "\\b";
+          break;
+        case '\f':
+          out += "\\f";
+          break;
+        case '\n':
+          out += "\\n";
+          break;
+        case '\r':
+          out += "\\r";
+          break;
+        case '\t':
+          out += "\\t";
+          break;
+        default:
+          out += "\\u00";
+          out += kHex[c >> 4];
+          out += kHex[c & 0xf];
+      }
+      ++i;
+    } else if (c < 0x80) {
+      out += static_cast<char>(c);
+      ++i;
+    } else {
+      const std::size_t length = c >= 0xf0 ? 4 : c >= 0xe0 ? 3 : c >= 0xc0 ? 2 : 0;
+      bool valid = length > 0 && c < 0xf5 && i + length <= text.size();
+      for (std::size_t k = 1; valid && k < length; ++k) {
+        valid = (static_cast<unsigned char>(text[i + k]) & 0xc0) == 0x80;
+      }
+      if (valid) {
+        out.append(text.substr(i, length));
+        i += length;
+      } else {
+        out += "\xef\xbf\xbd";
+        ++i;
+      }
+    }
+  }
+  out += '"';
+}
+
+void append_number(std::string& out, double value) {
+  if (!std::isfinite(value)) {
+    out += "null";
+    return;
+  }
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  const std::string_view text(buffer, static_cast<std::size_t>(result.ptr - buffer));
+  out += text;
+  if (text.find_first_of(".e") == std::string_view::npos) {
+    out += ".0";  // stays a floating-point number for readers that care
+  }
+}
+
+void append_key(std::string& out, std::string_view key) {
+  out += out.back() == '{' ? "\"" : ",\"";
+  out += key;
+  out += "\":";
+}
+
+void append_interval(std::string& out, const estimator::Interval& interval) {
+  out += '[';
+  append_number(out, interval[0]);
+  out += ',';
+  append_number(out, interval[1]);
+  out += ']';
+}
+
 }  // namespace
+
+void append_history_row_json(std::string& out, const store::HistoryRow& row) {
+  const auto& r = row.result;
+  // Keys in the byte order nlohmann::json uses, so both writers give the same object.
+  out += '{';
+  append_key(out, "converged_after_s");
+  append_number(out, r.converged_after_s);
+  append_key(out, "coulomb_friction_n_m");
+  append_number(out, r.coulomb_friction_n_m);
+  append_key(out, "cycle");
+  out += std::to_string(row.cycle);
+  append_key(out, "cycle_status");
+  append_string(out, row.cycle_status);
+  append_key(out, "device");
+  append_string(out, row.model);
+  append_key(out, "device_id");
+  append_string(out, row.device_id);
+  append_key(out, "gain_ci95_deg_per_v");
+  append_interval(out, r.gain_ci95_deg_per_v);
+  append_key(out, "gain_deg_per_v");
+  append_number(out, r.gain_deg_per_v);
+  append_key(out, "gravity_moment_n_m");
+  append_number(out, r.gravity_moment_n_m);
+  append_key(out, "inertia_kg_m2");
+  append_number(out, r.inertia_kg_m2);
+  append_key(out, "joint");
+  out += std::to_string(r.joint);
+  append_key(out, "max_current_fraction");
+  append_number(out, r.max_current_fraction);
+  append_key(out, "method");
+  append_string(out, row.method);
+  append_key(out, "offset_ci95_deg");
+  append_interval(out, r.offset_ci95_deg);
+  append_key(out, "offset_deg");
+  append_number(out, r.offset_deg);
+  append_key(out, "polynomial");
+  out += '[';
+  for (std::size_t i = 0; i < r.polynomial.size(); ++i) {
+    if (i > 0) {
+      out += ',';
+    }
+    append_number(out, r.polynomial[i]);
+  }
+  out += ']';
+  append_key(out, "reason");
+  append_string(out, r.reason);
+  append_key(out, "started_at");
+  if (std::isfinite(row.started_unix_s)) {
+    append_string(out, iso_utc(row.started_unix_s));
+  } else {
+    out += "null";
+  }
+  append_key(out, "started_unix_s");
+  append_number(out, row.started_unix_s);
+  append_key(out, "status");
+  append_string(out, report::joint_status_name(r.status));
+  append_key(out, "torque_residual_rms_n_m");
+  append_number(out, r.torque_residual_rms_n_m);
+  append_key(out, "true_gain_deg_per_v");
+  append_number(out, r.true_gain_deg_per_v);
+  append_key(out, "true_offset_deg");
+  append_number(out, r.true_offset_deg);
+  append_key(out, "viscous_friction_n_m_s_per_rad");
+  append_number(out, r.viscous_friction_n_m_s_per_rad);
+  out += '}';
+}
 
 json history_row_to_json(const store::HistoryRow& row) {
   json object = report::joint_to_json(row.result);

@@ -3,6 +3,7 @@
 // calibration JSON of one joint (daemon/report) plus its cycle's context.
 
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "daemon/store/drift.hpp"
 #include "daemon/store/records.hpp"
@@ -10,6 +11,9 @@
 namespace gravitas::daemon::cli {
 
 [[nodiscard]] nlohmann::json history_row_to_json(const store::HistoryRow& row);
+/// Appends the compact text of history_row_to_json(row) (same keys, same values) without
+/// building a JSON object: printing a year of history is then several times faster.
+void append_history_row_json(std::string& out, const store::HistoryRow& row);
 [[nodiscard]] nlohmann::json fault_to_json(const store::FaultEvent& event);
 [[nodiscard]] nlohmann::json verdict_to_json(const store::HealthVerdict& verdict);
 [[nodiscard]] nlohmann::json drift_to_json(const store::DriftTrend& trend);

@@ -91,7 +91,9 @@ void run_show(const ShowOptions& options, std::ostream& out) {
   }
   const auto verdicts = store.verdicts({.cycle = options.cycle});
   if (parse_output_format(options.format) == OutputFormat::kJson) {
-    out << stored_cycle_to_json(*cycle, verdicts, options.trace).dump(2) << '\n';
+    out << stored_cycle_to_json(*cycle, verdicts, options.trace)
+               .dump(2, ' ', false, nlohmann::json::error_handler_t::replace)
+        << '\n';
   } else {
     print_table(*cycle, verdicts, options.trace, out);
   }

@@ -10,7 +10,7 @@ add_library(gravitas_dds STATIC
   qos.cpp)
 target_include_directories(gravitas_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_dds
-  PUBLIC gravitas_idl gravitas_estimator gravitas_plant nlohmann_json::nlohmann_json
+  PUBLIC gravitas_idl gravitas_estimator gravitas_plant gravitas_report nlohmann_json::nlohmann_json
   PRIVATE gravitas_warnings)
 
 # `gravitas health`: the subcommand file lives with the CLI (daemon/cli/), its target here so the

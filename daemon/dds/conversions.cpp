@@ -4,25 +4,11 @@
 #include <charconv>
 #include <cmath>
 
+#include "daemon/report/joint_status_name.hpp"
+
 namespace gravitas::daemon::dds {
 
 namespace {
-
-const char* status_name(estimator::JointStatus status) {
-  switch (status) {
-    case estimator::JointStatus::kConverged:
-      return "converged";
-    case estimator::JointStatus::kNotConverged:
-      return "not_converged";
-    case estimator::JointStatus::kDiverged:
-      return "diverged";
-    case estimator::JointStatus::kSaturated:
-      return "saturated";
-    case estimator::JointStatus::kUnobservable:
-      return "unobservable";
-  }
-  return "unknown";
-}
 
 diagnostic_msgs::msg::dds_::KeyValue_ key_value(std::string key, std::string value) {
   diagnostic_msgs::msg::dds_::KeyValue_ kv;
@@ -75,7 +61,7 @@ gravitas::msg::CalibrationResult to_msg(const estimator::CalibrationResult& resu
   for (const auto& joint : result.joints) {
     gravitas::msg::JointCalibration j;
     j.joint(static_cast<std::uint16_t>(joint.joint));
-    j.status(status_name(joint.status));
+    j.status(std::string(report::joint_status_name(joint.status)));
     j.reason(joint.reason);
     j.gain_deg_per_v(joint.gain_deg_per_v);
     j.offset_deg(joint.offset_deg);

@@ -81,6 +81,10 @@ json report_json(const std::vector<ScenarioOutcome>& outcomes) {
   for (const ScenarioOutcome& o : outcomes) {
     json faults = json::array();
     for (const FaultOutcome& f : o.faults) faults.push_back(fault_json(f));
+    json alarms = json::array();
+    for (const CycleLog& c : o.cycles) {
+      for (const std::string& a : c.alarms) alarms.push_back({{"cycle", c.cycle}, {"alarm", a}});
+    }
     scenarios.push_back({{"file", o.scenario.file},
                          {"device", o.scenario.device},
                          {"seed", o.scenario.seed},
@@ -88,7 +92,8 @@ json report_json(const std::vector<ScenarioOutcome>& outcomes) {
                          {"healthy_joint_cycles", o.healthy_joint_cycles},
                          {"false_alarms", o.false_alarms},
                          {"wall_time_s", o.wall_time_s},
-                         {"faults", faults}});
+                         {"faults", faults},
+                         {"alarms", alarms}});
   }
   const Summary s = summarise(outcomes);
   json delay = json::object();

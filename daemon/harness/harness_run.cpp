@@ -67,7 +67,16 @@ ScenarioOutcome run_scenario(const Scenario& scenario, const HarnessOptions& opt
         device, cycle::cycle_seed(scenario.seed, c), active, options.calibration);
     const diagnostics::DeviceHealth health =
         diagnostics::assess(model, data, scenario.device, result);
-    out.cycles.push_back({c, health.level, health.message});
+    CycleLog log{c, health.level, health.message, {}};
+    for (const auto& jh : health.joints) {
+      if (jh.level == diagnostics::Level::kOk) continue;
+      std::string evidence;
+      for (const auto& e : jh.evidence) evidence += (evidence.empty() ? "" : ", ") + e.statistic;
+      log.alarms.push_back("joint " + std::to_string(jh.joint) + " " +
+                           std::string(diagnostics::to_string(jh.level)) + ": " + jh.message +
+                           " [" + evidence + "]");
+    }
+    out.cycles.push_back(std::move(log));
     for (std::size_t j = 0; j < health.joints.size(); ++j) {
       const auto& jh = health.joints[j];
       if (c < first_onset) {

@@ -25,6 +25,7 @@ struct CycleLog {
   int cycle = 0;
   diagnostics::Level level = diagnostics::Level::kOk;
   std::string message;
+  std::vector<std::string> alarms;  ///< one line per joint not OK: level, message, evidence
 };
 
 struct ScenarioOutcome {

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "daemon/report/joint_status_name.hpp"
+
 namespace gravitas::daemon::service {
 
 namespace {
@@ -11,22 +13,6 @@ constexpr std::uint8_t kOk = 0;
 constexpr std::uint8_t kWarn = 1;
 constexpr std::uint8_t kError = 2;
 constexpr std::uint8_t kStale = 3;
-
-const char* status_name(estimator::JointStatus status) {
-  switch (status) {
-    case estimator::JointStatus::kConverged:
-      return "converged";
-    case estimator::JointStatus::kNotConverged:
-      return "not_converged";
-    case estimator::JointStatus::kDiverged:
-      return "diverged";
-    case estimator::JointStatus::kSaturated:
-      return "saturated";
-    case estimator::JointStatus::kUnobservable:
-      return "unobservable";
-  }
-  return "unknown";
-}
 
 gravitas::msg::Estimate estimate(const char* name, double value, const estimator::Interval& ci) {
   gravitas::msg::Estimate e;
@@ -63,7 +49,7 @@ std::vector<gravitas::msg::JointHealth> assess_cycle(const DeviceConfig& device,
     health.model(result.device);
     health.cycle(cycle);
     health.stamp_ns(stamp_ns);
-    health.calibration_status(status_name(joint.status));
+    health.calibration_status(std::string(report::joint_status_name(joint.status)));
     auto& estimates = health.estimates();
     estimates.push_back(
         estimate("gain_deg_per_v", joint.gain_deg_per_v, joint.gain_ci95_deg_per_v));
@@ -111,7 +97,8 @@ std::vector<gravitas::msg::JointHealth> assess_cycle(const DeviceConfig& device,
       case estimator::JointStatus::kDiverged:
       case estimator::JointStatus::kSaturated:
         level = kError;
-        message = std::string("self-test failed: ") + status_name(joint.status) +
+        message = std::string("self-test failed: ") +
+                  std::string(report::joint_status_name(joint.status)) +
                   (joint.reason.empty() ? "" : ": " + joint.reason);
         break;
     }

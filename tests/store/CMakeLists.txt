@@ -51,3 +51,8 @@ target_link_libraries(cli_test PRIVATE
   nlohmann_json::nlohmann_json gravitas_warnings GTest::gtest_main)
 add_dependencies(cli_test gravitas)
 gtest_discover_tests(cli_test)
+
+add_executable(record_json_test record_json_test.cpp)
+target_link_libraries(record_json_test PRIVATE
+  gravitas_cli gravitas_store_test_support gravitas_warnings GTest::gtest_main)
+gtest_discover_tests(record_json_test)
