@@ -47,8 +47,16 @@ std::vector<FaultHypothesis> self_test_hypotheses(const estimator::JointResult& 
   const auto add = [&](const char* kind, double confidence) {
     out.push_back({kind, jr.joint, confidence, {status}});
   };
-  if (contains(jr.reason, "stuck") || contains(jr.reason, "frozen") ||
-      contains(jr.reason, "did not change")) {
+  if (contains(jr.reason, "antagonism test")) {
+    add("tendon_break", 0.85);
+    add("motor_torque", 0.1);
+    add("sensor_gain", 0.05);
+  } else if (contains(jr.reason, "end stop")) {
+    add("tendon_break", 0.7);
+    add("motor_torque", 0.2);
+    add("sensor_stuck", 0.1);
+  } else if (contains(jr.reason, "stuck") || contains(jr.reason, "frozen") ||
+             contains(jr.reason, "did not change")) {
     add("sensor_stuck", 0.9);
     add("tendon_break", 0.1);
   } else if (jr.status == JointStatus::kSaturated && contains(jr.reason, "sensor")) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -59,6 +60,9 @@ CalibrationOptions options_for(Method method) {
   if (method == Method::kPaper) {
     o.polynomial_degree = 2;
     o.refine = false;
+    o.gain_phase_attempts = 1;  // the paper ran each gain phase once
+    o.gain_warmup_runs = 0;
+    o.antagonism_current_a = 0.0;
   }
   return o;
 }
@@ -81,6 +85,20 @@ CalibrationModel make_calibration_model(const plant::DeviceDescription& descript
     throw std::invalid_argument(
         "calibration: phase durations must cover the soft start and two periods; gains, block "
         "length and trace rate must be positive");
+  }
+  if (!(o.antagonism_current_a >= 0.0) || !(o.antagonism_max_fraction > 0.0)) {
+    throw std::invalid_argument(
+        "calibration: antagonism_current_a must be >= 0 and antagonism_max_fraction > 0");
+  }
+  if (o.gain_warmup_runs < 0 || o.gain_warmup_runs > 3) {
+    throw std::invalid_argument("calibration: gain_warmup_runs must be between 0 and 3");
+  }
+  if (o.gain_phase_attempts < 1 || o.gain_phase_attempts > 5) {
+    throw std::invalid_argument("calibration: gain_phase_attempts must be between 1 and 5");
+  }
+  if (!(o.stuck_samples >= 10.0) || !(o.stuck_band_v > 0.0)) {
+    throw std::invalid_argument(
+        "calibration: stuck_samples must be at least 10 and stuck_band_v positive");
   }
   o.law.validate(o.polynomial_degree + 3);
   (void)LagFilterModel::make(o.regressor_filter_omega_rad_per_s, o.regressor_filter_stages,
@@ -117,7 +135,7 @@ struct JointStats {
   long current_saturated = 0;
   double max_current_fraction = 0.0;
   long same_run = 0;
-  double last_raw = kNan;
+  double run_anchor_v = kNan;
   bool stuck = false;
   double error_time_s = 0.0;
   bool diverged = false;
@@ -158,12 +176,12 @@ class Io {
         JointStats& s = stats_[u];
         ++s.samples;
         if (!valid_[u]) ++s.bad;
-        if (v && q == s.last_raw) {
+        if (v && std::abs(q - s.run_anchor_v) <= m_.options.stuck_band_v) {
           ++s.same_run;
-        } else {
+        } else if (v) {
+          s.run_anchor_v = q;
           s.same_run = 0;
         }
-        if (v) s.last_raw = q;
       }
     }
   }
@@ -200,6 +218,11 @@ class Io {
         command_.current_a_amp(j) += lift;
         command_.current_b_amp(j) += lift;
       }
+      const double extra = extra_cocontraction_a_[u];
+      if (extra > 0.0) {
+        command_.current_a_amp(j) = std::min(lim, command_.current_a_amp(j) + extra);
+        command_.current_b_amp(j) = std::min(lim, command_.current_b_amp(j) + extra);
+      }
       if (lim > 0.0) {
         stats_[u].max_current_fraction =
             std::max({stats_[u].max_current_fraction, command_.current_a_amp(j) / lim,
@@ -207,6 +230,12 @@ class Io {
       }
     }
     return hw_.write(command_) == plant::ReturnType::kOk;
+  }
+
+  /// Current added to both motors of joint j on top of the torque's currents: no net torque
+  /// while both tendons pull (the antagonism test).
+  void set_cocontraction(int j, double amps) {
+    extra_cocontraction_a_[static_cast<std::size_t>(j)] = amps;
   }
 
   [[nodiscard]] double scaled(int j) const {
@@ -233,6 +262,7 @@ class Io {
   plant::JointVector qd_;
   std::array<bool, plant::kMaxJoints> valid_{};
   std::vector<JointStats> stats_;
+  std::array<double, plant::kMaxJoints> extra_cocontraction_a_{};
 };
 
 void prepare_segment(RecordedSegment& seg, int joints, const std::vector<int>& moving,
@@ -259,8 +289,21 @@ bool check_joint(const CalibrationModel& m, Io& io, int j, double error, double 
   JointStats& s = io.stats(j);
   if (std::abs(ref_velocity) > 0.05 && s.same_run >= static_cast<long>(m.options.stuck_samples)) {
     s.stuck = true;
-    s.abort_reason = "the position sensor is stuck: its reading did not change for " +
-                     std::to_string(s.same_run) + " samples while the joint was commanded to move";
+    const double at = io.scaled(j);
+    char text[256];
+    if (std::abs(at) >= m.options.end_stop_scaled) {
+      // A joint pinned on its end stop reads its limit; a dead channel reads wherever it died.
+      std::snprintf(text, sizeof text,
+                    "the joint stayed at its %s end stop (%.3f V) for %ld samples while commanded "
+                    "to move away: a tendon does not pull or the motor does not drive",
+                    at > 0.0 ? "upper" : "lower", io.volts(j), s.same_run);
+    } else {
+      std::snprintf(text, sizeof text,
+                    "the position sensor is stuck: its reading stayed within %.3f V of %.3f V for "
+                    "%ld samples while the joint was commanded to move",
+                    m.options.stuck_band_v, io.volts(j), s.same_run);
+    }
+    s.abort_reason = text;
     return false;
   }
   if (std::abs(error) > m.options.max_tracking_error) {
@@ -545,6 +588,58 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
   return out;
 }
 
+// Antagonism test, with the joint held at mid-range (scaled 0) under PD with the gravity
+// feed-forward `poly`: the same extra current on both motors of a healthy pull-pull drive raises
+// both tendon tensions alike and leaves the net torque, and so the joint, where it was. A tendon
+// that cannot pull (broken) lets the other one's extra tension act alone; the PD holds against it
+// with a steady error, kp * error = the torque imbalance. Gravity-only excitation cannot show
+// this: on two-link the drive only ever pulls against gravity, so the +q tendon of joint 1 is
+// never needed during the gain phase. Returns the failure reason, empty when both tendons pull.
+std::string antagonism_test(const CalibrationModel& m, Io& io, int j, const Eigen::VectorXd& poly) {
+  const CalibrationOptions& o = m.options;
+  const auto u = static_cast<std::size_t>(j);
+  const auto& tr = m.description.joints[u].transmission;
+  const double kp = o.stiffness_fraction * m.max_torque_n_m[u];
+  const double expected_n_m = o.antagonism_current_a * tr.torque_constant_n_m_per_a /
+                              tr.motor_capstan_radius_m * tr.joint_drum_radius_m;
+  // 0.5 s settle, 0.2 s ramp up, 0.8 s hold, 0.2 s ramp down, 0.3 s settle.
+  constexpr double kRampUp = 0.5, kHold = 0.7, kRampDown = 1.5, kEnd = 2.0;
+  double before_sum = 0.0, during_sum = 0.0;
+  long before_n = 0, during_n = 0;
+  const bool completed = run_pd(
+      m, io, {j}, kEnd, [](std::size_t, double) { return ReferenceSample{}; },
+      [&](std::size_t, double t, const ReferenceSample& r) {
+        double level = 0.0;
+        if (t >= kRampUp && t < kHold) level = (t - kRampUp) / (kHold - kRampUp);
+        if (t >= kHold && t < kRampDown) level = 1.0;
+        if (t >= kRampDown && t < kRampDown + 0.2) level = 1.0 - (t - kRampDown) / 0.2;
+        io.set_cocontraction(j, level * o.antagonism_current_a);
+        if (io.valid(j) && t >= 0.25 && t < kRampUp) {
+          before_sum += io.scaled(j);
+          ++before_n;
+        }
+        if (io.valid(j) && t >= kHold + 0.4 && t < kRampDown) {
+          during_sum += io.scaled(j);
+          ++during_n;
+        }
+        return evaluate_polynomial(poly, r.position);
+      },
+      nullptr);
+  io.set_cocontraction(j, 0.0);
+  if (!completed || before_n < 50 || during_n < 50 || !(expected_n_m > 0.0)) return {};
+  const double imbalance_n_m = kp * (during_sum / static_cast<double>(during_n) -
+                                     before_sum / static_cast<double>(before_n));
+  if (std::abs(imbalance_n_m) <= o.antagonism_max_fraction * expected_n_m) return {};
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "antagonism test: %.2f A on both motors moved the joint with %.3f N m (%.0f %% of "
+                "one tendon's pull): the tendon pulling towards %s q does not hold tension "
+                "(broken)",
+                o.antagonism_current_a, imbalance_n_m,
+                100.0 * std::abs(imbalance_n_m) / expected_n_m, imbalance_n_m < 0.0 ? "+" : "-");
+  return text;
+}
+
 std::vector<int> observable_joints(const CalibrationModel& m) {
   std::vector<int> v;
   for (int j = 0; j < m.description.joint_count(); ++j) {
@@ -791,6 +886,8 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     double lock_v = 0.0;
     std::string failure;
     JointStatus failure_status = JointStatus::kNotConverged;
+    int gain_attempts = 1;
+    std::string tendon_failure;  ///< what the antagonism test found (empty: both tendons pull)
   };
   std::vector<PerJoint> pj(static_cast<std::size_t>(n));
   for (int j = 0; j < n; ++j)
@@ -832,9 +929,40 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       J.friction = fit_friction(series_of(data.friction, m, 0, o.block_s), o.batch);
     }
     const double coulomb = J.friction.ok ? std::max(0.0, J.friction.coulomb_n_m) : 0.0;
+    const auto relabel_trace = [&](const char* to) {
+      for (TracePoint& tp : result.trace) {
+        if (tp.joint == j + 1 && tp.phase == "gain") tp.phase = to;
+      }
+    };
+    for (int w = 0; ok && w < o.gain_warmup_runs; ++w) {
+      J.gain = run_gain_phase(m, data, io, j, coulomb, result);  // reported if it fails
+      ok = J.gain.completed;
+      relabel_trace("gain_warmup");
+    }
     if (ok) {
       J.gain = run_gain_phase(m, data, io, j, coulomb, result);
       ok = J.gain.completed;
+      for (int attempt = 2;
+           ok && std::isnan(J.gain.converged_at_s) && attempt <= o.gain_phase_attempts; ++attempt) {
+        relabel_trace("gain_unsettled");  // kept in the result, marked: nothing is lost
+        // The repeat starts from mid-range like the first run: started where the first run
+        // ended, its sweeps covered another phase of the triangle and the fitted gain and offset
+        // moved by several times their cycle-to-cycle spread (a false drift alarm).
+        const double from = io.scaled(j);
+        const Eigen::VectorXd poly = J.gain.final_estimate.tail(o.polynomial_degree + 1);
+        const JointStats saved = io.stats(j);
+        (void)run_pd(
+            m, io, {j}, o.move_s,
+            [&](std::size_t, double t) { return quintic_move(from, 0.0, o.move_s, t); },
+            [&](std::size_t, double, const ReferenceSample& r) {
+              return evaluate_polynomial(poly, r.position);
+            },
+            nullptr);
+        io.stats(j) = saved;
+        J.gain = run_gain_phase(m, data, io, j, coulomb, result);
+        ok = J.gain.completed;
+        J.gain_attempts = attempt;
+      }
     }
     if (ok) {
       const Eigen::VectorXd poly = J.gain.final_estimate.tail(o.polynomial_degree + 1);
@@ -861,6 +989,9 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
             return ok ? evaluate_polynomial(poly, r.position) : 0.0;
           },
           nullptr);
+      if (ok && o.antagonism_current_a > 0.0) {
+        J.tendon_failure = antagonism_test(m, io, j, poly);
+      }
       io.stats(j) = saved;
     }
     (void)hw.lock(j);
@@ -1039,6 +1170,9 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     if (st.stuck) {
       jr.status = JointStatus::kNotConverged;
       jr.reason = st.abort_reason;
+    } else if (!J.tendon_failure.empty()) {
+      jr.status = JointStatus::kNotConverged;
+      jr.reason = J.tendon_failure;
     } else if (bad_fraction > o.max_bad_sample_fraction) {
       jr.status = JointStatus::kSaturated;
       jr.reason = std::to_string(100.0 * bad_fraction) +
@@ -1056,7 +1190,9 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       jr.reason = "the measured gravity torque amplitude is too small to excite the joint";
     } else if (std::isnan(J.gain.converged_at_s)) {
       jr.status = JointStatus::kNotConverged;
-      jr.reason = "the adaptive estimates were still changing at the end of the gain phase";
+      jr.reason = "the adaptive estimates were still changing at the end of the gain phase (" +
+                  std::to_string(J.gain_attempts) + " attempt" + (J.gain_attempts > 1 ? "s" : "") +
+                  ")";
     } else if (!final_fit.ok) {
       jr.status = JointStatus::kNotConverged;
       jr.reason = "offset fit failed: " + final_fit.reason;
@@ -1078,6 +1214,10 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       jr.reason = "the adaptive and batch gains disagree by more than 5 %";
     } else {
       jr.status = JointStatus::kConverged;
+      if (J.gain_attempts > 1) {
+        jr.reason = "converged on gain phase attempt " + std::to_string(J.gain_attempts) +
+                    " (the earlier run had not settled)";
+      }
     }
     if (jr.status != JointStatus::kConverged && jr.status != JointStatus::kUnobservable) {
       all_ok = false;

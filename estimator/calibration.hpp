@@ -66,17 +66,36 @@ struct CalibrationOptions {
   // Paper offset phase P(0) = this * I: 1e3 saturated 4 of seeds 1-10; 30, 100, 300 none of 1-30.
   double offset_initial_gain = 1e2;
   double move_s = 1.0;  ///< return to mid-range before locking
+  /// Antagonism test after each gain phase (2 s): this current is added to both motors of the
+  /// joint held at mid-range; a net torque above antagonism_max_fraction of one tendon's pull
+  /// means a tendon that cannot pull. 0 switches the test off.
+  double antagonism_current_a = 0.5;
+  double antagonism_max_fraction = 0.4;
 
   BatchOptions batch{};
   double block_s = 2.0;  ///< covariance block length (a half period of the gain wave)
 
   // Convergence and verdicts.
-  double convergence_tolerance = 0.02;    ///< period-to-period change of the gravity function
-  int convergence_periods = 2;            ///< consecutive settled periods required
+  double convergence_tolerance = 0.02;  ///< period-to-period change of the gravity function
+  int convergence_periods = 2;          ///< consecutive settled periods required
+  // A gain phase whose estimates had not settled is run once more from zero estimates before
+  // the joint is declared not converged: a healthy joint 1 missed the settling test in about
+  // 3 % of cycles (the dominant false alarm), a faulty joint fails the repeat as well.
+  int gain_phase_attempts = 2;
+  // Gain phases run and discarded before the measured one. The first gain phase after the
+  // friction phase gave systematically different estimates from every later one (joint 1 gain
+  // +0.035 vs +0.014 % error, offset +0.012 vs +0.006 deg; seeds 139-142, 187), so a repeat
+  // looked like a drift; with one warm-up run, every measured run starts alike.
+  int gain_warmup_runs = 1;
   double settle_band = 0.05;              ///< of the largest coefficient, for converged_after_s
   double max_bad_sample_fraction = 0.01;  ///< invalid or saturated sensor samples
   double max_current_saturation_fraction = 0.02;
-  double stuck_samples = 250;       ///< identical readings while commanded to move
+  // A dead channel still carries electrical noise and ADC quantisation, so "stuck" means the
+  // reading stays inside a band a few noise widths wide, not that it repeats exactly: with exact
+  // repeats the check never fired on the plant and a stuck sensor ended as `diverged`.
+  double stuck_samples = 500;       ///< samples inside the band while commanded to move
+  double stuck_band_v = 0.02;       ///< half width around the run's first reading (noise is 1.5 mV)
+  double end_stop_scaled = 0.97;    ///< |scaled reading| beyond this: at an end stop, not stuck
   double max_tracking_error = 0.6;  ///< scaled units, sustained for divergence_s
   double divergence_s = 1.0;
   double min_gravity_fraction = 0.02;   ///< gravity amplitude below this * max torque: unobservable

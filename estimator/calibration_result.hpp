@@ -28,7 +28,7 @@ using Interval = std::array<double, 2>;
 struct JointResult {
   int joint = 0;  ///< 1-based joint number
   JointStatus status = JointStatus::kNotConverged;
-  std::string reason;  ///< why the status is what it is (empty when converged)
+  std::string reason;  ///< why the status is what it is (when converged: empty, or a note)
 
   double gain_deg_per_v = kNotAvailable;  ///< alpha in theta = alpha * q + beta
   double offset_deg = kNotAvailable;      ///< beta, relative to the kinematic zero of the joint

@@ -36,8 +36,10 @@ nlohmann::json to_json(const gravitas::msg::JointHealth& joint) {
   }
   nlohmann::json hypotheses = nlohmann::json::array();
   for (const auto& h : joint.hypotheses()) {
-    hypotheses.push_back(
-        {{"kind", h.kind()}, {"confidence", number(h.confidence())}, {"evidence", h.evidence()}});
+    hypotheses.push_back({{"kind", h.kind()},
+                          {"joint", h.joint()},
+                          {"confidence", number(h.confidence())},
+                          {"evidence", h.evidence()}});
   }
   return {{"device_id", joint.device_id()},
           {"joint", joint.joint()},

@@ -30,9 +30,20 @@ void top_hypothesis(const diagnostics::DeviceHealth& h, FaultOutcome& out) {
 
 }  // namespace
 
-ScenarioOutcome run_scenario(const Scenario& scenario, const HarnessOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  const plant::DeviceModel device = plant::load_device(scenario.device);
+std::vector<cycle::ActiveFault> faults_at(const Scenario& scenario, int c) {
+  std::vector<cycle::ActiveFault> active;
+  for (const ScenarioFault& f : scenario.faults) {
+    const auto m = magnitude_at(f, c);
+    if (!m) continue;
+    const bool healthy_value = plant::fault_takes_magnitude(f.kind) &&
+                               *m == (f.kind == plant::FaultKind::kSensorNoise ? 1.0 : 0.0);
+    if (!healthy_value) active.push_back({f.kind, f.joint - 1, *m});
+  }
+  return active;
+}
+
+plant::DeviceModel load_scenario_device(const Scenario& scenario) {
+  plant::DeviceModel device = plant::load_device(scenario.device);
   const int n = device.description.joint_count();
   for (const ScenarioFault& f : scenario.faults) {
     if (f.joint > n) {
@@ -41,64 +52,80 @@ ScenarioOutcome run_scenario(const Scenario& scenario, const HarnessOptions& opt
                                   " joints");
     }
   }
+  return device;
+}
+
+std::vector<FaultOutcome> fault_outcomes(const Scenario& scenario) {
+  std::vector<FaultOutcome> out;
+  for (const ScenarioFault& f : scenario.faults) {
+    FaultOutcome fo;
+    fo.fault = f;
+    out.push_back(fo);
+  }
+  return out;
+}
+
+void record_cycle(ScenarioOutcome& out, int c, const diagnostics::DeviceHealth& health,
+                  const std::vector<bool>& unobservable,
+                  std::vector<diagnostics::Level>& previous) {
+  int first_onset = out.scenario.cycles;
+  for (const ScenarioFault& f : out.scenario.faults) {
+    first_onset = std::min(first_onset, f.onset_cycle);
+  }
+  previous.resize(health.joints.size(), diagnostics::Level::kOk);
+  CycleLog log{c, health.level, health.message, {}};
+  for (const auto& jh : health.joints) {
+    if (jh.level == diagnostics::Level::kOk) continue;
+    std::string evidence;
+    for (const auto& e : jh.evidence) evidence += (evidence.empty() ? "" : ", ") + e.statistic;
+    log.alarms.push_back("joint " + std::to_string(jh.joint) + " " +
+                         std::string(diagnostics::to_string(jh.level)) + ": " + jh.message + " [" +
+                         evidence + "]");
+  }
+  out.cycles.push_back(std::move(log));
+  for (std::size_t j = 0; j < health.joints.size(); ++j) {
+    const auto& jh = health.joints[j];
+    if (c < first_onset) {
+      if (j >= unobservable.size() || !unobservable[j]) ++out.healthy_joint_cycles;
+      if (jh.level != diagnostics::Level::kOk && previous[j] == diagnostics::Level::kOk) {
+        ++out.false_alarms;
+      }
+    }
+    previous[j] = jh.level;
+  }
+  for (FaultOutcome& fo : out.faults) {
+    if (fo.detected || c < fo.fault.onset_cycle || health.level == diagnostics::Level::kOk) {
+      continue;
+    }
+    fo.detected = true;
+    fo.detected_cycle = c;
+    fo.delay_cycles = c - fo.fault.onset_cycle;
+    fo.level = health.level;
+    top_hypothesis(health, fo);
+  }
+}
+
+ScenarioOutcome run_scenario(const Scenario& scenario, const HarnessOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const plant::DeviceModel device = load_scenario_device(scenario);
+  const int n = device.description.joint_count();
   const diagnostics::DiagnosticsModel model =
       diagnostics::make_diagnostics_model(device.description.name, n);
   diagnostics::DiagnosticsData data;
   ScenarioOutcome out;
   out.scenario = scenario;
-  for (const ScenarioFault& f : scenario.faults) {
-    FaultOutcome fo;
-    fo.fault = f;
-    out.faults.push_back(fo);
-  }
-  int first_onset = scenario.cycles;
-  for (const ScenarioFault& f : scenario.faults) first_onset = std::min(first_onset, f.onset_cycle);
+  out.faults = fault_outcomes(scenario);
   std::vector<diagnostics::Level> previous(static_cast<std::size_t>(n), diagnostics::Level::kOk);
   for (int c = 0; c < scenario.cycles; ++c) {
-    std::vector<cycle::ActiveFault> active;
-    for (const ScenarioFault& f : scenario.faults) {
-      const auto m = magnitude_at(f, c);
-      if (!m) continue;
-      const bool healthy_value = plant::fault_takes_magnitude(f.kind) &&
-                                 *m == (f.kind == plant::FaultKind::kSensorNoise ? 1.0 : 0.0);
-      if (!healthy_value) active.push_back({f.kind, f.joint - 1, *m});
-    }
     const estimator::CalibrationResult result = cycle::run_simulated_cycle(
-        device, cycle::cycle_seed(scenario.seed, c), active, options.calibration);
+        device, cycle::cycle_seed(scenario.seed, c), faults_at(scenario, c), options.calibration);
     const diagnostics::DeviceHealth health =
         diagnostics::assess(model, data, scenario.device, result);
-    CycleLog log{c, health.level, health.message, {}};
-    for (const auto& jh : health.joints) {
-      if (jh.level == diagnostics::Level::kOk) continue;
-      std::string evidence;
-      for (const auto& e : jh.evidence) evidence += (evidence.empty() ? "" : ", ") + e.statistic;
-      log.alarms.push_back("joint " + std::to_string(jh.joint) + " " +
-                           std::string(diagnostics::to_string(jh.level)) + ": " + jh.message +
-                           " [" + evidence + "]");
+    std::vector<bool> unobservable;
+    for (const auto& jr : result.joints) {
+      unobservable.push_back(jr.status == estimator::JointStatus::kUnobservable);
     }
-    out.cycles.push_back(std::move(log));
-    for (std::size_t j = 0; j < health.joints.size(); ++j) {
-      const auto& jh = health.joints[j];
-      if (c < first_onset) {
-        if (result.joints[j].status != estimator::JointStatus::kUnobservable) {
-          ++out.healthy_joint_cycles;
-        }
-        if (jh.level != diagnostics::Level::kOk && previous[j] == diagnostics::Level::kOk) {
-          ++out.false_alarms;
-        }
-      }
-      previous[j] = jh.level;
-    }
-    for (FaultOutcome& fo : out.faults) {
-      if (fo.detected || c < fo.fault.onset_cycle || health.level == diagnostics::Level::kOk) {
-        continue;
-      }
-      fo.detected = true;
-      fo.detected_cycle = c;
-      fo.delay_cycles = c - fo.fault.onset_cycle;
-      fo.level = health.level;
-      top_hypothesis(health, fo);
-    }
+    record_cycle(out, c, health, unobservable, previous);
   }
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -5,9 +5,11 @@
 #include <string>
 #include <vector>
 
+#include "daemon/cycle/simulated_cycle.hpp"
 #include "daemon/harness/scenario.hpp"
 #include "diagnostics/health.hpp"
 #include "estimator/calibration.hpp"
+#include "plant/device_model.hpp"
 
 namespace gravitas::daemon::harness {
 
@@ -41,6 +43,24 @@ struct HarnessOptions {
   estimator::CalibrationOptions calibration;
   int jobs = 1;  ///< scenarios run in parallel
 };
+
+/// The scenario's device model; throws std::invalid_argument for a fault on a joint it lacks.
+[[nodiscard]] plant::DeviceModel load_scenario_device(const Scenario& scenario);
+
+/// The faults in effect during cycle `c` (0-based) of `scenario`, 0-based joints; a ramp still
+/// at its healthy value is left out.
+[[nodiscard]] std::vector<cycle::ActiveFault> faults_at(const Scenario& scenario, int c);
+
+/// The outcomes of a scenario's faults before any cycle ran.
+[[nodiscard]] std::vector<FaultOutcome> fault_outcomes(const Scenario& scenario);
+
+/// Scores cycle `c` (0-based) of `out.scenario` from its health: false alarms before the first
+/// onset (a joint turning from OK to not OK), detection at the first non-OK device verdict at or
+/// after a fault's onset, isolation from the top hypothesis. `unobservable[j]` excludes joint j
+/// from the healthy joint-cycles; `previous` carries the joint levels from cycle to cycle. Shared
+/// by the in-process and the live runs, so both are scored alike.
+void record_cycle(ScenarioOutcome& out, int c, const diagnostics::DeviceHealth& health,
+                  const std::vector<bool>& unobservable, std::vector<diagnostics::Level>& previous);
 
 [[nodiscard]] ScenarioOutcome run_scenario(const Scenario& scenario, const HarnessOptions& options);
 [[nodiscard]] std::vector<ScenarioOutcome> run_scenarios(const std::vector<Scenario>& scenarios,

@@ -1,6 +1,9 @@
 // gravitas-harness: fault injection. `run FILE...` runs scenarios in process through the daemon's
-// own cycle and diagnostics code and reports detection, delay, isolation and false alarms.
+// own cycle and diagnostics code and reports detection, delay, isolation and false alarms; `live
+// FILE...` injects the same faults into a running gravitasd over DDS and scores its health topic.
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -8,7 +11,13 @@
 
 #include "daemon/harness/harness_report.hpp"
 #include "daemon/harness/harness_run.hpp"
+#include "daemon/harness/live_run.hpp"
 #include "daemon/harness/signature_measurement.hpp"
+
+namespace {
+std::atomic<bool> stop_requested{false};
+extern "C" void request_stop(int /*signo*/) { stop_requested.store(true); }
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace gravitas::daemon::harness;
@@ -24,6 +33,19 @@ int main(int argc, char** argv) {
   run->add_option("--method", method, "calibration method: default or paper")
       ->check(CLI::IsMember({"default", "paper"}));
   run->add_option("--jobs", jobs, "scenarios run in parallel")->check(CLI::Range(1, 64));
+  CLI::App* live = app.add_subcommand(
+      "live", "inject scenario faults into a running gravitasd (--test-mode) over DDS and report");
+  std::vector<std::string> live_files;
+  LiveOptions live_options;
+  int cycle_timeout_s = 600;
+  live->add_option("FILE", live_files, "scenario TOML files, run one after the other")->required();
+  live->add_option("--domain", live_options.domain_id, "DDS domain of the daemon")
+      ->check(CLI::Range(0, 232));
+  live->add_option("--device", live_options.device_id, "device id (default: the only one)");
+  live->add_option("--token", live_options.token, "the daemon's command token, if set");
+  live->add_option("--cycle-timeout", cycle_timeout_s, "seconds to wait for one cycle's health")
+      ->check(CLI::Range(1, 86400));
+  live->add_option("--format", format, "table or json")->check(CLI::IsMember({"table", "json"}));
   CLI::App* sig = app.add_subcommand(
       "signatures", "measure fault signatures on the simulated plant and print them as C++");
   SignatureMeasurement measurement;
@@ -42,6 +64,22 @@ int main(int argc, char** argv) {
       for (int i = 2; i < argc; ++i) command += std::string(" ") + argv[i];
       std::cout << signatures_as_cpp(measurement.device, measure_signatures(measurement), command);
       return 0;
+    }
+    if (live->parsed()) {
+      std::signal(SIGINT, request_stop);
+      std::signal(SIGTERM, request_stop);
+      live_options.cycle_timeout = std::chrono::seconds(cycle_timeout_s);
+      std::vector<ScenarioOutcome> outcomes;
+      for (const std::string& f : live_files) {
+        outcomes.push_back(run_live(load_scenario(f), live_options, std::cerr, stop_requested));
+        if (stop_requested) break;
+      }
+      if (format == "json") {
+        std::cout << report_json(outcomes).dump(2) << "\n";
+      } else {
+        std::cout << report_table(outcomes);
+      }
+      return stop_requested ? 130 : 0;
     }
     std::vector<Scenario> scenarios;
     for (const std::string& f : files) scenarios.push_back(load_scenario(f));

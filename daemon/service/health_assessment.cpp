@@ -128,6 +128,7 @@ void apply_diagnostics(std::vector<gravitas::msg::JointHealth>& health,
         gravitas::msg::FaultHypothesis out;
         out.kind(h.kind);
         out.confidence(h.confidence);
+        out.joint(static_cast<std::uint16_t>(h.joint));
         std::string evidence;
         for (const auto& e : h.evidence) {
           evidence += (evidence.empty() ? "" : "; ") + e.statistic + " = " +
