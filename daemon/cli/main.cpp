@@ -5,6 +5,7 @@
 #include "daemon/cli/cli_common.hpp"
 #include "daemon/cli/drift_command.hpp"
 #include "daemon/cli/faults_command.hpp"
+#include "daemon/cli/health_command.hpp"
 #include "daemon/cli/history_command.hpp"
 #include "daemon/cli/plot_command.hpp"
 #include "daemon/cli/show_command.hpp"
@@ -20,5 +21,6 @@ int main(int argc, char** argv) {
   gravitas::daemon::cli::add_drift_command(app);
   gravitas::daemon::cli::add_faults_command(app);
   gravitas::daemon::cli::add_plot_command(app);
+  gravitas::daemon::cli::add_health_command(app);
   return gravitas::daemon::cli::run_cli(app, argc, argv);
 }

@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
   app.add_option("--interval", options.interval,
                  "time between cycles of a device: 0, 500ms, 30s, 5m, 1h (schedule.interval)");
   app.add_option("--cycles", options.cycles,
-                 "run this many cycles per device, then exit 0 (0: until stopped)");
+                 "run this many cycles per device, then exit 0 (0: until stopped)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--device", options.devices,
                  "supervise this device instead of the configured ones: MODEL, ID=MODEL or "
                  "ID=MODEL:SEED (repeatable)");

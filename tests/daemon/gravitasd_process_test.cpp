@@ -564,6 +564,28 @@ TEST_F(GravitasdTest, HealthFollowPrintsChangesAndStaleWhenTheDaemonDies) {
   EXPECT_EQ(stale_joints, (std::set<int>{1, 2})) << out.str();
 }
 
+TEST_F(GravitasdTest, HealthCommandOfTheCliShowsEveryJoint) {
+  constexpr int kDomain = 193;
+  auto daemon =
+      start({"--runner", "synthetic", "--domain", std::to_string(kDomain), "--interval", "1h"});
+  std::pair<int, std::string> shown{-1, ""};
+  // The first cycle may still run: retry until it published (bounded).
+  for (int attempt = 0; attempt < 10 && shown.first != 0; ++attempt) {
+    shown = run_capture(
+        {GRAVITAS_CLI_PATH, "health", "--domain", std::to_string(kDomain), "--format", "json"},
+        milliseconds(20000));
+  }
+  ASSERT_EQ(shown.first, 0) << shown.second << daemon->stderr_text();
+  const auto health = nlohmann::json::parse(shown.second).at("health");
+  ASSERT_EQ(health.size(), 2U) << shown.second;
+  EXPECT_EQ(health[0].at("device_id"), "hand-1");
+  const auto [bad_code, bad_output] =
+      run_capture({GRAVITAS_CLI_PATH, "health", "--format", "yaml"}, milliseconds(20000));
+  EXPECT_NE(bad_code, 0) << bad_output;
+  daemon->signal(SIGTERM);
+  EXPECT_EQ(daemon->wait(milliseconds(3000)), 0);
+}
+
 TEST_F(GravitasdTest, HealthViewSaysSoWhenNoDaemonRuns) {
   std::ostringstream out;
   std::ostringstream err;
