@@ -39,6 +39,9 @@ cmake --build --preset "${preset}"
 case "${1:-}" in
   run)
     shift
+    # A developer's run keeps its history under the build directory (the service uses its
+    # StateDirectory); set GRAVITAS_DB or pass --db to put it elsewhere.
+    export GRAVITAS_DB="${GRAVITAS_DB:-${PWD}/build/${preset}/history.db}"
     exec "build/${preset}/bin/gravitasd" "$@"
     ;;
   test)

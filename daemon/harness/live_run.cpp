@@ -138,8 +138,7 @@ ScenarioOutcome run_live(const Scenario& scenario, const LiveOptions& options, s
     std::vector<gravitas::msg::JointHealth> joints(static_cast<std::size_t>(n));
     std::vector<bool> seen(static_cast<std::size_t>(n), false);
     const auto deadline = Clock::now() + options.cycle_timeout;
-    while (std::count(seen.begin(), seen.end(), true) < n) {
-      if (stop) return out;
+    while (std::count(seen.begin(), seen.end(), true) < n && !stop) {
       if (Clock::now() > deadline) {
         throw std::runtime_error("no health for cycle " + std::to_string(expected) + " of " +
                                  device_id + " within " +
@@ -161,6 +160,7 @@ ScenarioOutcome run_live(const Scenario& scenario, const LiveOptions& options, s
         throw std::runtime_error("gravitasd went away during cycle " + std::to_string(expected));
       }
     }
+    if (stop) break;  // the cycle's health is incomplete: not scored
     const diagnostics::DeviceHealth dh = to_device_health(joints);
     std::vector<bool> unobservable;
     for (const auto& j : joints) unobservable.push_back(j.calibration_status() == "unobservable");
@@ -172,7 +172,7 @@ ScenarioOutcome run_live(const Scenario& scenario, const LiveOptions& options, s
     }
     log << '\n';
   }
-  (void)daemon.call("clear_faults", device_id, {});
+  (void)daemon.call("clear_faults", device_id, {});  // leave the daemon healthy, also when stopped
   out.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
   return out;
 }
