@@ -2,13 +2,18 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 
 #include "daemon/gravitasd/estimator_cycle_runner.hpp"
+#include "daemon/service/duration.hpp"
 #include "daemon/service/log.hpp"
 #include "daemon/service/synthetic_cycle_runner.hpp"
+#include "daemon/store/fault_tracker.hpp"
 #include "daemon/store/history_store.hpp"
+#include "daemon/store/retention_worker.hpp"
 
 namespace gravitas::daemon {
 
@@ -40,12 +45,65 @@ nlohmann::json config_json(const service::DaemonConfig& config) {
           {"dds_domain", config.domain_id}, {"localhost_only", config.network.localhost_only}};
 }
 
+std::optional<double> keep_days(double days) {
+  return days > 0.0 ? std::optional<double>(days) : std::nullopt;
+}
+
+std::string describe(const service::RetentionConfig& retention) {
+  const auto age = [](const std::optional<double>& days) {
+    return days ? nlohmann::json(*days).dump() + " d" : std::string("kept");
+  };
+  return "traces " + age(keep_days(retention.trace_max_age_days)) + ", verdicts " +
+         age(keep_days(retention.verdict_max_age_days)) + ", cycles " +
+         age(keep_days(retention.cycle_max_age_days)) + ", a pass every " +
+         service::format_duration(retention.interval);
+}
+
+void log_pass(const store::RetentionReport& report) {
+  if (report.traces_dropped + report.cycles_deleted + report.verdicts_deleted == 0) {
+    return;
+  }
+  service::log(service::Priority::kInfo,
+               "retention: dropped " + std::to_string(report.traces_dropped) + " trace(s) (" +
+                   std::to_string(report.trace_points_deleted) + " points), deleted " +
+                   std::to_string(report.cycles_deleted) + " cycle(s) and " +
+                   std::to_string(report.verdicts_deleted) + " verdict(s)");
+}
+
+// The event a joint's verdict opens is named after the most likely explanation; without one it
+// is a failed (or doubtful) self-test, or drift diagnostics could not isolate.
+store::JointCondition condition_of(const gravitas::msg::JointHealth& joint,
+                                   std::uint64_t daemon_cycle) {
+  store::JointCondition condition;
+  condition.joint = joint.joint();
+  condition.severity = static_cast<store::Severity>(std::min<int>(joint.level(), 3));
+  nlohmann::json hypotheses = nlohmann::json::array();
+  for (const auto& h : joint.hypotheses()) {
+    hypotheses.push_back({{"kind", h.kind()},
+                          {"joint", h.joint()},
+                          {"confidence", h.confidence()},
+                          {"evidence", h.evidence()}});
+  }
+  if (!joint.hypotheses().empty()) {
+    condition.kind = joint.hypotheses().front().kind();
+    condition.confidence = std::clamp(joint.hypotheses().front().confidence(), 0.0, 1.0);
+  } else {
+    condition.kind = joint.message().rfind("parameter drift", 0) == 0 ? "drift" : "self_test";
+  }
+  condition.evidence = {{"message", joint.message()},
+                        {"calibration_status", joint.calibration_status()},
+                        {"daemon_cycle", daemon_cycle},
+                        {"hypotheses", hypotheses}};
+  return condition;
+}
+
 // The SQLite history (issue 4): one daemon run, then one transaction per cycle holding the
-// cycle, its joint results, its trace and its per-joint verdicts.
+// cycle, its joint results, its trace, its per-joint verdicts and the fault events they open,
+// escalate or clear. Retention runs beside it on its own connection and thread.
 class StoreCycleSink final : public service::CycleSink {
  public:
   explicit StoreCycleSink(const service::DaemonConfig& config)
-      : store_(open(config.storage_path)), runner_(config.runner) {
+      : store_(open(config.storage_path)), runner_(config.runner), faults_(store_) {
     store::RunInfo run;
     run.started_unix_s = now_unix_s();
     run.software_version = GRAVITAS_VERSION;
@@ -56,9 +114,29 @@ class StoreCycleSink final : public service::CycleSink {
     service::log(service::Priority::kInfo,
                  "history: " + store_.path().string() + " (run " + std::to_string(run_) + ", " +
                      std::to_string(store_.cycle_count()) + " cycles stored before)");
+    std::size_t open_events = 0;
+    for (const auto& [key, events] : faults_.open()) {
+      open_events += events.size();
+    }
+    if (open_events > 0) {
+      service::log(service::Priority::kNotice,
+                   "history: continuing " + std::to_string(open_events) + " open fault event(s)");
+    }
+    if (config.retention.interval.count() > 0) {
+      store::RetentionPolicy policy;
+      policy.trace_max_age_days = keep_days(config.retention.trace_max_age_days);
+      policy.verdict_max_age_days = keep_days(config.retention.verdict_max_age_days);
+      policy.cycle_max_age_days = keep_days(config.retention.cycle_max_age_days);
+      retention_ = std::make_unique<store::RetentionWorker>(
+          store_.path(), policy, config.retention.interval, store::StoreOptions{}, log_pass);
+      service::log(service::Priority::kInfo, "retention: " + describe(config.retention));
+    } else {
+      service::log(service::Priority::kInfo, "retention: off (storage.retention_interval = 0)");
+    }
   }
 
   ~StoreCycleSink() override {
+    retention_.reset();  // stops after its current batch
     store_.end_run(run_, now_unix_s());
     store_.optimize();
   }
@@ -76,23 +154,68 @@ class StoreCycleSink final : public service::CycleSink {
                        {"seed", cycle.device->seed},
                        {"daemon_cycle", cycle.cycle}};
     record.result = *cycle.result;
-    store_.in_transaction([&] {
-      const store::CycleId id = store_.insert_cycle(record);
-      for (const auto& joint : *cycle.health) {
-        store::HealthVerdict verdict;
-        verdict.device_id = joint.device_id();
-        verdict.cycle = id;
-        verdict.time_unix_s = unix_s(joint.stamp_ns());
-        verdict.joint = joint.joint();
-        verdict.severity = static_cast<store::Severity>(std::min<int>(joint.level(), 3));
-        verdict.message = joint.message();
-        verdict.evidence = {{"calibration_status", joint.calibration_status()}};
-        for (const auto& h : joint.hypotheses()) {
-          verdict.hypotheses.push_back({h.kind(), h.confidence()});
+    std::vector<store::JointCondition> conditions;
+    for (const auto& joint : *cycle.health) {
+      conditions.push_back(condition_of(joint, cycle.cycle));
+    }
+    // The events are written in the cycle's transaction; if it rolls back, so does the tracker.
+    const store::FaultTracker before = faults_;
+    store::FaultChanges changes;
+    try {
+      store_.in_transaction([&] {
+        const store::CycleId id = store_.insert_cycle(record);
+        for (const auto& joint : *cycle.health) {
+          store::HealthVerdict verdict;
+          verdict.device_id = joint.device_id();
+          verdict.cycle = id;
+          verdict.time_unix_s = unix_s(joint.stamp_ns());
+          verdict.joint = joint.joint();
+          verdict.severity = static_cast<store::Severity>(std::min<int>(joint.level(), 3));
+          verdict.message = joint.message();
+          verdict.evidence = {{"calibration_status", joint.calibration_status()}};
+          for (const auto& h : joint.hypotheses()) {
+            verdict.hypotheses.push_back({h.kind(), h.confidence()});
+          }
+          store_.insert_verdict(verdict);
         }
-        store_.insert_verdict(verdict);
+        changes =
+            faults_.update(store_, cycle.device->id, id, unix_s(cycle.finished_ns), conditions);
+      });
+    } catch (...) {
+      faults_ = before;
+      throw;
+    }
+    if (changes.opened + changes.escalated + changes.cleared > 0) {
+      service::log(service::Priority::kInfo,
+                   cycle.device->id + " cycle " + std::to_string(cycle.cycle) +
+                       ": fault events opened " + std::to_string(changes.opened) + ", escalated " +
+                       std::to_string(changes.escalated) + ", cleared " +
+                       std::to_string(changes.cleared));
+    }
+    if (retention_) {
+      retention_->check();  // a failed retention pass is a store error: fatal
+    }
+  }
+
+  std::vector<estimator::CalibrationResult> recent_results(const std::string& device_id,
+                                                           int joint_count,
+                                                           std::size_t max_cycles) const override {
+    store::HistoryFilter filter;
+    filter.device_id = device_id;
+    filter.limit = static_cast<std::int64_t>(max_cycles) * std::max(joint_count, 1);
+    std::vector<estimator::CalibrationResult> results;
+    std::optional<store::CycleId> current;
+    store_.for_each_history_row(filter, [&](const store::HistoryRow& row) {
+      if (!current || *current != row.cycle) {
+        current = row.cycle;
+        results.emplace_back();
+        results.back().device = row.model;
+        results.back().method = row.method;
+        results.back().status = row.cycle_status;
       }
+      results.back().joints.push_back(row.result);
     });
+    return results;
   }
 
  private:
@@ -109,6 +232,8 @@ class StoreCycleSink final : public service::CycleSink {
   store::HistoryStore store_;
   std::string runner_;
   store::RunId run_ = 0;
+  store::FaultTracker faults_;
+  std::unique_ptr<store::RetentionWorker> retention_;
 };
 
 }  // namespace

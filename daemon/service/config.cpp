@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <set>
@@ -56,6 +57,14 @@ stale_after_intervals = 3
 # SQLite history. Empty: $GRAVITAS_DB, else $STATE_DIRECTORY/history.db (systemd), else
 # /var/lib/gravitas/history.db. --db.
 path = ""
+# Retention, enforced by a background thread of gravitasd on its own connection in short
+# transactions (a cycle's store waits at most one batch): a pass at start, then every
+# `retention_interval` ("0": never). Ages in days, fractions allowed; 0 keeps forever. Deleting a
+# cycle deletes its results and trace; fault events are always kept.
+retention_interval = "1h"
+trace_max_age_days = 90     # parameter traces, the bulk of the file
+verdict_max_age_days = 0    # health verdicts
+cycle_max_age_days = 0      # whole cycles
 
 [dds]
 domain = 0             # DDS domain id, 0..232. --domain.
@@ -273,9 +282,23 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
 
   const auto* storage = subtable(root, source, "storage");
   if (storage != nullptr) {
-    check_keys(*storage, source, "storage", {"path"});
+    check_keys(*storage, source, "storage",
+               {"path", "retention_interval", "trace_max_age_days", "verdict_max_age_days",
+                "cycle_max_age_days"});
   }
   read_value(storage, source, "storage.", "path", config.storage_path, "string");
+  auto& retention = config.retention;
+  retention.interval =
+      read_duration(storage, source, "storage.", "retention_interval", retention.interval);
+  for (const auto& [key, days] :
+       {std::pair<const char*, double*>{"trace_max_age_days", &retention.trace_max_age_days},
+        {"verdict_max_age_days", &retention.verdict_max_age_days},
+        {"cycle_max_age_days", &retention.cycle_max_age_days}}) {
+    read_value(storage, source, "storage.", key, *days, "number");
+    if (!std::isfinite(*days) || *days < 0.0) {
+      fail(source, std::string("storage.") + key, "must be a number of days >= 0 (0: keep)");
+    }
+  }
 
   const auto* dds = subtable(root, source, "dds");
   if (dds != nullptr) {

@@ -26,6 +26,16 @@ struct Thresholds {
   int stale_after_intervals = 3;  ///< STALE when no cycle completed for this many intervals
 };
 
+/// How long the history keeps what, and how often the daemon enforces it (store/retention.hpp).
+struct RetentionConfig {
+  std::chrono::milliseconds interval{3600000};  ///< between background passes; 0: no retention
+  double trace_max_age_days = 90.0;             ///< 0 keeps every trace
+  double verdict_max_age_days = 0.0;            ///< 0 keeps every verdict
+  double cycle_max_age_days = 0.0;              ///< 0 keeps every cycle (results and trace)
+
+  bool operator==(const RetentionConfig&) const = default;
+};
+
 struct DaemonConfig {
   std::string runner = "estimator";  ///< "estimator" or "synthetic" (see embedded_config())
   bool test_mode = false;
@@ -34,6 +44,7 @@ struct DaemonConfig {
   std::vector<DeviceConfig> devices;
   Thresholds thresholds;
   std::string storage_path;  ///< empty: the store's default (store/database_path.hpp)
+  RetentionConfig retention;
   int domain_id = 0;
   dds::NetworkSettings network;
   std::chrono::milliseconds liveliness_lease{3000};

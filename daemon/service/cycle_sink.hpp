@@ -1,8 +1,11 @@
 #pragma once
 // Where completed cycles go (the SQLite history). A cycle is handed over whole, once, from the
-// service's main thread; the sink stores it in one transaction or throws.
+// service's main thread; the sink stores it in one transaction or throws. The sink also hands
+// back a device's stored results, so that diagnostics continue from the history after a restart.
 
+#include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "daemon/service/config.hpp"
@@ -28,6 +31,11 @@ class CycleSink {
 
   /// Stores the cycle atomically (whole or not at all). Throws on failure.
   virtual void store(const CompletedCycle& cycle) = 0;
+
+  /// The device's newest stored results, at most `max_cycles`, oldest first; `joint_count` is
+  /// the device's joints per cycle. Only the joint results are filled in (no trace).
+  [[nodiscard]] virtual std::vector<estimator::CalibrationResult> recent_results(
+      const std::string& device_id, int joint_count, std::size_t max_cycles) const = 0;
 
  protected:
   CycleSink() = default;

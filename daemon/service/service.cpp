@@ -147,6 +147,30 @@ struct Service::Impl {
     return slot;
   }
 
+  // Replays the device's stored results through diagnostics, publishing and storing nothing, so
+  // that after a restart (or a device added by SIGHUP) drift detection continues from the
+  // history's baseline instead of relearning it from scratch.
+  void warm_up(DeviceSlot& slot) const {
+    const auto& detector = slot.diagnostics_model.detector;
+    const auto max_cycles =
+        static_cast<std::size_t>(std::max(detector.baseline_cycles, detector.max_baseline_cycles));
+    const auto stored = sink->recent_results(slot.config.id, slot.joints, max_cycles);
+    if (stored.empty()) {
+      return;
+    }
+    diagnostics::DeviceHealth last;
+    for (const auto& result : stored) {
+      last = diagnostics::assess(slot.diagnostics_model, slot.diagnostics_data, slot.config.id,
+                                 result);
+    }
+    const auto ready = std::count_if(last.joints.begin(), last.joints.end(),
+                                     [](const auto& joint) { return joint.baseline_ready; });
+    log(Priority::kInfo, slot.config.id + ": diagnostics warmed up from " +
+                             std::to_string(stored.size()) +
+                             " stored cycle(s); baseline ready on " + std::to_string(ready) +
+                             " of " + std::to_string(last.joints.size()) + " joint(s)");
+  }
+
   [[nodiscard]] bool device_finished(const DeviceSlot& slot) const {
     return config.cycles > 0 && slot.cycles_done >= config.cycles;
   }
@@ -166,6 +190,9 @@ struct Service::Impl {
     publisher = std::make_unique<dds::DaemonPublisher>(*participant, topic_settings());
     commands = std::make_unique<dds::CommandServer>(*participant);
     sink = hooks.make_sink(config);
+    for (auto& slot : devices) {
+      warm_up(slot);
+    }
     const std::string summary = std::to_string(devices.size()) + " device(s), DDS domain " +
                                 std::to_string(config.domain_id) + ", interval " +
                                 format_duration(config.interval);
@@ -413,6 +440,10 @@ struct Service::Impl {
       log(Priority::kWarning, "SIGHUP: storage path changed; it applies after a restart");
       fresh.storage_path = config.storage_path;
     }
+    if (fresh.retention != config.retention) {
+      log(Priority::kWarning, "SIGHUP: storage retention changed; it applies after a restart");
+      fresh.retention = config.retention;
+    }
     std::vector<DeviceSlot> kept;
     for (const auto& device : fresh.devices) {
       auto it = std::find_if(devices.begin(), devices.end(), [&](const DeviceSlot& slot) {
@@ -423,6 +454,7 @@ struct Service::Impl {
       } else {
         config = fresh;  // the runner factory reads the new settings
         kept.push_back(make_slot(device));
+        warm_up(kept.back());
         log(Priority::kInfo, "SIGHUP: now supervising " + device.id + " (" + device.model + ")");
       }
     }

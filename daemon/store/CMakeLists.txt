@@ -6,6 +6,7 @@ add_library(gravitas_store
   connection.cpp
   database_path.cpp
   drift.cpp
+  fault_tracker.cpp
   history_store.cpp
   retention.cpp
   retention_worker.cpp

@@ -5,10 +5,12 @@
 namespace gravitas::daemon::store {
 
 RetentionWorker::RetentionWorker(const std::filesystem::path& database, RetentionPolicy policy,
-                                 std::chrono::milliseconds interval, StoreOptions options)
+                                 std::chrono::milliseconds interval, StoreOptions options,
+                                 PassFn on_pass)
     : store_(HistoryStore::open_writer(database, options)),
       policy_(std::move(policy)),
-      interval_(interval) {
+      interval_(interval),
+      on_pass_(std::move(on_pass)) {
   validate(policy_);
   if (interval_.count() <= 0) {
     throw std::invalid_argument("retention: the interval must be positive");
@@ -67,6 +69,9 @@ void RetentionWorker::loop() {
           std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
               .count();
       const auto report = store_.apply_retention(policy_, now_unix_s, &cancel_);
+      if (on_pass_) {
+        on_pass_(report);
+      }
       std::lock_guard lock(mutex_);
       last_report_ = report;
       ++passes_;

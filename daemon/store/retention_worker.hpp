@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <thread>
 
@@ -18,10 +19,14 @@ namespace gravitas::daemon::store {
 
 class RetentionWorker {
  public:
+  /// Called on the worker's thread after every completed pass (e.g. to log what it removed).
+  using PassFn = std::function<void(const RetentionReport&)>;
+
   /// Opens its own writer connection now (so a bad path or policy fails at configuration time)
   /// and runs a pass immediately, then every `interval`.
   RetentionWorker(const std::filesystem::path& database, RetentionPolicy policy,
-                  std::chrono::milliseconds interval, StoreOptions options = {});
+                  std::chrono::milliseconds interval, StoreOptions options = {},
+                  PassFn on_pass = {});
   /// Stops the thread after the current batch and joins it.
   ~RetentionWorker();
   RetentionWorker(const RetentionWorker&) = delete;
@@ -41,6 +46,7 @@ class RetentionWorker {
   HistoryStore store_;
   RetentionPolicy policy_;
   std::chrono::milliseconds interval_;
+  PassFn on_pass_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   std::condition_variable done_;

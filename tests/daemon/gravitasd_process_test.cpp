@@ -12,6 +12,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <set>
@@ -45,17 +46,30 @@ class GravitasdTest : public ::testing::Test {
 
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
+  /// A config file of one synthetic two-link device `hand-1` that runs its first cycle at start
+  /// and then only on command (interval 1h); `extra` is appended TOML.
+  std::string one_synthetic_device(const std::string& name, const std::string& cycle_time,
+                                   const std::string& extra = "") const {
+    return write_config(name,
+                        "[daemon]\nrunner = \"synthetic\"\n[schedule]\ninterval = \"1h\"\n"
+                        "[[device]]\nid = \"hand-1\"\nmodel = \"two-link\"\n"
+                        "[synthetic]\ncycle_time = \"" +
+                            cycle_time + "\"\n" + extra);
+  }
+
   std::string write_config(const std::string& name, const std::string& text) const {
     std::ofstream(path(name)) << text;
     return path(name);
   }
 
+  /// A daemon started again on the same database needs its own `log_name`.
   std::unique_ptr<ChildProcess> start(std::vector<std::string> args,
-                                      std::map<std::string, std::string> env = {}) {
+                                      std::map<std::string, std::string> env = {},
+                                      const std::string& log_name = "gravitasd.log") {
     args.insert(args.begin(), GRAVITASD_PATH);
     args.push_back("--db");
     args.push_back(path("history.db"));
-    return std::make_unique<ChildProcess>(args, env, path("gravitasd.log"));
+    return std::make_unique<ChildProcess>(args, env, path(log_name));
   }
 
   fs::path dir_;
@@ -515,6 +529,202 @@ cycle_time = "50ms"
     ASSERT_EQ(daemon->wait(milliseconds(3000)), 0);
     EXPECT_NE(daemon->stderr_text().find("<4>TEST MODE"), std::string::npos);
   }
+}
+
+// Polls the daemon's log (bounded) until it contains `needle`.
+bool wait_for_log(const ChildProcess& daemon, const std::string& needle,
+                  milliseconds timeout = milliseconds(10000)) {
+  const auto deadline = Clock::now() + timeout;
+  while (Clock::now() < deadline) {
+    if (daemon.stderr_text().find(needle) != std::string::npos) {
+      return true;
+    }
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  return daemon.stderr_text().find(needle) != std::string::npos;
+}
+
+// `gravitas faults --format json` on the test's database, parsed.
+nlohmann::json cli_faults(const std::string& db, bool open_only) {
+  std::vector<std::string> argv{GRAVITAS_CLI_PATH, "faults", "--db", db, "--format", "json"};
+  if (open_only) {
+    argv.emplace_back("--open");
+  }
+  const auto [code, output] = run_capture(argv, milliseconds(20000));
+  EXPECT_EQ(code, 0) << output;
+  return nlohmann::json::parse(output.empty() ? "[]" : output);
+}
+
+TEST_F(GravitasdTest, FaultEventsFollowTheVerdictsAndSurviveARestart) {
+  constexpr int kDomain = 221;
+  gdds::Participant p(kDomain, gdds::NetworkSettings{}, "test-client");
+  gdds::CommandClient client(p, "tester-" + std::to_string(::getpid()));
+  const auto config = one_synthetic_device("faults.toml", "50ms");
+  const auto command = [&](const std::string& name,
+                           const std::map<std::string, std::string>& arguments = {}) {
+    const auto reply = client.call(name, "hand-1", arguments, "", milliseconds(5000));
+    ASSERT_TRUE(reply) << name;
+    EXPECT_TRUE(reply->accepted()) << reply->reason();
+  };
+  {
+    auto daemon = start({"--config", config, "--domain", std::to_string(kDomain), "--test-mode"});
+    ASSERT_TRUE(client.wait_for_server(milliseconds(10000))) << daemon->stderr_text();
+    ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 1: ok")) << daemon->stderr_text();
+    EXPECT_TRUE(cli_faults(path("history.db"), false).empty());
+
+    command("inject_fault", {{"kind", "sensor_stuck"}, {"joint", "2"}});
+    command("self_test");
+    ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 2: failed")) << daemon->stderr_text();
+    // Read while the daemon runs: the event was committed with the cycle.
+    auto open = cli_faults(path("history.db"), true);
+    ASSERT_EQ(open.size(), 1U) << open.dump();
+    EXPECT_EQ(open[0]["device_id"], "hand-1");
+    EXPECT_EQ(open[0]["joint"], 2);
+    EXPECT_EQ(open[0]["kind"], "sensor_stuck");
+    EXPECT_EQ(open[0]["severity"], "ERROR");
+    EXPECT_EQ(open[0]["open"], true);
+    EXPECT_EQ(open[0]["opened_cycle"], 2);
+    EXPECT_GT(open[0]["confidence"].get<double>(), 0.5);
+    EXPECT_NE(open[0]["evidence"].dump().find("self-test failed"), std::string::npos)
+        << open[0].dump();
+
+    command("clear_faults");
+    command("self_test");
+    ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 3: ok")) << daemon->stderr_text();
+    EXPECT_TRUE(cli_faults(path("history.db"), true).empty());
+    auto all = cli_faults(path("history.db"), false);
+    ASSERT_EQ(all.size(), 1U) << all.dump();
+    EXPECT_EQ(all[0]["cleared_cycle"], 3);
+
+    // Open again, then stop the daemon with the event open.
+    command("inject_fault", {{"kind", "sensor_stuck"}, {"joint", "2"}});
+    command("self_test");
+    ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 4: failed")) << daemon->stderr_text();
+    daemon->signal(SIGTERM);
+    ASSERT_EQ(daemon->wait(milliseconds(3000)), 0) << daemon->stderr_text();
+  }
+  auto open = cli_faults(path("history.db"), true);
+  ASSERT_EQ(open.size(), 1U) << open.dump();
+  EXPECT_EQ(open[0]["opened_cycle"], 4);
+  {
+    // A restarted daemon has no injected fault: its first, healthy cycle clears the event it
+    // continued (a daemon that did not read it back would leave it open for ever).
+    auto daemon =
+        start({"--config", config, "--domain", std::to_string(kDomain)}, {}, "restarted.log");
+    ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 1: ok")) << daemon->stderr_text();
+    EXPECT_NE(daemon->stderr_text().find("continuing 1 open fault event(s)"), std::string::npos)
+        << daemon->stderr_text();
+    daemon->signal(SIGTERM);
+    ASSERT_EQ(daemon->wait(milliseconds(3000)), 0) << daemon->stderr_text();
+  }
+  EXPECT_TRUE(cli_faults(path("history.db"), true).empty());
+  const auto all = cli_faults(path("history.db"), false);
+  ASSERT_EQ(all.size(), 2U) << all.dump();
+  EXPECT_EQ(all[1]["opened_cycle"], 4);
+  EXPECT_EQ(all[1]["cleared_cycle"], 5);
+}
+
+TEST_F(GravitasdTest, DiagnosticsContinueFromTheStoredHistoryAfterARestart) {
+  constexpr int kDomain = 222;
+  gdds::Participant p(kDomain, gdds::NetworkSettings{}, "test-client");
+  gdds::CommandClient client(p, "tester-" + std::to_string(::getpid()));
+  const auto config = one_synthetic_device("warm.toml", "20ms");
+  {
+    // More cycles than the 20-cycle baseline of the drift detector.
+    auto daemon = start({"--config", config, "--domain", std::to_string(kDomain), "--interval", "0",
+                         "--cycles", "24"});
+    ASSERT_EQ(daemon->wait(milliseconds(30000)), 0) << daemon->stderr_text();
+    EXPECT_EQ(daemon->stderr_text().find("warmed up"), std::string::npos);
+  }
+  auto daemon = start({"--config", config, "--domain", std::to_string(kDomain), "--test-mode"}, {},
+                      "restarted.log");
+  ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 1: ok")) << daemon->stderr_text();
+  EXPECT_NE(daemon->stderr_text().find(
+                "hand-1: diagnostics warmed up from 24 stored cycle(s); baseline ready on 2 of 2 "
+                "joint(s)"),
+            std::string::npos)
+      << daemon->stderr_text();
+  // A 1 % gain step on joint 1 in the second cycle after the restart: only a detector that
+  // already has its baseline can see it (a fresh one is still learning and says OK).
+  ASSERT_TRUE(client.wait_for_server(milliseconds(10000))) << daemon->stderr_text();
+  const auto reply = client.call("inject_fault", "hand-1",
+                                 {{"kind", "sensor_gain"}, {"joint", "1"}, {"magnitude", "0.01"}},
+                                 "", milliseconds(5000));
+  ASSERT_TRUE(reply);
+  ASSERT_TRUE(reply->accepted()) << reply->reason();
+  ASSERT_TRUE(client.call("self_test", "hand-1", {}, "", milliseconds(5000)));
+  ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 2: ")) << daemon->stderr_text();
+  const std::string log = daemon->stderr_text();
+  EXPECT_NE(log.find("hand-1 joint 1: OK -> ERROR: parameter drift"), std::string::npos) << log;
+  EXPECT_EQ(log.find("learning baseline"), std::string::npos) << log;
+  daemon->signal(SIGTERM);
+  ASSERT_EQ(daemon->wait(milliseconds(3000)), 0) << daemon->stderr_text();
+  const auto open = cli_faults(path("history.db"), true);
+  ASSERT_EQ(open.size(), 1U) << open.dump();
+  EXPECT_EQ(open[0]["joint"], 1);
+  EXPECT_EQ(open[0]["severity"], "ERROR");
+}
+
+TEST_F(GravitasdTest, RetentionPrunesOldTracesInTheBackground) {
+  constexpr int kDomain = 223;
+  const double now_unix_s =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  const auto old_cycle = [&](double age_days) {
+    daemon::store::CycleRecord record;
+    record.device_id = "archive";
+    record.started_unix_s = now_unix_s - age_days * 86400.0;
+    record.ended_unix_s = record.started_unix_s + 1.0;
+    record.result.device = "two-link";
+    record.result.method = "default";
+    record.result.status = "ok";
+    estimator::JointResult joint;
+    joint.joint = 1;
+    joint.status = estimator::JointStatus::kConverged;
+    joint.gain_deg_per_v = -7.6;
+    joint.offset_deg = -17.5;
+    record.result.joints.push_back(joint);
+    for (int i = 0; i < 10; ++i) {
+      estimator::TracePoint point;
+      point.time_s = i;
+      point.joint = 1;
+      point.phase = "gain";
+      point.parameters = {1.0, 2.0};
+      record.result.trace.push_back(point);
+    }
+    return record;
+  };
+  daemon::store::CycleId ancient = 0;
+  daemon::store::CycleId recent = 0;
+  {
+    auto writer = daemon::store::HistoryStore::open_writer(path("history.db"));
+    ancient = writer.insert_cycle(old_cycle(100.0));
+    recent = writer.insert_cycle(old_cycle(10.0));
+  }
+  const auto config = one_synthetic_device("retention.toml", "50ms",
+                                           "[storage]\nretention_interval = \"1h\"\n"
+                                           "trace_max_age_days = 30\n");
+  auto daemon = start({"--config", config, "--domain", std::to_string(kDomain)});
+  ASSERT_TRUE(wait_for_log(*daemon, "retention: dropped 1 trace(s) (10 points)"))
+      << daemon->stderr_text();
+  ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 1: ok")) << daemon->stderr_text();
+  {
+    auto reader = daemon::store::HistoryStore::open_reader(path("history.db"));
+    const auto pruned = reader.cycle(ancient);
+    ASSERT_TRUE(pruned);
+    EXPECT_TRUE(pruned->trace_dropped);
+    EXPECT_TRUE(pruned->result.trace.empty());
+    EXPECT_EQ(pruned->result.joints.size(), 1U);  // results stay
+    const auto kept = reader.cycle(recent);
+    ASSERT_TRUE(kept);
+    EXPECT_FALSE(kept->trace_dropped);
+    EXPECT_EQ(kept->result.trace.size(), 10U);
+    const auto own = reader.cycle(recent + 1);
+    ASSERT_TRUE(own);
+    EXPECT_EQ(own->device_id, "hand-1");
+    EXPECT_FALSE(own->trace_dropped);
+  }
+  daemon->signal(SIGTERM);
+  ASSERT_EQ(daemon->wait(milliseconds(3000)), 0) << daemon->stderr_text();
 }
 
 TEST_F(GravitasdTest, BadConfigurationExitsNonZeroWithAMessage) {

@@ -53,6 +53,9 @@ TEST(Config, EmbeddedDefaultParsesAndValidates) {
   EXPECT_TRUE(config.network.localhost_only);
   EXPECT_FALSE(config.test_mode);
   EXPECT_EQ(config.domain_id, 0);
+  EXPECT_EQ(config.retention, RetentionConfig{});
+  EXPECT_EQ(config.retention.interval, milliseconds(3600000));
+  EXPECT_DOUBLE_EQ(config.retention.trace_max_age_days, 90.0);
 }
 
 TEST(Config, ReadsEveryKeyOfAFleet) {
@@ -77,6 +80,10 @@ max_current_fraction_warn = 0.8
 stale_after_intervals = 5
 [storage]
 path = "/tmp/x.db"
+retention_interval = "30m"
+trace_max_age_days = 7
+verdict_max_age_days = 365.5
+cycle_max_age_days = 3650
 [dds]
 domain = 12
 localhost_only = false
@@ -98,6 +105,10 @@ token = "secret"
   EXPECT_DOUBLE_EQ(config.thresholds.max_current_fraction_warn, 0.8);
   EXPECT_EQ(config.thresholds.stale_after_intervals, 5);
   EXPECT_EQ(config.storage_path, "/tmp/x.db");
+  EXPECT_EQ(config.retention.interval, milliseconds(1800000));
+  EXPECT_DOUBLE_EQ(config.retention.trace_max_age_days, 7.0);
+  EXPECT_DOUBLE_EQ(config.retention.verdict_max_age_days, 365.5);
+  EXPECT_DOUBLE_EQ(config.retention.cycle_max_age_days, 3650.0);
   EXPECT_EQ(config.domain_id, 12);
   EXPECT_FALSE(config.network.localhost_only);
   EXPECT_EQ(config.network.interfaces, std::vector<std::string>{"10.0.0.2"});
@@ -130,6 +141,11 @@ TEST(Config, BadFilesNameTheKeyAndTheProblem) {
   expect_rejected("[[device]]\nid = \"a\"\nmodel = \"two-link\"\nseed = -3\n", "seed");
   expect_rejected("[thresholds]\nmax_current_fraction_warn = -1\n" + device,
                   "max_current_fraction_warn");
+  expect_rejected("[storage]\ntrace_max_age_days = -1\n" + device, "storage.trace_max_age_days");
+  expect_rejected("[storage]\ncycle_max_age_days = \"1d\"\n" + device,
+                  "storage.cycle_max_age_days");
+  expect_rejected("[storage]\nretention_interval = \"1d\"\n" + device,
+                  "storage.retention_interval");
   expect_rejected("this is = = not toml", "TOML syntax error");
   expect_rejected("[daemon]\ncycles = 1\n", "no device configured");
 }
