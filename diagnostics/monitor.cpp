@@ -59,6 +59,13 @@ std::vector<FaultHypothesis> self_test_hypotheses(const estimator::JointResult& 
              contains(jr.reason, "did not change")) {
     add("sensor_stuck", 0.9);
     add("tendon_break", 0.1);
+  } else if (jr.status == JointStatus::kDiverged) {
+    // A tracking error that will not come down is too little torque for the commanded motion.
+    // Measured on the two-link library: a -20 % torque constant on joint 1 diverges; broken
+    // tendons end in the antagonism or end-stop checks above, stuck sensors in the stuck check.
+    add("motor_torque", 0.55);
+    add("tendon_break", 0.25);
+    add("tendon_friction", 0.2);
   } else if (jr.status == JointStatus::kSaturated && contains(jr.reason, "sensor")) {
     add("sensor_offset", 0.5);
     add("sensor_gain", 0.3);

@@ -136,6 +136,7 @@ struct JointStats {
   double max_current_fraction = 0.0;
   long same_run = 0;
   double run_anchor_v = kNan;
+  double run_reference = 0.0;  ///< scaled reference when the current in-band run began
   bool stuck = false;
   double error_time_s = 0.0;
   bool diverged = false;
@@ -287,7 +288,12 @@ void prepare_segment(RecordedSegment& seg, int joints, const std::vector<int>& m
 bool check_joint(const CalibrationModel& m, Io& io, int j, double error, double ref_velocity,
                  double dt) {
   JointStats& s = io.stats(j);
-  if (std::abs(ref_velocity) > 0.05 && s.same_run >= static_cast<long>(m.options.stuck_samples)) {
+  // Where the reference was when the reading entered its band: a stiction hold during a slow
+  // soft start also keeps the reading in its band, but the reference has hardly moved then.
+  const double reference = io.scaled(j) - error;
+  if (s.same_run <= 1) s.run_reference = reference;
+  if (std::abs(ref_velocity) > 0.05 && s.same_run >= static_cast<long>(m.options.stuck_samples) &&
+      std::abs(reference - s.run_reference) >= m.options.stuck_travel_scaled) {
     s.stuck = true;
     const double at = io.scaled(j);
     char text[256];

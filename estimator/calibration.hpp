@@ -93,10 +93,11 @@ struct CalibrationOptions {
   // A dead channel still carries electrical noise and ADC quantisation, so "stuck" means the
   // reading stays inside a band a few noise widths wide, not that it repeats exactly: with exact
   // repeats the check never fired on the plant and a stuck sensor ended as `diverged`.
-  double stuck_samples = 500;       ///< samples inside the band while commanded to move
-  double stuck_band_v = 0.02;       ///< half width around the run's first reading (noise is 1.5 mV)
-  double end_stop_scaled = 0.97;    ///< |scaled reading| beyond this: at an end stop, not stuck
-  double max_tracking_error = 0.6;  ///< scaled units, sustained for divergence_s
+  double stuck_samples = 500;  ///< samples inside the band while commanded to move
+  double stuck_band_v = 0.02;  ///< half width around the run's first reading (noise is 1.5 mV)
+  double stuck_travel_scaled = 0.2;  ///< ... and the reference moved at least this far meanwhile
+  double end_stop_scaled = 0.97;     ///< |scaled reading| beyond this: at an end stop, not stuck
+  double max_tracking_error = 0.6;   ///< scaled units, sustained for divergence_s
   double divergence_s = 1.0;
   double min_gravity_fraction = 0.02;   ///< gravity amplitude below this * max torque: unobservable
   double max_relative_gain_ci = 0.02;   ///< a wider 95 % interval is not converged
