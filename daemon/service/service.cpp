@@ -413,6 +413,9 @@ struct Service::Impl {
     try {
       auto fresh = hooks.reload();
       validate(fresh);
+      // Load every device model now, where a bad one is refused, not when the config is applied
+      // (a model that failed to load there ended the daemon).
+      for (const auto& device : fresh.devices) (void)hooks.joint_count(device);
       pending_config = std::move(fresh);
       log(Priority::kInfo, "SIGHUP: configuration re-read from " + pending_config->source +
                                (worker ? "; applied after the running cycle" : ""));

@@ -437,6 +437,12 @@ TEST_F(GravitasdTest, SighupReloadsTheDeviceList) {
   daemon->signal(SIGHUP);
   std::this_thread::sleep_for(milliseconds(300));
   EXPECT_FALSE(daemon->wait(milliseconds(1)).has_value());
+  // So is a well-formed file naming a device model that does not exist.
+  write_config("fleet.toml", base + "[[device]]\nid = \"a\"\nmodel = \"two-link\"\n" +
+                                 "[[device]]\nid = \"c\"\nmodel = \"no-such-model\"\n");
+  daemon->signal(SIGHUP);
+  std::this_thread::sleep_for(milliseconds(600));
+  EXPECT_FALSE(daemon->wait(milliseconds(1)).has_value()) << daemon->stderr_text();
 
   write_config("fleet.toml", base + "[[device]]\nid = \"a\"\nmodel = \"two-link\"\n" +
                                  "[[device]]\nid = \"b\"\nmodel = \"six-dof\"\n");
