@@ -27,7 +27,13 @@ int main(int argc, char** argv) {
                  "time between cycles of a device: 0, 500ms, 30s, 5m, 1h (schedule.interval)");
   app.add_option("--cycles", options.cycles,
                  "run this many cycles per device, then exit 0 (0: until stopped)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Validator(
+          [](const std::string& text) {
+            return !text.empty() && text.find_first_not_of("0123456789") == std::string::npos
+                       ? std::string()
+                       : "must be a whole number >= 0 (0: run until stopped), not '" + text + "'";
+          },
+          "N >= 0"));
   app.add_option("--device", options.devices,
                  "supervise this device instead of the configured ones: MODEL, ID=MODEL or "
                  "ID=MODEL:SEED (repeatable)");
