@@ -55,8 +55,7 @@ std::vector<FaultHypothesis> self_test_hypotheses(const estimator::JointResult& 
     add("tendon_break", 0.7);
     add("motor_torque", 0.2);
     add("sensor_stuck", 0.1);
-  } else if (contains(jr.reason, "stuck") || contains(jr.reason, "frozen") ||
-             contains(jr.reason, "did not change")) {
+  } else if (contains(jr.reason, "stuck") || contains(jr.reason, "frozen")) {
     add("sensor_stuck", 0.9);
     add("tendon_break", 0.1);
   } else if (jr.status == JointStatus::kDiverged) {

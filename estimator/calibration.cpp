@@ -594,6 +594,20 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
   return out;
 }
 
+// Quintic move of joint j to mid-range (scaled 0) under PD with the gravity feed-forward `poly`
+// (a zero polynomial: none). The joint's statistics are the caller's to keep or restore.
+void move_to_mid_range(const CalibrationModel& m, Io& io, int j, const Eigen::VectorXd& poly) {
+  const double from = io.scaled(j);
+  const double duration_s = m.options.move_s;
+  (void)run_pd(
+      m, io, {j}, duration_s,
+      [&](std::size_t, double t) { return quintic_move(from, 0.0, duration_s, t); },
+      [&](std::size_t, double, const ReferenceSample& r) {
+        return evaluate_polynomial(poly, r.position);
+      },
+      nullptr);
+}
+
 // Antagonism test, with the joint held at mid-range (scaled 0) under PD with the gravity
 // feed-forward `poly`: the same extra current on both motors of a healthy pull-pull drive raises
 // both tendon tensions alike and leaves the net torque, and so the joint, where it was. A tendon
@@ -609,7 +623,7 @@ std::string antagonism_test(const CalibrationModel& m, Io& io, int j, const Eige
   const double expected_n_m = o.antagonism_current_a * tr.torque_constant_n_m_per_a /
                               tr.motor_capstan_radius_m * tr.joint_drum_radius_m;
   // 0.5 s settle, 0.2 s ramp up, 0.8 s hold, 0.2 s ramp down, 0.3 s settle.
-  constexpr double kRampUp = 0.5, kHold = 0.7, kRampDown = 1.5, kEnd = 2.0;
+  constexpr double kRampUp = 0.5, kHold = 0.7, kRampDown = 1.5, kRampEnd = 1.7, kEnd = 2.0;
   double before_sum = 0.0, during_sum = 0.0;
   long before_n = 0, during_n = 0;
   const bool completed = run_pd(
@@ -618,7 +632,7 @@ std::string antagonism_test(const CalibrationModel& m, Io& io, int j, const Eige
         double level = 0.0;
         if (t >= kRampUp && t < kHold) level = (t - kRampUp) / (kHold - kRampUp);
         if (t >= kHold && t < kRampDown) level = 1.0;
-        if (t >= kRampDown && t < kRampDown + 0.2) level = 1.0 - (t - kRampDown) / 0.2;
+        if (t >= kRampDown && t < kRampEnd) level = 1.0 - (t - kRampDown) / (kRampEnd - kRampDown);
         io.set_cocontraction(j, level * o.antagonism_current_a);
         if (io.valid(j) && t >= 0.25 && t < kRampUp) {
           before_sum += io.scaled(j);
@@ -954,16 +968,8 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
         // The repeat starts from mid-range like the first run: started where the first run
         // ended, its sweeps covered another phase of the triangle and the fitted gain and offset
         // moved by several times their cycle-to-cycle spread (a false drift alarm).
-        const double from = io.scaled(j);
-        const Eigen::VectorXd poly = J.gain.final_estimate.tail(o.polynomial_degree + 1);
         const JointStats saved = io.stats(j);
-        (void)run_pd(
-            m, io, {j}, o.move_s,
-            [&](std::size_t, double t) { return quintic_move(from, 0.0, o.move_s, t); },
-            [&](std::size_t, double, const ReferenceSample& r) {
-              return evaluate_polynomial(poly, r.position);
-            },
-            nullptr);
+        move_to_mid_range(m, io, j, J.gain.final_estimate.tail(o.polynomial_degree + 1));
         io.stats(j) = saved;
         J.gain = run_gain_phase(m, data, io, j, coulomb, result);
         ok = J.gain.completed;
@@ -982,19 +988,13 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     }
     // Return to mid-range under PD with the polynomial's gravity feed-forward, then lock.
     if (!io.stats(j).stuck) {
-      const double from = io.scaled(j);
-      Eigen::VectorXd poly =
-          J.gain.final_estimate.size() > 0
+      // Without a completed gain phase there is no gravity model to feed forward.
+      const Eigen::VectorXd poly =
+          ok && J.gain.final_estimate.size() > 0
               ? Eigen::VectorXd(J.gain.final_estimate.tail(o.polynomial_degree + 1))
               : Eigen::VectorXd::Zero(1);
-      JointStats saved = io.stats(j);
-      (void)run_pd(
-          m, io, {j}, o.move_s,
-          [&](std::size_t, double t) { return quintic_move(from, 0.0, o.move_s, t); },
-          [&](std::size_t, double, const ReferenceSample& r) {
-            return ok ? evaluate_polynomial(poly, r.position) : 0.0;
-          },
-          nullptr);
+      const JointStats saved = io.stats(j);
+      move_to_mid_range(m, io, j, poly);
       if (ok && o.antagonism_current_a > 0.0) {
         J.tendon_failure = antagonism_test(m, io, j, poly);
       }

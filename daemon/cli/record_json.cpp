@@ -105,42 +105,44 @@ void append_interval(std::string& out, const estimator::Interval& interval) {
   out += ']';
 }
 
+void number_field(std::string& out, std::string_view key, double value) {
+  append_key(out, key);
+  append_number(out, value);
+}
+
+void string_field(std::string& out, std::string_view key, std::string_view text) {
+  append_key(out, key);
+  append_string(out, text);
+}
+
+void interval_field(std::string& out, std::string_view key, const estimator::Interval& interval) {
+  append_key(out, key);
+  append_interval(out, interval);
+}
+
 }  // namespace
 
 void append_history_row_json(std::string& out, const store::HistoryRow& row) {
   const auto& r = row.result;
   // Keys in the byte order nlohmann::json uses, so both writers give the same object.
   out += '{';
-  append_key(out, "converged_after_s");
-  append_number(out, r.converged_after_s);
-  append_key(out, "coulomb_friction_n_m");
-  append_number(out, r.coulomb_friction_n_m);
+  number_field(out, "converged_after_s", r.converged_after_s);
+  number_field(out, "coulomb_friction_n_m", r.coulomb_friction_n_m);
   append_key(out, "cycle");
   out += std::to_string(row.cycle);
-  append_key(out, "cycle_status");
-  append_string(out, row.cycle_status);
-  append_key(out, "device");
-  append_string(out, row.model);
-  append_key(out, "device_id");
-  append_string(out, row.device_id);
-  append_key(out, "gain_ci95_deg_per_v");
-  append_interval(out, r.gain_ci95_deg_per_v);
-  append_key(out, "gain_deg_per_v");
-  append_number(out, r.gain_deg_per_v);
-  append_key(out, "gravity_moment_n_m");
-  append_number(out, r.gravity_moment_n_m);
-  append_key(out, "inertia_kg_m2");
-  append_number(out, r.inertia_kg_m2);
+  string_field(out, "cycle_status", row.cycle_status);
+  string_field(out, "device", row.model);
+  string_field(out, "device_id", row.device_id);
+  interval_field(out, "gain_ci95_deg_per_v", r.gain_ci95_deg_per_v);
+  number_field(out, "gain_deg_per_v", r.gain_deg_per_v);
+  number_field(out, "gravity_moment_n_m", r.gravity_moment_n_m);
+  number_field(out, "inertia_kg_m2", r.inertia_kg_m2);
   append_key(out, "joint");
   out += std::to_string(r.joint);
-  append_key(out, "max_current_fraction");
-  append_number(out, r.max_current_fraction);
-  append_key(out, "method");
-  append_string(out, row.method);
-  append_key(out, "offset_ci95_deg");
-  append_interval(out, r.offset_ci95_deg);
-  append_key(out, "offset_deg");
-  append_number(out, r.offset_deg);
+  number_field(out, "max_current_fraction", r.max_current_fraction);
+  string_field(out, "method", row.method);
+  interval_field(out, "offset_ci95_deg", r.offset_ci95_deg);
+  number_field(out, "offset_deg", r.offset_deg);
   append_key(out, "polynomial");
   out += '[';
   for (std::size_t i = 0; i < r.polynomial.size(); ++i) {
@@ -150,26 +152,19 @@ void append_history_row_json(std::string& out, const store::HistoryRow& row) {
     append_number(out, r.polynomial[i]);
   }
   out += ']';
-  append_key(out, "reason");
-  append_string(out, r.reason);
+  string_field(out, "reason", r.reason);
   append_key(out, "started_at");
   if (std::isfinite(row.started_unix_s)) {
     append_string(out, iso_utc(row.started_unix_s));
   } else {
     out += "null";
   }
-  append_key(out, "started_unix_s");
-  append_number(out, row.started_unix_s);
-  append_key(out, "status");
-  append_string(out, report::joint_status_name(r.status));
-  append_key(out, "torque_residual_rms_n_m");
-  append_number(out, r.torque_residual_rms_n_m);
-  append_key(out, "true_gain_deg_per_v");
-  append_number(out, r.true_gain_deg_per_v);
-  append_key(out, "true_offset_deg");
-  append_number(out, r.true_offset_deg);
-  append_key(out, "viscous_friction_n_m_s_per_rad");
-  append_number(out, r.viscous_friction_n_m_s_per_rad);
+  number_field(out, "started_unix_s", row.started_unix_s);
+  string_field(out, "status", report::joint_status_name(r.status));
+  number_field(out, "torque_residual_rms_n_m", r.torque_residual_rms_n_m);
+  number_field(out, "true_gain_deg_per_v", r.true_gain_deg_per_v);
+  number_field(out, "true_offset_deg", r.true_offset_deg);
+  number_field(out, "viscous_friction_n_m_s_per_rad", r.viscous_friction_n_m_s_per_rad);
   out += '}';
 }
 

@@ -70,13 +70,17 @@ void log_pass(const store::RetentionReport& report) {
                    std::to_string(report.verdicts_deleted) + " verdict(s)");
 }
 
+store::Severity severity_of(const gravitas::msg::JointHealth& joint) {
+  return static_cast<store::Severity>(std::min<int>(joint.level(), 3));
+}
+
 // The event a joint's verdict opens is named after the most likely explanation; without one it
 // is a failed (or doubtful) self-test, or drift diagnostics could not isolate.
 store::JointCondition condition_of(const gravitas::msg::JointHealth& joint,
                                    std::uint64_t daemon_cycle) {
   store::JointCondition condition;
   condition.joint = joint.joint();
-  condition.severity = static_cast<store::Severity>(std::min<int>(joint.level(), 3));
+  condition.severity = severity_of(joint);
   nlohmann::json hypotheses = nlohmann::json::array();
   for (const auto& h : joint.hypotheses()) {
     hypotheses.push_back({{"kind", h.kind()},
@@ -170,7 +174,7 @@ class StoreCycleSink final : public service::CycleSink {
           verdict.cycle = id;
           verdict.time_unix_s = unix_s(joint.stamp_ns());
           verdict.joint = joint.joint();
-          verdict.severity = static_cast<store::Severity>(std::min<int>(joint.level(), 3));
+          verdict.severity = severity_of(joint);
           verdict.message = joint.message();
           verdict.evidence = {{"calibration_status", joint.calibration_status()}};
           for (const auto& h : joint.hypotheses()) {

@@ -167,9 +167,7 @@ ScenarioOutcome run_live(const Scenario& scenario, const LiveOptions& options, s
     record_cycle(out, c, dh, unobservable, previous);
     log << scenario.file << ": cycle " << c << " (daemon cycle " << expected
         << "): " << diagnostics::to_string(dh.level);
-    for (const auto& j : dh.joints) {
-      if (j.level != diagnostics::Level::kOk) log << "; joint " << j.joint << ": " << j.message;
-    }
+    for (const std::string& alarm : out.cycles.back().alarms) log << "; " << alarm;
     log << '\n';
   }
   (void)daemon.call("clear_faults", device_id, {});  // leave the daemon healthy, also when stopped

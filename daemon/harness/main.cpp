@@ -17,6 +17,15 @@
 namespace {
 std::atomic<bool> stop_requested{false};
 extern "C" void request_stop(int /*signo*/) { stop_requested.store(true); }
+
+void print_report(const std::vector<gravitas::daemon::harness::ScenarioOutcome>& outcomes,
+                  const std::string& format) {
+  if (format == "json") {
+    std::cout << gravitas::daemon::harness::report_json(outcomes).dump(2) << "\n";
+  } else {
+    std::cout << gravitas::daemon::harness::report_table(outcomes);
+  }
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -74,11 +83,7 @@ int main(int argc, char** argv) {
         outcomes.push_back(run_live(load_scenario(f), live_options, std::cerr, stop_requested));
         if (stop_requested) break;
       }
-      if (format == "json") {
-        std::cout << report_json(outcomes).dump(2) << "\n";
-      } else {
-        std::cout << report_table(outcomes);
-      }
+      print_report(outcomes, format);
       return stop_requested ? 130 : 0;
     }
     std::vector<Scenario> scenarios;
@@ -88,11 +93,7 @@ int main(int argc, char** argv) {
         gravitas::estimator::options_for(*gravitas::estimator::method_from_string(method));
     options.jobs = jobs;
     const auto outcomes = run_scenarios(scenarios, options);
-    if (format == "json") {
-      std::cout << report_json(outcomes).dump(2) << "\n";
-    } else {
-      std::cout << report_table(outcomes);
-    }
+    print_report(outcomes, format);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gravitas-harness: %s\n", e.what());
