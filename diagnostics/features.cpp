@@ -8,7 +8,7 @@ namespace {
 constexpr std::array<std::string_view, kFeatureCount> kNames{
     "gain_deg_per_v",      "offset_deg",           "gravity_moment_n_m",
     "inertia_kg_m2",       "coulomb_friction_n_m", "viscous_friction_n_m_s_per_rad",
-    "log_torque_residual", "converged_after_s",    "backlash_deg"};
+    "log_torque_residual", "converged_after_s",    "log_reversal_distortion"};
 
 double sigma_from_ci95(const estimator::Interval& ci) {
   const double width = ci[1] - ci[0];
@@ -34,7 +34,9 @@ FeatureVector extract_features(const estimator::JointResult& joint) {
                                  ? std::log(joint.torque_residual_rms_n_m)
                                  : estimator::kNotAvailable);
   set(Feature::kConvergenceTime, joint.converged_after_s);
-  set(Feature::kBacklash, joint.backlash_deg);
+  set(Feature::kReversalDistortion, joint.reversal_distortion > 0.0
+                                        ? std::log(joint.reversal_distortion)
+                                        : estimator::kNotAvailable);
   f.reported_sigma[static_cast<std::size_t>(Feature::kGain)] =
       sigma_from_ci95(joint.gain_ci95_deg_per_v);
   f.reported_sigma[static_cast<std::size_t>(Feature::kOffset)] =

@@ -10,15 +10,15 @@
 namespace gravitas::diagnostics {
 
 enum class Feature : std::uint8_t {
-  kGain,             ///< gain_deg_per_v
-  kOffset,           ///< offset_deg
-  kGravityMoment,    ///< gravity_moment_n_m
-  kInertia,          ///< inertia_kg_m2
-  kCoulomb,          ///< coulomb_friction_n_m
-  kViscous,          ///< viscous_friction_n_m_s_per_rad
-  kLogResidual,      ///< ln(torque_residual_rms_n_m): noise multiplies it, so watch its log
-  kConvergenceTime,  ///< converged_after_s
-  kBacklash,         ///< backlash_deg, when the calibration measured it
+  kGain,                ///< gain_deg_per_v
+  kOffset,              ///< offset_deg
+  kGravityMoment,       ///< gravity_moment_n_m
+  kInertia,             ///< inertia_kg_m2
+  kCoulomb,             ///< coulomb_friction_n_m
+  kViscous,             ///< viscous_friction_n_m_s_per_rad
+  kLogResidual,         ///< ln(torque_residual_rms_n_m): noise multiplies it, so watch its log
+  kConvergenceTime,     ///< converged_after_s
+  kReversalDistortion,  ///< ln(reversal_distortion): the backlash probe, a ratio, so its log
 };
 
 inline constexpr std::size_t kFeatureCount = 9;

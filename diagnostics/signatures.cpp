@@ -25,7 +25,7 @@ std::vector<Signature> generic_signatures(int joint_count) {
       {"motor_torque",
        row({{Feature::kGravityMoment, 1.0}, {Feature::kInertia, 1.0}, {Feature::kCoulomb, 1.0}})},
       {"tendon_friction", row({{Feature::kCoulomb, 1.0}, {Feature::kViscous, 0.5}})},
-      {"tendon_slack", row({{Feature::kBacklash, 1.0}, {Feature::kLogResidual, 0.3}})},
+      {"tendon_slack", row({{Feature::kReversalDistortion, 1.0}})},
       {"tendon_stiffness", row({{Feature::kLogResidual, 0.5}, {Feature::kConvergenceTime, 1.0}})},
   };
   std::vector<Signature> out;

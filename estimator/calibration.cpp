@@ -1,5 +1,6 @@
 #include "estimator/calibration.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -63,6 +64,7 @@ CalibrationOptions options_for(Method method) {
     o.gain_phase_attempts = 1;  // the paper ran each gain phase once
     o.gain_warmup_runs = 0;
     o.antagonism_current_a = 0.0;
+    o.reversal_load_ratio = 0.0;
   }
   return o;
 }
@@ -89,6 +91,15 @@ CalibrationModel make_calibration_model(const plant::DeviceDescription& descript
   if (!(o.antagonism_current_a >= 0.0) || !(o.antagonism_max_fraction > 0.0)) {
     throw std::invalid_argument(
         "calibration: antagonism_current_a must be >= 0 and antagonism_max_fraction > 0");
+  }
+  if (!(o.reversal_load_ratio >= 0.0) || !(o.reversal_min_fraction >= 0.0) ||
+      !(o.reversal_max_fraction >= o.reversal_min_fraction) || !(o.reversal_max_fraction <= 1.0) ||
+      !(o.reversal_frequency_hz > 0.0) ||
+      !(o.reversal_frequency_hz * 2.0 * description.period_s < 0.1) || o.reversal_periods < 4 ||
+      !(o.reversal_margin_scaled >= 0.0)) {
+    throw std::invalid_argument(
+        "calibration: reversal probe: load ratio >= 0, 0 <= min fraction <= max fraction <= 1, "
+        "a frequency below a twentieth of the sampling rate, at least 4 periods, margin >= 0");
   }
   if (o.gain_warmup_runs < 0 || o.gain_warmup_runs > 3) {
     throw std::invalid_argument("calibration: gain_warmup_runs must be between 0 and 3");
@@ -660,6 +671,90 @@ std::string antagonism_test(const CalibrationModel& m, Io& io, int j, const Eige
   return text;
 }
 
+// Backlash probe (load-reversal dither). A cable that slips on its drum leaves free play between
+// motor and link; it shows only while the tendon load changes sign, and the gain phase never
+// reverses it on two-link (the drive always pulls against gravity). At the pose of least gravity
+// load inside the swept range, a sinusoidal torque of reversal_load_ratio times that load is
+// added to the PD hold, so the load reverses once a period. A tight transmission answers almost
+// linearly; free play adds a dead interval and an impact at each reversal, and with them
+// harmonics, rattle and wander. The result is the RMS of the velocity response left after its
+// mean and fundamental are removed, divided by the fundamental amplitude (dimensionless, NaN
+// when the probe could not run). It includes the sensor noise, so it has no absolute threshold:
+// the diagnostics watch it against the joint's own healthy baseline.
+double reversal_probe(const CalibrationModel& m, Io& io, int j, const Eigen::VectorXd& poly,
+                      double visited_min, double visited_max) {
+  const CalibrationOptions& o = m.options;
+  const auto u = static_cast<std::size_t>(j);
+  const double low = visited_min + o.reversal_margin_scaled;
+  const double high = visited_max - o.reversal_margin_scaled;
+  if (!(high > low)) return kNan;
+  constexpr int kGrid = 200;
+  double pose = low;
+  double load = std::abs(evaluate_polynomial(poly, low));
+  for (int i = 1; i <= kGrid; ++i) {
+    const double s = low + (high - low) * static_cast<double>(i) / kGrid;
+    const double g = std::abs(evaluate_polynomial(poly, s));
+    if (g < load) {
+      load = g;
+      pose = s;
+    }
+  }
+  const double max_torque = m.max_torque_n_m[u];
+  const double amplitude =
+      std::clamp(o.reversal_load_ratio * load, o.reversal_min_fraction * max_torque,
+                 o.reversal_max_fraction * max_torque);
+  const double from = io.scaled(j);
+  const auto feed_forward = [&](std::size_t, double, const ReferenceSample& r) {
+    return evaluate_polynomial(poly, r.position);
+  };
+  if (!run_pd(
+          m, io, {j}, o.move_s,
+          [&](std::size_t, double t) { return quintic_move(from, pose, o.move_s, t); },
+          feed_forward, nullptr)) {
+    return kNan;
+  }
+  const double omega = 2.0 * std::numbers::pi * o.reversal_frequency_hz;
+  const double period_s = 1.0 / o.reversal_frequency_hz;
+  const double ramp_s = 2.0 * period_s;
+  const double measure_from_s = ramp_s + 3.0 * period_s;
+  const double end_s = measure_from_s + o.reversal_periods * period_s;
+  // Sums of the least-squares fit of mean + sin + cos to the velocity, samples inside the window.
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d projection = Eigen::Vector3d::Zero();
+  double sum_sq = 0.0;
+  long count = 0;
+  const bool completed = run_pd(
+      m, io, {j}, end_s,
+      [&](std::size_t, double) {
+        return ReferenceSample{pose, 0.0, 0.0};
+      },
+      [&](std::size_t, double t, const ReferenceSample& r) {
+        if (t >= measure_from_s && io.valid(j)) {
+          const Eigen::Vector3d phi(1.0, std::sin(omega * t), std::cos(omega * t));
+          const double v = io.scaled_rate(j);
+          normal += phi * phi.transpose();
+          projection += phi * v;
+          sum_sq += v * v;
+          ++count;
+        }
+        const double level = std::min(1.0, t / ramp_s);
+        return evaluate_polynomial(poly, r.position) + level * amplitude * std::sin(omega * t);
+      },
+      nullptr);
+  const double back_from = io.scaled(j);
+  (void)run_pd(
+      m, io, {j}, o.move_s,
+      [&](std::size_t, double t) { return quintic_move(back_from, 0.0, o.move_s, t); },
+      feed_forward, nullptr);
+  const long wanted = std::lround(o.reversal_periods * period_s / m.description.period_s);
+  if (!completed || count < wanted / 2) return kNan;
+  const Eigen::Vector3d x = normal.ldlt().solve(projection);
+  const double fundamental = std::hypot(x(1), x(2));
+  const double residual_sq = std::max(0.0, sum_sq - x.dot(projection));
+  if (!(fundamental > 0.0)) return kNan;
+  return std::sqrt(residual_sq / static_cast<double>(count)) / fundamental;
+}
+
 std::vector<int> observable_joints(const CalibrationModel& m) {
   std::vector<int> v;
   for (int j = 0; j < m.description.joint_count(); ++j) {
@@ -908,6 +1003,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     JointStatus failure_status = JointStatus::kNotConverged;
     int gain_attempts = 1;
     std::string tendon_failure;  ///< what the antagonism test found (empty: both tendons pull)
+    double reversal_distortion = kNan;  ///< what the backlash probe measured
   };
   std::vector<PerJoint> pj(static_cast<std::size_t>(n));
   for (int j = 0; j < n; ++j)
@@ -997,6 +1093,10 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       move_to_mid_range(m, io, j, poly);
       if (ok && o.antagonism_current_a > 0.0) {
         J.tendon_failure = antagonism_test(m, io, j, poly);
+      }
+      if (ok && J.tendon_failure.empty() && o.reversal_load_ratio > 0.0) {
+        J.reversal_distortion =
+            reversal_probe(m, io, j, poly, J.gain.visited_min, J.gain.visited_max);
       }
       io.stats(j) = saved;
     }
@@ -1131,6 +1231,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       jr.coulomb_friction_n_m = J.friction.coulomb_n_m;
     }
     jr.max_current_fraction = st.max_current_fraction;
+    jr.reversal_distortion = J.reversal_distortion;
     if (J.gain.final_estimate.size() > 0) {
       const Eigen::VectorXd poly = J.gain.final_estimate.tail(o.polynomial_degree + 1);
       jr.polynomial.assign(poly.data(), poly.data() + poly.size());

@@ -71,6 +71,20 @@ struct CalibrationOptions {
   /// means a tendon that cannot pull. 0 switches the test off.
   double antagonism_current_a = 0.5;
   double antagonism_max_fraction = 0.4;
+  /// Backlash probe after the antagonism test (see reversal_probe in calibration.cpp): at the
+  /// pose of least gravity load inside the swept range (keeping reversal_margin_scaled from its
+  /// ends), a sine of reversal_load_ratio times that load, clamped to [min, max] fraction of the
+  /// joint's torque limit, at reversal_frequency_hz, measured over reversal_periods periods.
+  /// 0 for the ratio switches the probe off. Measured on two-link (seeds 1-3, tendon_slack on
+  /// each joint): at ratio 1.5 joint 2's load never reversed (0.3 deg changed nothing); ratio 4
+  /// at 15 Hz raised the statistic from 0.028 / 0.029 (spread about 2 %) to 0.049 / 0.068 at
+  /// 0.15 deg and 0.060 / 0.089 at 0.3 deg (joint 1 / joint 2); 10 Hz gave about half the rise.
+  double reversal_load_ratio = 4.0;
+  double reversal_min_fraction = 0.05;
+  double reversal_max_fraction = 0.6;
+  double reversal_frequency_hz = 15.0;
+  int reversal_periods = 30;
+  double reversal_margin_scaled = 0.1;
 
   BatchOptions batch{};
   double block_s = 2.0;  ///< covariance block length (a half period of the gain wave)

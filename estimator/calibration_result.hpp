@@ -48,8 +48,10 @@ struct JointResult {
 
   double torque_residual_rms_n_m = kNotAvailable;  ///< filtered-torque prediction error, RMS
   double max_current_fraction = kNotAvailable;     ///< peak |current| / limit during the cycle
-  /// Free play seen when the load torque on the joint reversed (backlash test), degrees.
-  double backlash_deg = kNotAvailable;
+  /// Backlash probe: RMS of the joint's velocity response to a load-reversing torque dither left
+  /// after its mean and fundamental, over the fundamental's amplitude (dimensionless; it grows
+  /// with free play in the transmission). Compared with the joint's own history, not a limit.
+  double reversal_distortion = kNotAvailable;
 
   // Known only because the plant is simulated; NaN on real hardware.
   double true_gain_deg_per_v = kNotAvailable;

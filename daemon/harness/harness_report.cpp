@@ -1,6 +1,7 @@
 #include "daemon/harness/harness_report.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -47,6 +48,7 @@ struct Summary {
   int faults = 0, detected = 0, kind_correct = 0, joint_correct = 0;
   int healthy_joint_cycles = 0, false_alarms = 0;
   std::map<std::string, std::vector<int>> delays;
+  std::map<std::string, std::array<int, 2>> by_kind;  ///< faults, detected
   std::map<std::string, std::map<std::string, int>> confusion;
 };
 
@@ -58,11 +60,13 @@ Summary summarise(const std::vector<ScenarioOutcome>& outcomes) {
     for (const FaultOutcome& f : o.faults) {
       ++s.faults;
       const std::string kind = kind_name(f.fault);
+      ++s.by_kind[kind][0];
       if (!f.detected) {
         ++s.confusion[kind]["undetected"];
         continue;
       }
       ++s.detected;
+      ++s.by_kind[kind][1];
       s.delays[kind].push_back(f.delay_cycles);
       ++s.confusion[kind][f.isolated_kind.empty() ? "none" : f.isolated_kind];
       if (f.isolated_kind == kind) ++s.kind_correct;
@@ -104,6 +108,11 @@ json report_json(const std::vector<ScenarioOutcome>& outcomes) {
   }
   json confusion = json::object();
   for (const auto& [kind, row] : s.confusion) confusion[kind] = row;
+  json detection = json::object();
+  for (const auto& [kind, counts] : s.by_kind) {
+    detection[kind] = {
+        {"faults", counts[0]}, {"detected", counts[1]}, {"rate", ratio(counts[1], counts[0])}};
+  }
   json summary{{"scenarios", outcomes.size()},
                {"faults", s.faults},
                {"detected", s.detected},
@@ -114,6 +123,7 @@ json report_json(const std::vector<ScenarioOutcome>& outcomes) {
                 1000.0 * ratio(s.false_alarms, s.healthy_joint_cycles)},
                {"kind_isolation_rate", ratio(s.kind_correct, s.detected)},
                {"joint_isolation_rate", ratio(s.joint_correct, s.detected)},
+               {"detection_by_kind", detection},
                {"delay_cycles", delay},
                {"confusion", confusion}};
   return {{"scenarios", scenarios}, {"summary", summary}};
@@ -151,7 +161,11 @@ std::string report_table(const std::vector<ScenarioOutcome>& outcomes) {
                 100.0 * ratio(s.kind_correct, s.detected),
                 100.0 * ratio(s.joint_correct, s.detected));
   out << line;
-  out << "delay (cycles) per kind: ";
+  out << "detected per kind: ";
+  for (const auto& [kind, counts] : s.by_kind) {
+    out << kind << " " << counts[1] << "/" << counts[0] << "; ";
+  }
+  out << "\ndelay (cycles) per kind: ";
   for (const auto& [kind, v] : s.delays) {
     out << kind << " median " << median(v) << " worst " << *std::max_element(v.begin(), v.end())
         << "; ";

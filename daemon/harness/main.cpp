@@ -42,6 +42,11 @@ int main(int argc, char** argv) {
   run->add_option("--method", method, "calibration method: default or paper")
       ->check(CLI::IsMember({"default", "paper"}));
   run->add_option("--jobs", jobs, "scenarios run in parallel")->check(CLI::Range(1, 64));
+  int seeds = 1;
+  run->add_option("--seeds", seeds,
+                  "runs of each scenario, with the file's seed, seed + 1, ... (detection rates "
+                  "over seeded runs)")
+      ->check(CLI::Range(1, 10000));
   CLI::App* live = app.add_subcommand(
       "live", "inject scenario faults into a running gravitasd (--test-mode) over DDS and report");
   std::vector<std::string> live_files;
@@ -87,7 +92,13 @@ int main(int argc, char** argv) {
       return stop_requested ? 130 : 0;
     }
     std::vector<Scenario> scenarios;
-    for (const std::string& f : files) scenarios.push_back(load_scenario(f));
+    for (const std::string& f : files) {
+      const Scenario scenario = load_scenario(f);
+      for (int k = 0; k < seeds; ++k) {
+        scenarios.push_back(scenario);
+        scenarios.back().seed += static_cast<std::uint64_t>(k);
+      }
+    }
     HarnessOptions options;
     options.calibration =
         gravitas::estimator::options_for(*gravitas::estimator::method_from_string(method));

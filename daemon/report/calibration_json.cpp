@@ -131,6 +131,7 @@ json joint_to_json(const JointResult& joint) {
       {"polynomial", numbers_to_json(joint.polynomial)},
       {"torque_residual_rms_n_m", number_or_null(joint.torque_residual_rms_n_m)},
       {"max_current_fraction", number_or_null(joint.max_current_fraction)},
+      {"reversal_distortion", number_or_null(joint.reversal_distortion)},
       {"true_gain_deg_per_v", number_or_null(joint.true_gain_deg_per_v)},
       {"true_offset_deg", number_or_null(joint.true_offset_deg)},
   };
@@ -193,6 +194,7 @@ JointResult joint_from_json(const json& object) {
   }
   joint.torque_residual_rms_n_m = required_number(object, "torque_residual_rms_n_m", at);
   joint.max_current_fraction = optional_number(object, "max_current_fraction", at);
+  joint.reversal_distortion = optional_number(object, "reversal_distortion", at);
   joint.true_gain_deg_per_v = required_number(object, "true_gain_deg_per_v", at);
   joint.true_offset_deg = required_number(object, "true_offset_deg", at);
   return joint;

@@ -62,6 +62,7 @@ std::vector<gravitas::msg::JointHealth> assess_cycle(const DeviceConfig& device,
     estimates.push_back(estimate("torque_residual_rms_n_m", joint.torque_residual_rms_n_m));
     estimates.push_back(estimate("converged_after_s", joint.converged_after_s));
     estimates.push_back(estimate("max_current_fraction", joint.max_current_fraction));
+    estimates.push_back(estimate("reversal_distortion", joint.reversal_distortion));
 
     std::uint8_t level = kOk;
     std::string message = "converged";

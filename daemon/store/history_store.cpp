@@ -33,10 +33,15 @@ constexpr const char* kJointColumns =
     "gain_ci95_high_deg_per_v, offset_ci95_low_deg, offset_ci95_high_deg, converged_after_s, "
     "gravity_moment_n_m, inertia_kg_m2, coulomb_friction_n_m, viscous_friction_n_m_s_per_rad, "
     "polynomial_json, torque_residual_rms_n_m, max_current_fraction, true_gain_deg_per_v, "
-    "true_offset_deg";
-constexpr int kJointColumnCount = 18;
+    "true_offset_deg, reversal_distortion";
+constexpr int kJointColumnCount = 19;
 
-std::string prefixed_joint_columns(const std::string& alias) {
+// Schema version that added each column after version 1 (older files read it as NULL).
+constexpr int kReversalDistortionVersion = 4;
+
+/// kJointColumns as a SELECT list for a file of `schema_version`, each prefixed with `alias.`
+/// (none when empty); columns the file predates are read as NULL.
+std::string joint_columns_for_read(int schema_version, const std::string& alias) {
   std::string out;
   std::string columns = kJointColumns;
   std::size_t start = 0;
@@ -50,7 +55,11 @@ std::string prefixed_joint_columns(const std::string& alias) {
     if (!out.empty()) {
       out += ", ";
     }
-    out += alias + "." + name;
+    if (name == "reversal_distortion" && schema_version < kReversalDistortionVersion) {
+      out += "NULL";
+    } else {
+      out += alias.empty() ? name : alias + "." + name;
+    }
     start = end + 1;
   }
   return out;
@@ -130,6 +139,7 @@ void bind_joint(Statement& statement, int first, const JointResult& joint) {
   statement.bind(i++, joint.max_current_fraction);
   statement.bind(i++, joint.true_gain_deg_per_v);
   statement.bind(i++, joint.true_offset_deg);
+  statement.bind(i++, joint.reversal_distortion);
 }
 
 /// Reads the kJointColumns starting at column `first`.
@@ -157,6 +167,7 @@ JointResult read_joint(const Statement& row, int first, int joint_number,
   joint.max_current_fraction = row.column_double(i++);
   joint.true_gain_deg_per_v = row.column_double(i++);
   joint.true_offset_deg = row.column_double(i++);
+  joint.reversal_distortion = row.column_double(i++);
   return joint;
 }
 
@@ -490,7 +501,7 @@ CycleId HistoryStore::insert_cycle(const CycleRecord& record) {
                                              "started_unix_s, cycle_ref, ") +
                                      kJointColumns +
                                      ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, "
-                                     "?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22)");
+                                     "?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23)");
     for (const auto& result_joint : result.joints) {
       joint.bind(1, device).bind(2, result_joint.joint).bind(3, record.started_unix_s).bind(4, id);
       bind_joint(joint, 5, result_joint);
@@ -712,7 +723,7 @@ void HistoryStore::for_each_history_row(const HistoryFilter& filter,
   std::string sql =
       "SELECT r.cycle_ref, d.device_id, d.model, r.started_unix_s AS t_, c.status, c.method, "
       "r.joint AS j_, " +
-      prefixed_joint_columns("r") + ", r.device_ref AS dref_ ";
+      joint_columns_for_read(schema_version_, "r") + ", r.device_ref AS dref_ ";
   std::string where;
   const auto add = [&](const std::string& condition) {
     where += where.empty() ? " WHERE " : " AND ";
@@ -797,7 +808,7 @@ std::optional<StoredCycle> HistoryStore::cycle(CycleId id, bool with_trace) cons
                                      "settings of cycle " + std::to_string(id));
   cycle.trace_dropped = select.column_int(11) != 0;
 
-  Statement joints(connection_, std::string("SELECT joint, ") + kJointColumns +
+  Statement joints(connection_, "SELECT joint, " + joint_columns_for_read(schema_version_, "") +
                                     " FROM joint_results WHERE cycle_ref = ?1 ORDER BY joint");
   joints.bind(1, id);
   while (joints.step()) {

@@ -140,8 +140,14 @@ CREATE INDEX joint_results_trend ON joint_results(
   torque_residual_rms_n_m);
 )sql";
 
-constexpr std::array<const char*, kSchemaVersion> kMigrations{kMigration1, kMigration2,
-                                                              kMigration3};
+// Version 4: the backlash probe's statistic (estimator reversal_probe, issue 6). Rows written
+// before it read NULL: the probe did not run.
+constexpr const char* kMigration4 = R"sql(
+ALTER TABLE joint_results ADD COLUMN reversal_distortion REAL;
+)sql";
+
+constexpr std::array<const char*, kSchemaVersion> kMigrations{kMigration1, kMigration2, kMigration3,
+                                                              kMigration4};
 
 }  // namespace
 

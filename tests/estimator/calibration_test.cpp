@@ -155,5 +155,42 @@ TEST(CalibrationAcceptance, FaultsGiveNonConvergedVerdict) {
   }
 }
 
+// The backlash probe (issue 6): 0.3 deg of free play in one joint's transmission must raise that
+// joint's reversal distortion well above its healthy value on the same seed (measured: about 2x
+// on joint 1 and 3x on joint 2, seeds 1-3) and leave the other joint's where it was. Seeds 11 and
+// 12 were not used to choose the probe's settings.
+TEST(CalibrationAcceptance, BacklashProbeRisesWithTendonSlack) {
+  REQUIRE_OPTIMISED_BUILD();
+  for (const std::uint64_t seed : {11U, 12U}) {
+    const CalibrationResult healthy = run("two-link", Method::kDefault, seed);
+    ASSERT_EQ(healthy.joints.size(), 2U);
+    for (const JointResult& j : healthy.joints) {
+      EXPECT_TRUE(std::isfinite(j.reversal_distortion) && j.reversal_distortion > 0.0)
+          << "joint " << j.joint << " seed " << seed;
+    }
+    for (int joint = 0; joint < 2; ++joint) {
+      plant::SimulatedHand hand(plant::load_device("two-link"), seed);
+      plant::FaultSpec f;
+      f.kind = plant::FaultKind::kTendonSlack;
+      f.joint = joint;
+      f.magnitude = 0.3;
+      hand.inject(f);
+      const CalibrationResult faulty = calibrate(hand, options_for(Method::kDefault));
+      const auto u = static_cast<std::size_t>(joint);
+      const auto other = static_cast<std::size_t>(1 - joint);
+      EXPECT_EQ(faulty.joints[u].status, JointStatus::kConverged) << "slack is not a self-test "
+                                                                     "failure";
+      EXPECT_GT(faulty.joints[u].reversal_distortion, 1.5 * healthy.joints[u].reversal_distortion)
+          << "joint " << joint + 1 << " seed " << seed;
+      EXPECT_NEAR(faulty.joints[other].reversal_distortion,
+                  healthy.joints[other].reversal_distortion,
+                  0.05 * healthy.joints[other].reversal_distortion)
+          << "joint " << joint + 1 << " seed " << seed;
+    }
+  }
+  const CalibrationResult paper = run("two-link", Method::kPaper, 11);
+  for (const JointResult& j : paper.joints) EXPECT_TRUE(std::isnan(j.reversal_distortion));
+}
+
 }  // namespace
 }  // namespace gravitas::estimator

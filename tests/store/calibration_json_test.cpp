@@ -39,6 +39,7 @@ void expect_same(const estimator::JointResult& a, const estimator::JointResult& 
   }
   EXPECT_TRUE(same_number(a.torque_residual_rms_n_m, b.torque_residual_rms_n_m));
   EXPECT_TRUE(same_number(a.max_current_fraction, b.max_current_fraction));
+  EXPECT_TRUE(same_number(a.reversal_distortion, b.reversal_distortion));
   EXPECT_TRUE(same_number(a.true_gain_deg_per_v, b.true_gain_deg_per_v));
   EXPECT_TRUE(same_number(a.true_offset_deg, b.true_offset_deg));
 }
@@ -54,7 +55,7 @@ TEST(CalibrationJson, ContractKeysAreSpelledAsIssue3Says) {
        {"joint", "status", "gain_deg_per_v", "offset_deg", "gain_ci95_deg_per_v", "offset_ci95_deg",
         "converged_after_s", "gravity_moment_n_m", "inertia_kg_m2", "coulomb_friction_n_m",
         "viscous_friction_n_m_s_per_rad", "torque_residual_rms_n_m", "true_gain_deg_per_v",
-        "true_offset_deg", "polynomial", "reason", "max_current_fraction"}) {
+        "true_offset_deg", "polynomial", "reason", "max_current_fraction", "reversal_distortion"}) {
     EXPECT_TRUE(joint.contains(key)) << key;
   }
   EXPECT_EQ(joint.at("joint").get<int>(), 1);

@@ -76,6 +76,7 @@ TEST(HistoryStore, CyclesRoundTripExactly) {
       EXPECT_TRUE(same(a.offset_ci95_deg[1], b.offset_ci95_deg[1]));
       EXPECT_TRUE(same(a.viscous_friction_n_m_s_per_rad, b.viscous_friction_n_m_s_per_rad));
       EXPECT_TRUE(same(a.true_offset_deg, b.true_offset_deg));
+      EXPECT_TRUE(same(a.reversal_distortion, b.reversal_distortion));
       EXPECT_EQ(a.polynomial, b.polynomial);
     }
     ASSERT_EQ(back->result.trace.size(), record.result.trace.size());

@@ -122,6 +122,8 @@ TEST_P(StoreMigration, FromAnOlderVersionKeepsItsData) {
   EXPECT_EQ(rows[0].result.gain_deg_per_v, -7.6);
   EXPECT_EQ(rows[0].result.polynomial, (std::vector<double>{0.1, 0.2}));
   EXPECT_TRUE(std::isnan(rows[0].result.inertia_kg_m2));
+  // Written before version 4: the backlash probe did not run.
+  EXPECT_TRUE(std::isnan(rows[0].result.reversal_distortion));
   const auto cycle = store.cycle(1);
   ASSERT_TRUE(cycle.has_value());
   EXPECT_EQ(cycle->result.trace.size(), 1U);

@@ -50,6 +50,7 @@ estimator::CalibrationResult random_result(std::uint64_t seed, int joints, int t
       joint.polynomial = {0.1 * noise(rng), 0.2 + 0.01 * noise(rng), -0.05 + 0.01 * noise(rng)};
       joint.torque_residual_rms_n_m = 1e-3 * (1.0 + 0.1 * std::abs(noise(rng)));
       joint.max_current_fraction = 0.5 + 0.1 * std::abs(noise(rng));
+      joint.reversal_distortion = 0.03 * (1.0 + 0.1 * std::abs(noise(rng)));
     }
     result.joints.push_back(joint);
   }
