@@ -20,6 +20,13 @@ double median(std::vector<int> v) {
 
 std::string kind_name(const ScenarioFault& f) { return std::string(plant::to_string(f.kind)); }
 
+/// Issue 6: at or above the minimum, a step is detected within 2 cycles of onset and a ramp
+/// within 3 cycles of crossing the minimum. Precondition: f.minimum_cycle is set.
+bool within_acceptance(const FaultOutcome& f) {
+  const int allowed = f.fault.profile == plant::FaultProfile::kStep ? 2 : 3;
+  return f.detected && f.detected_cycle <= *f.minimum_cycle + allowed;
+}
+
 json fault_json(const FaultOutcome& f) {
   json j{{"joint", f.fault.joint},
          {"kind", kind_name(f.fault)},
@@ -33,6 +40,10 @@ json fault_json(const FaultOutcome& f) {
          {"isolated_joint", nullptr},
          {"level", std::string(diagnostics::to_string(f.level))}};
   if (f.fault.profile == plant::FaultProfile::kRamp) j["ramp_cycles"] = f.fault.ramp_cycles;
+  const std::optional<double> minimum = documented_minimum(f.fault.kind);
+  j["minimum_magnitude"] = minimum ? json(*minimum) : json(nullptr);
+  j["minimum_cycle"] = f.minimum_cycle ? json(*f.minimum_cycle) : json(nullptr);
+  j["within_acceptance"] = f.minimum_cycle ? json(within_acceptance(f)) : json(nullptr);
   if (f.detected) {
     j["detected_cycle"] = f.detected_cycle;
     j["delay_cycles"] = f.delay_cycles;
@@ -49,6 +60,8 @@ struct Summary {
   int healthy_joint_cycles = 0, false_alarms = 0;
   std::map<std::string, std::vector<int>> delays;
   std::map<std::string, std::array<int, 2>> by_kind;  ///< faults, detected
+  /// Faults that reached their documented minimum, and of those the ones within acceptance.
+  std::map<std::string, std::array<int, 2>> acceptance;
   std::map<std::string, std::map<std::string, int>> confusion;
 };
 
@@ -61,6 +74,10 @@ Summary summarise(const std::vector<ScenarioOutcome>& outcomes) {
       ++s.faults;
       const std::string kind = kind_name(f.fault);
       ++s.by_kind[kind][0];
+      if (f.minimum_cycle) {
+        ++s.acceptance[kind][0];
+        if (within_acceptance(f)) ++s.acceptance[kind][1];
+      }
       if (!f.detected) {
         ++s.confusion[kind]["undetected"];
         continue;
@@ -112,6 +129,11 @@ json report_json(const std::vector<ScenarioOutcome>& outcomes) {
   for (const auto& [kind, counts] : s.by_kind) {
     detection[kind] = {
         {"faults", counts[0]}, {"detected", counts[1]}, {"rate", ratio(counts[1], counts[0])}};
+    const auto found = s.acceptance.find(kind);
+    const std::array<int, 2> a = found != s.acceptance.end() ? found->second : std::array<int, 2>{};
+    detection[kind]["at_or_above_minimum"] = a[0];
+    detection[kind]["within_acceptance"] = a[1];
+    detection[kind]["acceptance_rate"] = a[0] > 0 ? json(ratio(a[1], a[0])) : json(nullptr);
   }
   json summary{{"scenarios", outcomes.size()},
                {"faults", s.faults},
@@ -161,9 +183,14 @@ std::string report_table(const std::vector<ScenarioOutcome>& outcomes) {
                 100.0 * ratio(s.kind_correct, s.detected),
                 100.0 * ratio(s.joint_correct, s.detected));
   out << line;
-  out << "detected per kind: ";
+  out << "detected per kind (and, at or above the documented minimum, in time): ";
   for (const auto& [kind, counts] : s.by_kind) {
-    out << kind << " " << counts[1] << "/" << counts[0] << "; ";
+    const auto found = s.acceptance.find(kind);
+    out << kind << " " << counts[1] << "/" << counts[0];
+    if (found != s.acceptance.end()) {
+      out << " (" << found->second[1] << "/" << found->second[0] << ")";
+    }
+    out << "; ";
   }
   out << "\ndelay (cycles) per kind: ";
   for (const auto& [kind, v] : s.delays) {

@@ -60,6 +60,7 @@ std::vector<FaultOutcome> fault_outcomes(const Scenario& scenario) {
   for (const ScenarioFault& f : scenario.faults) {
     FaultOutcome fo;
     fo.fault = f;
+    fo.minimum_cycle = minimum_reached_cycle(f, scenario.cycles);
     out.push_back(fo);
   }
   return out;

@@ -2,6 +2,7 @@
 // Runs scenarios through the daemon's own cycle and diagnostics code, in process, and measures
 // detection, delay, isolation and false alarms.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,8 @@ struct FaultOutcome {
   std::string isolated_kind;  ///< top hypothesis at detection ("" when none)
   int isolated_joint = 0;
   diagnostics::Level level = diagnostics::Level::kOk;  ///< at detection
+  /// First cycle at or above the kind's documented minimum (nullopt: never reached).
+  std::optional<int> minimum_cycle;
 };
 
 struct CycleLog {

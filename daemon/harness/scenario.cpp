@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -126,6 +127,41 @@ std::optional<double> magnitude_at(const ScenarioFault& fault, int cycle) {
   // Noise is a multiple of the nominal noise: its healthy value is 1, not 0.
   if (fault.kind == plant::FaultKind::kSensorNoise) return 1.0 + (fault.magnitude - 1.0) * fraction;
   return fault.magnitude * fraction;
+}
+
+std::optional<double> documented_minimum(plant::FaultKind kind) {
+  switch (kind) {
+    case plant::FaultKind::kSensorGain:
+      return 0.005;
+    case plant::FaultKind::kSensorOffset:
+      return 0.2;
+    case plant::FaultKind::kSensorNoise:
+      return 3.0;
+    case plant::FaultKind::kTendonSlack:
+      return 0.3;
+    case plant::FaultKind::kTendonStiffness:
+      return 0.5;
+    case plant::FaultKind::kTendonFriction:
+      return 0.3;
+    case plant::FaultKind::kMotorTorque:
+      return 0.05;
+    case plant::FaultKind::kSensorNonlinearity:
+      return 0.01;
+    case plant::FaultKind::kSensorStuck:
+    case plant::FaultKind::kTendonBreak:
+      return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+std::optional<int> minimum_reached_cycle(const ScenarioFault& fault, int cycles) {
+  const std::optional<double> minimum = documented_minimum(fault.kind);
+  for (int c = fault.onset_cycle; c < cycles; ++c) {
+    const std::optional<double> m = magnitude_at(fault, c);
+    // Magnitudes are compared by size: a gain or offset drift may be negative.
+    if (m && (!minimum || std::abs(*m) >= *minimum - 1e-12)) return c;
+  }
+  return std::nullopt;
 }
 
 }  // namespace gravitas::daemon::harness

@@ -47,4 +47,12 @@ struct Scenario {
 /// Magnitude of `fault` in effect during `cycle`, or nullopt when it is not (yet) present.
 [[nodiscard]] std::optional<double> magnitude_at(const ScenarioFault& fault, int cycle);
 
+/// The documented minimum detectable magnitude of a kind (docs/HARNESS.md, issue 6), in the
+/// scenario's magnitude unit; nullopt for the kinds that take none (stuck sensor, broken tendon).
+[[nodiscard]] std::optional<double> documented_minimum(plant::FaultKind kind);
+
+/// First cycle in which `fault` is at or above its documented minimum: the onset for kinds
+/// without a magnitude; nullopt when it never gets there within `cycles`.
+[[nodiscard]] std::optional<int> minimum_reached_cycle(const ScenarioFault& fault, int cycles);
+
 }  // namespace gravitas::daemon::harness

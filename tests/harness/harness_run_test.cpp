@@ -1,12 +1,14 @@
 // A reduced scenario set through the real cycle and diagnostics code (the full library runs as
 // `gravitas-harness run tests/scenarios/*.toml`): detection, delay, isolation, the self-test
-// ERROR of a stuck sensor, and the JSON contract.
+// ERROR of a stuck sensor, tendon slack at its documented minimum (0.3 deg, seen only by the
+// backlash probe), and the JSON contract.
+#include "daemon/harness/harness_run.hpp"
+
 #include <gtest/gtest.h>
 
 #include <thread>
 
 #include "daemon/harness/harness_report.hpp"
-#include "daemon/harness/harness_run.hpp"
 
 namespace gravitas::daemon::harness {
 namespace {
@@ -19,12 +21,13 @@ TEST(HarnessRun, ReducedSetDetectsIsolatesAndReports) {
   const std::vector<Scenario> scenarios{
       load_scenario(scenario_path("two-link-j1-sensor_offset-high.toml")),
       load_scenario(scenario_path("two-link-j2-sensor_stuck.toml")),
+      load_scenario(scenario_path("two-link-j1-tendon_slack-min.toml")),
   };
   HarnessOptions options;
   options.calibration = estimator::options_for(estimator::Method::kDefault);
   options.jobs = 2;
   const std::vector<ScenarioOutcome> out = run_scenarios(scenarios, options);
-  ASSERT_EQ(out.size(), 2u);
+  ASSERT_EQ(out.size(), 3u);
 
   const FaultOutcome& offset = out[0].faults.at(0);
   EXPECT_TRUE(offset.detected);
@@ -38,6 +41,12 @@ TEST(HarnessRun, ReducedSetDetectsIsolatesAndReports) {
   EXPECT_EQ(stuck.level, diagnostics::Level::kError);
   EXPECT_EQ(stuck.isolated_kind, "sensor_stuck");
   EXPECT_EQ(stuck.isolated_joint, 2);
+
+  const FaultOutcome& slack = out[2].faults.at(0);
+  EXPECT_TRUE(slack.detected);
+  EXPECT_LE(slack.delay_cycles, 2);
+  EXPECT_EQ(slack.isolated_kind, "tendon_slack");
+  EXPECT_EQ(slack.isolated_joint, 1);
 
   for (const ScenarioOutcome& o : out) {
     EXPECT_EQ(o.healthy_joint_cycles, 48) << o.scenario.file;
@@ -55,6 +64,7 @@ TEST(HarnessRun, ReducedSetDetectsIsolatesAndReports) {
   EXPECT_EQ(j["scenarios"][1]["faults"][0]["kind"], "sensor_stuck");
   EXPECT_DOUBLE_EQ(j["summary"]["detection_rate"].get<double>(), 1.0);
   EXPECT_TRUE(j["summary"]["confusion"].contains("sensor_offset"));
+  EXPECT_EQ(j["summary"]["detection_by_kind"]["tendon_slack"]["detected"], 1);
 }
 
 }  // namespace

@@ -59,6 +59,22 @@ TEST(Scenario, NoiseRampsFromTheNominalNoise) {
   EXPECT_DOUBLE_EQ(*magnitude_at(f, 20), 5.0);
 }
 
+TEST(Scenario, TheDocumentedMinimumIsReachedWhereTheRampCrossesIt) {
+  ScenarioFault f;
+  f.kind = plant::FaultKind::kSensorGain;  // documented minimum 0.5 %
+  f.profile = plant::FaultProfile::kRamp;
+  f.magnitude = -0.01;  // a loss counts by its size
+  f.onset_cycle = 25;
+  f.ramp_cycles = 5;
+  EXPECT_EQ(minimum_reached_cycle(f, 40), 28);  // 0.004 at 27, 0.006 at 28
+  EXPECT_FALSE(minimum_reached_cycle(f, 28).has_value());
+  f.profile = plant::FaultProfile::kStep;
+  f.magnitude = 0.004;  // below the minimum: never reached
+  EXPECT_FALSE(minimum_reached_cycle(f, 40).has_value());
+  f.kind = plant::FaultKind::kSensorStuck;  // no magnitude: the onset
+  EXPECT_EQ(minimum_reached_cycle(f, 40), 25);
+}
+
 TEST(Scenario, MistakesAreRefusedWithFileKeyAndReason) {
   std::string e = error_of(
       std::string(kRamp).replace(std::string(kRamp).find("sensor_gain"), 11, "sensor_gian"));
