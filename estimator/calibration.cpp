@@ -83,10 +83,10 @@ CalibrationModel make_calibration_model(const plant::DeviceDescription& descript
   if (!(o.gain_phase_s > o.soft_start_s + 2.0 * o.gain_period_s) ||
       !(o.offset_phase_s > o.offset_soft_start_s + o.offset_period_s) || !(o.move_s > 0.0) ||
       !(o.stiffness_fraction > 0.0) || !(o.sliding_bandwidth_rad_per_s > 0.0) ||
-      !(o.block_s > 0.0) || !(o.trace_rate_hz > 0.0)) {
+      !(o.block_s > 0.0) || !(o.trace_rate_hz > 0.0) || !(o.tracking_weight_per_damping > 0.0)) {
     throw std::invalid_argument(
         "calibration: phase durations must cover the soft start and two periods; gains, block "
-        "length and trace rate must be positive");
+        "length, trace rate and tracking_weight_per_damping must be positive");
   }
   if (!(o.antagonism_current_a >= 0.0) || !(o.antagonism_max_fraction > 0.0)) {
     throw std::invalid_argument(
@@ -434,8 +434,10 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
   ex.start = io.scaled(j);
   validate(ex);
 
+  CompositeAdaptiveModel law_model = o.law;
+  law_model.tracking_weight = std::min(o.law.tracking_weight, o.tracking_weight_per_damping * kd);
   CompositeAdaptiveData law;
-  initialise(o.law, law, p);
+  initialise(law_model, law, p);
   const LagFilterModel fm =
       LagFilterModel::make(o.regressor_filter_omega_rad_per_s, o.regressor_filter_stages, dt);
   LagFilterData fd;
@@ -511,7 +513,7 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
     for (int i = 1; i <= d; ++i) w(0, 2 + i) = output(fm, fd, i);
     tau_f(0) = output(fm, fd, d + 1);
     if (io.valid(j) && k > 50) {
-      if (!update(o.law, law, y, sigma, w, tau_f) || law.estimate.norm() > 1e6) {
+      if (!update(law_model, law, y, sigma, w, tau_f) || law.estimate.norm() > 1e6) {
         io.stats(j).diverged = true;
         io.stats(j).abort_reason = "the adaptive estimates grew without bound";
         break;

@@ -43,6 +43,14 @@ struct CalibrationOptions {
   double stiffness_fraction = 1.0;  ///< K_D * Lambda = this * max joint torque, per unit s
   double sliding_bandwidth_rad_per_s = 10.0;  ///< Lambda (3 and 25 limit-cycled on two-link)
   CompositeAdaptiveModel law{};
+  /// The gain phase uses c1 = min(law.tracking_weight, this * K_D of the joint). c1 weighs the
+  /// sliding variable against the torque prediction error, so it has the unit of K_D (N m s per
+  /// scaled unit) and must scale with the joint's torque: c1 = 0.01 is 0.085 and 0.17 K_D on
+  /// two-link (unchanged by this bound) but 1.9 K_D on six-dof's wrist pitch and yaw, where the
+  /// tracking term drove joint 6 into a bang-bang cycle at the current limits (seed 1: 5.6 % of
+  /// its sensor samples saturated). On six-dof seeds 1-3: 0.1 and 0.2 all within bounds, 0.5
+  /// saturated joint 6 on seed 2, 1.0 on seeds 1-3.
+  double tracking_weight_per_damping = 0.2;
   double regressor_filter_omega_rad_per_s = 30.0;
   int regressor_filter_stages = 2;
   double coulomb_velocity_scale = 0.02;  ///< smooth sign: tanh(v / scale), units of s per second

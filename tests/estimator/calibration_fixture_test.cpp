@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <stdexcept>
 
 #include "estimator/calibration.hpp"
 #include "ideal_two_link.hpp"
@@ -26,6 +28,16 @@ TEST(CalibrationOnFixture, DefaultMethodRecoversTruth) {
     EXPECT_NEAR(j.offset_deg, truth.offset_deg[i], 0.2);
   }
   std::printf("sim %.1f s\n", r.sim_time_s);
+}
+
+TEST(CalibrationOptions, RejectsNonPositiveTrackingWeightPerDamping) {
+  testing::IdealTwoLinkTruth truth;
+  testing::IdealTwoLink hw(truth, 7);
+  CalibrationOptions o = options_for(Method::kDefault);
+  for (const double bad : {0.0, -0.2, std::numeric_limits<double>::quiet_NaN()}) {
+    o.tracking_weight_per_damping = bad;
+    EXPECT_THROW((void)make_calibration_model(hw.description(), o), std::invalid_argument) << bad;
+  }
 }
 
 }  // namespace

@@ -88,10 +88,11 @@ TEST(CalibrationAcceptance, IntervalsCoverTheTruth) {
   }
 }
 
-// Known to fail (issue 3 stays open): on six-dof seed 1 joints 2, 3, 5 and 6 saturate or
-// diverge and joint 4's offset is 26 deg off while its gain is right; see docs/ESTIMATOR.md.
-// Kept compiled and visible in ctest as disabled until the six-dof procedure is tuned.
-TEST(CalibrationAcceptance, DISABLED_SixDofObservableJointsWithinBounds) {
+// Issue 3 on six-dof: every gravity-observable joint converged within the two-link bounds, the
+// base yaw unobservable with its reason. It passes since the drums were sized to hold gravity with
+// margin and the gain phase's tracking weight scales with each joint's K_D (docs/ESTIMATOR.md,
+// session 5); measured on seeds 1-10, worst |gain error| 0.063 %, worst |offset error| 0.021 deg.
+TEST(CalibrationAcceptance, SixDofObservableJointsWithinBounds) {
   REQUIRE_OPTIMISED_BUILD();
   const CalibrationResult r = run("six-dof", Method::kDefault, 1);
   int unobservable = 0;
@@ -109,7 +110,7 @@ TEST(CalibrationAcceptance, DISABLED_SixDofObservableJointsWithinBounds) {
   EXPECT_EQ(r.joints.front().status, JointStatus::kUnobservable);
 }
 
-// What does hold on six-dof today: the base yaw is reported unobservable with its reason, and
+// On six-dof (whatever the estimates): the base yaw is reported unobservable with its reason, and
 // every joint that is not converged says why, with no NaN leaking into converged estimates.
 TEST(CalibrationAcceptance, SixDofVerdictsCarryReasons) {
   REQUIRE_OPTIMISED_BUILD();
