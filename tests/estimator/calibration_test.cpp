@@ -91,7 +91,7 @@ TEST(CalibrationAcceptance, IntervalsCoverTheTruth) {
 // Issue 3 on six-dof: every gravity-observable joint converged within the two-link bounds, the
 // base yaw unobservable with its reason. It passes since the drums were sized to hold gravity with
 // margin and the gain phase's tracking weight scales with each joint's K_D (docs/ESTIMATOR.md,
-// session 5); measured on seeds 1-10, worst |gain error| 0.063 %, worst |offset error| 0.021 deg.
+// session 5); measured on seeds 1-10, worst |gain error| 0.063 %, worst |offset error| 0.022 deg.
 TEST(CalibrationAcceptance, SixDofObservableJointsWithinBounds) {
   REQUIRE_OPTIMISED_BUILD();
   const CalibrationResult r = run("six-dof", Method::kDefault, 1);
