@@ -1,6 +1,6 @@
 #include "plant/simulated_hand.hpp"
 
-#include <Eigen/Cholesky>
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "plant/chain_kernel.hpp"
 #include "plant/rigid_body_dynamics.hpp"
 
 namespace gravitas::plant {
@@ -15,25 +16,15 @@ namespace {
 
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
-/// Smooth Coulomb law F v / sqrt(v^2 + v_s^2): odd, bounded by F, Lipschitz (slope F / v_s).
-double smooth_coulomb(double force, double velocity, double velocity_scale) {
-  return force * velocity / std::sqrt(velocity * velocity + velocity_scale * velocity_scale);
-}
-
 /// Tension of an elastic tendon that cannot push: zero when slack, never negative.
 double tendon_tension(double stiffness, double damping, double stretch, double stretch_rate) {
-  if (stretch <= 0.0) return 0.0;
-  return std::max(0.0, stiffness * stretch + damping * stretch_rate);
+  return stretch > 0.0 ? std::max(0.0, stiffness * stretch + damping * stretch_rate) : 0.0;
 }
 
-struct Derivative {
-  JointVector theta_dot;
-  JointVector theta_ddot;
-  JointVector motor_a_dot;
-  JointVector motor_a_ddot;
-  JointVector motor_b_dot;
-  JointVector motor_b_ddot;
-};
+/// The integrated state packed block after block, N entries each (N = joint count), so that
+/// RK4's updates are flat loops; the derivative has the same layout.
+enum Block : std::size_t { kTheta, kThetaDot, kMotorA, kMotorADot, kMotorB, kMotorBDot, kBlocks };
+using Packed = std::array<double, kBlocks * kMaxJoints>;
 
 /// Fault effects in force during one sampling period, per joint.
 struct ActiveFaults {
@@ -64,6 +55,52 @@ struct JointConstants {
   double differentiator_decay = 0.0;  ///< exp(-omega h) for one substep
 };
 
+/// Per-joint coefficients of the transmission, friction and motors in force during one sampling
+/// period (fault levels and currents applied), one array per coefficient so that the
+/// derivative's per-joint arithmetic runs on all joints at once.
+struct DriveCoefficients {
+  using PerJoint = std::array<double, kMaxJoints>;
+  PerJoint drive_sign{};
+  PerJoint drum_m{};
+  PerJoint capstan_m{};
+  PerJoint pretension_stretch_m{};
+  PerJoint stiffness_n_per_m{};
+  PerJoint damping_n_s_per_m{};
+  PerJoint tendon_a_intact{};  ///< 1, or 0 once tendon A has snapped
+  PerJoint half_backlash_rad{};
+  bool any_backlash = false;
+  PerJoint friction_scale{};
+  PerJoint coulomb_n_m{};
+  PerJoint coulomb_velocity_scale_rad_per_s{};
+  PerJoint viscous_n_m_s_per_rad{};
+  PerJoint theta_min_rad{};
+  PerJoint theta_max_rad{};
+  PerJoint stop_stiffness_n_m_per_rad{};
+  PerJoint stop_damping_n_m_s_per_rad{};
+  PerJoint torque_constant_n_m_per_a{};
+  PerJoint current_a_amp{};
+  PerJoint current_b_amp{};
+  PerJoint motor_coulomb_n_m{};
+  PerJoint motor_coulomb_velocity_scale_rad_per_s{};
+  PerJoint motor_viscous_n_m_s_per_rad{};
+  PerJoint inverse_rotor_inertia{};  ///< a product is quicker than the quotient
+};
+
+/// Tensions of tendons A and B of joint i, the drum at `drum` and turning at `drum_dot` (towards
+/// +q); `base_*` is each tendon's stretch from its pretension and motor angle.
+std::pair<double, double> tendon_pair(const DriveCoefficients& c, std::size_t i, double base_a,
+                                      double base_b, double phi_a_dot, double phi_b_dot,
+                                      double drum, double drum_dot) {
+  const double ta =
+      c.tendon_a_intact[i] * tendon_tension(c.stiffness_n_per_m[i], c.damping_n_s_per_m[i],
+                                            base_a - c.drum_m[i] * drum,
+                                            c.capstan_m[i] * phi_a_dot - c.drum_m[i] * drum_dot);
+  const double tb =
+      tendon_tension(c.stiffness_n_per_m[i], c.damping_n_s_per_m[i], base_b + c.drum_m[i] * drum,
+                     c.capstan_m[i] * phi_b_dot + c.drum_m[i] * drum_dot);
+  return {ta, tb};
+}
+
 /// Tendon tensions and the torque they put on the link, for one joint.
 struct TransmissionForces {
   double tension_a_n = 0.0;
@@ -76,8 +113,10 @@ struct TransmissionForces {
 struct SimulatedHand::Impl {
   DeviceModel model;
   ChainModel chain;
-  ChainData chain_data;
+  ChainData chain_data;  ///< for energy(); the hot path needs no world poses
+  ChainKernel kernel;
   std::array<JointConstants, kMaxJoints> constants{};
+  DriveCoefficients drive;
   std::array<ActiveFaults, kMaxJoints> active{};
   std::array<bool, kMaxJoints> locked{};
   std::array<double, kMaxJoints> stuck_v{};
@@ -91,16 +130,20 @@ struct SimulatedHand::Impl {
   SensorReading reading;
   std::mt19937_64 rng;
   std::normal_distribution<double> normal{0.0, 1.0};
-  Eigen::LLT<JointMatrix> llt;
   int n = 0;
   double substep_s = 0.0;
+  /// One sampling period of substeps, compiled for the joint count (chosen once).
+  void (Impl::*advance_period)() = nullptr;
 
   Impl(DeviceModel m, std::uint64_t seed) : model(std::move(m)), rng(seed) {
     validate(model);
     n = model.description.joint_count();
     substep_s = model.description.period_s / model.substeps;
     build_chain();
+    kernel = make_chain_kernel(chain);
     for (int j = 0; j < n; ++j) build_constants(j);
+    advance_period = with_joint_count(
+        n, [](auto count) { return &Impl::advance_fixed<decltype(count)::value>; });
   }
 
   const JointTruth& truth(int j) const { return model.joints[static_cast<std::size_t>(j)]; }
@@ -166,6 +209,7 @@ struct SimulatedHand::Impl {
     for (int j = 0; j < n; ++j) analog_v(j) = analog_voltage(j, state.theta_rad(j));
     differentiator_x = analog_v;
     differentiator_y = JointVector::Zero(n);
+    refresh_drive();
     update_tensions();
     sample();
   }
@@ -183,160 +227,227 @@ struct SimulatedHand::Impl {
 
   TransmissionForces transmission(int j, double theta, double theta_dot, double phi_a,
                                   double phi_a_dot, double phi_b, double phi_b_dot) const {
-    const JointConstants& c = k(j);
-    const ActiveFaults& f = fault(j);
-    const double stiffness = truth(j).tendon.stiffness_n_per_m * (1.0 - f.stiffness_lost);
-    const double damping = truth(j).tendon.damping_n_s_per_m;
-    const double x = c.drive_sign * theta;
-    const double x_dot = c.drive_sign * theta_dot;
-    const double base_a = c.pretension_stretch_m + c.capstan_m * phi_a;
-    const double base_b = c.pretension_stretch_m + c.capstan_m * phi_b;
+    const auto i = static_cast<std::size_t>(j);
+    const DriveCoefficients& c = drive;
+    const double stiffness = c.stiffness_n_per_m[i];
+    const double damping = c.damping_n_s_per_m[i];
+    const double x = c.drive_sign[i] * theta;
+    const double x_dot = c.drive_sign[i] * theta_dot;
+    const double base_a = c.pretension_stretch_m[i] + c.capstan_m[i] * phi_a;
+    const double base_b = c.pretension_stretch_m[i] + c.capstan_m[i] * phi_b;
     const auto tensions = [&](double drum, double drum_dot) {
-      const double ta = f.tendon_a_broken
-                            ? 0.0
-                            : tendon_tension(stiffness, damping, base_a - c.drum_m * drum,
-                                             c.capstan_m * phi_a_dot - c.drum_m * drum_dot);
-      const double tb = tendon_tension(stiffness, damping, base_b + c.drum_m * drum,
-                                       c.capstan_m * phi_b_dot + c.drum_m * drum_dot);
-      return std::pair{ta, tb};
+      return tendon_pair(c, i, base_a, base_b, phi_a_dot, phi_b_dot, drum, drum_dot);
     };
     TransmissionForces out;
     // The drum carries the tendons; a slipped cable lets it move within +/- backlash/2 of the
     // link without transmitting torque. It is massless, so it sits against a stop whenever the
     // tendons pull it there, and otherwise where their tensions balance.
-    const double half = 0.5 * f.backlash_rad;
+    const double half = c.half_backlash_rad[i];
     const auto [ta_lo, tb_lo] = tensions(x - half, x_dot);
     if (half == 0.0 || ta_lo - tb_lo <= 0.0) {
-      out = {ta_lo, tb_lo, c.drum_m * (ta_lo - tb_lo)};
+      out = {ta_lo, tb_lo, c.drum_m[i] * (ta_lo - tb_lo)};
       return out;
     }
     const auto [ta_hi, tb_hi] = tensions(x + half, x_dot);
     if (ta_hi - tb_hi >= 0.0) {
-      out = {ta_hi, tb_hi, c.drum_m * (ta_hi - tb_hi)};
+      out = {ta_hi, tb_hi, c.drum_m[i] * (ta_hi - tb_hi)};
       return out;
     }
     // Drum floating inside the free play: equal tensions, nothing reaches the link.
     double common = 0.0;
-    if (!f.tendon_a_broken) {
+    if (c.tendon_a_intact[i] != 0.0) {
       const double stretch = 0.5 * (base_a + base_b);
-      common =
-          tendon_tension(stiffness, damping, stretch, 0.5 * c.capstan_m * (phi_a_dot + phi_b_dot));
+      common = tendon_tension(stiffness, damping, stretch,
+                              0.5 * c.capstan_m[i] * (phi_a_dot + phi_b_dot));
     }
     out = {common, common, 0.0};
     return out;
   }
 
-  double end_stop_torque(int j, double theta, double theta_dot) const {
-    const EndStopTruth& s = truth(j).end_stop;
-    const JointConstants& c = k(j);
-    if (theta > c.theta_max_rad) {
-      return std::min(0.0, -s.stiffness_n_m_per_rad * (theta - c.theta_max_rad) -
-                               s.damping_n_m_s_per_rad * theta_dot);
-    }
-    if (theta < c.theta_min_rad) {
-      return std::max(0.0, -s.stiffness_n_m_per_rad * (theta - c.theta_min_rad) -
-                               s.damping_n_m_s_per_rad * theta_dot);
-    }
-    return 0.0;
-  }
-
-  void derivative(const PlantState& s, Derivative& d) {
-    d.theta_dot = s.theta_dot_rad_per_s;
-    d.motor_a_dot = s.motor_a_rad_per_s;
-    d.motor_b_dot = s.motor_b_rad_per_s;
-    d.motor_a_ddot.resize(n);
-    d.motor_b_ddot.resize(n);
-    JointVector tau(n);
-    for (int j = 0; j < n; ++j) {
-      const TransmissionForces tf =
-          transmission(j, s.theta_rad(j), s.theta_dot_rad_per_s(j), s.motor_a_rad(j),
-                       s.motor_a_rad_per_s(j), s.motor_b_rad(j), s.motor_b_rad_per_s(j));
-      const JointTruth& t = truth(j);
-      const ActiveFaults& f = fault(j);
-      const double friction_scale = 1.0 + f.friction_relative;
-      const double v = s.theta_dot_rad_per_s(j);
-      tau(j) = k(j).drive_sign * tf.link_torque_x_n_m -
-               friction_scale * (smooth_coulomb(t.friction.coulomb_n_m, v,
-                                                t.friction.coulomb_velocity_scale_rad_per_s) +
-                                 t.friction.viscous_n_m_s_per_rad * v) +
-               end_stop_torque(j, s.theta_rad(j), v);
-      const double kt = t.motor.torque_constant_n_m_per_a * (1.0 - f.torque_constant_lost);
-      const auto motor_accel = [&](double current, double tension, double w) {
-        const double friction = smooth_coulomb(t.motor.coulomb_friction_n_m, w,
-                                               t.motor.coulomb_velocity_scale_rad_per_s) +
-                                t.motor.viscous_friction_n_m_s_per_rad * w;
-        return (kt * current - k(j).capstan_m * tension - friction) / t.motor.rotor_inertia_kg_m2;
+  /// Time derivative of the packed state. The per-joint laws run on Eigen arrays over all
+  /// joints at once (same operations in the same order as one joint at a time).
+  template <std::size_t N>
+  void derivative(const Packed& x, const JointTrig& trig, Packed& dx) const {
+    constexpr auto kN = static_cast<Eigen::Index>(N);
+    using Joints = Eigen::Array<double, kN, 1>;
+    using In = Eigen::Map<const Joints>;
+    using Out = Eigen::Map<Joints>;
+    const DriveCoefficients& c = drive;
+    const auto coefficient = [](const DriveCoefficients::PerJoint& v) { return In(v.data()); };
+    const auto block = [&](Block b) { return In(x.data() + b * N); };
+    const In theta = block(kTheta);
+    const In theta_dot = block(kThetaDot);
+    const In phi_a_dot = block(kMotorADot);
+    const In phi_b_dot = block(kMotorBDot);
+    const In drum = coefficient(c.drum_m);
+    const In capstan = coefficient(c.capstan_m);
+    const In sign = coefficient(c.drive_sign);
+    Joints tension_a;
+    Joints tension_b;
+    Joints link_torque_x;
+    if (c.any_backlash) {
+      for (std::size_t i = 0; i < N; ++i) {
+        const auto e = static_cast<Eigen::Index>(i);
+        const TransmissionForces tf =
+            transmission(static_cast<int>(i), theta(e), theta_dot(e), x[kMotorA * N + i],
+                         phi_a_dot(e), x[kMotorB * N + i], phi_b_dot(e));
+        tension_a(e) = tf.tension_a_n;
+        tension_b(e) = tf.tension_b_n;
+        link_torque_x(e) = tf.link_torque_x_n_m;
+      }
+    } else {
+      // transmission() without free play.
+      const Joints drum_x = drum * (sign * theta);
+      const Joints drum_x_dot = drum * (sign * theta_dot);
+      const In pretension = coefficient(c.pretension_stretch_m);
+      const In stiffness = coefficient(c.stiffness_n_per_m);
+      const In damping = coefficient(c.damping_n_s_per_m);
+      const auto tension = [&](const Joints& stretch, const Joints& rate) {
+        return (stretch > 0.0).select((stiffness * stretch + damping * rate).max(0.0), 0.0);
       };
-      d.motor_a_ddot(j) = motor_accel(current_a(j), tf.tension_a_n, s.motor_a_rad_per_s(j));
-      d.motor_b_ddot(j) = motor_accel(current_b(j), tf.tension_b_n, s.motor_b_rad_per_s(j));
+      tension_a =
+          coefficient(c.tendon_a_intact) * tension((pretension + capstan * block(kMotorA)) - drum_x,
+                                                   capstan * phi_a_dot - drum_x_dot);
+      tension_b = tension((pretension + capstan * block(kMotorB)) + drum_x,
+                          capstan * phi_b_dot + drum_x_dot);
+      link_torque_x = drum * (tension_a - tension_b);
     }
-    forward_kinematics(chain, chain_data, s.theta_rad);
-    JointVector bias(n);
-    inverse_dynamics(chain, chain_data, s.theta_dot_rad_per_s, JointVector::Zero(n), 1.0, bias);
-    JointMatrix mass;
-    mass_matrix(chain, chain_data, mass);
-    JointVector rhs = tau - bias;
-    for (int j = 0; j < n; ++j) {
-      if (!locked[static_cast<std::size_t>(j)]) continue;
-      // A braked joint does not move: drop its row and column from the solve.
-      mass.row(j).setZero();
-      mass.col(j).setZero();
-      mass(j, j) = 1.0;
-      rhs(j) = 0.0;
-    }
-    llt.compute(mass);
-    d.theta_ddot = llt.solve(rhs);
+    // Smooth Coulomb law F v / sqrt(v^2 + v_s^2): odd, bounded by F, Lipschitz (slope F / v_s).
+    const auto coulomb = [](const In& force, const Joints& v, const In& scale) {
+      return force * v / (v * v + scale * scale).sqrt();
+    };
+    // Mechanical end stops push only, and only beyond the limits.
+    const In theta_max = coefficient(c.theta_max_rad);
+    const In theta_min = coefficient(c.theta_min_rad);
+    const In stop_k = coefficient(c.stop_stiffness_n_m_per_rad);
+    const Joints stop_c_v = coefficient(c.stop_damping_n_m_s_per_rad) * theta_dot;
+    const Joints push_down = (-stop_k * (theta - theta_max) - stop_c_v).min(0.0);
+    const Joints push_up = (-stop_k * (theta - theta_min) - stop_c_v).max(0.0);
+    const Joints stop =
+        (theta > theta_max).select(push_down, (theta < theta_min).select(push_up, 0.0));
+    const Joints tau =
+        sign * link_torque_x -
+        coefficient(c.friction_scale) * (coulomb(coefficient(c.coulomb_n_m), theta_dot,
+                                                 coefficient(c.coulomb_velocity_scale_rad_per_s)) +
+                                         coefficient(c.viscous_n_m_s_per_rad) * theta_dot) +
+        stop;
+    const auto motor_accel = [&](const DriveCoefficients::PerJoint& current, const Joints& t,
+                                 const In& w) {
+      const Joints friction = coulomb(coefficient(c.motor_coulomb_n_m), w,
+                                      coefficient(c.motor_coulomb_velocity_scale_rad_per_s)) +
+                              coefficient(c.motor_viscous_n_m_s_per_rad) * w;
+      return ((coefficient(c.torque_constant_n_m_per_a) * coefficient(current) - capstan * t -
+               friction) *
+              coefficient(c.inverse_rotor_inertia))
+          .eval();
+    };
+    const auto out = [&](Block b) { return Out(dx.data() + b * N); };
+    out(kTheta) = theta_dot;
+    out(kMotorA) = phi_a_dot;
+    out(kMotorB) = phi_b_dot;
+    out(kMotorADot) = motor_accel(c.current_a_amp, tension_a, phi_a_dot);
+    out(kMotorBDot) = motor_accel(c.current_b_amp, tension_b, phi_b_dot);
+    chain_forward_dynamics<N>(kernel, trig, locked,
+                              std::span<const double, N>(x.data() + kThetaDot * N, N),
+                              std::span<const double, N>(tau.data(), N),
+                              std::span<double, N>(dx.data() + kThetaDot * N, N));
   }
 
-  static void add_scaled(const PlantState& s, const Derivative& d, double h, PlantState& out) {
-    out.theta_rad = s.theta_rad + h * d.theta_dot;
-    out.theta_dot_rad_per_s = s.theta_dot_rad_per_s + h * d.theta_ddot;
-    out.motor_a_rad = s.motor_a_rad + h * d.motor_a_dot;
-    out.motor_a_rad_per_s = s.motor_a_rad_per_s + h * d.motor_a_ddot;
-    out.motor_b_rad = s.motor_b_rad + h * d.motor_b_dot;
-    out.motor_b_rad_per_s = s.motor_b_rad_per_s + h * d.motor_b_ddot;
-  }
-
-  void rk4_substep() {
+  /// One RK4 substep. The joint angles of every stage of the sampling period stay close to the
+  /// period's first (`reference`; within 1/16 rad up to 60 rad/s), so their cosines and sines
+  /// follow from its by the angle-sum formulas (trig_near falls back to the library beyond).
+  template <std::size_t N>
+  void rk4_substep(const std::array<double, N>& reference_theta, const JointTrig& reference,
+                   Packed& x) {
+    constexpr std::size_t size = kBlocks * N;
     const double h = substep_s;
-    Derivative k1, k2, k3, k4;
-    PlantState tmp;
-    derivative(state, k1);
-    add_scaled(state, k1, 0.5 * h, tmp);
-    derivative(tmp, k2);
-    add_scaled(state, k2, 0.5 * h, tmp);
-    derivative(tmp, k3);
-    add_scaled(state, k3, h, tmp);
-    derivative(tmp, k4);
+    Packed k1;
+    Packed k2;
+    Packed k3;
+    Packed k4;
+    Packed tmp;
+    JointTrig trig;
+    const auto trig_of = [&](const Packed& y) {
+      for (std::size_t i = 0; i < N; ++i) {
+        trig_near(reference_theta[i], reference.cos_theta[i], reference.sin_theta[i], y[i],
+                  trig.cos_theta[i], trig.sin_theta[i]);
+      }
+    };
+    const auto stage = [&](const Packed& d, double step) {
+      for (std::size_t i = 0; i < size; ++i) tmp[i] = x[i] + step * d[i];
+      trig_of(tmp);
+    };
+    trig_of(x);
+    derivative<N>(x, trig, k1);
+    stage(k1, 0.5 * h);
+    derivative<N>(tmp, trig, k2);
+    stage(k2, 0.5 * h);
+    derivative<N>(tmp, trig, k3);
+    stage(k3, h);
+    derivative<N>(tmp, trig, k4);
     const double w = h / 6.0;
-    state.theta_rad += w * (k1.theta_dot + 2.0 * k2.theta_dot + 2.0 * k3.theta_dot + k4.theta_dot);
-    state.theta_dot_rad_per_s +=
-        w * (k1.theta_ddot + 2.0 * k2.theta_ddot + 2.0 * k3.theta_ddot + k4.theta_ddot);
-    state.motor_a_rad +=
-        w * (k1.motor_a_dot + 2.0 * k2.motor_a_dot + 2.0 * k3.motor_a_dot + k4.motor_a_dot);
-    state.motor_a_rad_per_s +=
-        w * (k1.motor_a_ddot + 2.0 * k2.motor_a_ddot + 2.0 * k3.motor_a_ddot + k4.motor_a_ddot);
-    state.motor_b_rad +=
-        w * (k1.motor_b_dot + 2.0 * k2.motor_b_dot + 2.0 * k3.motor_b_dot + k4.motor_b_dot);
-    state.motor_b_rad_per_s +=
-        w * (k1.motor_b_ddot + 2.0 * k2.motor_b_ddot + 2.0 * k3.motor_b_ddot + k4.motor_b_ddot);
-    for (int j = 0; j < n; ++j) {
-      if (locked[static_cast<std::size_t>(j)]) state.theta_dot_rad_per_s(j) = 0.0;
+    for (std::size_t i = 0; i < size; ++i) x[i] += w * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+  }
+
+  /// The state's integrated vectors in Block order.
+  std::array<JointVector*, kBlocks> state_blocks() {
+    return {&state.theta_rad,         &state.theta_dot_rad_per_s, &state.motor_a_rad,
+            &state.motor_a_rad_per_s, &state.motor_b_rad,         &state.motor_b_rad_per_s};
+  }
+
+  void pack(Packed& x) {
+    const auto blocks = state_blocks();
+    for (std::size_t b = 0; b < kBlocks; ++b) {
+      for (int j = 0; j < n; ++j) {
+        x[b * static_cast<std::size_t>(n) + static_cast<std::size_t>(j)] = (*blocks[b])(j);
+      }
     }
-    // The differentiator is linear: integrate it exactly, with the sensor voltage taken as
-    // linear across the substep.
-    for (int j = 0; j < n; ++j) {
-      const JointConstants& c = k(j);
-      const double v1 = analog_voltage(j, state.theta_rad(j));
-      const double slope = (v1 - analog_v(j)) / h;
-      const double w_c = c.differentiator_omega_rad_per_s;
-      const double e0 = analog_v(j) - differentiator_x(j);
-      const double e1 = slope / w_c + (e0 - slope / w_c) * c.differentiator_decay;
-      differentiator_x(j) = v1 - e1;
-      differentiator_y(j) = w_c * e1;
-      analog_v(j) = v1;
+  }
+
+  void unpack(const Packed& x) {
+    const auto blocks = state_blocks();
+    for (std::size_t b = 0; b < kBlocks; ++b) {
+      for (int j = 0; j < n; ++j) {
+        (*blocks[b])(j) = x[b * static_cast<std::size_t>(n) + static_cast<std::size_t>(j)];
+      }
     }
-    state.time_s += h;
+  }
+
+  /// All substeps of one sampling period. The tendon tensions in `state` are diagnostic only, so
+  /// they are computed once, for the state the period ends in.
+  template <std::size_t N>
+  void advance_fixed() {
+    Packed x{};
+    pack(x);
+    std::array<double, N> reference_theta{};
+    JointTrig reference;
+    for (std::size_t i = 0; i < N; ++i) {
+      reference_theta[i] = x[i];
+      reference.cos_theta[i] = std::cos(x[i]);
+      reference.sin_theta[i] = std::sin(x[i]);
+    }
+    const double h = substep_s;
+    for (int step = 0; step < model.substeps; ++step) {
+      rk4_substep<N>(reference_theta, reference, x);
+      for (std::size_t i = 0; i < N; ++i) {
+        if (locked[i]) x[kThetaDot * N + i] = 0.0;
+      }
+      // The differentiator is linear: integrate it exactly, with the sensor voltage taken as
+      // linear across the substep.
+      for (int j = 0; j < static_cast<int>(N); ++j) {
+        const JointConstants& c = k(j);
+        const double v1 = analog_voltage(j, x[static_cast<std::size_t>(j)]);
+        const double slope = (v1 - analog_v(j)) / h;
+        const double w_c = c.differentiator_omega_rad_per_s;
+        const double e0 = analog_v(j) - differentiator_x(j);
+        const double e1 = slope / w_c + (e0 - slope / w_c) * c.differentiator_decay;
+        differentiator_x(j) = v1 - e1;
+        differentiator_y(j) = w_c * e1;
+        analog_v(j) = v1;
+      }
+      state.time_s += h;
+    }
+    unpack(x);
     update_tensions();
   }
 
@@ -399,6 +510,44 @@ struct SimulatedHand::Impl {
           a.torque_constant_lost = level;
           break;
       }
+    }
+    refresh_drive();
+  }
+
+  /// Fills `drive` from the model, the fault levels and the currents in force.
+  void refresh_drive() {
+    DriveCoefficients& c = drive;
+    c.any_backlash = false;
+    for (int j = 0; j < n; ++j) {
+      const auto i = static_cast<std::size_t>(j);
+      const JointTruth& t = truth(j);
+      const JointConstants& jc = k(j);
+      const ActiveFaults& f = fault(j);
+      c.drive_sign[i] = jc.drive_sign;
+      c.drum_m[i] = jc.drum_m;
+      c.capstan_m[i] = jc.capstan_m;
+      c.pretension_stretch_m[i] = jc.pretension_stretch_m;
+      c.stiffness_n_per_m[i] = t.tendon.stiffness_n_per_m * (1.0 - f.stiffness_lost);
+      c.damping_n_s_per_m[i] = t.tendon.damping_n_s_per_m;
+      c.tendon_a_intact[i] = f.tendon_a_broken ? 0.0 : 1.0;
+      c.half_backlash_rad[i] = 0.5 * f.backlash_rad;
+      c.any_backlash = c.any_backlash || c.half_backlash_rad[i] != 0.0;
+      c.friction_scale[i] = 1.0 + f.friction_relative;
+      c.coulomb_n_m[i] = t.friction.coulomb_n_m;
+      c.coulomb_velocity_scale_rad_per_s[i] = t.friction.coulomb_velocity_scale_rad_per_s;
+      c.viscous_n_m_s_per_rad[i] = t.friction.viscous_n_m_s_per_rad;
+      c.theta_min_rad[i] = jc.theta_min_rad;
+      c.theta_max_rad[i] = jc.theta_max_rad;
+      c.stop_stiffness_n_m_per_rad[i] = t.end_stop.stiffness_n_m_per_rad;
+      c.stop_damping_n_m_s_per_rad[i] = t.end_stop.damping_n_m_s_per_rad;
+      c.torque_constant_n_m_per_a[i] =
+          t.motor.torque_constant_n_m_per_a * (1.0 - f.torque_constant_lost);
+      c.current_a_amp[i] = current_a(j);
+      c.current_b_amp[i] = current_b(j);
+      c.motor_coulomb_n_m[i] = t.motor.coulomb_friction_n_m;
+      c.motor_coulomb_velocity_scale_rad_per_s[i] = t.motor.coulomb_velocity_scale_rad_per_s;
+      c.motor_viscous_n_m_s_per_rad[i] = t.motor.viscous_friction_n_m_s_per_rad;
+      c.inverse_rotor_inertia[i] = 1.0 / t.motor.rotor_inertia_kg_m2;
     }
   }
 
@@ -516,7 +665,7 @@ ReturnType SimulatedHand::write(const MotorCommand& command) {
     s.current_b(j) = std::clamp(command.current_b_amp(j), -limit, limit);
   }
   s.update_fault_levels();
-  for (int i = 0; i < s.model.substeps; ++i) s.rk4_substep();
+  (s.*s.advance_period)();
   s.sample();
   return ReturnType::kOk;
 }

@@ -3,6 +3,9 @@ add_executable(plant_tests
   rigid_body_dynamics_test.cpp
   simulated_hand_test.cpp
   fault_hooks_test.cpp
+  chain_kernel_test.cpp
+  trace_regression_test.cpp
+  allocation_test.cpp
 )
 target_link_libraries(plant_tests PRIVATE gravitas_plant GTest::gtest_main gravitas_warnings)
 gtest_discover_tests(plant_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,151 @@
+// The simulator's forward dynamics (chain_kernel.hpp) against the general reference of
+// rigid_body_dynamics.hpp: world-frame kinematics, RNEA, the link-Jacobian mass matrix and
+// Eigen's LLT with the locked joints' rows and columns replaced by the identity's. Both paths of
+// the kernel (planar and spatial) on the devices and on random chains with general placements,
+// offsets along every axis and full inertia tensors.
+#include "plant/chain_kernel.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "test_support.hpp"
+
+namespace gravitas::plant {
+namespace {
+
+using Locks = std::array<bool, kMaxJoints>;
+
+JointVector reference_accelerations(const ChainModel& c, const JointVector& q,
+                                    const JointVector& qd, const JointVector& tau,
+                                    const Locks& locked) {
+  const int n = c.joint_count;
+  ChainData d;
+  forward_kinematics(c, d, q);
+  JointVector bias;
+  inverse_dynamics(c, d, qd, JointVector::Zero(n), 1.0, bias);
+  JointMatrix m;
+  mass_matrix(c, d, m);
+  JointVector rhs = tau - bias;
+  for (int j = 0; j < n; ++j) {
+    if (!locked[static_cast<std::size_t>(j)]) continue;
+    m.row(j).setZero();
+    m.col(j).setZero();
+    m(j, j) = 1.0;
+    rhs(j) = 0.0;
+  }
+  return m.llt().solve(rhs);
+}
+
+/// Every lock pattern of the chain at `trials` random states.
+void expect_matches_reference(const ChainModel& c, std::mt19937_64& rng, int trials) {
+  const int n = c.joint_count;
+  const ChainKernel kernel = make_chain_kernel(c);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int trial = 0; trial < trials; ++trial) {
+    JointVector q(n);
+    JointVector qd(n);
+    JointVector tau(n);
+    for (int j = 0; j < n; ++j) {
+      q(j) = 3.0 * unit(rng);
+      qd(j) = 5.0 * unit(rng);
+      tau(j) = unit(rng);
+    }
+    for (int mask = 0; mask < (1 << n); ++mask) {
+      Locks locked{};
+      for (int j = 0; j < n; ++j) locked[static_cast<std::size_t>(j)] = ((mask >> j) & 1) != 0;
+      const JointVector expected = reference_accelerations(c, q, qd, tau, locked);
+      JointVector qdd;
+      forward_dynamics(kernel, q, qd, tau, locked, qdd);
+      ASSERT_EQ(qdd.size(), n);
+      const double scale = 1.0 + expected.cwiseAbs().maxCoeff();
+      EXPECT_LT((qdd - expected).cwiseAbs().maxCoeff(), 1e-11 * scale)
+          << "trial " << trial << " locks " << mask << "\nkernel    " << qdd.transpose()
+          << "\nreference " << expected.transpose();
+      for (int j = 0; j < n; ++j) {
+        if (locked[static_cast<std::size_t>(j)]) {
+          EXPECT_EQ(qdd(j), 0.0);
+        }
+      }
+    }
+  }
+}
+
+Eigen::Matrix3d random_rotation(std::mt19937_64& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  return Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
+}
+
+/// A chain of n links; with `planar`, every placement is a rotation about z (the joint axes all
+/// stay the base z axis) while origins, centres of mass, inertia tensors and gravity still have
+/// components out of the plane.
+ChainModel random_chain(int n, bool planar, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::uniform_real_distribution<double> positive(0.2, 1.0);
+  ChainModel c;
+  c.joint_count = n;
+  c.gravity_m_per_s2 = 9.81 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized();
+  for (int j = 0; j < n; ++j) {
+    const auto i = static_cast<std::size_t>(j);
+    c.rotation[i] =
+        planar ? Eigen::AngleAxisd(3.0 * unit(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix()
+               : random_rotation(rng);
+    c.origin_m[i] = 0.2 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    c.mass_kg[i] = 0.5 * positive(rng);
+    c.com_m[i] = 0.1 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    // Principal moments that satisfy the triangle inequality, turned to a random orientation.
+    const double a = positive(rng);
+    const double b = positive(rng);
+    const Eigen::Vector3d principal = 1e-4 * Eigen::Vector3d(a, b, 0.5 * (a + b));
+    const Eigen::Matrix3d r = random_rotation(rng);
+    c.inertia_kg_m2[i] = r * principal.asDiagonal() * r.transpose();
+  }
+  return c;
+}
+
+TEST(ChainKernel, DevicesTakeTheirPath) {
+  EXPECT_TRUE(make_chain_kernel(test::chain_of(load_device("two-link"))).planar);
+  EXPECT_FALSE(make_chain_kernel(test::chain_of(load_device("six-dof"))).planar);
+}
+
+TEST(ChainKernel, MatchesReferenceOnTheDevices) {
+  std::mt19937_64 rng(1);
+  for (const char* device : {"two-link", "six-dof"}) {
+    SCOPED_TRACE(device);
+    expect_matches_reference(test::chain_of(load_device(device)), rng, 10);
+  }
+}
+
+TEST(ChainKernel, MatchesReferenceOnRandomChains) {
+  std::mt19937_64 rng(2);
+  for (const bool planar : {false, true}) {
+    for (int n = 1; n <= kMaxJoints; ++n) {
+      SCOPED_TRACE(std::string(planar ? "planar" : "spatial") + " chain of " + std::to_string(n));
+      const ChainModel c = random_chain(n, planar, rng);
+      ASSERT_EQ(make_chain_kernel(c).planar, planar);
+      expect_matches_reference(c, rng, 3);
+    }
+  }
+}
+
+TEST(ChainKernel, TrigNearMatchesTheLibraryFunctions) {
+  for (const double reference : {-2.9, -1.0, -1e-3, 0.0, 0.4, 1.5707963267948966, 3.1}) {
+    const double c0 = std::cos(reference);
+    const double s0 = std::sin(reference);
+    for (double d = -0.07; d <= 0.07; d += 0.0007) {
+      const double theta = reference + d;
+      double c = 0.0;
+      double s = 0.0;
+      trig_near(reference, c0, s0, theta, c, s);
+      EXPECT_NEAR(c, std::cos(theta), 4e-16) << "reference " << reference << " theta " << theta;
+      EXPECT_NEAR(s, std::sin(theta), 4e-16) << "reference " << reference << " theta " << theta;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace gravitas::plant
