@@ -126,17 +126,14 @@ struct JointTrig {
   std::array<double, kMaxJoints> sin_theta{};
 };
 
-/// cos and sin of `theta` from those of a nearby angle `theta_ref`: the angle-sum formulas with
-/// the Taylor series of the difference, accurate to rounding while the two are within 1/16 rad
-/// (the series' next terms are below 1e-20); farther apart, the library functions.
-inline void trig_near(double theta_ref, double cos_ref, double sin_ref, double theta,
-                      double& cos_theta, double& sin_theta) {
-  const double d = theta - theta_ref;
-  if (!(std::abs(d) <= 1.0 / 16.0)) {
-    cos_theta = std::cos(theta);
-    sin_theta = std::sin(theta);
-    return;
-  }
+/// Largest angle difference trig_near takes the series for.
+inline constexpr double kTrigNearRange = 1.0 / 16.0;
+
+/// cos and sin of theta_ref + d from those of theta_ref: the angle-sum formulas with the Taylor
+/// series of d, accurate to rounding while |d| <= kTrigNearRange (the next terms are below
+/// 1e-20).
+inline void turn_trig(double cos_ref, double sin_ref, double d, double& cos_theta,
+                      double& sin_theta) {
   const double d2 = d * d;
   const double sin_d =
       d + d * d2 * (-1.0 / 6.0 + d2 * (1.0 / 120.0 + d2 * (-1.0 / 5040.0 + d2 * (1.0 / 362880.0))));
@@ -147,11 +144,31 @@ inline void trig_near(double theta_ref, double cos_ref, double sin_ref, double t
   sin_theta = sin_ref + (sin_ref * cos_d_minus_1 + cos_ref * sin_d);
 }
 
+/// cos and sin of each `theta` from those of a nearby `theta_ref` (turn_trig), or from the
+/// library functions where the two are farther apart than kTrigNearRange.
+template <std::size_t N>
+void trig_near(const std::array<double, N>& theta_ref, const JointTrig& reference,
+               std::span<const double, N> theta, JointTrig& out) {
+  std::array<double, N> d;
+  for (std::size_t i = 0; i < N; ++i) {
+    d[i] = theta[i] - theta_ref[i];
+    turn_trig(reference.cos_theta[i], reference.sin_theta[i], d[i], out.cos_theta[i],
+              out.sin_theta[i]);
+  }
+  for (std::size_t i = 0; i < N; ++i) {
+    if (!(std::abs(d[i]) <= kTrigNearRange)) {
+      out.cos_theta[i] = std::cos(theta[i]);
+      out.sin_theta[i] = std::sin(theta[i]);
+    }
+  }
+}
+
 /// M(theta) (lower triangle: mass[i][j] for j <= i) and the bias torques C theta_dot + G.
+/// Filled entry by entry, so left uninitialised.
 template <std::size_t N>
 struct BiasAndMass {
-  std::array<double, N> bias{};
-  std::array<std::array<double, N>, N> mass{};
+  std::array<double, N> bias;
+  std::array<std::array<double, N>, N> mass;
 };
 
 /// R T R^T for link i's rotation R = R0 Rz(theta): with a signed-permutation placement, the turn
@@ -287,8 +304,8 @@ void planar_bias_and_mass(const ChainKernel& k, const JointTrig& trig,
   const auto cross2 = [](const Vec2& a, const Vec2& b) { return a.x * b.y - a.y * b.x; };
   const auto xy = [](const Vec3& v) { return Vec2{v.x, v.y}; };
   // Parent-from-link rotation of each link: placement angle plus joint angle.
-  std::array<double, N> cr{};
-  std::array<double, N> sr{};
+  std::array<double, N> cr;
+  std::array<double, N> sr;
   for (std::size_t i = 0; i < N; ++i) {
     const double c = trig.cos_theta[i];
     const double s = trig.sin_theta[i];
@@ -303,7 +320,7 @@ void planar_bias_and_mass(const ChainKernel& k, const JointTrig& trig,
     return Vec2{cr[i] * v.x - sr[i] * v.y, sr[i] * v.x + cr[i] * v.y};
   };
   std::array<Vec2, N> force;
-  std::array<double, N> moment{};
+  std::array<double, N> moment;
   double omega_parent = 0.0;
   double omega_dot_parent = 0.0;
   Vec2 accel_parent = xy(k.base_accel_m_per_s2);
@@ -369,7 +386,7 @@ template <std::size_t N>
 void solve_free_joints(BiasAndMass<N>& bm, const std::array<bool, kMaxJoints>& locked,
                        std::span<const double, N> tau, std::span<double, N> theta_ddot) {
   auto& a = bm.mass;
-  std::array<double, N> rhs{};
+  std::array<double, N> rhs;
   for (std::size_t i = 0; i < N; ++i) {
     rhs[i] = locked[i] ? 0.0 : tau[i] - bm.bias[i];
     for (std::size_t j = 0; j <= i; ++j) {
@@ -377,11 +394,11 @@ void solve_free_joints(BiasAndMass<N>& bm, const std::array<bool, kMaxJoints>& l
     }
   }
   // Reciprocals of the pivots keep divisions off the path from the torques to the result.
-  std::array<double, N> inverse_diag{};
-  std::array<double, N> diag{};
-  std::array<std::array<double, N>, N> lower{};
+  std::array<double, N> inverse_diag;
+  std::array<double, N> diag;
+  std::array<std::array<double, N>, N> lower;  // below the diagonal
   for (std::size_t j = 0; j < N; ++j) {
-    std::array<double, N> ld{};  // L(j, q) D(q)
+    std::array<double, N> ld;  // L(j, q) D(q) for q < j
     double d = a[j][j];
     for (std::size_t q = 0; q < j; ++q) {
       ld[q] = lower[j][q] * diag[q];

@@ -142,6 +142,7 @@ struct SimulatedHand::Impl {
     build_chain();
     kernel = make_chain_kernel(chain);
     for (int j = 0; j < n; ++j) build_constants(j);
+    build_drive();
     advance_period = with_joint_count(
         n, [](auto count) { return &Impl::advance_fixed<decltype(count)::value>; });
   }
@@ -368,10 +369,7 @@ struct SimulatedHand::Impl {
     Packed tmp;
     JointTrig trig;
     const auto trig_of = [&](const Packed& y) {
-      for (std::size_t i = 0; i < N; ++i) {
-        trig_near(reference_theta[i], reference.cos_theta[i], reference.sin_theta[i], y[i],
-                  trig.cos_theta[i], trig.sin_theta[i]);
-      }
+      trig_near<N>(reference_theta, reference, std::span<const double, N>(y.data(), N), trig);
     };
     const auto stage = [&](const Packed& d, double step) {
       for (std::size_t i = 0; i < size; ++i) tmp[i] = x[i] + step * d[i];
@@ -514,25 +512,18 @@ struct SimulatedHand::Impl {
     refresh_drive();
   }
 
-  /// Fills `drive` from the model, the fault levels and the currents in force.
-  void refresh_drive() {
+  /// The coefficients in `drive` that no fault or command changes.
+  void build_drive() {
     DriveCoefficients& c = drive;
-    c.any_backlash = false;
     for (int j = 0; j < n; ++j) {
       const auto i = static_cast<std::size_t>(j);
       const JointTruth& t = truth(j);
       const JointConstants& jc = k(j);
-      const ActiveFaults& f = fault(j);
       c.drive_sign[i] = jc.drive_sign;
       c.drum_m[i] = jc.drum_m;
       c.capstan_m[i] = jc.capstan_m;
       c.pretension_stretch_m[i] = jc.pretension_stretch_m;
-      c.stiffness_n_per_m[i] = t.tendon.stiffness_n_per_m * (1.0 - f.stiffness_lost);
       c.damping_n_s_per_m[i] = t.tendon.damping_n_s_per_m;
-      c.tendon_a_intact[i] = f.tendon_a_broken ? 0.0 : 1.0;
-      c.half_backlash_rad[i] = 0.5 * f.backlash_rad;
-      c.any_backlash = c.any_backlash || c.half_backlash_rad[i] != 0.0;
-      c.friction_scale[i] = 1.0 + f.friction_relative;
       c.coulomb_n_m[i] = t.friction.coulomb_n_m;
       c.coulomb_velocity_scale_rad_per_s[i] = t.friction.coulomb_velocity_scale_rad_per_s;
       c.viscous_n_m_s_per_rad[i] = t.friction.viscous_n_m_s_per_rad;
@@ -540,14 +531,30 @@ struct SimulatedHand::Impl {
       c.theta_max_rad[i] = jc.theta_max_rad;
       c.stop_stiffness_n_m_per_rad[i] = t.end_stop.stiffness_n_m_per_rad;
       c.stop_damping_n_m_s_per_rad[i] = t.end_stop.damping_n_m_s_per_rad;
-      c.torque_constant_n_m_per_a[i] =
-          t.motor.torque_constant_n_m_per_a * (1.0 - f.torque_constant_lost);
-      c.current_a_amp[i] = current_a(j);
-      c.current_b_amp[i] = current_b(j);
       c.motor_coulomb_n_m[i] = t.motor.coulomb_friction_n_m;
       c.motor_coulomb_velocity_scale_rad_per_s[i] = t.motor.coulomb_velocity_scale_rad_per_s;
       c.motor_viscous_n_m_s_per_rad[i] = t.motor.viscous_friction_n_m_s_per_rad;
       c.inverse_rotor_inertia[i] = 1.0 / t.motor.rotor_inertia_kg_m2;
+    }
+  }
+
+  /// The coefficients in `drive` that the fault levels and the currents set.
+  void refresh_drive() {
+    DriveCoefficients& c = drive;
+    c.any_backlash = false;
+    for (int j = 0; j < n; ++j) {
+      const auto i = static_cast<std::size_t>(j);
+      const JointTruth& t = truth(j);
+      const ActiveFaults& f = fault(j);
+      c.stiffness_n_per_m[i] = t.tendon.stiffness_n_per_m * (1.0 - f.stiffness_lost);
+      c.tendon_a_intact[i] = f.tendon_a_broken ? 0.0 : 1.0;
+      c.half_backlash_rad[i] = 0.5 * f.backlash_rad;
+      c.any_backlash = c.any_backlash || c.half_backlash_rad[i] != 0.0;
+      c.friction_scale[i] = 1.0 + f.friction_relative;
+      c.torque_constant_n_m_per_a[i] =
+          t.motor.torque_constant_n_m_per_a * (1.0 - f.torque_constant_lost);
+      c.current_a_amp[i] = current_a(j);
+      c.current_b_amp[i] = current_b(j);
     }
   }
 

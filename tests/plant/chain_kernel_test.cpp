@@ -138,11 +138,15 @@ TEST(ChainKernel, TrigNearMatchesTheLibraryFunctions) {
     const double s0 = std::sin(reference);
     for (double d = -0.07; d <= 0.07; d += 0.0007) {
       const double theta = reference + d;
-      double c = 0.0;
-      double s = 0.0;
-      trig_near(reference, c0, s0, theta, c, s);
-      EXPECT_NEAR(c, std::cos(theta), 4e-16) << "reference " << reference << " theta " << theta;
-      EXPECT_NEAR(s, std::sin(theta), 4e-16) << "reference " << reference << " theta " << theta;
+      JointTrig ref;
+      ref.cos_theta[0] = c0;
+      ref.sin_theta[0] = s0;
+      JointTrig out;
+      trig_near<1>({reference}, ref, std::span<const double, 1>(&theta, 1), out);
+      EXPECT_NEAR(out.cos_theta[0], std::cos(theta), 4e-16)
+          << "reference " << reference << " theta " << theta;
+      EXPECT_NEAR(out.sin_theta[0], std::sin(theta), 4e-16)
+          << "reference " << reference << " theta " << theta;
     }
   }
 }
