@@ -1,5 +1,5 @@
 // Cost of one 1 ms plant step (all substeps, sensors, ADC) and simulated seconds per wall second.
-// Run: build/release/tests/bench/plant_bench
+// Run: build/release/bin/plant_bench --benchmark_repetitions=3
 #include <benchmark/benchmark.h>
 
 #include <string>
