@@ -40,14 +40,9 @@ struct ActiveFaults {
   double torque_constant_lost = 0.0;
 };
 
-/// Per-joint constants derived once from the model.
+/// Per-joint sensor constants derived once from the model (the transmission's and the end stops'
+/// are in DriveCoefficients).
 struct JointConstants {
-  double drive_sign = 1.0;  ///< +1 if increasing sensor voltage means increasing theta
-  double drum_m = 0.0;
-  double capstan_m = 0.0;
-  double pretension_stretch_m = 0.0;
-  double theta_min_rad = 0.0;  ///< mechanical stops
-  double theta_max_rad = 0.0;
   double full_scale_v = 8.0;
   double lsb_v = 0.0;
   double adc_codes_max = 0.0;
@@ -60,7 +55,7 @@ struct JointConstants {
 /// derivative's per-joint arithmetic runs on all joints at once.
 struct DriveCoefficients {
   using PerJoint = std::array<double, kMaxJoints>;
-  PerJoint drive_sign{};
+  PerJoint drive_sign{};  ///< +1 if increasing sensor voltage means increasing theta
   PerJoint drum_m{};
   PerJoint capstan_m{};
   PerJoint pretension_stretch_m{};
@@ -73,7 +68,7 @@ struct DriveCoefficients {
   PerJoint coulomb_n_m{};
   PerJoint coulomb_velocity_scale_rad_per_s{};
   PerJoint viscous_n_m_s_per_rad{};
-  PerJoint theta_min_rad{};
+  PerJoint theta_min_rad{};  ///< mechanical stops
   PerJoint theta_max_rad{};
   PerJoint stop_stiffness_n_m_per_rad{};
   PerJoint stop_damping_n_m_s_per_rad{};
@@ -154,6 +149,15 @@ struct SimulatedHand::Impl {
   JointConstants& k(int j) { return constants[static_cast<std::size_t>(j)]; }
   const JointConstants& k(int j) const { return constants[static_cast<std::size_t>(j)]; }
   ActiveFaults& fault(int j) { return active[static_cast<std::size_t>(j)]; }
+  /// Joint j's transmission geometry and stops, read out of `drive`.
+  struct DriveJoint {
+    double drive_sign, drum_m, capstan_m, pretension_stretch_m, theta_min_rad, theta_max_rad;
+  };
+  DriveJoint drive_joint(int j) const {
+    const auto i = static_cast<std::size_t>(j);
+    return {drive.drive_sign[i],           drive.drum_m[i],        drive.capstan_m[i],
+            drive.pretension_stretch_m[i], drive.theta_min_rad[i], drive.theta_max_rad[i]};
+  }
   const ActiveFaults& fault(int j) const { return active[static_cast<std::size_t>(j)]; }
 
   void build_chain() {
@@ -173,14 +177,15 @@ struct SimulatedHand::Impl {
     const JointTruth& t = truth(j);
     const JointDescription& d = desc(j);
     JointConstants& c = k(j);
-    c.drive_sign = t.sensor.gain_deg_per_v > 0.0 ? 1.0 : -1.0;
-    c.drum_m = d.transmission.joint_drum_radius_m;
-    c.capstan_m = d.transmission.motor_capstan_radius_m;
-    c.pretension_stretch_m = d.transmission.pretension_n / t.tendon.stiffness_n_per_m;
+    const auto i = static_cast<std::size_t>(j);
+    drive.drive_sign[i] = t.sensor.gain_deg_per_v > 0.0 ? 1.0 : -1.0;
+    drive.drum_m[i] = d.transmission.joint_drum_radius_m;
+    drive.capstan_m[i] = d.transmission.motor_capstan_radius_m;
+    drive.pretension_stretch_m[i] = d.transmission.pretension_n / t.tendon.stiffness_n_per_m;
     const double a = (t.sensor.gain_deg_per_v * d.limit_min_v + t.sensor.offset_deg) / kDegPerRad;
     const double b = (t.sensor.gain_deg_per_v * d.limit_max_v + t.sensor.offset_deg) / kDegPerRad;
-    c.theta_min_rad = std::min(a, b);
-    c.theta_max_rad = std::max(a, b);
+    drive.theta_min_rad[i] = std::min(a, b);
+    drive.theta_max_rad[i] = std::max(a, b);
     c.full_scale_v = std::max(std::abs(d.limit_min_v), std::abs(d.limit_max_v));
     const double codes = std::ldexp(1.0, t.sensor.adc_bits);
     c.lsb_v = (d.adc_max_v - d.adc_min_v) / codes;
@@ -200,9 +205,10 @@ struct SimulatedHand::Impl {
     state.motor_b_rad_per_s = JointVector::Zero(n);
     for (int j = 0; j < n; ++j) {
       // Motor zero is where the tendon has its pretension stretch at theta = 0.
-      const double x = k(j).drive_sign * theta0(j);
-      state.motor_a_rad(j) = k(j).drum_m * x / k(j).capstan_m;
-      state.motor_b_rad(j) = -k(j).drum_m * x / k(j).capstan_m;
+      const auto i = static_cast<std::size_t>(j);
+      const double x = drive.drive_sign[i] * theta0(j);
+      state.motor_a_rad(j) = drive.drum_m[i] * x / drive.capstan_m[i];
+      state.motor_b_rad(j) = -drive.drum_m[i] * x / drive.capstan_m[i];
     }
     current_a = JointVector::Zero(n);
     current_b = JointVector::Zero(n);
@@ -512,23 +518,16 @@ struct SimulatedHand::Impl {
     refresh_drive();
   }
 
-  /// The coefficients in `drive` that no fault or command changes.
+  /// The coefficients in `drive` that no fault or command changes and build_constants() leaves.
   void build_drive() {
     DriveCoefficients& c = drive;
     for (int j = 0; j < n; ++j) {
       const auto i = static_cast<std::size_t>(j);
       const JointTruth& t = truth(j);
-      const JointConstants& jc = k(j);
-      c.drive_sign[i] = jc.drive_sign;
-      c.drum_m[i] = jc.drum_m;
-      c.capstan_m[i] = jc.capstan_m;
-      c.pretension_stretch_m[i] = jc.pretension_stretch_m;
       c.damping_n_s_per_m[i] = t.tendon.damping_n_s_per_m;
       c.coulomb_n_m[i] = t.friction.coulomb_n_m;
       c.coulomb_velocity_scale_rad_per_s[i] = t.friction.coulomb_velocity_scale_rad_per_s;
       c.viscous_n_m_s_per_rad[i] = t.friction.viscous_n_m_s_per_rad;
-      c.theta_min_rad[i] = jc.theta_min_rad;
-      c.theta_max_rad[i] = jc.theta_max_rad;
       c.stop_stiffness_n_m_per_rad[i] = t.end_stop.stiffness_n_m_per_rad;
       c.stop_damping_n_m_s_per_rad[i] = t.end_stop.damping_n_m_s_per_rad;
       c.motor_coulomb_n_m[i] = t.motor.coulomb_friction_n_m;
@@ -599,7 +598,7 @@ struct SimulatedHand::Impl {
                kinetic_energy_j(chain, chain_data, state.theta_dot_rad_per_s);
     for (int j = 0; j < n; ++j) {
       const JointTruth& t = truth(j);
-      const JointConstants& c = k(j);
+      const DriveJoint c = drive_joint(j);
       e += 0.5 * t.motor.rotor_inertia_kg_m2 *
            (state.motor_a_rad_per_s(j) * state.motor_a_rad_per_s(j) +
             state.motor_b_rad_per_s(j) * state.motor_b_rad_per_s(j));
@@ -702,7 +701,7 @@ ReturnType SimulatedHand::settle_motors(const MotorCommand& command) {
   }
   for (int j = 0; j < s.n; ++j) {
     const JointTruth& t = s.truth(j);
-    const JointConstants& c = s.k(j);
+    const Impl::DriveJoint c = s.drive_joint(j);
     const double kt = t.motor.torque_constant_n_m_per_a * (1.0 - s.fault(j).torque_constant_lost);
     const double stiffness = t.tendon.stiffness_n_per_m * (1.0 - s.fault(j).stiffness_lost);
     const double limit = t.motor.current_limit_a;
