@@ -25,8 +25,8 @@ constexpr int kSteps = 20000;
 constexpr int kCheckpointEvery = 2000;
 
 /// Joint angles every kCheckpointEvery steps (after the step), joint after joint.
-std::vector<double> run_scenario(const char* device) {
-  SimulatedHand hand(load_device(device), 7);
+std::vector<double> run_scenario(const DeviceModel& model) {
+  SimulatedHand hand(model, 7);
   const int n = hand.joint_count();
   hand.inject({FaultKind::kTendonSlack, 0, 1.0, FaultProfile::kStep, 2.0, 0.0});
   hand.inject({FaultKind::kTendonBreak, n - 1, 0.0, FaultProfile::kStep, 12.0, 0.0});
@@ -53,19 +53,33 @@ std::vector<double> run_scenario(const char* device) {
   return out;
 }
 
-void expect_trace(const char* device, const std::vector<double>& golden) {
-  const std::vector<double> trace = run_scenario(device);
+/// six-dof as it was when the reference was recorded: the drums and pretensions were enlarged
+/// since (issue 3, docs/PLANT.md) so that the drives hold the arm against gravity.
+DeviceModel six_dof_as_recorded() {
+  DeviceModel m = load_device("six-dof");
+  auto& joints = m.description.joints;
+  joints[1].transmission.joint_drum_radius_m = 0.045;
+  joints[1].transmission.pretension_n = 4.0;
+  joints[2].transmission.joint_drum_radius_m = 0.03;
+  joints[2].transmission.pretension_n = 3.0;
+  joints[3].transmission.joint_drum_radius_m = 0.012;
+  return m;
+}
+
+void expect_trace(const DeviceModel& model, const std::vector<double>& golden) {
+  const std::vector<double> trace = run_scenario(model);
   ASSERT_EQ(trace.size(), golden.size());
   double worst = 0.0;
   for (std::size_t i = 0; i < trace.size(); ++i) {
     worst = std::max(worst, std::abs(trace[i] - golden[i]));
   }
-  EXPECT_LT(worst, 1e-9) << device << ": worst joint-angle difference " << worst << " rad";
+  EXPECT_LT(worst, 1e-9) << model.description.name << ": worst joint-angle difference " << worst
+                         << " rad";
 }
 
 TEST(TraceRegression, TwoLinkMatchesTheReferenceImplementation) {
   expect_trace(
-      "two-link",
+      load_device("two-link"),
       {
           -1.2066282755284565,  -0.73207972716590641, -1.285408611179121,   -0.20581044956628083,
           -1.3137223809382956,  -0.20581044956628083, -1.3226964907588921,  -0.20581044956628083,
@@ -77,7 +91,7 @@ TEST(TraceRegression, TwoLinkMatchesTheReferenceImplementation) {
 
 TEST(TraceRegression, SixDofMatchesTheReferenceImplementation) {
   expect_trace(
-      "six-dof",
+      six_dof_as_recorded(),
       {
           1.1240370023142703,   -1.2685046594023541,  -0.030713137111887286, 0.36058254676993412,
           0.31939799630234605,  -0.75345689417528727, -0.39991953410813641,  -1.2545510416179448,
