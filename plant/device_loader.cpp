@@ -31,7 +31,7 @@ class TableReader {
     for (const auto& [k, v] : table_) {
       bool known = false;
       for (const auto key : keys) known = known || key == k.str();
-      if (!known) fail(k.str(), "is not a known key (see docs/DEVICES.md)");
+      if (!known) fail(k.str(), "is not a known key (see docs/PLANT.md)");
     }
   }
 
