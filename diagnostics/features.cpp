@@ -15,6 +15,11 @@ double sigma_from_ci95(const estimator::Interval& ci) {
   return std::isfinite(width) && width >= 0.0 ? width / (2.0 * 1.959964) : estimator::kNotAvailable;
 }
 
+/// ln(value) for the ratio-like features, NaN where the value is missing or not positive.
+double log_or_missing(double value) {
+  return value > 0.0 ? std::log(value) : estimator::kNotAvailable;
+}
+
 }  // namespace
 
 std::string_view to_string(Feature feature) { return kNames[static_cast<std::size_t>(feature)]; }
@@ -30,13 +35,9 @@ FeatureVector extract_features(const estimator::JointResult& joint) {
   set(Feature::kInertia, joint.inertia_kg_m2);
   set(Feature::kCoulomb, joint.coulomb_friction_n_m);
   set(Feature::kViscous, joint.viscous_friction_n_m_s_per_rad);
-  set(Feature::kLogResidual, joint.torque_residual_rms_n_m > 0.0
-                                 ? std::log(joint.torque_residual_rms_n_m)
-                                 : estimator::kNotAvailable);
+  set(Feature::kLogResidual, log_or_missing(joint.torque_residual_rms_n_m));
   set(Feature::kConvergenceTime, joint.converged_after_s);
-  set(Feature::kReversalDistortion, joint.reversal_distortion > 0.0
-                                        ? std::log(joint.reversal_distortion)
-                                        : estimator::kNotAvailable);
+  set(Feature::kReversalDistortion, log_or_missing(joint.reversal_distortion));
   f.reported_sigma[static_cast<std::size_t>(Feature::kGain)] =
       sigma_from_ci95(joint.gain_ci95_deg_per_v);
   f.reported_sigma[static_cast<std::size_t>(Feature::kOffset)] =

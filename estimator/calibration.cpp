@@ -607,14 +607,15 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
   return out;
 }
 
-// Quintic move of joint j to mid-range (scaled 0) under PD with the gravity feed-forward `poly`
-// (a zero polynomial: none). The joint's statistics are the caller's to keep or restore.
-void move_to_mid_range(const CalibrationModel& m, Io& io, int j, const Eigen::VectorXd& poly) {
+// Quintic move of joint j to `target` (scaled) under PD with the gravity feed-forward `poly` (a
+// zero polynomial: none). False when a safety check aborted it. The joint's statistics are the
+// caller's to keep or restore.
+bool move_to(const CalibrationModel& m, Io& io, int j, double target, const Eigen::VectorXd& poly) {
   const double from = io.scaled(j);
   const double duration_s = m.options.move_s;
-  (void)run_pd(
+  return run_pd(
       m, io, {j}, duration_s,
-      [&](std::size_t, double t) { return quintic_move(from, 0.0, duration_s, t); },
+      [&](std::size_t, double t) { return quintic_move(from, target, duration_s, t); },
       [&](std::size_t, double, const ReferenceSample& r) {
         return evaluate_polynomial(poly, r.position);
       },
@@ -705,16 +706,7 @@ double reversal_probe(const CalibrationModel& m, Io& io, int j, const Eigen::Vec
   const double amplitude =
       std::clamp(o.reversal_load_ratio * load, o.reversal_min_fraction * max_torque,
                  o.reversal_max_fraction * max_torque);
-  const double from = io.scaled(j);
-  const auto feed_forward = [&](std::size_t, double, const ReferenceSample& r) {
-    return evaluate_polynomial(poly, r.position);
-  };
-  if (!run_pd(
-          m, io, {j}, o.move_s,
-          [&](std::size_t, double t) { return quintic_move(from, pose, o.move_s, t); },
-          feed_forward, nullptr)) {
-    return kNan;
-  }
+  if (!move_to(m, io, j, pose, poly)) return kNan;
   const double omega = 2.0 * std::numbers::pi * o.reversal_frequency_hz;
   const double period_s = 1.0 / o.reversal_frequency_hz;
   const double ramp_s = 2.0 * period_s;
@@ -743,11 +735,7 @@ double reversal_probe(const CalibrationModel& m, Io& io, int j, const Eigen::Vec
         return evaluate_polynomial(poly, r.position) + level * amplitude * std::sin(omega * t);
       },
       nullptr);
-  const double back_from = io.scaled(j);
-  (void)run_pd(
-      m, io, {j}, o.move_s,
-      [&](std::size_t, double t) { return quintic_move(back_from, 0.0, o.move_s, t); },
-      feed_forward, nullptr);
+  (void)move_to(m, io, j, 0.0, poly);
   const long wanted = std::lround(o.reversal_periods * period_s / m.description.period_s);
   if (!completed || count < wanted / 2) return kNan;
   const Eigen::Vector3d x = normal.ldlt().solve(projection);
@@ -1067,7 +1055,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
         // ended, its sweeps covered another phase of the triangle and the fitted gain and offset
         // moved by several times their cycle-to-cycle spread (a false drift alarm).
         const JointStats saved = io.stats(j);
-        move_to_mid_range(m, io, j, J.gain.final_estimate.tail(o.polynomial_degree + 1));
+        (void)move_to(m, io, j, 0.0, J.gain.final_estimate.tail(o.polynomial_degree + 1));
         io.stats(j) = saved;
         J.gain = run_gain_phase(m, data, io, j, coulomb, result);
         ok = J.gain.completed;
@@ -1092,7 +1080,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
               ? Eigen::VectorXd(J.gain.final_estimate.tail(o.polynomial_degree + 1))
               : Eigen::VectorXd::Zero(1);
       const JointStats saved = io.stats(j);
-      move_to_mid_range(m, io, j, poly);
+      (void)move_to(m, io, j, 0.0, poly);
       if (ok && o.antagonism_current_a > 0.0) {
         J.tendon_failure = antagonism_test(m, io, j, poly);
       }

@@ -1,7 +1,6 @@
 #include "daemon/harness/harness_report.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -59,9 +58,12 @@ struct Summary {
   int faults = 0, detected = 0, kind_correct = 0, joint_correct = 0;
   int healthy_joint_cycles = 0, false_alarms = 0;
   std::map<std::string, std::vector<int>> delays;
-  std::map<std::string, std::array<int, 2>> by_kind;  ///< faults, detected
-  /// Faults that reached their documented minimum, and of those the ones within acceptance.
-  std::map<std::string, std::array<int, 2>> acceptance;
+  struct KindCounts {
+    int faults = 0, detected = 0;
+    int at_or_above_minimum = 0;  ///< faults that reached their documented minimum
+    int within_acceptance = 0;    ///< ... and of those, the ones caught in time
+  };
+  std::map<std::string, KindCounts> by_kind;
   std::map<std::string, std::map<std::string, int>> confusion;
 };
 
@@ -73,17 +75,18 @@ Summary summarise(const std::vector<ScenarioOutcome>& outcomes) {
     for (const FaultOutcome& f : o.faults) {
       ++s.faults;
       const std::string kind = kind_name(f.fault);
-      ++s.by_kind[kind][0];
+      Summary::KindCounts& counts = s.by_kind[kind];
+      ++counts.faults;
       if (f.minimum_cycle) {
-        ++s.acceptance[kind][0];
-        if (within_acceptance(f)) ++s.acceptance[kind][1];
+        ++counts.at_or_above_minimum;
+        if (within_acceptance(f)) ++counts.within_acceptance;
       }
       if (!f.detected) {
         ++s.confusion[kind]["undetected"];
         continue;
       }
       ++s.detected;
-      ++s.by_kind[kind][1];
+      ++counts.detected;
       s.delays[kind].push_back(f.delay_cycles);
       ++s.confusion[kind][f.isolated_kind.empty() ? "none" : f.isolated_kind];
       if (f.isolated_kind == kind) ++s.kind_correct;
@@ -126,14 +129,16 @@ json report_json(const std::vector<ScenarioOutcome>& outcomes) {
   json confusion = json::object();
   for (const auto& [kind, row] : s.confusion) confusion[kind] = row;
   json detection = json::object();
-  for (const auto& [kind, counts] : s.by_kind) {
+  for (const auto& [kind, c] : s.by_kind) {
     detection[kind] = {
-        {"faults", counts[0]}, {"detected", counts[1]}, {"rate", ratio(counts[1], counts[0])}};
-    const auto found = s.acceptance.find(kind);
-    const std::array<int, 2> a = found != s.acceptance.end() ? found->second : std::array<int, 2>{};
-    detection[kind]["at_or_above_minimum"] = a[0];
-    detection[kind]["within_acceptance"] = a[1];
-    detection[kind]["acceptance_rate"] = a[0] > 0 ? json(ratio(a[1], a[0])) : json(nullptr);
+        {"faults", c.faults},
+        {"detected", c.detected},
+        {"rate", ratio(c.detected, c.faults)},
+        {"at_or_above_minimum", c.at_or_above_minimum},
+        {"within_acceptance", c.within_acceptance},
+        {"acceptance_rate", c.at_or_above_minimum > 0
+                                ? json(ratio(c.within_acceptance, c.at_or_above_minimum))
+                                : json(nullptr)}};
   }
   json summary{{"scenarios", outcomes.size()},
                {"faults", s.faults},
@@ -184,11 +189,10 @@ std::string report_table(const std::vector<ScenarioOutcome>& outcomes) {
                 100.0 * ratio(s.joint_correct, s.detected));
   out << line;
   out << "detected per kind (and, at or above the documented minimum, in time): ";
-  for (const auto& [kind, counts] : s.by_kind) {
-    const auto found = s.acceptance.find(kind);
-    out << kind << " " << counts[1] << "/" << counts[0];
-    if (found != s.acceptance.end()) {
-      out << " (" << found->second[1] << "/" << found->second[0] << ")";
+  for (const auto& [kind, c] : s.by_kind) {
+    out << kind << " " << c.detected << "/" << c.faults;
+    if (c.at_or_above_minimum > 0) {
+      out << " (" << c.within_acceptance << "/" << c.at_or_above_minimum << ")";
     }
     out << "; ";
   }

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "daemon/cycle/simulated_cycle.hpp"
+#include "daemon/harness/scenario.hpp"
 #include "diagnostics/features.hpp"
 #include "plant/device_loader.hpp"
 
@@ -17,18 +18,14 @@ namespace {
 using diagnostics::FeatureVector;
 using diagnostics::kFeatureCount;
 
-/// Reference magnitudes: the minimum detectable faults (noise: 3x). Larger ones push some
-/// joints out of convergence (measured: motor_torque 0.1 on joint 1), which is a different
-/// symptom, handled by the self-test verdicts.
-struct Probe {
-  plant::FaultKind kind;
-  double magnitude;
-};
-constexpr Probe kProbes[] = {
-    {plant::FaultKind::kSensorGain, 0.005},    {plant::FaultKind::kSensorOffset, 0.2},
-    {plant::FaultKind::kSensorNoise, 3.0},     {plant::FaultKind::kTendonSlack, 0.3},
-    {plant::FaultKind::kTendonStiffness, 0.5}, {plant::FaultKind::kTendonFriction, 0.3},
-    {plant::FaultKind::kMotorTorque, 0.05},
+/// The kinds measured, each at its documented minimum detectable magnitude (documented_minimum,
+/// scenario.hpp). Larger ones push some joints out of convergence (measured: motor_torque 0.1
+/// on joint 1), which is a different symptom, handled by the self-test verdicts.
+constexpr plant::FaultKind kProbes[] = {
+    plant::FaultKind::kSensorGain,      plant::FaultKind::kSensorOffset,
+    plant::FaultKind::kSensorNoise,     plant::FaultKind::kTendonSlack,
+    plant::FaultKind::kTendonStiffness, plant::FaultKind::kTendonFriction,
+    plant::FaultKind::kMotorTorque,
 };
 
 using Features = std::vector<FeatureVector>;  // one per joint
@@ -65,8 +62,8 @@ std::vector<diagnostics::Signature> measure_signatures(const SignatureMeasuremen
         const Job& job = jobs[k];
         std::vector<cycle::ActiveFault> faults;
         if (job.probe >= 0) {
-          const Probe& p = kProbes[static_cast<std::size_t>(job.probe)];
-          faults.push_back({p.kind, job.joint, p.magnitude});
+          const plant::FaultKind kind = kProbes[static_cast<std::size_t>(job.probe)];
+          faults.push_back({kind, job.joint, *documented_minimum(kind)});
         }
         // Fault runs reuse the healthy seeds so that the shift is not blurred by seed noise.
         const std::uint64_t seed = cycle::cycle_seed(s.seed, job.seed_index);
@@ -106,7 +103,7 @@ std::vector<diagnostics::Signature> measure_signatures(const SignatureMeasuremen
   for (int p = 0; p < static_cast<int>(std::size(kProbes)); ++p) {
     for (int fj = 0; fj < n; ++fj) {
       diagnostics::Signature sig;
-      sig.kind = std::string(plant::to_string(kProbes[static_cast<std::size_t>(p)].kind));
+      sig.kind = std::string(plant::to_string(kProbes[static_cast<std::size_t>(p)]));
       sig.joint = fj + 1;
       sig.shift.assign(static_cast<std::size_t>(n), {});
       for (int j = 0; j < n; ++j) {
