@@ -11,6 +11,7 @@ add_library(gravitas_plant
   device_loader.cpp
   device_model.cpp
   fault.cpp
+  gaussian_noise.cpp
   chain_kernel.cpp
   rigid_body_dynamics.cpp
   simulated_hand.cpp

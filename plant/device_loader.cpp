@@ -205,11 +205,18 @@ DeviceModel parse_device(std::string_view toml_text, std::string_view source) {
     throw std::invalid_argument(msg.str());
   }
   const TableReader top(root, src, "");
-  top.allow_only({"name", "period_s", "substeps", "gravity_m_per_s2", "joint"});
+  top.allow_only({"name", "period_s", "integrator", "substeps", "gravity_m_per_s2", "joint"});
   DeviceModel model;
   model.source = src;
   model.description.name = top.text("name");
   model.description.period_s = top.number("period_s");
+  const std::string integrator = top.text("integrator");
+  const std::optional<Integrator> method = integrator_from_string(integrator);
+  if (!method) {
+    top.fail("integrator",
+             "must be \"rk4-low-dissipation\" or \"rk4-classic\", not \"" + integrator + "\"");
+  }
+  model.integrator = *method;
   model.substeps = top.integer("substeps");
   model.description.gravity_m_per_s2 = top.vector3("gravity_m_per_s2");
   const toml::array* joints = root["joint"].as_array();

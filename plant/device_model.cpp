@@ -31,6 +31,23 @@ void require_non_negative(const DeviceModel& model, std::size_t joint, std::stri
 
 }  // namespace
 
+std::string_view to_string(Integrator integrator) {
+  switch (integrator) {
+    case Integrator::kClassicRk4:
+      return "rk4-classic";
+    case Integrator::kLowDissipationRk4:
+      return "rk4-low-dissipation";
+  }
+  return "unknown";
+}
+
+std::optional<Integrator> integrator_from_string(std::string_view name) {
+  for (const Integrator i : {Integrator::kClassicRk4, Integrator::kLowDissipationRk4}) {
+    if (to_string(i) == name) return i;
+  }
+  return std::nullopt;
+}
+
 void validate(const DeviceModel& model) {
   const DeviceDescription& d = model.description;
   const auto where = [&](std::string_view key, std::string_view what) {

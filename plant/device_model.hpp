@@ -4,7 +4,10 @@
 // documented TOML file (plant/devices/*.toml); see device_loader.hpp.
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "plant/device_description.hpp"
@@ -67,11 +70,21 @@ struct JointTruth {
   EndStopTruth end_stop;
 };
 
+/// The explicit Runge-Kutta method of the simulator (plant/integrator_tableau.hpp).
+enum class Integrator : std::uint8_t {
+  kClassicRk4,         ///< "rk4-classic": four stages
+  kLowDissipationRk4,  ///< "rk4-low-dissipation": six stages, order 4, |R(iy)|^2 = 1 - O(y^10)
+};
+
+[[nodiscard]] std::string_view to_string(Integrator integrator);
+[[nodiscard]] std::optional<Integrator> integrator_from_string(std::string_view name);
+
 struct DeviceModel {
   DeviceDescription description;
   std::vector<JointTruth> joints;  ///< same size and order as description.joints
-  int substeps = 4;                ///< integration substeps inside one sampling period
-  std::string source;              ///< file path or "embedded:<name>", for error messages
+  Integrator integrator = Integrator::kLowDissipationRk4;
+  int substeps = 1;    ///< integration steps inside one sampling period
+  std::string source;  ///< file path or "embedded:<name>", for error messages
 };
 
 /// Throws std::invalid_argument naming the source, the key and what is wrong.

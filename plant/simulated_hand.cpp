@@ -4,11 +4,13 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <random>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "plant/chain_kernel.hpp"
+#include "plant/gaussian_noise.hpp"
+#include "plant/integrator_tableau.hpp"
 #include "plant/rigid_body_dynamics.hpp"
 
 namespace gravitas::plant {
@@ -20,6 +22,10 @@ constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 double tendon_tension(double stiffness, double damping, double stretch, double stretch_rate) {
   return stretch > 0.0 ? std::max(0.0, stiffness * stretch + damping * stretch_rate) : 0.0;
 }
+
+/// Round to nearest, halves up, for 0 <= x < 2^52: truncation of x + 1/2 is a conversion the
+/// compiler inlines, where std::round is a library call on the baseline instruction set.
+double nearest_code(double x) { return static_cast<double>(static_cast<std::int64_t>(x + 0.5)); }
 
 /// The integrated state packed block after block, N entries each (N = joint count), so that
 /// RK4's updates are flat loops; the derivative has the same layout.
@@ -44,10 +50,17 @@ struct ActiveFaults {
 /// are in DriveCoefficients).
 struct JointConstants {
   double full_scale_v = 8.0;
+  double inverse_full_scale_per_v = 0.0;
   double lsb_v = 0.0;
+  double inverse_lsb_per_v = 0.0;
   double adc_codes_max = 0.0;
   double differentiator_omega_rad_per_s = 0.0;
-  double differentiator_decay = 0.0;  ///< exp(-omega h) for one substep
+  double differentiator_decay = 0.0;        ///< exp(-omega h) for one substep
+  double differentiator_slope_scale = 0.0;  ///< 1 / (omega h): voltage step to slope / omega
+  double inverse_differentiator_gain_per_s = 0.0;
+  // The sensor law in force (fault levels applied), as q = theta * volts_per_rad - offset_v.
+  double volts_per_rad = 0.0;
+  double offset_v = 0.0;
 };
 
 /// Per-joint coefficients of the transmission, friction and motors in force during one sampling
@@ -123,14 +136,16 @@ struct SimulatedHand::Impl {
   JointVector differentiator_y;  ///< its output, sensor volts per second
   JointVector analog_v;          ///< sensor voltage at the end of the last substep
   SensorReading reading;
-  std::mt19937_64 rng;
-  std::normal_distribution<double> normal{0.0, 1.0};
+  GaussianNoise normal;
   int n = 0;
   double substep_s = 0.0;
+  bool faults_in_force = false;  ///< fault levels other than none were last set
+  std::array<double, kMaxJoints> trig_reference_theta{};  ///< see advance_fixed()
+  JointTrig trig_reference;
   /// One sampling period of substeps, compiled for the joint count (chosen once).
   void (Impl::*advance_period)() = nullptr;
 
-  Impl(DeviceModel m, std::uint64_t seed) : model(std::move(m)), rng(seed) {
+  Impl(DeviceModel m, std::uint64_t seed) : model(std::move(m)), normal(seed) {
     validate(model);
     n = model.description.joint_count();
     substep_s = model.description.period_s / model.substeps;
@@ -138,8 +153,12 @@ struct SimulatedHand::Impl {
     kernel = make_chain_kernel(chain);
     for (int j = 0; j < n; ++j) build_constants(j);
     build_drive();
-    advance_period = with_joint_count(
-        n, [](auto count) { return &Impl::advance_fixed<decltype(count)::value>; });
+    advance_period = with_joint_count(n, [&](auto count) {
+      constexpr std::size_t kN = decltype(count)::value;
+      return model.integrator == Integrator::kClassicRk4
+                 ? &Impl::advance_fixed<kN, kClassicRk4>
+                 : &Impl::advance_fixed<kN, kLowDissipationRk4>;
+    });
   }
 
   const JointTruth& truth(int j) const { return model.joints[static_cast<std::size_t>(j)]; }
@@ -187,17 +206,22 @@ struct SimulatedHand::Impl {
     drive.theta_min_rad[i] = std::min(a, b);
     drive.theta_max_rad[i] = std::max(a, b);
     c.full_scale_v = std::max(std::abs(d.limit_min_v), std::abs(d.limit_max_v));
+    c.inverse_full_scale_per_v = 1.0 / c.full_scale_v;
     const double codes = std::ldexp(1.0, t.sensor.adc_bits);
     c.lsb_v = (d.adc_max_v - d.adc_min_v) / codes;
+    c.inverse_lsb_per_v = 1.0 / c.lsb_v;
     c.adc_codes_max = codes - 1.0;
     c.differentiator_omega_rad_per_s =
         2.0 * std::numbers::pi * t.sensor.differentiator_bandwidth_hz;
     c.differentiator_decay = std::exp(-c.differentiator_omega_rad_per_s * substep_s);
+    c.differentiator_slope_scale = 1.0 / (c.differentiator_omega_rad_per_s * substep_s);
+    c.inverse_differentiator_gain_per_s = 1.0 / d.differentiator_gain_s;
   }
 
   void reset(const JointVector& theta0) {
     state = PlantState{};
     state.theta_rad = theta0;
+    for (int j = 0; j < n; ++j) set_trig_reference(static_cast<std::size_t>(j), theta0(j));
     state.theta_dot_rad_per_s = JointVector::Zero(n);
     state.motor_a_rad.resize(n);
     state.motor_b_rad.resize(n);
@@ -212,11 +236,11 @@ struct SimulatedHand::Impl {
     }
     current_a = JointVector::Zero(n);
     current_b = JointVector::Zero(n);
+    refresh_drive();
     analog_v.resize(n);
     for (int j = 0; j < n; ++j) analog_v(j) = analog_voltage(j, state.theta_rad(j));
     differentiator_x = analog_v;
     differentiator_y = JointVector::Zero(n);
-    refresh_drive();
     update_tensions();
     sample();
   }
@@ -225,11 +249,11 @@ struct SimulatedHand::Impl {
   double analog_voltage(int j, double theta_rad) const {
     const ActiveFaults& f = fault(j);
     if (f.stuck) return stuck_v[static_cast<std::size_t>(j)];
-    const double gain = truth(j).sensor.gain_deg_per_v * (1.0 + f.gain_relative);
-    const double offset = truth(j).sensor.offset_deg + f.offset_deg;
-    const double q = (theta_rad * kDegPerRad - offset) / gain;
-    const double u = q / k(j).full_scale_v;
-    return q + f.nonlinearity * k(j).full_scale_v * u * u * u;
+    const JointConstants& c = k(j);
+    const double q = theta_rad * c.volts_per_rad - c.offset_v;
+    if (f.nonlinearity == 0.0) return q;
+    const double u = q * c.inverse_full_scale_per_v;
+    return q + f.nonlinearity * c.full_scale_v * u * u * u;
   }
 
   TransmissionForces transmission(int j, double theta, double theta_dot, double phi_a,
@@ -271,126 +295,112 @@ struct SimulatedHand::Impl {
     return out;
   }
 
-  /// Time derivative of the packed state. The per-joint laws run on Eigen arrays over all
-  /// joints at once (same operations in the same order as one joint at a time).
+  /// Time derivative of the packed state. The per-joint laws are written one joint at a time
+  /// on scalars: as Eigen arrays of two, their selects were stored element by element and read
+  /// back as pairs, a store-forwarding stall on every evaluation.
   template <std::size_t N>
   void derivative(const Packed& x, const JointTrig& trig, Packed& dx) const {
-    constexpr auto kN = static_cast<Eigen::Index>(N);
-    using Joints = Eigen::Array<double, kN, 1>;
-    using In = Eigen::Map<const Joints>;
-    using Out = Eigen::Map<Joints>;
     const DriveCoefficients& c = drive;
-    const auto coefficient = [](const DriveCoefficients::PerJoint& v) { return In(v.data()); };
-    const auto block = [&](Block b) { return In(x.data() + b * N); };
-    const In theta = block(kTheta);
-    const In theta_dot = block(kThetaDot);
-    const In phi_a_dot = block(kMotorADot);
-    const In phi_b_dot = block(kMotorBDot);
-    const In drum = coefficient(c.drum_m);
-    const In capstan = coefficient(c.capstan_m);
-    const In sign = coefficient(c.drive_sign);
-    Joints tension_a;
-    Joints tension_b;
-    Joints link_torque_x;
-    if (c.any_backlash) {
-      for (std::size_t i = 0; i < N; ++i) {
-        const auto e = static_cast<Eigen::Index>(i);
-        const TransmissionForces tf =
-            transmission(static_cast<int>(i), theta(e), theta_dot(e), x[kMotorA * N + i],
-                         phi_a_dot(e), x[kMotorB * N + i], phi_b_dot(e));
-        tension_a(e) = tf.tension_a_n;
-        tension_b(e) = tf.tension_b_n;
-        link_torque_x(e) = tf.link_torque_x_n_m;
-      }
-    } else {
-      // transmission() without free play.
-      const Joints drum_x = drum * (sign * theta);
-      const Joints drum_x_dot = drum * (sign * theta_dot);
-      const In pretension = coefficient(c.pretension_stretch_m);
-      const In stiffness = coefficient(c.stiffness_n_per_m);
-      const In damping = coefficient(c.damping_n_s_per_m);
-      const auto tension = [&](const Joints& stretch, const Joints& rate) {
-        return (stretch > 0.0).select((stiffness * stretch + damping * rate).max(0.0), 0.0);
-      };
-      tension_a =
-          coefficient(c.tendon_a_intact) * tension((pretension + capstan * block(kMotorA)) - drum_x,
-                                                   capstan * phi_a_dot - drum_x_dot);
-      tension_b = tension((pretension + capstan * block(kMotorB)) + drum_x,
-                          capstan * phi_b_dot + drum_x_dot);
-      link_torque_x = drum * (tension_a - tension_b);
-    }
     // Smooth Coulomb law F v / sqrt(v^2 + v_s^2): odd, bounded by F, Lipschitz (slope F / v_s).
-    const auto coulomb = [](const In& force, const Joints& v, const In& scale) {
-      return force * v / (v * v + scale * scale).sqrt();
+    const auto coulomb = [](double force, double v, double scale) {
+      return force * v / std::sqrt(v * v + scale * scale);
     };
-    // Mechanical end stops push only, and only beyond the limits.
-    const In theta_max = coefficient(c.theta_max_rad);
-    const In theta_min = coefficient(c.theta_min_rad);
-    const In stop_k = coefficient(c.stop_stiffness_n_m_per_rad);
-    const Joints stop_c_v = coefficient(c.stop_damping_n_m_s_per_rad) * theta_dot;
-    const Joints push_down = (-stop_k * (theta - theta_max) - stop_c_v).min(0.0);
-    const Joints push_up = (-stop_k * (theta - theta_min) - stop_c_v).max(0.0);
-    const Joints stop =
-        (theta > theta_max).select(push_down, (theta < theta_min).select(push_up, 0.0));
-    const Joints tau =
-        sign * link_torque_x -
-        coefficient(c.friction_scale) * (coulomb(coefficient(c.coulomb_n_m), theta_dot,
-                                                 coefficient(c.coulomb_velocity_scale_rad_per_s)) +
-                                         coefficient(c.viscous_n_m_s_per_rad) * theta_dot) +
-        stop;
-    const auto motor_accel = [&](const DriveCoefficients::PerJoint& current, const Joints& t,
-                                 const In& w) {
-      const Joints friction = coulomb(coefficient(c.motor_coulomb_n_m), w,
-                                      coefficient(c.motor_coulomb_velocity_scale_rad_per_s)) +
-                              coefficient(c.motor_viscous_n_m_s_per_rad) * w;
-      return ((coefficient(c.torque_constant_n_m_per_a) * coefficient(current) - capstan * t -
-               friction) *
-              coefficient(c.inverse_rotor_inertia))
-          .eval();
-    };
-    const auto out = [&](Block b) { return Out(dx.data() + b * N); };
-    out(kTheta) = theta_dot;
-    out(kMotorA) = phi_a_dot;
-    out(kMotorB) = phi_b_dot;
-    out(kMotorADot) = motor_accel(c.current_a_amp, tension_a, phi_a_dot);
-    out(kMotorBDot) = motor_accel(c.current_b_amp, tension_b, phi_b_dot);
+    std::array<double, N> tau;
+    for (std::size_t i = 0; i < N; ++i) {
+      const double theta = x[kTheta * N + i];
+      const double theta_dot = x[kThetaDot * N + i];
+      const double phi_a_dot = x[kMotorADot * N + i];
+      const double phi_b_dot = x[kMotorBDot * N + i];
+      double tension_a = 0.0;
+      double tension_b = 0.0;
+      double link_torque_x = 0.0;
+      if (c.any_backlash) {
+        const TransmissionForces tf =
+            transmission(static_cast<int>(i), theta, theta_dot, x[kMotorA * N + i], phi_a_dot,
+                         x[kMotorB * N + i], phi_b_dot);
+        tension_a = tf.tension_a_n;
+        tension_b = tf.tension_b_n;
+        link_torque_x = tf.link_torque_x_n_m;
+      } else {
+        // transmission() without free play.
+        const double drum_x = c.drum_m[i] * (c.drive_sign[i] * theta);
+        const double drum_x_dot = c.drum_m[i] * (c.drive_sign[i] * theta_dot);
+        tension_a = c.tendon_a_intact[i] *
+                    tendon_tension(
+                        c.stiffness_n_per_m[i], c.damping_n_s_per_m[i],
+                        (c.pretension_stretch_m[i] + c.capstan_m[i] * x[kMotorA * N + i]) - drum_x,
+                        c.capstan_m[i] * phi_a_dot - drum_x_dot);
+        tension_b = tendon_tension(
+            c.stiffness_n_per_m[i], c.damping_n_s_per_m[i],
+            (c.pretension_stretch_m[i] + c.capstan_m[i] * x[kMotorB * N + i]) + drum_x,
+            c.capstan_m[i] * phi_b_dot + drum_x_dot);
+        link_torque_x = c.drum_m[i] * (tension_a - tension_b);
+      }
+      // Mechanical end stops push only, and only beyond the limits.
+      const double stop_c_v = c.stop_damping_n_m_s_per_rad[i] * theta_dot;
+      double stop = 0.0;
+      if (theta > c.theta_max_rad[i]) {
+        stop = std::min(0.0,
+                        -c.stop_stiffness_n_m_per_rad[i] * (theta - c.theta_max_rad[i]) - stop_c_v);
+      } else if (theta < c.theta_min_rad[i]) {
+        stop = std::max(0.0,
+                        -c.stop_stiffness_n_m_per_rad[i] * (theta - c.theta_min_rad[i]) - stop_c_v);
+      }
+      tau[i] = c.drive_sign[i] * link_torque_x -
+               c.friction_scale[i] *
+                   (coulomb(c.coulomb_n_m[i], theta_dot, c.coulomb_velocity_scale_rad_per_s[i]) +
+                    c.viscous_n_m_s_per_rad[i] * theta_dot) +
+               stop;
+      const auto motor_accel = [&](double current, double tension, double w) {
+        const double friction =
+            coulomb(c.motor_coulomb_n_m[i], w, c.motor_coulomb_velocity_scale_rad_per_s[i]) +
+            c.motor_viscous_n_m_s_per_rad[i] * w;
+        return (c.torque_constant_n_m_per_a[i] * current - c.capstan_m[i] * tension - friction) *
+               c.inverse_rotor_inertia[i];
+      };
+      dx[kTheta * N + i] = theta_dot;
+      dx[kMotorA * N + i] = phi_a_dot;
+      dx[kMotorB * N + i] = phi_b_dot;
+      dx[kMotorADot * N + i] = motor_accel(c.current_a_amp[i], tension_a, phi_a_dot);
+      dx[kMotorBDot * N + i] = motor_accel(c.current_b_amp[i], tension_b, phi_b_dot);
+    }
     chain_forward_dynamics<N>(kernel, trig, locked,
                               std::span<const double, N>(x.data() + kThetaDot * N, N),
                               std::span<const double, N>(tau.data(), N),
                               std::span<double, N>(dx.data() + kThetaDot * N, N));
   }
 
-  /// One RK4 substep. The joint angles of every stage of the sampling period stay close to the
-  /// period's first (`reference`; within 1/16 rad up to 60 rad/s), so their cosines and sines
-  /// follow from its by the angle-sum formulas (trig_near falls back to the library beyond).
-  template <std::size_t N>
-  void rk4_substep(const std::array<double, N>& reference_theta, const JointTrig& reference,
-                   Packed& x) {
+  /// One substep of an explicit Runge-Kutta method (integrator_tableau.hpp). The
+  /// joint angles of every stage of the sampling period stay close to the period's first
+  /// (`reference`; within 1/16 rad up to 60 rad/s), so their cosines and sines follow from its by
+  /// the angle-sum formulas (trig_near falls back to the library beyond).
+  template <std::size_t N, const auto& Tableau>
+  void runge_kutta_substep(const std::array<double, N>& reference_theta, const JointTrig& reference,
+                           Packed& x) {
     constexpr std::size_t size = kBlocks * N;
+    constexpr std::size_t stages = std::remove_cvref_t<decltype(Tableau)>::kStages;
     const double h = substep_s;
-    Packed k1;
-    Packed k2;
-    Packed k3;
-    Packed k4;
-    Packed tmp;
+    std::array<Packed, stages> k;
+    Packed y;
     JointTrig trig;
-    const auto trig_of = [&](const Packed& y) {
-      trig_near<N>(reference_theta, reference, std::span<const double, N>(y.data(), N), trig);
-    };
-    const auto stage = [&](const Packed& d, double step) {
-      for (std::size_t i = 0; i < size; ++i) tmp[i] = x[i] + step * d[i];
-      trig_of(tmp);
-    };
-    trig_of(x);
-    derivative<N>(x, trig, k1);
-    stage(k1, 0.5 * h);
-    derivative<N>(tmp, trig, k2);
-    stage(k2, 0.5 * h);
-    derivative<N>(tmp, trig, k3);
-    stage(k3, h);
-    derivative<N>(tmp, trig, k4);
-    const double w = h / 6.0;
-    for (std::size_t i = 0; i < size; ++i) x[i] += w * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    for (std::size_t stage = 0; stage < stages; ++stage) {
+      const Packed* at = &x;
+      if (stage > 0) {
+        for (std::size_t i = 0; i < size; ++i) {
+          double sum = 0.0;
+          for (std::size_t q = 0; q < stage; ++q) sum += Tableau.a[stage][q] * k[q][i];
+          y[i] = x[i] + h * sum;
+        }
+        at = &y;
+      }
+      trig_near<N>(reference_theta, reference, std::span<const double, N>(at->data(), N), trig);
+      derivative<N>(*at, trig, k[stage]);
+    }
+    for (std::size_t i = 0; i < size; ++i) {
+      double sum = 0.0;
+      for (std::size_t q = 0; q < stages; ++q) sum += Tableau.b[q] * k[q][i];
+      x[i] += h * sum;
+    }
   }
 
   /// The state's integrated vectors in Block order.
@@ -419,20 +429,24 @@ struct SimulatedHand::Impl {
 
   /// All substeps of one sampling period. The tendon tensions in `state` are diagnostic only, so
   /// they are computed once, for the state the period ends in.
-  template <std::size_t N>
+  template <std::size_t N, const auto& Tableau>
   void advance_fixed() {
     Packed x{};
     pack(x);
-    std::array<double, N> reference_theta{};
-    JointTrig reference;
+    // A joint keeps its reference angle (and the library's cosine and sine of it) until it
+    // starts a period farther than half of trig_near's range from it; every other angle's
+    // cosine and sine come from the reference's by the angle-sum formulas. A reference is
+    // never derived from another, so no rounding accumulates.
+    std::array<double, N> reference_theta;
     for (std::size_t i = 0; i < N; ++i) {
-      reference_theta[i] = x[i];
-      reference.cos_theta[i] = std::cos(x[i]);
-      reference.sin_theta[i] = std::sin(x[i]);
+      if (!(std::abs(x[i] - trig_reference_theta[i]) <= 0.5 * kTrigNearRange)) {
+        set_trig_reference(i, x[i]);
+      }
+      reference_theta[i] = trig_reference_theta[i];
     }
     const double h = substep_s;
     for (int step = 0; step < model.substeps; ++step) {
-      rk4_substep<N>(reference_theta, reference, x);
+      runge_kutta_substep<N, Tableau>(reference_theta, trig_reference, x);
       for (std::size_t i = 0; i < N; ++i) {
         if (locked[i]) x[kThetaDot * N + i] = 0.0;
       }
@@ -441,18 +455,23 @@ struct SimulatedHand::Impl {
       for (int j = 0; j < static_cast<int>(N); ++j) {
         const JointConstants& c = k(j);
         const double v1 = analog_voltage(j, x[static_cast<std::size_t>(j)]);
-        const double slope = (v1 - analog_v(j)) / h;
-        const double w_c = c.differentiator_omega_rad_per_s;
+        const double slope_over_w = (v1 - analog_v(j)) * c.differentiator_slope_scale;
         const double e0 = analog_v(j) - differentiator_x(j);
-        const double e1 = slope / w_c + (e0 - slope / w_c) * c.differentiator_decay;
+        const double e1 = slope_over_w + (e0 - slope_over_w) * c.differentiator_decay;
         differentiator_x(j) = v1 - e1;
-        differentiator_y(j) = w_c * e1;
+        differentiator_y(j) = c.differentiator_omega_rad_per_s * e1;
         analog_v(j) = v1;
       }
       state.time_s += h;
     }
     unpack(x);
     update_tensions();
+  }
+
+  void set_trig_reference(std::size_t i, double theta_rad) {
+    trig_reference_theta[i] = theta_rad;
+    trig_reference.cos_theta[i] = std::cos(theta_rad);
+    trig_reference.sin_theta[i] = std::sin(theta_rad);
   }
 
   void update_tensions() {
@@ -468,6 +487,16 @@ struct SimulatedHand::Impl {
   }
 
   void update_fault_levels() {
+    if (faults.empty() && !faults_in_force) {
+      // Nothing to recompute but the currents.
+      for (int j = 0; j < n; ++j) {
+        const auto i = static_cast<std::size_t>(j);
+        drive.current_a_amp[i] = current_a(j);
+        drive.current_b_amp[i] = current_b(j);
+      }
+      return;
+    }
+    faults_in_force = !faults.empty();
     std::array<bool, kMaxJoints> was_stuck{};
     for (int j = 0; j < n; ++j) {
       was_stuck[static_cast<std::size_t>(j)] = fault(j).stuck;
@@ -554,6 +583,10 @@ struct SimulatedHand::Impl {
           t.motor.torque_constant_n_m_per_a * (1.0 - f.torque_constant_lost);
       c.current_a_amp[i] = current_a(j);
       c.current_b_amp[i] = current_b(j);
+      JointConstants& sensor = k(j);
+      const double gain = t.sensor.gain_deg_per_v * (1.0 + f.gain_relative);
+      sensor.volts_per_rad = kDegPerRad / gain;
+      sensor.offset_v = (t.sensor.offset_deg + f.offset_deg) / gain;
     }
   }
 
@@ -568,7 +601,7 @@ struct SimulatedHand::Impl {
     status = (volts < d.adc_min_v || volts > d.adc_max_v) ? ChannelStatus::kSaturated
                                                           : ChannelStatus::kOk;
     const double code =
-        std::clamp(std::round((volts - d.adc_min_v) / c.lsb_v), 0.0, c.adc_codes_max);
+        nearest_code(std::clamp((volts - d.adc_min_v) * c.inverse_lsb_per_v, 0.0, c.adc_codes_max));
     if (code >= c.adc_codes_max && volts > d.adc_max_v - c.lsb_v) {
       status = ChannelStatus::kSaturated;
     }
@@ -582,13 +615,14 @@ struct SimulatedHand::Impl {
     for (int j = 0; j < n; ++j) {
       const JointTruth& t = truth(j);
       const double mult = fault(j).noise_multiple;
-      const double pos = analog_v(j) + mult * t.sensor.position_noise_v * normal(rng);
+      const double pos = analog_v(j) + mult * t.sensor.position_noise_v * normal();
       const double gain_s = desc(j).differentiator_gain_s;
       const double vel_out =
-          gain_s * differentiator_y(j) + mult * t.sensor.velocity_noise_v * normal(rng);
+          gain_s * differentiator_y(j) + mult * t.sensor.velocity_noise_v * normal();
       const auto i = static_cast<std::size_t>(j);
       reading.position_v(j) = convert(j, pos, reading.position_status[i]);
-      reading.velocity_v_per_s(j) = convert(j, vel_out, reading.velocity_status[i]) / gain_s;
+      reading.velocity_v_per_s(j) =
+          convert(j, vel_out, reading.velocity_status[i]) * k(j).inverse_differentiator_gain_per_s;
     }
   }
 

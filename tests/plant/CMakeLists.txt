@@ -5,6 +5,8 @@ add_executable(plant_tests
   fault_hooks_test.cpp
   chain_kernel_test.cpp
   trace_regression_test.cpp
+  gaussian_noise_test.cpp
+  integrator_tableau_test.cpp
   allocation_test.cpp
 )
 target_link_libraries(plant_tests PRIVATE gravitas_plant GTest::gtest_main gravitas_warnings)

@@ -268,13 +268,17 @@ TEST(Determinism, SameSeedSameTraceDifferentSeedDifferentNoise) {
   EXPECT_NE(a, trace(18));
 }
 
-// The default substep count against a 16x finer reference on a gravity-compensated tracking run.
+// The default integration against a reference by the other method (classical RK4) at 64 steps
+// per sample, on a gravity-compensated tracking run.
 class IntegrationAccuracy : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(IntegrationAccuracy, DefaultSubstepsMatchFineReference) {
-  const auto run = [&](int substep_factor) {
+  const auto run = [&](bool reference) {
     DeviceModel m = load_device(GetParam());
-    m.substeps *= substep_factor;
+    if (reference) {
+      m.integrator = Integrator::kClassicRk4;
+      m.substeps = 64;
+    }
     SimulatedHand hand(m, 1);
     const ChainModel c = test::chain_of(m);
     const int n = hand.joint_count();
@@ -300,8 +304,8 @@ TEST_P(IntegrationAccuracy, DefaultSubstepsMatchFineReference) {
     }
     return out;
   };
-  const auto coarse = run(1);
-  const auto fine = run(16);
+  const auto coarse = run(false);
+  const auto fine = run(true);
   double worst = 0.0;
   std::size_t worst_at = 0;
   for (std::size_t i = 0; i < coarse.size(); ++i) {

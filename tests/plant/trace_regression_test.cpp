@@ -53,10 +53,19 @@ std::vector<double> run_scenario(const DeviceModel& model) {
   return out;
 }
 
+/// The integration the reference was recorded with: classical RK4 at the substeps of the time
+/// (the default is now the low-dissipation method at fewer steps, docs/PLANT.md).
+DeviceModel as_recorded(const char* device, int substeps) {
+  DeviceModel m = load_device(device);
+  m.integrator = Integrator::kClassicRk4;
+  m.substeps = substeps;
+  return m;
+}
+
 /// six-dof as it was when the reference was recorded: the drums and pretensions were enlarged
 /// since (issue 3, docs/PLANT.md) so that the drives hold the arm against gravity.
 DeviceModel six_dof_as_recorded() {
-  DeviceModel m = load_device("six-dof");
+  DeviceModel m = as_recorded("six-dof", 8);
   auto& joints = m.description.joints;
   joints[1].transmission.joint_drum_radius_m = 0.045;
   joints[1].transmission.pretension_n = 4.0;
@@ -79,7 +88,7 @@ void expect_trace(const DeviceModel& model, const std::vector<double>& golden) {
 
 TEST(TraceRegression, TwoLinkMatchesTheReferenceImplementation) {
   expect_trace(
-      load_device("two-link"),
+      as_recorded("two-link", 3),
       {
           -1.2066282755284565,  -0.73207972716590641, -1.285408611179121,   -0.20581044956628083,
           -1.3137223809382956,  -0.20581044956628083, -1.3226964907588921,  -0.20581044956628083,
