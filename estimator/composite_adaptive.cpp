@@ -44,15 +44,31 @@ bool update(const CompositeAdaptiveModel& model, CompositeAdaptiveData& data,
   data.forgetting_per_s = lambda;
 
   // P^-1 <- (1 - lambda dt) P^-1 + dt W^T W, through the inversion lemma.
-  ParameterMatrix p = data.gain / (1.0 - lambda * dt);
-  RegressorMatrix wp = w * p;  // rows x n
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxRows, kMaxRows> s =
-      wp * w.transpose();
-  s.diagonal().array() += 1.0 / dt;
-  const Eigen::LDLT<decltype(s)> ldlt(s);
-  RegressorMatrix k = ldlt.solve(wp);  // rows x n
-  p.noalias() -= wp.transpose() * k;
-  data.gain = 0.5 * (p + p.transpose());
+  ParameterMatrix& p = data.gain;
+  p /= 1.0 - lambda * dt;
+  if (w.rows() == 1) {
+    // One moving joint (every gain phase): the lemma's solve is a division and the update a
+    // symmetric rank-one downdate, P - (P w^T)(w P) / (w P w^T + 1 / dt).
+    const ParameterVector pw = p * w.row(0).transpose();
+    const double inverse_s = 1.0 / (w.row(0).dot(pw) + 1.0 / dt);
+    // Each product once, written to both triangles: P stays exactly symmetric.
+    for (Eigen::Index j = 0; j < pw.size(); ++j) {
+      const double scaled = pw(j) * inverse_s;
+      for (Eigen::Index i = j; i < pw.size(); ++i) {
+        p(i, j) -= scaled * pw(i);
+        p(j, i) = p(i, j);
+      }
+    }
+  } else {
+    RegressorMatrix wp = w * p;  // rows x n
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxRows, kMaxRows> s =
+        wp * w.transpose();
+    s.diagonal().array() += 1.0 / dt;
+    const Eigen::LDLT<decltype(s)> ldlt(s);
+    const RegressorMatrix k = ldlt.solve(wp);  // rows x n
+    p.noalias() -= wp.transpose() * k;
+    p = (0.5 * (p + p.transpose())).eval();  // rounding must not make P unsymmetric
+  }
 
   RowVector e = w * data.estimate - filtered_torque;
   data.prediction_error_sq = e.squaredNorm();

@@ -23,11 +23,21 @@ void NormalEquations::add(const Eigen::Ref<const Eigen::VectorXd>& x, double y, 
                           double weight) {
   const auto b =
       static_cast<std::size_t>(std::clamp(block, 0, static_cast<int>(block_rows_.size()) - 1));
-  const Eigen::VectorXd wx = weight * x;
-  xtx_.selfadjointView<Eigen::Lower>().rankUpdate(x, weight);
-  block_xtx_[b].selfadjointView<Eigen::Lower>().rankUpdate(x, weight);
-  xty_ += wx * y;
-  block_xty_[b] += wx * y;
+  // The lower triangles of both normal matrices in one pass, with no temporary: this runs once
+  // per recorded sample, and a heap vector and two generic rank updates per row were a tenth of a
+  // two-link calibration's wall time.
+  Eigen::MatrixXd& block_xtx = block_xtx_[b];
+  Eigen::VectorXd& block_xty = block_xty_[b];
+  for (Eigen::Index j = 0; j < columns_; ++j) {
+    const double wxj = weight * x(j);
+    for (Eigen::Index i = j; i < columns_; ++i) {
+      const double v = wxj * x(i);
+      xtx_(i, j) += v;
+      block_xtx(i, j) += v;
+    }
+    xty_(j) += wxj * y;
+    block_xty(j) += wxj * y;
+  }
   yy_ += weight * y * y;
   ++block_rows_[b];
   ++rows_;

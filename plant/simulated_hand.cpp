@@ -431,7 +431,7 @@ struct SimulatedHand::Impl {
   /// they are computed once, for the state the period ends in.
   template <std::size_t N, const auto& Tableau>
   void advance_fixed() {
-    Packed x{};
+    Packed x;  // pack() fills the N-joint part, the only part the substeps touch
     pack(x);
     // A joint keeps its reference angle (and the library's cosine and sine of it) until it
     // starts a period farther than half of trig_near's range from it; every other angle's
