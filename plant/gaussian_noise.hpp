@@ -6,8 +6,10 @@
 // Why not std::normal_distribution: its algorithm is the standard library's choice (libstdc++
 // uses the polar method, others differ), so one seed gave a trace only on one library; and the
 // polar method's log and square root per pair were an eighth of a plant step. The engine's
-// output sequence is fixed by the C++ standard and this transformation is ours, so a seed gives
-// the same noise on any conforming library. Each deviate takes one 64-bit draw 99 % of the time.
+// output sequence is fixed by the C++ standard and this transformation is ours, so the stream
+// no longer depends on the C++ library; like the dynamics' sin and cos, its last bits still
+// follow the math library's exp and log (the layer table, the rare tail and wedge samples).
+// Each deviate takes one 64-bit draw 99 % of the time.
 
 #include <array>
 #include <cstdint>

@@ -78,9 +78,10 @@ TEST(GaussianNoise, SameSeedSameStreamOtherSeedOtherStream) {
   EXPECT_EQ(differ, 10000);
 }
 
-TEST(GaussianNoise, StreamIsFixedByTheSeedOnAnyLibrary) {
+TEST(GaussianNoise, StreamIsFixedByTheSeed) {
   // std::mt19937_64's output is fixed by the C++ standard and the transformation is ours: these
-  // values hold on any conforming standard library (std::normal_distribution's do not).
+  // values do not depend on the C++ library (std::normal_distribution's do). A change of the
+  // generator shows here first.
   GaussianNoise noise(1);
   std::vector<double> first(4);
   for (double& v : first) v = noise();
