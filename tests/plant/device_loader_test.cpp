@@ -71,6 +71,23 @@ TEST(DeviceLoader, ErrorsNameTheFileTheKeyAndTheProblem) {
 
   e = error_of(replace(good, "[[joint]]\nname = \"shoulder\"", "[[joint]]\nnom = \"shoulder\""));
   EXPECT_NE(e.find("'joint[1].nom'"), std::string::npos) << e;
+
+  e = error_of(replace(good, "integrator = \"rk4-low-dissipation\"", "integrator = \"euler\""));
+  EXPECT_NE(e.find("'integrator'"), std::string::npos) << e;
+  EXPECT_NE(e.find("rk4-low-dissipation"), std::string::npos) << e;
+  EXPECT_NE(e.find("\"euler\""), std::string::npos) << e;
+
+  e = error_of(replace(good, "integrator = \"rk4-low-dissipation\"\n", ""));
+  EXPECT_NE(e.find("'integrator' is missing"), std::string::npos) << e;
+}
+
+TEST(DeviceLoader, IntegratorKeySelectsTheMethod) {
+  EXPECT_EQ(load_device("two-link").integrator, Integrator::kLowDissipationRk4);
+  const std::string path = ::testing::TempDir() + "classic.toml";
+  std::ofstream(path) << replace(std::string(embedded_device_toml("two-link")),
+                                 "integrator = \"rk4-low-dissipation\"",
+                                 "integrator = \"rk4-classic\"");
+  EXPECT_EQ(load_device(path).integrator, Integrator::kClassicRk4);
 }
 
 }  // namespace
