@@ -28,7 +28,7 @@ double tendon_tension(double stiffness, double damping, double stretch, double s
 double nearest_code(double x) { return static_cast<double>(static_cast<std::int64_t>(x + 0.5)); }
 
 /// The integrated state packed block after block, N entries each (N = joint count), so that
-/// RK4's updates are flat loops; the derivative has the same layout.
+/// the Runge-Kutta updates are flat loops; the derivative has the same layout.
 enum Block : std::size_t { kTheta, kThetaDot, kMotorA, kMotorADot, kMotorB, kMotorBDot, kBlocks };
 using Packed = std::array<double, kBlocks * kMaxJoints>;
 
@@ -64,8 +64,8 @@ struct JointConstants {
 };
 
 /// Per-joint coefficients of the transmission, friction and motors in force during one sampling
-/// period (fault levels and currents applied), one array per coefficient so that the
-/// derivative's per-joint arithmetic runs on all joints at once.
+/// period (fault levels and currents applied), one array per coefficient, built once and
+/// refreshed only where a fault or a command changes them.
 struct DriveCoefficients {
   using PerJoint = std::array<double, kMaxJoints>;
   PerJoint drive_sign{};  ///< +1 if increasing sensor voltage means increasing theta
@@ -76,7 +76,6 @@ struct DriveCoefficients {
   PerJoint damping_n_s_per_m{};
   PerJoint tendon_a_intact{};  ///< 1, or 0 once tendon A has snapped
   PerJoint half_backlash_rad{};
-  bool any_backlash = false;
   PerJoint friction_scale{};
   PerJoint coulomb_n_m{};
   PerJoint coulomb_velocity_scale_rad_per_s{};
@@ -311,31 +310,9 @@ struct SimulatedHand::Impl {
       const double theta_dot = x[kThetaDot * N + i];
       const double phi_a_dot = x[kMotorADot * N + i];
       const double phi_b_dot = x[kMotorBDot * N + i];
-      double tension_a = 0.0;
-      double tension_b = 0.0;
-      double link_torque_x = 0.0;
-      if (c.any_backlash) {
-        const TransmissionForces tf =
-            transmission(static_cast<int>(i), theta, theta_dot, x[kMotorA * N + i], phi_a_dot,
-                         x[kMotorB * N + i], phi_b_dot);
-        tension_a = tf.tension_a_n;
-        tension_b = tf.tension_b_n;
-        link_torque_x = tf.link_torque_x_n_m;
-      } else {
-        // transmission() without free play.
-        const double drum_x = c.drum_m[i] * (c.drive_sign[i] * theta);
-        const double drum_x_dot = c.drum_m[i] * (c.drive_sign[i] * theta_dot);
-        tension_a = c.tendon_a_intact[i] *
-                    tendon_tension(
-                        c.stiffness_n_per_m[i], c.damping_n_s_per_m[i],
-                        (c.pretension_stretch_m[i] + c.capstan_m[i] * x[kMotorA * N + i]) - drum_x,
-                        c.capstan_m[i] * phi_a_dot - drum_x_dot);
-        tension_b = tendon_tension(
-            c.stiffness_n_per_m[i], c.damping_n_s_per_m[i],
-            (c.pretension_stretch_m[i] + c.capstan_m[i] * x[kMotorB * N + i]) + drum_x,
-            c.capstan_m[i] * phi_b_dot + drum_x_dot);
-        link_torque_x = c.drum_m[i] * (tension_a - tension_b);
-      }
+      const TransmissionForces tf =
+          transmission(static_cast<int>(i), theta, theta_dot, x[kMotorA * N + i], phi_a_dot,
+                       x[kMotorB * N + i], phi_b_dot);
       // Mechanical end stops push only, and only beyond the limits.
       const double stop_c_v = c.stop_damping_n_m_s_per_rad[i] * theta_dot;
       double stop = 0.0;
@@ -346,7 +323,7 @@ struct SimulatedHand::Impl {
         stop = std::max(0.0,
                         -c.stop_stiffness_n_m_per_rad[i] * (theta - c.theta_min_rad[i]) - stop_c_v);
       }
-      tau[i] = c.drive_sign[i] * link_torque_x -
+      tau[i] = c.drive_sign[i] * tf.link_torque_x_n_m -
                c.friction_scale[i] *
                    (coulomb(c.coulomb_n_m[i], theta_dot, c.coulomb_velocity_scale_rad_per_s[i]) +
                     c.viscous_n_m_s_per_rad[i] * theta_dot) +
@@ -361,8 +338,8 @@ struct SimulatedHand::Impl {
       dx[kTheta * N + i] = theta_dot;
       dx[kMotorA * N + i] = phi_a_dot;
       dx[kMotorB * N + i] = phi_b_dot;
-      dx[kMotorADot * N + i] = motor_accel(c.current_a_amp[i], tension_a, phi_a_dot);
-      dx[kMotorBDot * N + i] = motor_accel(c.current_b_amp[i], tension_b, phi_b_dot);
+      dx[kMotorADot * N + i] = motor_accel(c.current_a_amp[i], tf.tension_a_n, phi_a_dot);
+      dx[kMotorBDot * N + i] = motor_accel(c.current_b_amp[i], tf.tension_b_n, phi_b_dot);
     }
     chain_forward_dynamics<N>(kernel, trig, locked,
                               std::span<const double, N>(x.data() + kThetaDot * N, N),
@@ -370,10 +347,11 @@ struct SimulatedHand::Impl {
                               std::span<double, N>(dx.data() + kThetaDot * N, N));
   }
 
-  /// One substep of an explicit Runge-Kutta method (integrator_tableau.hpp). The
-  /// joint angles of every stage of the sampling period stay close to the period's first
-  /// (`reference`; within 1/16 rad up to 60 rad/s), so their cosines and sines follow from its by
-  /// the angle-sum formulas (trig_near falls back to the library beyond).
+  /// One substep of an explicit Runge-Kutta method (integrator_tableau.hpp). The joint angles
+  /// of every stage stay close to the joint's reference angle (`reference`, kept by
+  /// advance_fixed() within 1/32 rad of the period's start; with the period's own motion within
+  /// 1/16 rad up to 30 rad/s), so their cosines and sines follow from its by the angle-sum
+  /// formulas (trig_near falls back to the library beyond).
   template <std::size_t N, const auto& Tableau>
   void runge_kutta_substep(const std::array<double, N>& reference_theta, const JointTrig& reference,
                            Packed& x) {
@@ -488,12 +466,7 @@ struct SimulatedHand::Impl {
 
   void update_fault_levels() {
     if (faults.empty() && !faults_in_force) {
-      // Nothing to recompute but the currents.
-      for (int j = 0; j < n; ++j) {
-        const auto i = static_cast<std::size_t>(j);
-        drive.current_a_amp[i] = current_a(j);
-        drive.current_b_amp[i] = current_b(j);
-      }
+      set_drive_currents();  // nothing else to recompute
       return;
     }
     faults_in_force = !faults.empty();
@@ -566,10 +539,18 @@ struct SimulatedHand::Impl {
     }
   }
 
+  void set_drive_currents() {
+    for (int j = 0; j < n; ++j) {
+      const auto i = static_cast<std::size_t>(j);
+      drive.current_a_amp[i] = current_a(j);
+      drive.current_b_amp[i] = current_b(j);
+    }
+  }
+
   /// The coefficients in `drive` that the fault levels and the currents set.
   void refresh_drive() {
+    set_drive_currents();
     DriveCoefficients& c = drive;
-    c.any_backlash = false;
     for (int j = 0; j < n; ++j) {
       const auto i = static_cast<std::size_t>(j);
       const JointTruth& t = truth(j);
@@ -577,12 +558,9 @@ struct SimulatedHand::Impl {
       c.stiffness_n_per_m[i] = t.tendon.stiffness_n_per_m * (1.0 - f.stiffness_lost);
       c.tendon_a_intact[i] = f.tendon_a_broken ? 0.0 : 1.0;
       c.half_backlash_rad[i] = 0.5 * f.backlash_rad;
-      c.any_backlash = c.any_backlash || c.half_backlash_rad[i] != 0.0;
       c.friction_scale[i] = 1.0 + f.friction_relative;
       c.torque_constant_n_m_per_a[i] =
           t.motor.torque_constant_n_m_per_a * (1.0 - f.torque_constant_lost);
-      c.current_a_amp[i] = current_a(j);
-      c.current_b_amp[i] = current_b(j);
       JointConstants& sensor = k(j);
       const double gain = t.sensor.gain_deg_per_v * (1.0 + f.gain_relative);
       sensor.volts_per_rad = kDegPerRad / gain;
