@@ -213,8 +213,9 @@ DeviceModel parse_device(std::string_view toml_text, std::string_view source) {
   const std::string integrator = top.text("integrator");
   const std::optional<Integrator> method = integrator_from_string(integrator);
   if (!method) {
-    top.fail("integrator",
-             "must be \"rk4-low-dissipation\" or \"rk4-classic\", not \"" + integrator + "\"");
+    top.fail("integrator", "must be \"" + std::string(to_string(Integrator::kLowDissipationRk4)) +
+                               "\" or \"" + std::string(to_string(Integrator::kClassicRk4)) +
+                               "\", not \"" + integrator + "\"");
   }
   model.integrator = *method;
   model.substeps = top.integer("substeps");
