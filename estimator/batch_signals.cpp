@@ -1,5 +1,6 @@
 #include "estimator/batch_signals.hpp"
 
+#include <array>
 #include <cmath>
 
 namespace gravitas::estimator {
@@ -7,8 +8,37 @@ namespace gravitas::estimator {
 void smooth_zero_phase(const std::vector<double>& x, double omega_rad_per_s, int stages,
                        double dt_s, std::vector<double>& out) {
   out = x;
-  if (x.empty()) return;
+  if (x.empty() || stages < 1) return;
   const double g = 1.0 - std::exp(-omega_rad_per_s * dt_s);
+  // Every stage in one sweep each way: stage k filters stage k-1's output at the same sample, so
+  // the arithmetic, and every bit of the result, is that of running the stages one after the
+  // other, while their recurrences (each a chain of dependent operations) overlap. Every stage
+  // starts at rest on the edge sample: a stage at rest passes it unchanged.
+  constexpr int kFused = 8;
+  if (stages <= kFused) {
+    std::array<double, kFused> y{};
+    y.fill(out.front());
+    for (double& v : out) {
+      double in = v;
+      for (int k = 0; k < stages; ++k) {
+        auto& yk = y[static_cast<std::size_t>(k)];
+        yk += g * (in - yk);
+        in = yk;
+      }
+      v = in;
+    }
+    y.fill(out.back());
+    for (auto it = out.rbegin(); it != out.rend(); ++it) {
+      double in = *it;
+      for (int k = 0; k < stages; ++k) {
+        auto& yk = y[static_cast<std::size_t>(k)];
+        yk += g * (in - yk);
+        in = yk;
+      }
+      *it = in;
+    }
+    return;
+  }
   for (int k = 0; k < stages; ++k) {
     double y = out.front();
     for (double& v : out) {

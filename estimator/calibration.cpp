@@ -101,6 +101,12 @@ CalibrationModel make_calibration_model(const plant::DeviceDescription& descript
         "calibration: reversal probe: load ratio >= 0, 0 <= min fraction <= max fraction <= 1, "
         "a frequency below a twentieth of the sampling rate, at least 4 periods, margin >= 0");
   }
+  if (o.friction_periods < 1 || o.friction_periods > 10 || !(o.friction_slow_period_s > 0.0) ||
+      !(o.friction_fast_period_s > 0.0) || !(o.friction_soft_start_s >= 0.0)) {
+    throw std::invalid_argument(
+        "calibration: friction_periods must be between 1 and 10, its periods positive and its "
+        "soft start >= 0");
+  }
   if (o.gain_warmup_runs < 0 || o.gain_warmup_runs > 3) {
     throw std::invalid_argument("calibration: gain_warmup_runs must be between 0 and 3");
   }
@@ -450,7 +456,8 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
   const auto soft_steps = static_cast<long>(std::llround(o.soft_start_s / dt));
   RecordedSegment& seg = data.sweeps[u];
   prepare_segment(seg, m.description.joint_count(), {j}, static_cast<std::size_t>(steps + 1));
-  seg.first = static_cast<std::size_t>(soft_steps);
+  seg.first =
+      static_cast<std::size_t>(std::llround(std::max(o.soft_start_s, o.gain_fit_from_s) / dt));
   const auto trace_every =
       std::max(1L, static_cast<long>(std::llround(1.0 / (o.trace_rate_hz * dt))));
   const std::size_t trace_base = data.trace_time.size();
@@ -1010,12 +1017,10 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     PerJoint& J = pj[u];
     (void)hw.unlock(j);
     // Friction identification under PD control at two speeds.
-    const auto fr_steps =
-        static_cast<std::size_t>((o.friction_soft_start_s * 2 + 2 * o.friction_slow_period_s +
-                                  2 * o.friction_fast_period_s) /
-                                 dt) +
-        4;
-    prepare_segment(data.friction, n, {j}, fr_steps);
+    const double friction_s =
+        2 * o.friction_soft_start_s +
+        o.friction_periods * (o.friction_slow_period_s + o.friction_fast_period_s);
+    prepare_segment(data.friction, n, {j}, static_cast<std::size_t>(friction_s / dt) + 4);
     data.friction.first = static_cast<std::size_t>(o.friction_soft_start_s / dt);
     bool ok = true;
     for (int speed = 0; speed < 2 && ok; ++speed) {
@@ -1027,7 +1032,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       ex.soft_start_s = o.friction_soft_start_s;
       ex.start = io.scaled(j);
       ok = run_pd(
-          m, io, {j}, o.friction_soft_start_s + 2 * ex.period_s,
+          m, io, {j}, o.friction_soft_start_s + o.friction_periods * ex.period_s,
           [&](std::size_t, double t) { return evaluate(ex, t); },
           [](std::size_t, double, const ReferenceSample&) { return 0.0; }, &data.friction);
     }
@@ -1040,6 +1045,13 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
         if (tp.joint == j + 1 && tp.phase == "gain") tp.phase = to;
       }
     };
+    // The friction phase ends at mid-range at full speed; every gain run (the first and a
+    // repeat alike) starts at rest there, so the runs of successive cycles start alike.
+    if (ok && o.gain_start_from_rest) {
+      const JointStats saved = io.stats(j);
+      ok = move_to(m, io, j, 0.0, Eigen::VectorXd::Zero(1));
+      io.stats(j) = saved;
+    }
     for (int w = 0; ok && w < o.gain_warmup_runs; ++w) {
       J.gain = run_gain_phase(m, data, io, j, coulomb, result);  // reported if it fails
       ok = J.gain.completed;

@@ -61,12 +61,26 @@ struct CalibrationOptions {
   double corner_blend_s = 0.2;   ///< 0.04 excited the drive (alpha2 -0.32 %), 0.3 slowed settling
   double soft_start_s = 3.0;
   double gain_period_s = 4.0;
-  // 24 s (5 periods) let seeds 141, 188 converge but also let a broken tendon on joint 1 (seed 5)
-  // converge to a gain 20 % off: that fault is caught only by its slow settling. Kept at 20 s.
-  double gain_phase_s = 20.0;
+  // Soft start plus four whole periods, so the recorded sweeps cover the range evenly. 24 s let
+  // a broken tendon on joint 1 (seed 5) converge to a gain 20 % off before the antagonism test
+  // existed; the online convergence test needs two settled periods after the first.
+  double gain_phase_s = 19.0;
+  // The batch refinement skips the first period after the soft start: while the zero-start
+  // estimates settle (up to 6.5 s) the tracking transient excites drive dynamics the model
+  // lacks, and with it in the fit the gains depended on how the run began (seeds 1-20, mean
+  // gain error: from rest +0.033 / +0.032 %, moving on +0.042 / +0.050 %, after a warm-up run
+  // +0.017 / +0.021 %); from 7 s on: from rest +0.011 / -0.004 %, moving +0.015 / -0.008 %.
+  double gain_fit_from_s = 7.0;
   double friction_slow_period_s = 8.0;
   double friction_fast_period_s = 3.0;
   double friction_soft_start_s = 1.5;
+  /// Triangle periods at each friction speed after its soft start. Seeds 1-20, 1 period (14 s
+  /// per joint) against 2 (25 s): mean gain errors +0.011 / -0.004 % (sd 0.006 / 0.003) against
+  /// +0.010 / -0.004 % (sd 0.005 / 0.004), offsets +0.009 / +0.004 deg against +0.009 / +0.005.
+  int friction_periods = 1;
+  /// Quintic move to rest at mid-range before the first gain run, as before a repeat: every
+  /// measured run starts alike whether or not it is a repeat.
+  bool gain_start_from_rest = true;
   double offset_period_s = 8.0;  ///< paper offset phase: joint j uses this * (1 + 0.29 j)
   double offset_phase_s = 30.0;
   double offset_soft_start_s = 3.0;    ///< paper offset phase: soft start of both joints
@@ -104,11 +118,11 @@ struct CalibrationOptions {
   // the joint is declared not converged: a healthy joint 1 missed the settling test in about
   // 3 % of cycles (the dominant false alarm), a faulty joint fails the repeat as well.
   int gain_phase_attempts = 2;
-  // Gain phases run and discarded before the measured one. The first gain phase after the
-  // friction phase gave systematically different estimates from every later one (joint 1 gain
-  // +0.035 vs +0.014 % error, offset +0.012 vs +0.006 deg; seeds 139-142, 187), so a repeat
-  // looked like a drift; with one warm-up run, every measured run starts alike.
-  int gain_warmup_runs = 1;
+  // Gain phases run and discarded before the measured one. One warm-up run (20 s per joint) was
+  // the default while the fit used the run's first period: the first run after the friction
+  // phase then read differently from a repeat (a false drift). Starting every run from rest and
+  // fitting from gain_fit_from_s removed the difference without it.
+  int gain_warmup_runs = 0;
   double settle_band = 0.05;              ///< of the largest coefficient, for converged_after_s
   double max_bad_sample_fraction = 0.01;  ///< invalid or saturated sensor samples
   double max_current_saturation_fraction = 0.02;

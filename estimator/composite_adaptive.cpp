@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -31,12 +32,77 @@ void initialise(const CompositeAdaptiveModel& model, CompositeAdaptiveData& data
   data.updates = 0;
 }
 
+namespace {
+
+// One moving joint (every gain phase): the lemma's solve is a division and the information
+// update a symmetric rank-one downdate, P' = c P - (c P w^T)(c w P) / (c w P w^T + 1 / dt) with
+// c = 1 / (1 - lambda dt). Written as plain loops over the n x n gain: Eigen's general
+// matrix-vector kernels for these small run-time sizes cost several times the arithmetic, and
+// this runs at 1 kHz. Each product is formed once and written to both triangles, so P stays
+// exactly symmetric.
+// N > 0 fixes the parameter count at compile time (the loops unroll: the degree-4 and degree-2
+// gain phases); N = 0 takes it from the data.
+template <int N>
+bool update_one_row(const CompositeAdaptiveModel& model, CompositeAdaptiveData& data, double lambda,
+                    const RegressorMatrix& y, double sliding, const RegressorMatrix& w,
+                    double filtered_torque) {
+  const double dt = model.dt_s;
+  const Eigen::Index n = N > 0 ? N : data.estimate.size();
+  ParameterMatrix& p = data.gain;
+  const double c = 1.0 / (1.0 - lambda * dt);
+  std::array<double, kMaxParameters> pw{};
+  double wpw = 0.0;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double wj = w(0, j);
+    for (Eigen::Index i = 0; i < n; ++i) pw[static_cast<std::size_t>(i)] += p(i, j) * wj;
+  }
+  for (Eigen::Index i = 0; i < n; ++i) {
+    pw[static_cast<std::size_t>(i)] *= c;
+    wpw += w(0, i) * pw[static_cast<std::size_t>(i)];
+  }
+  const double inverse_s = 1.0 / (wpw + 1.0 / dt);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double scaled = pw[static_cast<std::size_t>(j)] * inverse_s;
+    for (Eigen::Index i = j; i < n; ++i) {
+      p(i, j) = c * p(i, j) - scaled * pw[static_cast<std::size_t>(i)];
+      p(j, i) = p(i, j);
+    }
+  }
+  double prediction = -filtered_torque;
+  for (Eigen::Index i = 0; i < n; ++i) prediction += w(0, i) * data.estimate(i);
+  data.prediction_error_sq = prediction * prediction;
+  std::array<double, kMaxParameters> direction{};
+  for (Eigen::Index i = 0; i < n; ++i) {
+    direction[static_cast<std::size_t>(i)] =
+        model.tracking_weight * y(0, i) * sliding + model.prediction_weight * w(0, i) * prediction;
+  }
+  bool finite = true;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double step = 0.0;
+    for (Eigen::Index j = 0; j < n; ++j) step += p(i, j) * direction[static_cast<std::size_t>(j)];
+    data.estimate(i) -= dt * step;
+    finite = finite && std::isfinite(data.estimate(i));
+  }
+  ++data.updates;
+  return finite;
+}
+
+}  // namespace
+
 bool update(const CompositeAdaptiveModel& model, CompositeAdaptiveData& data,
             const RegressorMatrix& y, const RowVector& sliding, const RegressorMatrix& w,
             const RowVector& filtered_torque) {
-  if (!y.allFinite() || !sliding.allFinite() || !w.allFinite() || !filtered_torque.allFinite()) {
-    return false;
+  bool finite = true;
+  if (w.rows() == 1 && y.rows() == 1) {
+    // Element by element: Eigen's allFinite on these run-time sizes cost a fifth of the step.
+    for (Eigen::Index i = 0; i < w.cols(); ++i) {
+      finite = finite && std::isfinite(y(0, i)) && std::isfinite(w(0, i));
+    }
+    finite = finite && std::isfinite(sliding(0)) && std::isfinite(filtered_torque(0));
+  } else {
+    finite = y.allFinite() && sliding.allFinite() && w.allFinite() && filtered_torque.allFinite();
   }
+  if (!finite) return false;
   const double dt = model.dt_s;
   const double norm = data.gain.norm();
   const double lambda =
@@ -45,30 +111,25 @@ bool update(const CompositeAdaptiveModel& model, CompositeAdaptiveData& data,
 
   // P^-1 <- (1 - lambda dt) P^-1 + dt W^T W, through the inversion lemma.
   ParameterMatrix& p = data.gain;
-  p /= 1.0 - lambda * dt;
   if (w.rows() == 1) {
-    // One moving joint (every gain phase): the lemma's solve is a division and the update a
-    // symmetric rank-one downdate, P - (P w^T)(w P) / (w P w^T + 1 / dt).
-    const ParameterVector pw = p * w.row(0).transpose();
-    const double inverse_s = 1.0 / (w.row(0).dot(pw) + 1.0 / dt);
-    // Each product once, written to both triangles: P stays exactly symmetric.
-    for (Eigen::Index j = 0; j < pw.size(); ++j) {
-      const double scaled = pw(j) * inverse_s;
-      for (Eigen::Index i = j; i < pw.size(); ++i) {
-        p(i, j) -= scaled * pw(i);
-        p(j, i) = p(i, j);
-      }
+    switch (data.estimate.size()) {
+      case 5:
+        return update_one_row<5>(model, data, lambda, y, sliding(0), w, filtered_torque(0));
+      case 7:
+        return update_one_row<7>(model, data, lambda, y, sliding(0), w, filtered_torque(0));
+      default:
+        return update_one_row<0>(model, data, lambda, y, sliding(0), w, filtered_torque(0));
     }
-  } else {
-    RegressorMatrix wp = w * p;  // rows x n
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxRows, kMaxRows> s =
-        wp * w.transpose();
-    s.diagonal().array() += 1.0 / dt;
-    const Eigen::LDLT<decltype(s)> ldlt(s);
-    const RegressorMatrix k = ldlt.solve(wp);  // rows x n
-    p.noalias() -= wp.transpose() * k;
-    p = (0.5 * (p + p.transpose())).eval();  // rounding must not make P unsymmetric
   }
+  p /= 1.0 - lambda * dt;
+  RegressorMatrix wp = w * p;  // rows x n
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxRows, kMaxRows> s =
+      wp * w.transpose();
+  s.diagonal().array() += 1.0 / dt;
+  const Eigen::LDLT<decltype(s)> ldlt(s);
+  const RegressorMatrix k = ldlt.solve(wp);  // rows x n
+  p.noalias() -= wp.transpose() * k;
+  p = (0.5 * (p + p.transpose())).eval();  // rounding must not make P unsymmetric
 
   RowVector e = w * data.estimate - filtered_torque;
   data.prediction_error_sq = e.squaredNorm();

@@ -9,11 +9,10 @@ namespace gravitas::estimator {
 
 NormalEquations::NormalEquations(int columns, int blocks)
     : columns_(columns),
-      xtx_(Eigen::MatrixXd::Zero(columns, columns)),
-      xty_(Eigen::VectorXd::Zero(columns)),
-      block_xtx_(static_cast<std::size_t>(blocks), Eigen::MatrixXd::Zero(columns, columns)),
-      block_xty_(static_cast<std::size_t>(blocks), Eigen::VectorXd::Zero(columns)),
-      block_rows_(static_cast<std::size_t>(blocks), 0) {
+      block_xtx_(static_cast<std::size_t>(std::max(blocks, 1)),
+                 Eigen::MatrixXd::Zero(columns, columns)),
+      block_xty_(static_cast<std::size_t>(std::max(blocks, 1)), Eigen::VectorXd::Zero(columns)),
+      block_rows_(static_cast<std::size_t>(std::max(blocks, 1)), 0) {
   if (columns < 1 || blocks < 1) {
     throw std::invalid_argument("least squares: need at least one column and one block");
   }
@@ -23,19 +22,16 @@ void NormalEquations::add(const Eigen::Ref<const Eigen::VectorXd>& x, double y, 
                           double weight) {
   const auto b =
       static_cast<std::size_t>(std::clamp(block, 0, static_cast<int>(block_rows_.size()) - 1));
-  // The lower triangles of both normal matrices in one pass, with no temporary: this runs once
-  // per recorded sample, and a heap vector and two generic rank updates per row were a tenth of a
-  // two-link calibration's wall time.
+  // Only the block's lower triangle, with no temporary: this runs once per recorded sample (a
+  // heap vector and two generic rank updates per row were a tenth of a calibration's wall time).
+  // The totals are the sums of the blocks, formed in solve(). Zero entries are skipped: the
+  // offset fit's rows carry the nuisance columns of every other sweep as zeros.
   Eigen::MatrixXd& block_xtx = block_xtx_[b];
   Eigen::VectorXd& block_xty = block_xty_[b];
   for (Eigen::Index j = 0; j < columns_; ++j) {
     const double wxj = weight * x(j);
-    for (Eigen::Index i = j; i < columns_; ++i) {
-      const double v = wxj * x(i);
-      xtx_(i, j) += v;
-      block_xtx(i, j) += v;
-    }
-    xty_(j) += wxj * y;
+    if (wxj == 0.0) continue;
+    for (Eigen::Index i = j; i < columns_; ++i) block_xtx(i, j) += wxj * x(i);
     block_xty(j) += wxj * y;
   }
   yy_ += weight * y * y;
@@ -47,7 +43,13 @@ LinearFit NormalEquations::solve(double relative_tolerance) const {
   LinearFit fit;
   fit.rows = rows_;
   const int n = columns_;
-  Eigen::MatrixXd a = xtx_.selfadjointView<Eigen::Lower>();
+  Eigen::MatrixXd xtx = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd xty = Eigen::VectorXd::Zero(n);
+  for (std::size_t b = 0; b < block_rows_.size(); ++b) {
+    xtx += block_xtx_[b];
+    xty += block_xty_[b];
+  }
+  Eigen::MatrixXd a = xtx.selfadjointView<Eigen::Lower>();
   Eigen::VectorXd scale(n);
   for (int i = 0; i < n; ++i) scale(i) = a(i, i) > 0.0 ? 1.0 / std::sqrt(a(i, i)) : 0.0;
   const Eigen::MatrixXd as = scale.asDiagonal() * a * scale.asDiagonal();
@@ -75,9 +77,9 @@ LinearFit NormalEquations::solve(double relative_tolerance) const {
   const Eigen::MatrixXd pinv_s =
       eig.eigenvectors() * inv_ev.asDiagonal() * eig.eigenvectors().transpose();
   const Eigen::MatrixXd bread = scale.asDiagonal() * pinv_s * scale.asDiagonal();
-  fit.parameters = bread * xty_;
+  fit.parameters = bread * xty;
   fit.rss =
-      std::max(0.0, yy_ - 2.0 * fit.parameters.dot(xty_) + fit.parameters.dot(a * fit.parameters));
+      std::max(0.0, yy_ - 2.0 * fit.parameters.dot(xty) + fit.parameters.dot(a * fit.parameters));
 
   Eigen::MatrixXd meat = Eigen::MatrixXd::Zero(n, n);
   int used = 0;

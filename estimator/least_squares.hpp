@@ -36,8 +36,6 @@ class NormalEquations {
   int columns_;
   long rows_ = 0;
   double yy_ = 0.0;
-  Eigen::MatrixXd xtx_;
-  Eigen::VectorXd xty_;
   std::vector<Eigen::MatrixXd> block_xtx_;
   std::vector<Eigen::VectorXd> block_xty_;
   std::vector<long> block_rows_;

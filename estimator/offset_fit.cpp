@@ -129,66 +129,87 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
         in.initial_offset_deg[static_cast<std::size_t>(j)] * kRad;
   }
   Eigen::VectorXd x = Eigen::VectorXd::Zero(ng);
-  ChainData cd;
-  GravityRegressor a;
-  std::vector<GravityRegressor> da(static_cast<std::size_t>(nf));
-  Eigen::VectorXd theta(n);
-  Eigen::VectorXd col;
-  LinearFit last;
   const int cols_with_beta = ng + nn + nf;
   const double scale_v = o.coulomb_velocity_scale;
-  // Normal equations of one Gauss-Newton step at the current offsets; `direction` keeps only the
-  // rows whose moving joint sweeps up (+1) or down (-1), 0 keeps all.
+  // Per row, at the current offsets: the moving joint's regressor row (ng values) and its
+  // derivative by each free offset (nf x ng), signed by the gain. Evaluated once per distinct set
+  // of offsets: the first two solves share theirs, and so do the three passes at the solution.
+  const std::size_t stride = static_cast<std::size_t>(ng) * static_cast<std::size_t>(1 + nf);
+  std::vector<double> cache(p.rows.size() * stride);
+  std::vector<int> nuisance(p.rows.size());
+  {
+    std::vector<int> moving_before(segs.size(), 0);
+    for (std::size_t si = 1; si < segs.size(); ++si) {
+      moving_before[si] = moving_before[si - 1] + static_cast<int>(segs[si - 1]->moving.size());
+    }
+    for (std::size_t r = 0; r < p.rows.size(); ++r) {
+      const Row& row = p.rows[r];
+      nuisance[r] =
+          ng + 3 * (moving_before[static_cast<std::size_t>(row.segment)] + row.moving_index);
+    }
+  }
+  auto evaluate_rows = [&]() {
+    ChainData cd;
+    GravityRegressor a;
+    GravityRegressor da;
+    Eigen::VectorXd theta(n);
+    int cached_segment = -1;
+    std::size_t cached_sample = static_cast<std::size_t>(-1);
+    for (std::size_t r = 0; r < p.rows.size(); ++r) {
+      const Row& row = p.rows[r];
+      const auto s = static_cast<std::size_t>(row.segment);
+      if (row.segment != cached_segment || row.sample != cached_sample) {
+        for (int j = 0; j < n; ++j) {
+          const auto uj = static_cast<std::size_t>(j);
+          theta(j) = in.gain_deg_per_v[uj] * kRad * p.q[s][uj][row.sample] + beta_rad[uj];
+        }
+        forward_kinematics(chain, cd, theta);
+        cached_segment = row.segment;
+        cached_sample = row.sample;
+      }
+      const auto uj = static_cast<std::size_t>(row.joint);
+      const double sign = in.gain_deg_per_v[uj] >= 0.0 ? 1.0 : -1.0;
+      double* out = cache.data() + r * stride;
+      gravity_regressor(chain, cd, a);
+      for (int c = 0; c < ng; ++c) out[c] = sign * a(row.joint, c);
+      for (int f = 0; f < nf; ++f) {
+        gravity_regressor_derivative(chain, cd, free[static_cast<std::size_t>(f)], da);
+        for (int c = 0; c < ng; ++c) out[ng * (1 + f) + c] = sign * da(row.joint, c);
+      }
+    }
+  };
+  Eigen::VectorXd col;
+  LinearFit last;
+  // Normal equations of one Gauss-Newton step at the offsets of the last evaluate_rows();
+  // `direction` keeps only the rows whose moving joint sweeps up (+1) or down (-1), 0 keeps all.
   auto build = [&](bool with_beta, int direction) {
     const int cols = with_beta ? cols_with_beta : ng + nn;
     NormalEquations ne(cols, p.blocks);
     col.resize(cols);
-    int cached_segment = -1;
-    std::size_t cached_sample = static_cast<std::size_t>(-1);
-    for (const Row& r : p.rows) {
-      const auto s = static_cast<std::size_t>(r.segment);
-      if (r.segment != cached_segment || r.sample != cached_sample) {
-        for (int j = 0; j < n; ++j) {
-          const auto uj = static_cast<std::size_t>(j);
-          theta(j) = in.gain_deg_per_v[uj] * kRad * p.q[s][uj][r.sample] + beta_rad[uj];
-        }
-        forward_kinematics(chain, cd, theta);
-        gravity_regressor(chain, cd, a);
-        if (with_beta) {
-          for (int f = 0; f < nf; ++f) {
-            gravity_regressor_derivative(chain, cd, free[static_cast<std::size_t>(f)],
-                                         da[static_cast<std::size_t>(f)]);
-          }
-        }
-        cached_segment = r.segment;
-        cached_sample = r.sample;
-      }
-      const auto uj = static_cast<std::size_t>(r.joint);
-      const double sign = in.gain_deg_per_v[uj] >= 0.0 ? 1.0 : -1.0;
+    for (std::size_t r = 0; r < p.rows.size(); ++r) {
+      const Row& row = p.rows[r];
+      const auto s = static_cast<std::size_t>(row.segment);
+      const auto m = static_cast<std::size_t>(row.moving_index);
+      if (direction * p.yd[s][m][row.sample] < 0.0) continue;
+      const double* cached = cache.data() + r * stride;
       col.setZero();
-      for (int c = 0; c < ng; ++c) col(c) = sign * a(r.joint, c);
-      const auto m = static_cast<std::size_t>(r.moving_index);
-      if (direction * p.yd[s][m][r.sample] < 0.0) continue;
-      int nuis = 0;
-      {
-        int count = 0;
-        for (std::size_t si = 0; si < s; ++si) count += static_cast<int>(segs[si]->moving.size());
-        nuis = ng + 3 * (count + r.moving_index);
-      }
-      col(nuis) = p.ydd[s][m][r.sample];
-      col(nuis + 1) = p.yd[s][m][r.sample];
-      col(nuis + 2) = std::tanh(p.yd[s][m][r.sample] / scale_v);
-      double target = p.tau[s][m][r.sample];
+      for (int c = 0; c < ng; ++c) col(c) = cached[c];
+      const int nuis = nuisance[r];
+      col(nuis) = p.ydd[s][m][row.sample];
+      col(nuis + 1) = p.yd[s][m][row.sample];
+      col(nuis + 2) = std::tanh(p.yd[s][m][row.sample] / scale_v);
       if (with_beta) {
         for (int f = 0; f < nf; ++f) {
-          const double d = sign * da[static_cast<std::size_t>(f)].row(r.joint).dot(x);
+          double d = 0.0;
+          for (int c = 0; c < ng; ++c) d += cached[ng * (1 + f) + c] * x(c);
           col(ng + nn + f) = d;
         }
       }
-      ne.add(col, target, r.block);
+      ne.add(col, p.tau[s][m][row.sample], row.block);
     }
     return ne;
   };
+  evaluate_rows();
   for (int iter = 0; iter <= max_iterations; ++iter) {
     const bool with_beta = iter > 0;
     last = build(with_beta, 0).solve();
@@ -205,7 +226,11 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
       beta_rad[static_cast<std::size_t>(free[static_cast<std::size_t>(f)])] += step;
       max_step = std::max(max_step, std::abs(step));
     }
-    if (max_step < 1e-7) break;
+    evaluate_rows();
+    // Gauss-Newton converges quadratically here (steps of 0.085, 1e-3, 4e-6 rad from the cosine
+    // phases on two-link): after a step below 1e-5 rad (0.0006 deg, a tenth of the offsets' own
+    // spread) what is left is of the order of its square.
+    if (max_step < 1e-5) break;
   }
   // The last solve holds the covariance of the final step, i.e. of the offsets.
   fit.ok = true;
@@ -245,30 +270,19 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
   std::vector<long> cnt(static_cast<std::size_t>(n), 0);
   {
     const Eigen::VectorXd& prm = last.parameters;
-    int cached_segment = -1;
-    std::size_t cached_sample = static_cast<std::size_t>(-1);
-    for (const Row& r : p.rows) {
-      const auto s = static_cast<std::size_t>(r.segment);
-      if (r.segment != cached_segment || r.sample != cached_sample) {
-        for (int j = 0; j < n; ++j) {
-          const auto uj = static_cast<std::size_t>(j);
-          theta(j) = in.gain_deg_per_v[uj] * kRad * p.q[s][uj][r.sample] + beta_rad[uj];
-        }
-        forward_kinematics(chain, cd, theta);
-        gravity_regressor(chain, cd, a);
-        cached_segment = r.segment;
-        cached_sample = r.sample;
-      }
-      const auto uj = static_cast<std::size_t>(r.joint);
-      const double sign = in.gain_deg_per_v[uj] >= 0.0 ? 1.0 : -1.0;
-      int count = 0;
-      for (std::size_t si = 0; si < s; ++si) count += static_cast<int>(segs[si]->moving.size());
-      const int nuis = ng + 3 * (count + r.moving_index);
-      const auto m = static_cast<std::size_t>(r.moving_index);
-      const double model = sign * a.row(r.joint).dot(x) + prm(nuis) * p.ydd[s][m][r.sample] +
-                           prm(nuis + 1) * p.yd[s][m][r.sample] +
-                           prm(nuis + 2) * std::tanh(p.yd[s][m][r.sample] / scale_v);
-      const double e = p.tau[s][m][r.sample] - model;
+    for (std::size_t r = 0; r < p.rows.size(); ++r) {
+      const Row& row = p.rows[r];
+      const auto s = static_cast<std::size_t>(row.segment);
+      const auto uj = static_cast<std::size_t>(row.joint);
+      const auto m = static_cast<std::size_t>(row.moving_index);
+      const double* cached = cache.data() + r * stride;
+      double gravity = 0.0;
+      for (int c = 0; c < ng; ++c) gravity += cached[c] * x(c);
+      const int nuis = nuisance[r];
+      const double model = gravity + prm(nuis) * p.ydd[s][m][row.sample] +
+                           prm(nuis + 1) * p.yd[s][m][row.sample] +
+                           prm(nuis + 2) * std::tanh(p.yd[s][m][row.sample] / scale_v);
+      const double e = p.tau[s][m][row.sample] - model;
       sum[uj] += e * e;
       ++cnt[uj];
     }

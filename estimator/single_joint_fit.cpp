@@ -1,7 +1,9 @@
 #include "estimator/single_joint_fit.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "estimator/batch_signals.hpp"
 #include "estimator/least_squares.hpp"
@@ -9,19 +11,19 @@
 namespace gravitas::estimator {
 namespace {
 
+// The usable samples of a series, every `decimation`-th one, smoothed: one entry per row.
 struct Smoothed {
   std::vector<double> y, yd, ydd, tau;
-  std::vector<std::size_t> rows;
   std::vector<int> block;
   int blocks = 1;
 };
 
 Smoothed prepare(const JointSeries& series, const BatchOptions& o, double min_speed_fraction) {
-  Smoothed out;
-  smooth_zero_phase(series.s, o.smoothing_omega_rad_per_s, o.smoothing_stages, series.dt_s, out.y);
+  std::vector<double> smoothed_y, smoothed_tau;
+  smooth_zero_phase(series.s, o.smoothing_omega_rad_per_s, o.smoothing_stages, series.dt_s,
+                    smoothed_y);
   smooth_zero_phase(series.torque_n_m, o.smoothing_omega_rad_per_s, o.smoothing_stages, series.dt_s,
-                    out.tau);
-  differentiate(out.y, series.dt_s, out.yd, out.ydd);
+                    smoothed_tau);
   const std::size_t n = series.s.size();
   const auto edge = static_cast<std::size_t>(o.edge_s / series.dt_s);
   const std::size_t begin = std::max(series.first, edge);
@@ -30,41 +32,44 @@ Smoothed prepare(const JointSeries& series, const BatchOptions& o, double min_sp
   // A sample is usable only if no invalid sample lies within the smoothing reach.
   const auto reach = static_cast<std::size_t>(4.0 * o.smoothing_stages /
                                               o.smoothing_omega_rad_per_s / series.dt_s);
-  std::vector<std::size_t> last_bad(n, static_cast<std::size_t>(-1));
-  std::size_t bad = static_cast<std::size_t>(-1);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!series.valid.empty() && series.valid[i] == 0) bad = i;
-    last_bad[i] = bad;
-  }
-  std::size_t next_bad = static_cast<std::size_t>(-1);
-  std::vector<std::size_t> next(n, next_bad);
-  for (std::size_t i = n; i-- > 0;) {
-    if (!series.valid.empty() && series.valid[i] == 0) next_bad = i;
-    next[i] = next_bad;
+  std::vector<std::size_t> bad;
+  for (std::size_t i = 0; i < series.valid.size() && i < n; ++i) {
+    if (series.valid[i] == 0) bad.push_back(i);
   }
   const auto block_len = static_cast<std::size_t>(std::max(1.0, series.block_s / series.dt_s));
-  for (std::size_t i = begin; i < end; i += step) {
-    const bool near_bad =
-        (last_bad[i] != static_cast<std::size_t>(-1) && i - last_bad[i] <= reach) ||
-        (next[i] != static_cast<std::size_t>(-1) && next[i] - i <= reach);
-    if (near_bad) continue;
-    out.rows.push_back(i);
+  Smoothed out;
+  const std::size_t capacity = end > begin ? (end - begin) / step + 1 : 0;
+  out.y.reserve(capacity);
+  out.yd.reserve(capacity);
+  out.ydd.reserve(capacity);
+  out.tau.reserve(capacity);
+  out.block.reserve(capacity);
+  std::size_t b = 0;  // the first invalid sample not yet out of reach behind i
+  for (std::size_t i = begin; i < end && n >= 3; i += step) {
+    while (b < bad.size() && bad[b] + reach < i) ++b;
+    if (b < bad.size() && bad[b] <= i + reach) continue;
+    // Central differences, one-sided at the ends (as differentiate()).
+    const std::size_t c = std::clamp<std::size_t>(i, 1, n - 2);
+    const double* x = smoothed_y.data() + c;
+    out.y.push_back(smoothed_y[i]);
+    out.yd.push_back((x[1] - x[-1]) / (2.0 * series.dt_s));
+    out.ydd.push_back((x[1] - 2.0 * x[0] + x[-1]) / (series.dt_s * series.dt_s));
+    out.tau.push_back(smoothed_tau[i]);
     out.block.push_back(static_cast<int>((i - begin) / block_len));
   }
-  if (min_speed_fraction > 0.0) {
-    std::vector<std::size_t> all(out.rows.size());
-    for (std::size_t r = 0; r < all.size(); ++r) all[r] = out.rows[r];
+  if (min_speed_fraction > 0.0 && !out.y.empty()) {
+    std::vector<std::size_t> all(out.y.size());
+    for (std::size_t r = 0; r < all.size(); ++r) all[r] = r;
     const std::vector<std::size_t> keep = fast_rows(all, out.yd, min_speed_fraction);
-    std::vector<std::size_t> rows;
-    std::vector<int> block;
-    std::size_t r = 0;
-    for (std::size_t i : keep) {
-      while (out.rows[r] != i) ++r;
-      rows.push_back(i);
-      block.push_back(out.block[r]);
+    Smoothed fast;
+    for (std::size_t r : keep) {
+      fast.y.push_back(out.y[r]);
+      fast.yd.push_back(out.yd[r]);
+      fast.ydd.push_back(out.ydd[r]);
+      fast.tau.push_back(out.tau[r]);
+      fast.block.push_back(out.block[r]);
     }
-    out.rows = std::move(rows);
-    out.block = std::move(block);
+    out = std::move(fast);
   }
   out.blocks = out.block.empty() ? 1 : out.block.back() + 1;
   return out;
@@ -94,11 +99,11 @@ FrictionFit fit_friction(const JointSeries& series, const BatchOptions& options,
   FrictionFit fit;
   const Smoothed d = prepare(series, options, 0.0);
   const int cols = gravity_degree + 1 + 3;
-  if (d.rows.size() < static_cast<std::size_t>(4 * cols)) return fit;
+  if (d.y.size() < static_cast<std::size_t>(4 * cols)) return fit;
   NormalEquations ne(cols, d.blocks);
   Eigen::VectorXd x(cols);
-  for (std::size_t r = 0; r < d.rows.size(); ++r) {
-    const std::size_t i = d.rows[r];
+  for (std::size_t r = 0; r < d.y.size(); ++r) {
+    const std::size_t i = r;
     double p = 1.0;
     for (int k = 0; k <= gravity_degree; ++k) {
       x(k) = p;
@@ -129,8 +134,8 @@ LinearFit cosine_inner(const Smoothed& d, const BatchOptions& o, double k, bool 
   const int cols = with_rate_column ? 6 : 5;
   NormalEquations ne(cols, d.blocks);
   Eigen::VectorXd x(cols);
-  for (std::size_t r = 0; r < d.rows.size(); ++r) {
-    const std::size_t i = d.rows[r];
+  for (std::size_t r = 0; r < d.y.size(); ++r) {
+    const std::size_t i = r;
     const double c = std::cos(k * d.y[i]);
     const double s = std::sin(k * d.y[i]);
     x(0) = d.ydd[i];
@@ -144,6 +149,135 @@ LinearFit cosine_inner(const Smoothed& d, const BatchOptions& o, double k, bool 
   return ne.solve();
 }
 
+// The rate search needs only the residual sum of squares at each trial rate, never the cluster
+// covariance: the columns that do not depend on the rate (inertia, viscous, Coulomb) and the
+// torque are summed once, and a trial adds only its cos and sin columns. The search evaluates
+// the residual about 35 times, and the full normal equations per trial were most of a
+// calibration's batch work.
+class CosineSearch {
+ public:
+  CosineSearch(const Smoothed& d, const BatchOptions& o) {
+    const std::size_t n = d.y.size();
+    y_ = d.y;
+    tau_ = d.tau;
+    fixed_.resize(n);
+    fixed_gram_.setZero();
+    fixed_torque_.setZero();
+    for (std::size_t r = 0; r < n; ++r) {
+      fixed_[r] = Eigen::Vector3d(d.ydd[r], d.yd[r], std::tanh(d.yd[r] / o.coulomb_velocity_scale));
+      fixed_gram_.noalias() += fixed_[r] * fixed_[r].transpose();
+      fixed_torque_ += fixed_[r] * tau_[r];
+      torque_sq_ += tau_[r] * tau_[r];
+    }
+  }
+
+  /// Residual sum of squares of the linear fit at rate k; NaN when the normal matrix is not
+  /// positive definite (the caller then uses the general solver).
+  [[nodiscard]] double rss(double k) const {
+    Eigen::Matrix<double, 3, 2> cross = Eigen::Matrix<double, 3, 2>::Zero();
+    double cc = 0.0, cs = 0.0, ss = 0.0, ct = 0.0, st = 0.0;
+    for (std::size_t r = 0; r < y_.size(); ++r) {
+      const double c = std::cos(k * y_[r]);
+      const double s = std::sin(k * y_[r]);
+      cross.col(0) += c * fixed_[r];
+      cross.col(1) += s * fixed_[r];
+      cc += c * c;
+      cs += c * s;
+      ss += s * s;
+      ct += c * tau_[r];
+      st += s * tau_[r];
+    }
+    Matrix5 a;
+    a.topLeftCorner<3, 3>() = fixed_gram_;
+    a.topRightCorner<3, 2>() = cross;
+    a.bottomLeftCorner<2, 3>() = cross.transpose();
+    a.bottomRightCorner<2, 2>() << cc, cs, cs, ss;
+    Vector5 b;
+    b << fixed_torque_, ct, st;
+    // Column scaling: the inertia column is orders of magnitude larger than cos and sin.
+    const Vector5 scale = a.diagonal().cwiseSqrt().cwiseInverse();
+    if (!scale.allFinite()) return std::numeric_limits<double>::quiet_NaN();
+    const Matrix5 as = scale.asDiagonal() * a * scale.asDiagonal();
+    const Vector5 bs = scale.cwiseProduct(b);
+    const Eigen::LDLT<Matrix5> ldlt(as);
+    if (ldlt.info() != Eigen::Success || !ldlt.isPositive() ||
+        !(ldlt.vectorD().minCoeff() > 1e-10 * ldlt.vectorD().maxCoeff())) {
+      return std::numeric_limits<double>::quiet_NaN();
+    }
+    return std::max(0.0, torque_sq_ - bs.dot(ldlt.solve(bs)));
+  }
+
+ private:
+  using Matrix5 = Eigen::Matrix<double, 5, 5>;
+  using Vector5 = Eigen::Matrix<double, 5, 1>;
+  std::vector<double> y_, tau_;
+  std::vector<Eigen::Vector3d> fixed_;
+  Eigen::Matrix3d fixed_gram_;
+  Eigen::Vector3d fixed_torque_;
+  double torque_sq_ = 0.0;
+};
+
+// Brent's minimisation on [lo, hi]: parabolic steps through the three best points where they
+// behave, golden-section steps where not; stops when the bracket is within 4 * tol. On the
+// smooth residual of the rate search it needs about a third of the evaluations of a pure
+// golden-section search to the same bracket.
+template <typename F>
+double minimise_brent(F&& f, double lo, double hi, double tol) {
+  constexpr double kGolden = 0.3819660112501051;  // (3 - sqrt 5) / 2
+  double a = lo, b = hi;
+  double x = a + kGolden * (b - a), w = x, v = x;
+  double fx = f(x), fw = fx, fv = fx;
+  double d = 0.0, e = 0.0;
+  for (int it = 0; it < 100; ++it) {
+    const double m = 0.5 * (a + b);
+    if (std::abs(x - m) <= 2.0 * tol - 0.5 * (b - a)) break;
+    bool golden = true;
+    if (std::abs(e) > tol && std::isfinite(fx) && std::isfinite(fw) && std::isfinite(fv)) {
+      double r = (x - w) * (fx - fv);
+      double q = (x - v) * (fx - fw);
+      double p = (x - v) * q - (x - w) * r;
+      q = 2.0 * (q - r);
+      if (q > 0.0) p = -p;
+      q = std::abs(q);
+      const double previous = e;
+      e = d;
+      if (std::abs(p) < std::abs(0.5 * q * previous) && p > q * (a - x) && p < q * (b - x)) {
+        d = p / q;
+        const double u = x + d;
+        if (u - a < 2.0 * tol || b - u < 2.0 * tol) d = m >= x ? tol : -tol;
+        golden = false;
+      }
+    }
+    if (golden) {
+      e = x >= m ? a - x : b - x;
+      d = kGolden * e;
+    }
+    const double u = std::abs(d) >= tol ? x + d : x + (d >= 0.0 ? tol : -tol);
+    const double fu = f(u);
+    if (fu <= fx) {
+      (u >= x ? a : b) = x;
+      v = w;
+      fv = fw;
+      w = x;
+      fw = fx;
+      x = u;
+      fx = fu;
+    } else {
+      (u < x ? a : b) = u;
+      if (fu <= fw || w == x) {
+        v = w;
+        fv = fw;
+        w = u;
+        fw = fu;
+      } else if (fu <= fv || v == x || v == w) {
+        v = u;
+        fv = fu;
+      }
+    }
+  }
+  return x;
+}
+
 }  // namespace
 
 CosineFit fit_cosine(const JointSeries& series, const BatchOptions& options, double initial_rate,
@@ -151,35 +285,17 @@ CosineFit fit_cosine(const JointSeries& series, const BatchOptions& options, dou
   CosineFit fit;
   if (!(initial_rate > 0.0) || !std::isfinite(initial_rate)) return fit;
   const Smoothed d = prepare(series, options, options.min_speed_fraction);
-  if (d.rows.size() < 60) return fit;
+  if (d.y.size() < 60) return fit;
+  const CosineSearch search(d, options);
   auto rss = [&](double k) {
+    const double fast = search.rss(k);
+    if (std::isfinite(fast)) return fast;
     const LinearFit f = cosine_inner(d, options, k, false, 0.0, 0.0);
     return f.ok ? f.rss : std::numeric_limits<double>::infinity();
   };
-  // Golden-section search for the rate in log space.
-  double lo = std::log(initial_rate / search_ratio);
-  double hi = std::log(initial_rate * search_ratio);
-  const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
-  double a = hi - phi * (hi - lo);
-  double b = lo + phi * (hi - lo);
-  double fa = rss(std::exp(a));
-  double fb = rss(std::exp(b));
-  for (int it = 0; it < 40 && hi - lo > 1e-7; ++it) {
-    if (fa < fb) {
-      hi = b;
-      b = a;
-      fb = fa;
-      a = hi - phi * (hi - lo);
-      fa = rss(std::exp(a));
-    } else {
-      lo = a;
-      a = b;
-      fa = fb;
-      b = lo + phi * (hi - lo);
-      fb = rss(std::exp(b));
-    }
-  }
-  const double k = std::exp(0.5 * (lo + hi));
+  const double k = std::exp(minimise_brent([&](double log_k) { return rss(std::exp(log_k)); },
+                                           std::log(initial_rate / search_ratio),
+                                           std::log(initial_rate * search_ratio), 2.5e-8));
   const double margin = std::log(search_ratio) * 0.02;
   if (std::log(k) < std::log(initial_rate / search_ratio) + margin ||
       std::log(k) > std::log(initial_rate * search_ratio) - margin) {
