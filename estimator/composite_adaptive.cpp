@@ -47,42 +47,50 @@ bool update_one_row(const CompositeAdaptiveModel& model, CompositeAdaptiveData& 
                     const RegressorMatrix& y, double sliding, const RegressorMatrix& w,
                     double filtered_torque) {
   const double dt = model.dt_s;
-  const Eigen::Index n = N > 0 ? N : data.estimate.size();
-  ParameterMatrix& p = data.gain;
+  const std::size_t n =
+      N > 0 ? static_cast<std::size_t>(N) : static_cast<std::size_t>(data.estimate.size());
+  // Column-major n x n storage: with N fixed the stride is a constant and the loops unroll.
+  double* const p = data.gain.data();
+  double* const a = data.estimate.data();
+  const double* const wr = w.data();  // one row: the stride between entries is w.rows() == 1
+  const double* const yr = y.data();
   const double c = 1.0 / (1.0 - lambda * dt);
   std::array<double, kMaxParameters> pw{};
-  double wpw = 0.0;
-  for (Eigen::Index j = 0; j < n; ++j) {
-    const double wj = w(0, j);
-    for (Eigen::Index i = 0; i < n; ++i) pw[static_cast<std::size_t>(i)] += p(i, j) * wj;
+  for (std::size_t j = 0; j < n; ++j) {
+    for (std::size_t i = 0; i < n; ++i) pw[i] += p[i + j * n] * wr[j];
   }
-  for (Eigen::Index i = 0; i < n; ++i) {
-    pw[static_cast<std::size_t>(i)] *= c;
-    wpw += w(0, i) * pw[static_cast<std::size_t>(i)];
+  double wpw = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    pw[i] *= c;
+    wpw += wr[i] * pw[i];
   }
   const double inverse_s = 1.0 / (wpw + 1.0 / dt);
-  for (Eigen::Index j = 0; j < n; ++j) {
-    const double scaled = pw[static_cast<std::size_t>(j)] * inverse_s;
-    for (Eigen::Index i = j; i < n; ++i) {
-      p(i, j) = c * p(i, j) - scaled * pw[static_cast<std::size_t>(i)];
-      p(j, i) = p(i, j);
+  for (std::size_t j = 0; j < n; ++j) {
+    const double scaled = pw[j] * inverse_s;
+    for (std::size_t i = j; i < n; ++i) {
+      const double v = c * p[i + j * n] - scaled * pw[i];
+      p[i + j * n] = v;
+      p[j + i * n] = v;
     }
   }
   double prediction = -filtered_torque;
-  for (Eigen::Index i = 0; i < n; ++i) prediction += w(0, i) * data.estimate(i);
+  for (std::size_t i = 0; i < n; ++i) prediction += wr[i] * a[i];
   data.prediction_error_sq = prediction * prediction;
   std::array<double, kMaxParameters> direction{};
-  for (Eigen::Index i = 0; i < n; ++i) {
-    direction[static_cast<std::size_t>(i)] =
-        model.tracking_weight * y(0, i) * sliding + model.prediction_weight * w(0, i) * prediction;
+  for (std::size_t i = 0; i < n; ++i) {
+    direction[i] =
+        model.tracking_weight * yr[i] * sliding + model.prediction_weight * wr[i] * prediction;
   }
-  bool finite = true;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    double step = 0.0;
-    for (Eigen::Index j = 0; j < n; ++j) step += p(i, j) * direction[static_cast<std::size_t>(j)];
-    data.estimate(i) -= dt * step;
-    finite = finite && std::isfinite(data.estimate(i));
+  std::array<double, kMaxParameters> step{};
+  for (std::size_t j = 0; j < n; ++j) {
+    for (std::size_t i = 0; i < n; ++i) step[i] += p[i + j * n] * direction[j];
   }
+  double check = 0.0;  // NaN or infinite if any estimate is
+  for (std::size_t i = 0; i < n; ++i) {
+    a[i] -= dt * step[i];
+    check += a[i] * 0.0;
+  }
+  const bool finite = check == 0.0;
   ++data.updates;
   return finite;
 }
@@ -111,7 +119,7 @@ bool update(const CompositeAdaptiveModel& model, CompositeAdaptiveData& data,
 
   // P^-1 <- (1 - lambda dt) P^-1 + dt W^T W, through the inversion lemma.
   ParameterMatrix& p = data.gain;
-  if (w.rows() == 1) {
+  if (w.rows() == 1 && y.rows() == 1) {
     switch (data.estimate.size()) {
       case 5:
         return update_one_row<5>(model, data, lambda, y, sliding(0), w, filtered_torque(0));

@@ -1,6 +1,7 @@
 // Wall time of the estimator on the real simulator: one full two-link and six-dof calibration
-// (friction identification, gains, offsets, refinements), and the cost of one controller plus
-// composite-adaptive step. Run the release build: build/release/tests/bench/estimator_bench.
+// (friction identification, gains, offsets, refinements, and the self-test probes; two-link also
+// without the probes), and the cost of one controller plus composite-adaptive step. Run the
+// release build: build/release/bin/estimator_bench.
 #include <benchmark/benchmark.h>
 
 #include "estimator/calibration.hpp"
@@ -12,10 +13,15 @@ namespace {
 
 using namespace gravitas;
 
-void full_calibration(benchmark::State& state, const char* device) {
+void full_calibration(benchmark::State& state, const char* device, bool self_test_probes) {
   const plant::DeviceModel model = plant::load_device(device);
-  const estimator::CalibrationModel cm = estimator::make_calibration_model(
-      model.description, estimator::options_for(estimator::Method::kDefault));
+  estimator::CalibrationOptions options = estimator::options_for(estimator::Method::kDefault);
+  if (!self_test_probes) {
+    options.antagonism_current_a = 0.0;
+    options.reversal_load_ratio = 0.0;
+  }
+  const estimator::CalibrationModel cm =
+      estimator::make_calibration_model(model.description, options);
   estimator::CalibrationData data;
   std::uint64_t seed = 1;
   for (auto _ : state) {
@@ -24,8 +30,13 @@ void full_calibration(benchmark::State& state, const char* device) {
   }
 }
 
-void BM_TwoLinkCalibration(benchmark::State& state) { full_calibration(state, "two-link"); }
-void BM_SixDofCalibration(benchmark::State& state) { full_calibration(state, "six-dof"); }
+// The default cycle: calibration plus the two self-test probes (antagonism test, backlash probe).
+void BM_TwoLinkCalibration(benchmark::State& state) { full_calibration(state, "two-link", true); }
+void BM_SixDofCalibration(benchmark::State& state) { full_calibration(state, "six-dof", true); }
+// The calibration issue 3 benchmarks: friction identification, both gains, offsets.
+void BM_TwoLinkCalibrationWithoutProbes(benchmark::State& state) {
+  full_calibration(state, "two-link", false);
+}
 
 // The estimator's share of one 1 kHz step: the composite law with the gain phase's 7 parameters.
 void BM_CompositeStep(benchmark::State& state) {
@@ -50,6 +61,7 @@ void BM_CompositeStep(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_TwoLinkCalibration)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_TwoLinkCalibrationWithoutProbes)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_SixDofCalibration)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_CompositeStep);
 BENCHMARK_MAIN();
