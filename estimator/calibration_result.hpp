@@ -66,8 +66,8 @@ struct TracePoint {
   std::vector<double> parameters;  ///< the adaptive estimate vector at that time
 };
 
-/// One term of the gravity-compensation model (estimator/gravity_compensation.hpp): a first
-/// moment along a CAD direction fixed in a joint's frame. Added by the estimator.
+/// One term of the gravity-compensation model (estimator/gravity_compensation.hpp evaluates it):
+/// a first moment along a CAD direction fixed in a joint's frame. Added by the estimator.
 struct GravityTerm {
   int joint = 0;                      ///< 1-based joint whose frame carries the direction
   std::array<double, 3> direction{};  ///< unit vector in that joint's frame

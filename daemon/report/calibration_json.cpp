@@ -156,6 +156,7 @@ json to_json(const CalibrationResult& result, const JsonOptions& options) {
               {"sim_time_s", number_or_null(result.sim_time_s)},
               {"wall_time_s", number_or_null(result.wall_time_s)},
               {"joints", std::move(joints)}};
+  object["gravity_model"] = gravity_model_to_json(result.gravity_model);
   if (options.include_trace) {
     json trace = json::array();
     for (const auto& point : result.trace) {
@@ -164,6 +165,41 @@ json to_json(const CalibrationResult& result, const JsonOptions& options) {
     object["trace"] = std::move(trace);
   }
   return object;
+}
+
+json gravity_model_to_json(const std::vector<estimator::GravityTerm>& terms) {
+  json out = json::array();
+  for (const auto& term : terms) {
+    out.push_back(json{{"joint", term.joint},
+                       {"direction", json::array({number_or_null(term.direction[0]),
+                                                  number_or_null(term.direction[1]),
+                                                  number_or_null(term.direction[2])})},
+                       {"first_moment_kg_m", number_or_null(term.first_moment_kg_m)}});
+  }
+  return out;
+}
+
+std::vector<estimator::GravityTerm> gravity_model_from_json(const json& value,
+                                                            const std::string& where) {
+  if (!value.is_array()) {
+    fail(where, "expected an array");
+  }
+  std::vector<estimator::GravityTerm> terms;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const json& item = value[i];
+    const std::string at = where + "[" + std::to_string(i) + "]";
+    estimator::GravityTerm term;
+    term.joint = read_int(member(item, "joint", at), at + ".joint");
+    const std::vector<double> direction =
+        read_numbers(member(item, "direction", at), at + ".direction");
+    if (direction.size() != 3) {
+      fail(at + ".direction", "expected three numbers");
+    }
+    term.direction = {direction[0], direction[1], direction[2]};
+    term.first_moment_kg_m = required_number(item, "first_moment_kg_m", at);
+    terms.push_back(term);
+  }
+  return terms;
 }
 
 JointResult joint_from_json(const json& object) {
@@ -229,6 +265,9 @@ CalibrationResult calibration_from_json(const json& object) {
   }
   for (const auto& joint : joints) {
     result.joints.push_back(joint_from_json(joint));
+  }
+  if (const auto gravity = object.find("gravity_model"); gravity != object.end()) {
+    result.gravity_model = gravity_model_from_json(*gravity, "gravity_model");
   }
   if (const auto trace = object.find("trace"); trace != object.end()) {
     if (!trace->is_array()) {

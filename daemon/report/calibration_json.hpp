@@ -7,6 +7,8 @@
 // as null and read back as NaN. Intervals are two-element arrays [low, high].
 
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "estimator/calibration_result.hpp"
 
@@ -22,6 +24,14 @@ struct JsonOptions {
 [[nodiscard]] nlohmann::json trace_point_to_json(const estimator::TracePoint& point);
 [[nodiscard]] nlohmann::json to_json(const estimator::CalibrationResult& result,
                                      const JsonOptions& options = {});
+
+/// The gravity-compensation model as JSON: [{"joint", "direction": [x, y, z],
+/// "first_moment_kg_m"}, ...] (the `gravity_model` key of to_json; the store keeps it as text).
+[[nodiscard]] nlohmann::json gravity_model_to_json(
+    const std::vector<estimator::GravityTerm>& terms);
+/// Inverse of gravity_model_to_json; throws std::invalid_argument naming `where` and the key.
+[[nodiscard]] std::vector<estimator::GravityTerm> gravity_model_from_json(
+    const nlohmann::json& value, const std::string& where);
 
 /// Inverse of joint_to_json. The keys the contract names are required; later additions default
 /// to "not available". Throws std::invalid_argument naming the offending key on bad input.

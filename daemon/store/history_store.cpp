@@ -14,6 +14,7 @@
 #include <thread>
 #include <tuple>
 
+#include "daemon/report/calibration_json.hpp"
 #include "daemon/report/joint_status_name.hpp"
 #include "daemon/store/schema.hpp"
 
@@ -38,6 +39,7 @@ constexpr int kJointColumnCount = 19;
 
 // Schema version that added each column after version 1 (older files read it as NULL).
 constexpr int kReversalDistortionVersion = 4;
+constexpr int kGravityModelVersion = 5;
 
 /// kJointColumns as a SELECT list for a file of `schema_version`, each prefixed with `alias.`
 /// (none when empty); columns the file predates are read as NULL.
@@ -481,7 +483,8 @@ CycleId HistoryStore::insert_cycle(const CycleRecord& record) {
     Statement cycle(connection_,
                     "INSERT INTO cycles(device_ref, run_ref, started_unix_s, ended_unix_s, seed, "
                     "method, status, sim_time_s, wall_time_s, settings_json, joint_count, "
-                    "trace_point_count) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, 0)");
+                    "trace_point_count, gravity_model_json) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, "
+                    "?8, ?9, ?10, ?11, 0, ?12)");
     cycle.bind(1, device)
         .bind(2, record.run)
         .bind(3, record.started_unix_s)
@@ -493,7 +496,8 @@ CycleId HistoryStore::insert_cycle(const CycleRecord& record) {
         .bind(8, result.sim_time_s)
         .bind(9, result.wall_time_s)
         .bind(10, record.settings.dump())
-        .bind(11, static_cast<std::int64_t>(result.joints.size()));
+        .bind(11, static_cast<std::int64_t>(result.joints.size()))
+        .bind(12, report::gravity_model_to_json(result.gravity_model).dump());
     cycle.run();
     const CycleId id = connection_.last_insert_rowid();
 
@@ -783,11 +787,13 @@ std::vector<HistoryRow> HistoryStore::history(const HistoryFilter& filter) const
 }
 
 std::optional<StoredCycle> HistoryStore::cycle(CycleId id, bool with_trace) const {
-  Statement select(connection_,
-                   "SELECT d.device_id, d.model, c.started_unix_s, c.ended_unix_s, c.run_ref, "
-                   "c.seed, c.method, c.status, c.sim_time_s, c.wall_time_s, c.settings_json, "
-                   "c.trace_dropped FROM cycles c JOIN devices d ON d.id = c.device_ref WHERE "
-                   "c.id = ?1");
+  Statement select(
+      connection_,
+      "SELECT d.device_id, d.model, c.started_unix_s, c.ended_unix_s, c.run_ref, "
+      "c.seed, c.method, c.status, c.sim_time_s, c.wall_time_s, c.settings_json, "
+      "c.trace_dropped, " +
+          std::string(schema_version_ >= kGravityModelVersion ? "c.gravity_model_json" : "'[]'") +
+          " FROM cycles c JOIN devices d ON d.id = c.device_ref WHERE c.id = ?1");
   select.bind(1, id);
   if (!select.step()) {
     return std::nullopt;
@@ -807,6 +813,15 @@ std::optional<StoredCycle> HistoryStore::cycle(CycleId id, bool with_trace) cons
   cycle.settings = parse_json_column(select.column_text(10), connection_,
                                      "settings of cycle " + std::to_string(id));
   cycle.trace_dropped = select.column_int(11) != 0;
+  const std::string gravity_what = "gravity model of cycle " + std::to_string(id);
+  try {
+    cycle.result.gravity_model = report::gravity_model_from_json(
+        parse_json_column(select.column_text(12), connection_, gravity_what), gravity_what);
+  } catch (const std::invalid_argument& error) {
+    throw StoreError("history database " + connection_.path().string() + ": " + error.what() +
+                         " (the file was edited or is corrupt)",
+                     SQLITE_CORRUPT);
+  }
 
   Statement joints(connection_, "SELECT joint, " + joint_columns_for_read(schema_version_, "") +
                                     " FROM joint_results WHERE cycle_ref = ?1 ORDER BY joint");

@@ -146,8 +146,14 @@ constexpr const char* kMigration4 = R"sql(
 ALTER TABLE joint_results ADD COLUMN reversal_distortion REAL;
 )sql";
 
+// Version 5: the gravity-compensation model of a cycle (estimator/gravity_compensation.hpp), as
+// the JSON array of report::gravity_model_to_json. Cycles written before it read an empty model.
+constexpr const char* kMigration5 = R"sql(
+ALTER TABLE cycles ADD COLUMN gravity_model_json TEXT NOT NULL DEFAULT '[]';
+)sql";
+
 constexpr std::array<const char*, kSchemaVersion> kMigrations{kMigration1, kMigration2, kMigration3,
-                                                              kMigration4};
+                                                              kMigration4, kMigration5};
 
 }  // namespace
 

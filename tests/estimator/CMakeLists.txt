@@ -4,6 +4,7 @@ add_executable(estimator_tests
   bad_readings_test.cpp
   ideal_two_link.cpp
   composite_adaptive_test.cpp
+  gravity_compensation_test.cpp
   gravity_polynomial_test.cpp
   lag_filter_test.cpp
   triangle_excitation_test.cpp

@@ -12,16 +12,10 @@
 #include "plant/device_loader.hpp"
 #include "plant/hardware_interface.hpp"
 #include "plant/simulated_hand.hpp"
+#include "tests/estimator/optimised_build.hpp"
 
 namespace gravitas::estimator {
 namespace {
-
-#ifdef NDEBUG
-#define REQUIRE_OPTIMISED_BUILD()
-#else
-#define REQUIRE_OPTIMISED_BUILD() \
-  GTEST_SKIP() << "full calibrations need an optimised build (cmake --preset release)"
-#endif
 
 enum class Corruption : std::uint8_t {
   kNanFlagged,         ///< every n-th position sample NaN, status kInvalid

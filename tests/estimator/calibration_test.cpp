@@ -1,5 +1,5 @@
 // Acceptance tests of issue 3 on the real simulator (plant::SimulatedHand), fixed seeds. Each full
-// calibration simulates about 90 s of device time; in an unoptimised build that takes minutes, so
+// calibration simulates about 80 s of device time; in an unoptimised build that takes minutes, so
 // these tests run in optimised builds (the release preset, which CI uses) and skip otherwise.
 #include "estimator/calibration.hpp"
 
@@ -11,16 +11,10 @@
 #include "plant/device_loader.hpp"
 #include "plant/fault.hpp"
 #include "plant/simulated_hand.hpp"
+#include "tests/estimator/optimised_build.hpp"
 
 namespace gravitas::estimator {
 namespace {
-
-#ifdef NDEBUG
-#define REQUIRE_OPTIMISED_BUILD()
-#else
-#define REQUIRE_OPTIMISED_BUILD() \
-  GTEST_SKIP() << "full calibrations need an optimised build (cmake --preset release)"
-#endif
 
 CalibrationResult run(const char* device, Method method, std::uint64_t seed,
                       plant::SimulatedHand** out_hand = nullptr) {

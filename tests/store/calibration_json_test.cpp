@@ -105,6 +105,13 @@ TEST(CalibrationJson, RandomResultsRoundTripThroughText) {
     for (std::size_t j = 0; j < result.joints.size(); ++j) {
       expect_same(back.joints[j], result.joints[j]);
     }
+    ASSERT_EQ(back.gravity_model.size(), result.gravity_model.size());
+    for (std::size_t i = 0; i < result.gravity_model.size(); ++i) {
+      EXPECT_EQ(back.gravity_model[i].joint, result.gravity_model[i].joint);
+      EXPECT_EQ(back.gravity_model[i].direction, result.gravity_model[i].direction);
+      EXPECT_TRUE(same_number(back.gravity_model[i].first_moment_kg_m,
+                              result.gravity_model[i].first_moment_kg_m));
+    }
     ASSERT_EQ(back.trace.size(), result.trace.size());
     for (std::size_t i = 0; i < result.trace.size(); ++i) {
       EXPECT_EQ(back.trace[i].time_s, result.trace[i].time_s);

@@ -81,6 +81,13 @@ TEST(HistoryStore, CyclesRoundTripExactly) {
     }
     ASSERT_EQ(back->result.trace.size(), record.result.trace.size());
     EXPECT_EQ(back->result.trace.back().parameters, record.result.trace.back().parameters);
+    ASSERT_EQ(back->result.gravity_model.size(), record.result.gravity_model.size());
+    for (std::size_t i = 0; i < record.result.gravity_model.size(); ++i) {
+      EXPECT_EQ(back->result.gravity_model[i].joint, record.result.gravity_model[i].joint);
+      EXPECT_EQ(back->result.gravity_model[i].direction, record.result.gravity_model[i].direction);
+      EXPECT_EQ(back->result.gravity_model[i].first_moment_kg_m,
+                record.result.gravity_model[i].first_moment_kg_m);
+    }
   }
   EXPECT_EQ(store.cycle_count(), 40);
   EXPECT_EQ(store.devices().size(), device_ids.size());
@@ -112,6 +119,27 @@ TEST(HistoryStore, TracesAreDownsampledPerSeriesKeepingTheEnds) {
   EXPECT_EQ(back->result.trace.back().parameters[0], 2999.0);
   for (std::size_t i = 1; i < back->result.trace.size(); ++i) {
     EXPECT_LT(back->result.trace[i - 1].time_s, back->result.trace[i].time_s);
+  }
+}
+
+TEST(HistoryStore, DamagedGravityModelIsAClearError) {
+  test::TempDir dir;
+  auto store = HistoryStore::open_writer(dir.file("h.db"));
+  auto record = make_record(2, 2, 0, kT0);
+  ASSERT_FALSE(record.result.gravity_model.empty());
+  const auto id = store.insert_cycle(record);
+  for (const char* damage : {"not json", R"([{"joint": 1}])", R"({"joint": 1})"}) {
+    SCOPED_TRACE(damage);
+    Statement edit(store.connection(), "UPDATE cycles SET gravity_model_json = ?1 WHERE id = ?2");
+    edit.bind(1, std::string(damage)).bind(2, id);
+    edit.run();
+    try {
+      (void)store.cycle(id);
+      FAIL() << "read a damaged gravity model";
+    } catch (const StoreError& error) {
+      EXPECT_NE(std::string(error.what()).find("gravity model of cycle"), std::string::npos)
+          << error.what();
+    }
   }
 }
 

@@ -127,6 +127,8 @@ TEST_P(StoreMigration, FromAnOlderVersionKeepsItsData) {
   const auto cycle = store.cycle(1);
   ASSERT_TRUE(cycle.has_value());
   EXPECT_EQ(cycle->result.trace.size(), 1U);
+  // Written before version 5: no gravity model was stored.
+  EXPECT_TRUE(cycle->result.gravity_model.empty());
   EXPECT_EQ(cycle->result.seed, 7U);
   const auto fault = store.open_fault(
       {.device_id = "old", .joint = 1, .kind = "sensor_gain", .opened_unix_s = 1e9 + 100});

@@ -85,6 +85,18 @@ estimator::CalibrationResult random_result(std::uint64_t seed, int joints, int t
     }
     result.trace.push_back(point);
   }
+  // Gravity terms from a stream of their own, so the values above stay what they were.
+  std::mt19937_64 gravity_rng(seed ^ 0x5851F42D4C957F2DULL);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  for (int j = 1; j <= joints && all_ok; ++j) {
+    estimator::GravityTerm term;
+    term.joint = j;
+    const double x = unit(gravity_rng), y = unit(gravity_rng), z = unit(gravity_rng);
+    const double norm = std::sqrt(x * x + y * y + z * z);
+    term.direction = {x / norm, y / norm, z / norm};
+    term.first_moment_kg_m = 0.01 * (1.0 + 0.1 * unit(gravity_rng));
+    result.gravity_model.push_back(term);
+  }
   return result;
 }
 
