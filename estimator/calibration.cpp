@@ -101,6 +101,12 @@ CalibrationModel make_calibration_model(const plant::DeviceDescription& descript
         "calibration: reversal probe: load ratio >= 0, 0 <= min fraction <= max fraction <= 1, "
         "a frequency below a twentieth of the sampling rate, at least 4 periods, margin >= 0");
   }
+  if (!std::isfinite(o.gain_fit_from_s) ||
+      !(o.gain_fit_from_s + o.gain_period_s <= o.gain_phase_s)) {
+    throw std::invalid_argument(
+        "calibration: gain_fit_from_s must leave at least one gain period of the gain phase to "
+        "fit");
+  }
   if (o.friction_periods < 1 || o.friction_periods > 10 || !(o.friction_slow_period_s > 0.0) ||
       !(o.friction_fast_period_s > 0.0) || !(o.friction_soft_start_s >= 0.0)) {
     throw std::invalid_argument(

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "estimator/calibration.hpp"
 #include "ideal_two_link.hpp"
@@ -37,6 +38,30 @@ TEST(CalibrationOptions, RejectsNonPositiveTrackingWeightPerDamping) {
   for (const double bad : {0.0, -0.2, std::numeric_limits<double>::quiet_NaN()}) {
     o.tracking_weight_per_damping = bad;
     EXPECT_THROW((void)make_calibration_model(hw.description(), o), std::invalid_argument) << bad;
+  }
+}
+
+TEST(CalibrationOptions, RejectsAProcedureThatLeavesNothingToFit) {
+  testing::IdealTwoLinkTruth truth;
+  testing::IdealTwoLink hw(truth, 7);
+  const auto rejected = [&](const CalibrationOptions& o) {
+    try {
+      (void)make_calibration_model(hw.description(), o);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CalibrationOptions o = options_for(Method::kDefault);
+  EXPECT_EQ(rejected(o), "");
+  o.gain_fit_from_s = o.gain_phase_s - 0.5 * o.gain_period_s;
+  EXPECT_NE(rejected(o).find("gain_fit_from_s"), std::string::npos) << rejected(o);
+  o.gain_fit_from_s = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(rejected(o).find("gain_fit_from_s"), std::string::npos) << rejected(o);
+  o = options_for(Method::kDefault);
+  for (const int bad : {0, -1, 11}) {
+    o.friction_periods = bad;
+    EXPECT_NE(rejected(o).find("friction_periods"), std::string::npos) << bad;
   }
 }
 
