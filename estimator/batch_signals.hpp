@@ -5,6 +5,7 @@
 // straight stretch of the trajectory passes the symmetric filter unchanged, so the gravity terms
 // evaluated on the smoothed position are exact there.
 
+#include <cstddef>
 #include <vector>
 
 namespace gravitas::estimator {
@@ -14,7 +15,16 @@ namespace gravitas::estimator {
 void smooth_zero_phase(const std::vector<double>& x, double omega_rad_per_s, int stages,
                        double dt_s, std::vector<double>& out);
 
-/// Central-difference first and second derivatives (one-sided at the ends).
+struct Derivatives {
+  double rate = 0.0;
+  double acceleration = 0.0;
+};
+
+/// Central-difference first and second derivatives of `x` at sample i; at the two end samples
+/// those of their neighbour; zero for fewer than three samples.
+[[nodiscard]] Derivatives derivatives_at(const std::vector<double>& x, std::size_t i, double dt_s);
+
+/// derivatives_at() for every sample.
 void differentiate(const std::vector<double>& x, double dt_s, std::vector<double>& rate,
                    std::vector<double>& acceleration);
 

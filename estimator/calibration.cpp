@@ -148,8 +148,6 @@ CalibrationModel make_calibration_model(const plant::DeviceDescription& descript
 
 namespace {
 
-constexpr double kRad = std::numbers::pi / 180.0;
-
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 struct JointStats {
@@ -789,7 +787,7 @@ OffsetFit run_paper_offset_phase(const CalibrationModel& m, CalibrationData& dat
   double a[2], sign[2], qc[2];
   for (int j = 0; j < 2; ++j) {
     const auto u = static_cast<std::size_t>(j);
-    a[j] = gains[u] * kRad * m.scaling[u].half_range_v;
+    a[j] = gains[u] * kRadPerDeg * m.scaling[u].half_range_v;
     sign[j] = gains[u] >= 0.0 ? 1.0 : -1.0;
     qc[j] = m.scaling[u].center_v;
     (void)io.hw().unlock(j);
@@ -958,10 +956,10 @@ OffsetFit run_paper_offset_phase(const CalibrationModel& m, CalibrationData& dat
   fit.offset_deg.assign(static_cast<std::size_t>(n), 0.0);
   fit.offset_sd_deg.assign(static_cast<std::size_t>(n), kNan);
   fit.offset_identifiable.assign(static_cast<std::size_t>(n), true);
-  const double beta1 = b1 - gains[0] * kRad * qc[0];
-  const double beta2 = b2 - gains[1] * kRad * qc[1];
-  fit.offset_deg[0] = std::remainder(beta1, 2.0 * std::numbers::pi) / kRad;
-  fit.offset_deg[1] = std::remainder(beta2, 2.0 * std::numbers::pi) / kRad;
+  const double beta1 = b1 - gains[0] * kRadPerDeg * qc[0];
+  const double beta2 = b2 - gains[1] * kRadPerDeg * qc[1];
+  fit.offset_deg[0] = std::remainder(beta1, 2.0 * std::numbers::pi) / kRadPerDeg;
+  fit.offset_deg[1] = std::remainder(beta2, 2.0 * std::numbers::pi) / kRadPerDeg;
   fit.blocks = 0;
   const double gn = m.description.gravity_m_per_s2.norm();
   fit.first_moment_kg_m = {std::hypot(est(5), est(6)) / gn, std::hypot(est(7), est(8)) / gn};
@@ -1051,13 +1049,17 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
         if (tp.joint == j + 1 && tp.phase == "gain") tp.phase = to;
       }
     };
+    // A move to rest at mid-range between phases; its samples do not count in the joint's
+    // statistics (they describe the phases).
+    const auto rest_at_mid_range = [&](const Eigen::VectorXd& poly) {
+      const JointStats saved = io.stats(j);
+      const bool moved = move_to(m, io, j, 0.0, poly);
+      io.stats(j) = saved;
+      return moved;
+    };
     // The friction phase ends at mid-range at full speed; every gain run (the first and a
     // repeat alike) starts at rest there, so the runs of successive cycles start alike.
-    if (ok && o.gain_start_from_rest) {
-      const JointStats saved = io.stats(j);
-      ok = move_to(m, io, j, 0.0, Eigen::VectorXd::Zero(1));
-      io.stats(j) = saved;
-    }
+    if (ok && o.gain_start_from_rest) ok = rest_at_mid_range(Eigen::VectorXd::Zero(1));
     for (int w = 0; ok && w < o.gain_warmup_runs; ++w) {
       J.gain = run_gain_phase(m, data, io, j, coulomb, result);  // reported if it fails
       ok = J.gain.completed;
@@ -1072,9 +1074,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
         // The repeat starts from mid-range like the first run: started where the first run
         // ended, its sweeps covered another phase of the triangle and the fitted gain and offset
         // moved by several times their cycle-to-cycle spread (a false drift alarm).
-        const JointStats saved = io.stats(j);
-        (void)move_to(m, io, j, 0.0, J.gain.final_estimate.tail(o.polynomial_degree + 1));
-        io.stats(j) = saved;
+        (void)rest_at_mid_range(J.gain.final_estimate.tail(o.polynomial_degree + 1));
         J.gain = run_gain_phase(m, data, io, j, coulomb, result);
         ok = J.gain.completed;
         J.gain_attempts = attempt;
@@ -1085,7 +1085,8 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       J.recovery = recover_gain_offset(poly, m.scaling[u], J.gain.visited_min, J.gain.visited_max);
       if (o.refine) {
         const double h = m.scaling[u].half_range_v;
-        const double k0 = J.recovery.ok ? std::abs(J.recovery.gain_deg_per_v) * kRad * h : 1.0;
+        const double k0 =
+            J.recovery.ok ? std::abs(J.recovery.gain_deg_per_v) * kRadPerDeg * h : 1.0;
         J.cosine = fit_cosine(series_of(data.sweeps[u], m, 0, o.block_s), o.batch, k0,
                               J.recovery.ok ? 1.3 : 3.0);
       }
@@ -1126,8 +1127,8 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
         continue;
       }
       const double h = m.scaling[u].half_range_v;
-      J.gain_deg_per_v = J.cosine.sign_alpha * J.cosine.rate_rad_per_unit / kRad / h;
-      J.gain_sd = J.cosine.rate_sd / kRad / h;
+      J.gain_deg_per_v = J.cosine.sign_alpha * J.cosine.rate_rad_per_unit / kRadPerDeg / h;
+      J.gain_sd = J.cosine.rate_sd / kRadPerDeg / h;
     } else {
       if (!J.recovery.ok) {
         J.failure = J.recovery.reason;
@@ -1166,16 +1167,16 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
         psi = J.cosine.phase_rad;
       } else if (J.recovery.ok) {
         // G(s) = R cos(k s - psi) has its maximum at k s = psi; a minimum sits half a turn away.
-        const double k = std::abs(J.gain_deg_per_v) * kRad * m.scaling[u].half_range_v;
+        const double k = std::abs(J.gain_deg_per_v) * kRadPerDeg * m.scaling[u].half_range_v;
         psi =
             k * J.recovery.extremum_s - (J.recovery.gain_deg_per_v >= 0.0 ? 0.0 : std::numbers::pi);
       }
-      const double alpha_rad = J.gain_deg_per_v * kRad;
+      const double alpha_rad = J.gain_deg_per_v * kRadPerDeg;
       const double qc = m.scaling[u].center_v;
       Eigen::VectorXd theta(n);
       for (int i = 0; i < n; ++i) {
         const auto ui = static_cast<std::size_t>(i);
-        theta(i) = (gains[ui] * pj[ui].lock_v + init_offsets[ui]) * kRad;
+        theta(i) = (gains[ui] * pj[ui].lock_v + init_offsets[ui]) * kRadPerDeg;
       }
       double tc[2] = {0.0, 0.0};
       for (int branch = 0; branch < 2; ++branch) {
@@ -1197,7 +1198,8 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       const bool negative = std::abs(centre_neg) < std::abs(centre_pos);
       gains[u] = (negative ? -1.0 : 1.0) * std::abs(J.gain_deg_per_v);
       pj[u].gain_deg_per_v = gains[u];
-      init_offsets[u] = std::remainder(negative ? beta_neg : beta_pos, 2 * std::numbers::pi) / kRad;
+      init_offsets[u] =
+          std::remainder(negative ? beta_neg : beta_pos, 2 * std::numbers::pi) / kRadPerDeg;
     }
   }
   OffsetFitInput fin;
@@ -1251,7 +1253,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       jr.gain_ci95_deg_per_v = {J.gain_deg_per_v - t * J.gain_sd, J.gain_deg_per_v + t * J.gain_sd};
     }
     const double abs_rate =
-        std::isfinite(J.gain_deg_per_v) ? std::abs(J.gain_deg_per_v) * kRad * h : kNan;
+        std::isfinite(J.gain_deg_per_v) ? std::abs(J.gain_deg_per_v) * kRadPerDeg * h : kNan;
     if (J.cosine.ok) {
       jr.gravity_moment_n_m = J.cosine.amplitude_n_m;
       jr.inertia_kg_m2 = J.cosine.inertia_n_m_s2 / abs_rate;

@@ -39,9 +39,8 @@ namespace {
 // c = 1 / (1 - lambda dt). Written as plain loops over the n x n gain: Eigen's general
 // matrix-vector kernels for these small run-time sizes cost several times the arithmetic, and
 // this runs at 1 kHz. Each product is formed once and written to both triangles, so P stays
-// exactly symmetric.
-// N > 0 fixes the parameter count at compile time (the loops unroll: the degree-4 and degree-2
-// gain phases); N = 0 takes it from the data.
+// exactly symmetric. N > 0 fixes the parameter count at compile time (the loops unroll: the
+// degree-4 and degree-2 gain phases); N = 0 takes it from the data.
 template <int N>
 bool update_one_row(const CompositeAdaptiveModel& model, CompositeAdaptiveData& data, double lambda,
                     const RegressorMatrix& y, double sliding, const RegressorMatrix& w,
@@ -100,8 +99,9 @@ bool update_one_row(const CompositeAdaptiveModel& model, CompositeAdaptiveData& 
 bool update(const CompositeAdaptiveModel& model, CompositeAdaptiveData& data,
             const RegressorMatrix& y, const RowVector& sliding, const RegressorMatrix& w,
             const RowVector& filtered_torque) {
+  const bool one_row = w.rows() == 1 && y.rows() == 1;
   bool finite = true;
-  if (w.rows() == 1 && y.rows() == 1) {
+  if (one_row) {
     // Element by element: Eigen's allFinite on these run-time sizes cost a fifth of the step.
     for (Eigen::Index i = 0; i < w.cols(); ++i) {
       finite = finite && std::isfinite(y(0, i)) && std::isfinite(w(0, i));
@@ -118,8 +118,7 @@ bool update(const CompositeAdaptiveModel& model, CompositeAdaptiveData& data,
   data.forgetting_per_s = lambda;
 
   // P^-1 <- (1 - lambda dt) P^-1 + dt W^T W, through the inversion lemma.
-  ParameterMatrix& p = data.gain;
-  if (w.rows() == 1 && y.rows() == 1) {
+  if (one_row) {
     switch (data.estimate.size()) {
       case 5:
         return update_one_row<5>(model, data, lambda, y, sliding(0), w, filtered_torque(0));
@@ -129,6 +128,7 @@ bool update(const CompositeAdaptiveModel& model, CompositeAdaptiveData& data,
         return update_one_row<0>(model, data, lambda, y, sliding(0), w, filtered_torque(0));
     }
   }
+  ParameterMatrix& p = data.gain;
   p /= 1.0 - lambda * dt;
   RegressorMatrix wp = w * p;  // rows x n
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxRows, kMaxRows> s =

@@ -1,17 +1,10 @@
 #include "estimator/gravity_compensation.hpp"
 
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 #include <string>
 
 namespace gravitas::estimator {
-namespace {
-
-constexpr double kRad = std::numbers::pi / 180.0;
-
-}  // namespace
-
 GravityCompensationModel make_gravity_compensation(const plant::DeviceDescription& description,
                                                    const CalibrationResult& result) {
   GravityCompensationModel m;
@@ -66,7 +59,8 @@ void holding_torque(const GravityCompensationModel& model, GravityCompensationDa
   const int n = model.chain.joints;
   data.theta_rad.resize(n);
   for (int j = 0; j < n; ++j) {
-    data.theta_rad(j) = (model.gain_deg_per_v(j) * position_v(j) + model.offset_deg(j)) * kRad;
+    data.theta_rad(j) =
+        (model.gain_deg_per_v(j) * position_v(j) + model.offset_deg(j)) * kRadPerDeg;
   }
   forward_kinematics(model.chain, data.chain, data.theta_rad);
   gravity_regressor(model.chain, data.chain, data.regressor);

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <numbers>
 #include <string>
 
 #include "plant/device_description.hpp"
@@ -19,6 +20,9 @@
 namespace gravitas::estimator {
 
 inline constexpr int kMaxGravityTerms = 2 * plant::kMaxJoints;
+
+/// Sensor gains and offsets are in degrees (theta = alpha q + beta), the chain's angles in radians.
+inline constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 struct ChainModel {
   int joints = 0;

@@ -11,8 +11,6 @@
 namespace gravitas::estimator {
 namespace {
 
-constexpr double kRad = std::numbers::pi / 180.0;
-
 struct Row {
   int segment = 0;
   int moving_index = 0;
@@ -126,7 +124,7 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
   std::vector<double> beta_rad(static_cast<std::size_t>(n));
   for (int j = 0; j < n; ++j) {
     beta_rad[static_cast<std::size_t>(j)] =
-        in.initial_offset_deg[static_cast<std::size_t>(j)] * kRad;
+        in.initial_offset_deg[static_cast<std::size_t>(j)] * kRadPerDeg;
   }
   Eigen::VectorXd x = Eigen::VectorXd::Zero(ng);
   const int cols_with_beta = ng + nn + nf;
@@ -151,30 +149,36 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
   auto evaluate_rows = [&]() {
     ChainData cd;
     GravityRegressor a;
-    GravityRegressor da;
+    std::vector<GravityRegressor> da(static_cast<std::size_t>(nf));
     Eigen::VectorXd theta(n);
     int cached_segment = -1;
     std::size_t cached_sample = static_cast<std::size_t>(-1);
     for (std::size_t r = 0; r < p.rows.size(); ++r) {
       const Row& row = p.rows[r];
       const auto s = static_cast<std::size_t>(row.segment);
+      // Rows of the joints moving together in one sample share its chain evaluation.
       if (row.segment != cached_segment || row.sample != cached_sample) {
         for (int j = 0; j < n; ++j) {
           const auto uj = static_cast<std::size_t>(j);
-          theta(j) = in.gain_deg_per_v[uj] * kRad * p.q[s][uj][row.sample] + beta_rad[uj];
+          theta(j) = in.gain_deg_per_v[uj] * kRadPerDeg * p.q[s][uj][row.sample] + beta_rad[uj];
         }
         forward_kinematics(chain, cd, theta);
+        gravity_regressor(chain, cd, a);
+        for (int f = 0; f < nf; ++f) {
+          gravity_regressor_derivative(chain, cd, free[static_cast<std::size_t>(f)],
+                                       da[static_cast<std::size_t>(f)]);
+        }
         cached_segment = row.segment;
         cached_sample = row.sample;
       }
       const auto uj = static_cast<std::size_t>(row.joint);
       const double sign = in.gain_deg_per_v[uj] >= 0.0 ? 1.0 : -1.0;
       double* out = cache.data() + r * stride;
-      gravity_regressor(chain, cd, a);
       for (int c = 0; c < ng; ++c) out[c] = sign * a(row.joint, c);
       for (int f = 0; f < nf; ++f) {
-        gravity_regressor_derivative(chain, cd, free[static_cast<std::size_t>(f)], da);
-        for (int c = 0; c < ng; ++c) out[ng * (1 + f) + c] = sign * da(row.joint, c);
+        for (int c = 0; c < ng; ++c) {
+          out[ng * (1 + f) + c] = sign * da[static_cast<std::size_t>(f)](row.joint, c);
+        }
       }
     }
   };
@@ -240,12 +244,12 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
   fit.offset_identifiable.assign(static_cast<std::size_t>(n), false);
   for (int j = 0; j < n; ++j) {
     double b = std::remainder(beta_rad[static_cast<std::size_t>(j)], 2.0 * std::numbers::pi);
-    fit.offset_deg[static_cast<std::size_t>(j)] = b / kRad;
+    fit.offset_deg[static_cast<std::size_t>(j)] = b / kRadPerDeg;
   }
   for (int f = 0; f < nf; ++f) {
     const int c = ng + nn + f;
     const auto j = static_cast<std::size_t>(free[static_cast<std::size_t>(f)]);
-    fit.offset_sd_deg[j] = std::sqrt(std::max(0.0, last.covariance(c, c))) / kRad;
+    fit.offset_sd_deg[j] = std::sqrt(std::max(0.0, last.covariance(c, c))) / kRadPerDeg;
     fit.offset_identifiable[j] = std::find(last.unidentifiable.begin(), last.unidentifiable.end(),
                                            c) == last.unidentifiable.end();
   }
@@ -260,7 +264,7 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
       for (int f = 0; f < nf; ++f) {
         const int c = ng + nn + f;
         const auto j = static_cast<std::size_t>(free[static_cast<std::size_t>(f)]);
-        fit.offset_split_deg[j] = (up.parameters(c) - down.parameters(c)) / kRad;
+        fit.offset_split_deg[j] = (up.parameters(c) - down.parameters(c)) / kRadPerDeg;
       }
     }
   }

@@ -48,12 +48,10 @@ Smoothed prepare(const JointSeries& series, const BatchOptions& o, double min_sp
   for (std::size_t i = begin; i < end && n >= 3; i += step) {
     while (b < bad.size() && bad[b] + reach < i) ++b;
     if (b < bad.size() && bad[b] <= i + reach) continue;
-    // Central differences, one-sided at the ends (as differentiate()).
-    const std::size_t c = std::clamp<std::size_t>(i, 1, n - 2);
-    const double* x = smoothed_y.data() + c;
+    const Derivatives d = derivatives_at(smoothed_y, i, series.dt_s);
     out.y.push_back(smoothed_y[i]);
-    out.yd.push_back((x[1] - x[-1]) / (2.0 * series.dt_s));
-    out.ydd.push_back((x[1] - 2.0 * x[0] + x[-1]) / (series.dt_s * series.dt_s));
+    out.yd.push_back(d.rate);
+    out.ydd.push_back(d.acceleration);
     out.tau.push_back(smoothed_tau[i]);
     out.block.push_back(static_cast<int>((i - begin) / block_len));
   }
@@ -102,8 +100,7 @@ FrictionFit fit_friction(const JointSeries& series, const BatchOptions& options,
   if (d.y.size() < static_cast<std::size_t>(4 * cols)) return fit;
   NormalEquations ne(cols, d.blocks);
   Eigen::VectorXd x(cols);
-  for (std::size_t r = 0; r < d.y.size(); ++r) {
-    const std::size_t i = r;
+  for (std::size_t i = 0; i < d.y.size(); ++i) {
     double p = 1.0;
     for (int k = 0; k <= gravity_degree; ++k) {
       x(k) = p;
@@ -112,7 +109,7 @@ FrictionFit fit_friction(const JointSeries& series, const BatchOptions& options,
     x(gravity_degree + 1) = d.ydd[i];
     x(gravity_degree + 2) = d.yd[i];
     x(gravity_degree + 3) = std::tanh(d.yd[i] / options.coulomb_velocity_scale);
-    ne.add(x, d.tau[i], d.block[r]);
+    ne.add(x, d.tau[i], d.block[i]);
   }
   const LinearFit lf = ne.solve();
   if (!lf.ok) return fit;
@@ -134,8 +131,7 @@ LinearFit cosine_inner(const Smoothed& d, const BatchOptions& o, double k, bool 
   const int cols = with_rate_column ? 6 : 5;
   NormalEquations ne(cols, d.blocks);
   Eigen::VectorXd x(cols);
-  for (std::size_t r = 0; r < d.y.size(); ++r) {
-    const std::size_t i = r;
+  for (std::size_t i = 0; i < d.y.size(); ++i) {
     const double c = std::cos(k * d.y[i]);
     const double s = std::sin(k * d.y[i]);
     x(0) = d.ydd[i];
@@ -144,7 +140,7 @@ LinearFit cosine_inner(const Smoothed& d, const BatchOptions& o, double k, bool 
     x(3) = c;
     x(4) = s;
     if (with_rate_column) x(5) = d.y[i] * (-p_coef * s + q_coef * c);
-    ne.add(x, d.tau[i], d.block[r]);
+    ne.add(x, d.tau[i], d.block[i]);
   }
   return ne.solve();
 }
@@ -156,18 +152,17 @@ LinearFit cosine_inner(const Smoothed& d, const BatchOptions& o, double k, bool 
 // calibration's batch work.
 class CosineSearch {
  public:
-  CosineSearch(const Smoothed& d, const BatchOptions& o) {
+  /// `d` must outlive the search.
+  CosineSearch(const Smoothed& d, const BatchOptions& o) : d_(d) {
     const std::size_t n = d.y.size();
-    y_ = d.y;
-    tau_ = d.tau;
     fixed_.resize(n);
     fixed_gram_.setZero();
     fixed_torque_.setZero();
     for (std::size_t r = 0; r < n; ++r) {
       fixed_[r] = Eigen::Vector3d(d.ydd[r], d.yd[r], std::tanh(d.yd[r] / o.coulomb_velocity_scale));
       fixed_gram_.noalias() += fixed_[r] * fixed_[r].transpose();
-      fixed_torque_ += fixed_[r] * tau_[r];
-      torque_sq_ += tau_[r] * tau_[r];
+      fixed_torque_ += fixed_[r] * d.tau[r];
+      torque_sq_ += d.tau[r] * d.tau[r];
     }
   }
 
@@ -176,16 +171,16 @@ class CosineSearch {
   [[nodiscard]] double rss(double k) const {
     Eigen::Matrix<double, 3, 2> cross = Eigen::Matrix<double, 3, 2>::Zero();
     double cc = 0.0, cs = 0.0, ss = 0.0, ct = 0.0, st = 0.0;
-    for (std::size_t r = 0; r < y_.size(); ++r) {
-      const double c = std::cos(k * y_[r]);
-      const double s = std::sin(k * y_[r]);
+    for (std::size_t r = 0; r < d_.y.size(); ++r) {
+      const double c = std::cos(k * d_.y[r]);
+      const double s = std::sin(k * d_.y[r]);
       cross.col(0) += c * fixed_[r];
       cross.col(1) += s * fixed_[r];
       cc += c * c;
       cs += c * s;
       ss += s * s;
-      ct += c * tau_[r];
-      st += s * tau_[r];
+      ct += c * d_.tau[r];
+      st += s * d_.tau[r];
     }
     Matrix5 a;
     a.topLeftCorner<3, 3>() = fixed_gram_;
@@ -210,7 +205,7 @@ class CosineSearch {
  private:
   using Matrix5 = Eigen::Matrix<double, 5, 5>;
   using Vector5 = Eigen::Matrix<double, 5, 1>;
-  std::vector<double> y_, tau_;
+  const Smoothed& d_;
   std::vector<Eigen::Vector3d> fixed_;
   Eigen::Matrix3d fixed_gram_;
   Eigen::Vector3d fixed_torque_;
