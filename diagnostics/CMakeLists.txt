@@ -3,7 +3,9 @@ add_library(gravitas_diagnostics
   change_detector.cpp
   features.cpp
   health.cpp
-  measured_signatures.cpp
+  measured_models.cpp
+  measured_six_dof.cpp
+  measured_two_link.cpp
   monitor.cpp
   signatures.cpp
 )

@@ -46,6 +46,13 @@ void raise(ChangeDetectorData& data, ChangeState state, const char* rule, double
   data.rule_threshold = threshold;
 }
 
+/// Residual of `value` against the baseline: the predictive standard deviation of a new value
+/// is sigma * sqrt(1 + 1/n) when the mean is itself the average of n values.
+double residual(const ChangeDetectorData& data, double value) {
+  const double z = (value - data.mean) / data.sigma;
+  return data.self_starting ? z / std::sqrt(1.0 + 1.0 / data.samples) : z;
+}
+
 }  // namespace
 
 double z_score(const ChangeDetectorData& data, double value) {
@@ -54,17 +61,22 @@ double z_score(const ChangeDetectorData& data, double value) {
 }
 
 ChangeState update(const ChangeDetectorModel& model, ChangeDetectorData& data, double value,
-                   double reported_sigma) {
+                   double reported_sigma, double prior_sigma) {
   if (!std::isfinite(value)) return data.state;
+  if (data.samples == 0) data.self_starting = std::isfinite(prior_sigma) && prior_sigma > 0.0;
   if (data.state == ChangeState::kLearning) {
     accumulate(data, value, reported_sigma);
-    if (data.samples >= model.baseline_cycles) {
+    if (data.self_starting) {
+      data.mean = value;
+      data.sigma = std::max(prior_sigma, model.relative_floor * std::abs(value));
+      data.state = ChangeState::kInControl;
+    } else if (data.samples >= model.baseline_cycles) {
       recompute(model, data);
       data.state = ChangeState::kInControl;
     }
     return data.state;
   }
-  const double z = (value - data.mean) / data.sigma;
+  const double z = residual(data, value);
   data.previous_z = data.last_z;
   data.last_z = z;
   data.cusum_up = std::max(0.0, data.cusum_up + z - model.cusum_k);
@@ -97,7 +109,12 @@ ChangeState update(const ChangeDetectorModel& model, ChangeDetectorData& data, d
   if (data.state == ChangeState::kInControl && std::abs(z) < 3.0 &&
       data.samples < model.max_baseline_cycles) {
     accumulate(data, value, reported_sigma);
-    recompute(model, data);
+    if (data.self_starting) {
+      data.mean = data.reference + data.baseline_sum / data.samples;
+      data.sigma = std::max(prior_sigma, model.relative_floor * std::abs(data.mean));
+    } else {
+      recompute(model, data);
+    }
   }
   return data.state;
 }

@@ -9,14 +9,28 @@
 // single large jump, and two consecutive large deviations of the same sign. Thresholds and their
 // false-alarm rates are in docs/DIAGNOSTICS.md and are checked by simulation in
 // tests/diagnostics.
+//
+// Self-starting (Hawkins 1987, with the scale known): the cycle-to-cycle spread sigma of a
+// feature is a property of the device model and its noise, measured offline over many units and
+// shipped with the model (the prior scale). Only the unit's own mean is unknown. With n cycles
+// absorbed into the baseline, the standardised recursive residual of the next one,
+//   z = (x - mean_n) / (sigma * sqrt(1 + 1/n)),
+// is exactly N(0, 1) for an in-control Gaussian stream, whatever n is: the rules run on it from
+// the second cycle, with the false-alarm rates of a known baseline. A cycle with |z| >= 3 or any
+// alarm is not absorbed, so a change inside the learning window ends the window there: the
+// baseline stays the segment before the change. In-control cycles keep refining the mean.
+// Without a prior scale (a device model nobody measured) the spread must be learned too: the
+// first baseline_cycles cycles are averaged before detection starts.
 
 #include <cstdint>
+#include <limits>
 #include <string>
 
 namespace gravitas::diagnostics {
 
 struct ChangeDetectorModel {
-  int baseline_cycles = 20;  ///< healthy cycles averaged before detection starts
+  /// Without a prior scale: healthy cycles averaged before detection starts.
+  int baseline_cycles = 20;
   /// In-control cycles (|z| < 3) keep refining the baseline up to this many samples, so that the
   /// small-sample error of the first baseline does not drive the CUSUM into false alarms.
   int max_baseline_cycles = 200;
@@ -43,7 +57,8 @@ struct ChangeDetectorData {
   double reported_sigma_sum = 0.0;
   int reported_sigma_count = 0;
   double mean = 0.0;   ///< baseline mean, once learned
-  double sigma = 0.0;  ///< effective spread, once learned
+  double sigma = 0.0;  ///< effective spread, once learned (the prior scale when there is one)
+  bool self_starting = false;  ///< detection on recursive residuals against a prior scale
   double cusum_up = 0.0;
   double cusum_down = 0.0;
   double last_z = 0.0;
@@ -56,14 +71,18 @@ struct ChangeDetectorData {
 };
 
 /// Feeds one observation (NaN is ignored; `reported_sigma` may be NaN). Returns the new state.
-/// The spread is the sample standard deviation widened by one standard error of itself
-/// (1 + 1/sqrt(2 (n - 1))); the estimator's reported sigma is used only if that is zero.
+/// With a finite positive `prior_sigma` (the model's measured cycle-to-cycle spread, in the
+/// value's unit) detection starts at the second observation, on recursive residuals. Without
+/// one, the spread is the sample standard deviation of the first baseline_cycles widened by one
+/// standard error of itself (1 + 1/sqrt(2 (n - 1))); the estimator's reported sigma is used only
+/// if that is zero. A stream keeps the mode of its first observation.
 /// WARN and ALARM latch until the stream has been quiet for clear_cycles, then detection
 /// restarts against the same baseline.
 ChangeState update(const ChangeDetectorModel& model, ChangeDetectorData& data, double value,
-                   double reported_sigma);
+                   double reported_sigma,
+                   double prior_sigma = std::numeric_limits<double>::quiet_NaN());
 
-/// Standardised deviation of `value` from the baseline (0 while learning).
+/// Standardised deviation of `value` from the baseline mean, in sigma (0 while learning).
 [[nodiscard]] double z_score(const ChangeDetectorData& data, double value);
 
 }  // namespace gravitas::diagnostics

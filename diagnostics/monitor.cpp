@@ -2,12 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
+
+#include "diagnostics/measured_models.hpp"
 
 namespace gravitas::diagnostics {
 namespace {
 
 using estimator::JointStatus;
+
+constexpr double kNoPrior = std::numeric_limits<double>::quiet_NaN();
 
 Level level_of(ChangeState s) {
   switch (s) {
@@ -36,43 +41,50 @@ std::string_view status_name(JointStatus s) {
   return "unknown";
 }
 
-bool contains(const std::string& text, std::string_view word) {
-  return text.find(word) != std::string::npos;
-}
+/// What a failed self-test most likely means, by its cause (estimator/failure_cause.hpp). The
+/// confidences are judgement from how each check fails on the simulated plant: an antagonism
+/// failure is a tendon that does not pull; a joint held on its end stop is a tendon or a drive;
+/// a reading that does not follow motion is the sensor; a tracking error that will not come down
+/// is too little torque (measured on the two-link library: a -20 % torque constant on joint 1
+/// diverges; broken tendons end in the antagonism or end-stop checks, stuck sensors in the stuck
+/// check); invalid samples are a sensor reading out of its range.
+struct CauseHypotheses {
+  estimator::FailureCause cause;
+  std::array<std::pair<const char*, double>, 3> ranked;
+};
 
-/// What a failed self-test most likely means, from how it failed.
+constexpr std::pair<const char*, double> kNoHypothesis{nullptr, 0.0};
+
+constexpr CauseHypotheses kCauseTable[] = {
+    {estimator::FailureCause::kTendonAntagonism,
+     {{{"tendon_break", 0.85}, {"motor_torque", 0.1}, {"sensor_gain", 0.05}}}},
+    {estimator::FailureCause::kEndStop,
+     {{{"tendon_break", 0.7}, {"motor_torque", 0.2}, {"sensor_stuck", 0.1}}}},
+    {estimator::FailureCause::kSensorStuck,
+     {{{"sensor_stuck", 0.9}, {"tendon_break", 0.1}, kNoHypothesis}}},
+    {estimator::FailureCause::kTrackingDiverged,
+     {{{"motor_torque", 0.55}, {"tendon_break", 0.25}, {"tendon_friction", 0.2}}}},
+    {estimator::FailureCause::kEstimateDiverged,
+     {{{"motor_torque", 0.55}, {"tendon_break", 0.25}, {"tendon_friction", 0.2}}}},
+    {estimator::FailureCause::kInvalidSamples,
+     {{{"sensor_offset", 0.5}, {"sensor_gain", 0.3}, {"sensor_stuck", 0.2}}}},
+};
+
+/// Any other cause: a joint that does not calibrate, most often for a mechanical reason.
+constexpr CauseHypotheses kOtherCause{
+    estimator::FailureCause::kNone,
+    {{{"tendon_break", 0.6}, {"motor_torque", 0.25}, {"sensor_stuck", 0.15}}}};
+
 std::vector<FaultHypothesis> self_test_hypotheses(const estimator::JointResult& jr) {
-  std::vector<FaultHypothesis> out;
+  const CauseHypotheses* entry = &kOtherCause;
+  for (const CauseHypotheses& c : kCauseTable) {
+    if (c.cause == jr.cause) entry = &c;
+  }
   const Evidence status{"status(" + std::string(status_name(jr.status)) + ")", 1.0, 0.0};
-  const auto add = [&](const char* kind, double confidence) {
-    out.push_back({kind, jr.joint, confidence, {status}});
-  };
-  if (contains(jr.reason, "antagonism test")) {
-    add("tendon_break", 0.85);
-    add("motor_torque", 0.1);
-    add("sensor_gain", 0.05);
-  } else if (contains(jr.reason, "end stop")) {
-    add("tendon_break", 0.7);
-    add("motor_torque", 0.2);
-    add("sensor_stuck", 0.1);
-  } else if (contains(jr.reason, "stuck") || contains(jr.reason, "frozen")) {
-    add("sensor_stuck", 0.9);
-    add("tendon_break", 0.1);
-  } else if (jr.status == JointStatus::kDiverged) {
-    // A tracking error that will not come down is too little torque for the commanded motion.
-    // Measured on the two-link library: a -20 % torque constant on joint 1 diverges; broken
-    // tendons end in the antagonism or end-stop checks above, stuck sensors in the stuck check.
-    add("motor_torque", 0.55);
-    add("tendon_break", 0.25);
-    add("tendon_friction", 0.2);
-  } else if (jr.status == JointStatus::kSaturated && contains(jr.reason, "sensor")) {
-    add("sensor_offset", 0.5);
-    add("sensor_gain", 0.3);
-    add("sensor_stuck", 0.2);
-  } else {
-    add("tendon_break", 0.6);
-    add("motor_torque", 0.25);
-    add("sensor_stuck", 0.15);
+  const Evidence cause{"cause(" + std::string(estimator::to_string(jr.cause)) + ")", 1.0, 0.0};
+  std::vector<FaultHypothesis> out;
+  for (const auto& [kind, confidence] : entry->ranked) {
+    if (kind != nullptr) out.push_back({kind, jr.joint, confidence, {status, cause}});
   }
   return out;
 }
@@ -134,7 +146,8 @@ std::vector<FaultHypothesis> isolate(const DiagnosticsModel& model, const Diagno
         ss += sig.shift[j][f] * sig.shift[j][f];
       }
     }
-    similarity.push_back(zz > 0 && ss > 0 ? std::abs(dot) / std::sqrt(zz * ss) : 0.0);
+    const double aligned = sig.two_sided ? std::abs(dot) : std::max(0.0, dot);
+    similarity.push_back(zz > 0 && ss > 0 ? aligned / std::sqrt(zz * ss) : 0.0);
   }
   std::vector<FaultHypothesis> out;
   if (similarity.empty()) return out;
@@ -162,6 +175,15 @@ std::vector<FaultHypothesis> isolate(const DiagnosticsModel& model, const Diagno
 DiagnosticsModel make_diagnostics_model(const std::string& device_model, int joint_count) {
   DiagnosticsModel m;
   m.signatures = signatures_for(device_model, joint_count);
+  if (const MeasuredModel* measured = measured_model(device_model, joint_count);
+      measured != nullptr && !measured->spread.empty()) {
+    m.prior_sigma.assign(static_cast<std::size_t>(joint_count), {});
+    for (std::size_t j = 0; j < m.prior_sigma.size(); ++j) {
+      for (std::size_t f = 0; f < kFeatureCount; ++f) {
+        m.prior_sigma[j][f] = measured->spread[j * kFeatureCount + f];
+      }
+    }
+  }
   return m;
 }
 
@@ -197,8 +219,10 @@ DeviceHealth assess(const DiagnosticsModel& model, DiagnosticsData& data,
     jd.failed_cycles = 0;
     const FeatureVector fv = extract_features(jr);
     for (std::size_t f = 0; f < kFeatureCount; ++f) {
-      if (model.watched[f])
-        update(model.detector, jd.streams[f], fv.value[f], fv.reported_sigma[f]);
+      if (!model.watched[f]) continue;
+      const double prior = j < model.prior_sigma.size() ? model.prior_sigma[j][f] : kNoPrior;
+      update(model.detector, jd.streams[f], fv.value[f], fv.reported_sigma[f],
+             prior > 0.0 ? prior : kNoPrior);
     }
     jd.recent.push_back(fv.value);
     const auto window = static_cast<std::size_t>(std::max(3, model.trend_window));
@@ -263,6 +287,12 @@ DeviceHealth assess(const DiagnosticsModel& model, DiagnosticsData& data,
                        ? "all joints healthy"
                        : std::to_string(bad) + " joint(s) " + std::string(to_string(health.level));
   return health;
+}
+
+void rebaseline(DiagnosticsData& data, int joint) {
+  for (std::size_t j = 0; j < data.joints.size(); ++j) {
+    if (joint == 0 || static_cast<int>(j) + 1 == joint) data.joints[j] = JointMonitorData{};
+  }
 }
 
 DeviceHealth with_age(const DiagnosticsModel& model, DeviceHealth health, double age_s) {

@@ -26,12 +26,17 @@ struct DiagnosticsModel {
   /// distribution is too irregular for a Gaussian detector).
   std::array<bool, kFeatureCount> watched{true, true, true, true, true, true, true, false, true};
   std::vector<Signature> signatures;
+  /// prior_sigma[j][f]: the model's measured cycle-to-cycle spread of joint j's feature f, the
+  /// detectors' prior scale (empty, or 0 for a feature: learned from the first cycles instead).
+  std::vector<std::array<double, kFeatureCount>> prior_sigma;
   double isolation_sharpness = 8.0;  ///< softmax temperature on signature similarity
   int trend_window = 10;             ///< cycles of the slope fit
   double stale_after_s = 0.0;        ///< a device silent for longer is STALE (0: never)
 };
 
-/// A model for one device: default thresholds and that device's signatures.
+/// A model for one device: default thresholds and that device model's measured spreads and
+/// signatures (diagnostics/measured_models.hpp), or reasoned signatures and learned spreads for a
+/// model nobody measured.
 [[nodiscard]] DiagnosticsModel make_diagnostics_model(const std::string& device_model,
                                                       int joint_count);
 
@@ -51,6 +56,11 @@ struct DiagnosticsData {
 [[nodiscard]] DeviceHealth assess(const DiagnosticsModel& model, DiagnosticsData& data,
                                   const std::string& device_id,
                                   const estimator::CalibrationResult& result);
+
+/// Starts a new baseline for joint `joint` (1-based) or, for 0, every joint: after a repair or a
+/// part swap the old baseline describes another unit. The next converged cycle is the new
+/// baseline's first. Joints beyond the data's are ignored.
+void rebaseline(DiagnosticsData& data, int joint);
 
 /// The verdict to publish when the last assessment is `age_s` old: STALE past the limit.
 [[nodiscard]] DeviceHealth with_age(const DiagnosticsModel& model, DeviceHealth health,

@@ -2,7 +2,8 @@
 
 #include <cmath>
 
-#include "diagnostics/measured_signatures.hpp"
+#include "diagnostics/measured_models.hpp"
+#include "plant/fault.hpp"
 
 namespace gravitas::diagnostics {
 namespace {
@@ -16,6 +17,11 @@ Row row(std::initializer_list<std::pair<Feature, double>> entries) {
 }
 
 }  // namespace
+
+bool two_sided_kind(std::string_view kind) {
+  const std::optional<plant::FaultKind> k = plant::fault_kind_from_string(kind);
+  return k == plant::FaultKind::kSensorGain || k == plant::FaultKind::kSensorOffset;
+}
 
 std::vector<Signature> generic_signatures(int joint_count) {
   const std::vector<std::pair<std::string, Row>> kinds{
@@ -34,6 +40,7 @@ std::vector<Signature> generic_signatures(int joint_count) {
       Signature s;
       s.kind = kind;
       s.joint = j + 1;
+      s.two_sided = two_sided_kind(kind);
       s.shift.assign(static_cast<std::size_t>(joint_count), Row{});
       s.shift[static_cast<std::size_t>(j)] = r;
       out.push_back(std::move(s));
@@ -43,8 +50,24 @@ std::vector<Signature> generic_signatures(int joint_count) {
 }
 
 std::vector<Signature> signatures_for(std::string_view device, int joint_count) {
-  if (device == "two-link" && joint_count == 2) return measured_two_link_signatures();
-  return generic_signatures(joint_count);
+  const MeasuredModel* measured = measured_model(device, joint_count);
+  if (measured == nullptr || measured->signatures.empty()) return generic_signatures(joint_count);
+  std::vector<Signature> out;
+  for (const SignatureRow& r : measured->signatures) {
+    Signature s;
+    s.kind = r.kind;
+    s.joint = r.joint;
+    s.two_sided = two_sided_kind(r.kind);
+    for (int j = 0; j < joint_count; ++j) {
+      std::array<double, kFeatureCount> row{};
+      for (std::size_t f = 0; f < kFeatureCount; ++f) {
+        row[f] = r.shift[static_cast<std::size_t>(j) * kFeatureCount + f];
+      }
+      s.shift.push_back(row);
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
 }
 
 }  // namespace gravitas::diagnostics

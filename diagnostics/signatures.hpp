@@ -15,6 +15,11 @@ namespace gravitas::diagnostics {
 struct Signature {
   std::string kind;  ///< plant fault name
   int joint = 0;     ///< 1-based faulty joint
+  /// The kind moves its features either way (a sensor gain or offset can rise or fall), so
+  /// isolation compares directions up to sign. A one-way kind (free play, stiffness or torque
+  /// lost, friction or noise gained) must match the measured direction itself: a stiffness loss
+  /// lowers the backlash probe's distortion where free play raises it.
+  bool two_sided = false;
   /// shift[j][f]: joint j (0-based), feature f. Only the direction matters to isolation.
   std::vector<std::array<double, kFeatureCount>> shift;
 };
@@ -25,7 +30,11 @@ struct Signature {
 /// tendon_slack the backlash and the residual, tendon_stiffness the convergence and residual).
 [[nodiscard]] std::vector<Signature> generic_signatures(int joint_count);
 
-/// The measured table of an embedded device ("two-link"), or the generic one otherwise.
+/// Whether a fault kind can move its features in both directions (see Signature::two_sided).
+[[nodiscard]] bool two_sided_kind(std::string_view kind);
+
+/// The measured table of a device model (diagnostics/measured_models.hpp), or the generic one
+/// when that model was never measured.
 [[nodiscard]] std::vector<Signature> signatures_for(std::string_view device, int joint_count);
 
 }  // namespace gravitas::diagnostics

@@ -3,6 +3,7 @@ add_library(gravitas_estimator
   batch_signals.cpp
   calibration.cpp
   composite_adaptive.cpp
+  failure_cause.cpp
   gravity_compensation.cpp
   gravity_model.cpp
   gravity_polynomial.cpp

@@ -161,6 +161,7 @@ struct JointStats {
   bool stuck = false;
   double error_time_s = 0.0;
   bool diverged = false;
+  FailureCause abort_cause = FailureCause::kNone;
   std::string abort_reason;
 };
 
@@ -318,6 +319,8 @@ bool check_joint(const CalibrationModel& m, Io& io, int j, double error, double 
     s.stuck = true;
     const double at = io.scaled(j);
     char text[256];
+    s.abort_cause = std::abs(at) >= m.options.end_stop_scaled ? FailureCause::kEndStop
+                                                              : FailureCause::kSensorStuck;
     if (std::abs(at) >= m.options.end_stop_scaled) {
       // A joint pinned on its end stop reads its limit; a dead channel reads wherever it died.
       std::snprintf(text, sizeof text,
@@ -340,6 +343,7 @@ bool check_joint(const CalibrationModel& m, Io& io, int j, double error, double 
   }
   if (s.error_time_s > m.options.divergence_s) {
     s.diverged = true;
+    s.abort_cause = FailureCause::kTrackingDiverged;
     s.abort_reason = "the tracking error exceeded " + std::to_string(m.options.max_tracking_error) +
                      " of the half range for " + std::to_string(m.options.divergence_s) + " s";
     return false;
@@ -526,6 +530,7 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
     if (io.valid(j) && k > 50) {
       if (!update(law_model, law, y, sigma, w, tau_f) || law.estimate.norm() > 1e6) {
         io.stats(j).diverged = true;
+        io.stats(j).abort_cause = FailureCause::kEstimateDiverged;
         io.stats(j).abort_reason = "the adaptive estimates grew without bound";
         break;
       }
@@ -901,6 +906,7 @@ OffsetFit run_paper_offset_phase(const CalibrationModel& m, CalibrationData& dat
     if (io.valid(0) && io.valid(1) && k > 50) {
       if (!update(law_model, law, y, sigma, w, tau_f) || law.estimate.norm() > 1e6) {
         io.stats(0).diverged = io.stats(1).diverged = true;
+        io.stats(0).abort_cause = io.stats(1).abort_cause = FailureCause::kEstimateDiverged;
         io.stats(0).abort_reason = io.stats(1).abort_reason =
             "the adaptive offset estimates grew without bound";
         break;
@@ -1001,6 +1007,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     double gravity_offset_deg = kNan;
     double lock_v = 0.0;
     std::string failure;
+    FailureCause failure_cause = FailureCause::kNone;
     JointStatus failure_status = JointStatus::kNotConverged;
     int gain_attempts = 1;
     std::string tendon_failure;  ///< what the antagonism test found (empty: both tendons pull)
@@ -1118,12 +1125,15 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     const JointStats& st = io.stats(j);
     if (!ok) {
       J.failure = st.abort_reason.empty() ? "the gain phase did not complete" : st.abort_reason;
+      J.failure_cause = st.abort_cause == FailureCause::kNone ? FailureCause::kGainPhaseIncomplete
+                                                              : st.abort_cause;
       J.failure_status = st.diverged ? JointStatus::kDiverged : JointStatus::kNotConverged;
       continue;
     }
     if (o.refine) {
       if (!J.cosine.ok) {
         J.failure = "the cosine refinement found no gain inside the search interval";
+        J.failure_cause = FailureCause::kGainNotFound;
         continue;
       }
       const double h = m.scaling[u].half_range_v;
@@ -1132,6 +1142,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     } else {
       if (!J.recovery.ok) {
         J.failure = J.recovery.reason;
+        J.failure_cause = FailureCause::kGainNotFound;
         continue;
       }
       J.gain_deg_per_v = J.recovery.gain_deg_per_v;
@@ -1232,6 +1243,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     jr.joint = j + 1;
     if (!m.unobservable_reason[u].empty()) {
       jr.status = JointStatus::kUnobservable;
+      jr.cause = FailureCause::kStructurallyUnobservable;
       jr.reason = m.unobservable_reason[u];
       continue;
     }
@@ -1286,48 +1298,60 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     const double sat_fraction = static_cast<double>(st.current_saturated) / samples;
     if (st.stuck) {
       jr.status = JointStatus::kNotConverged;
+      jr.cause = st.abort_cause;
       jr.reason = st.abort_reason;
     } else if (!J.tendon_failure.empty()) {
       jr.status = JointStatus::kNotConverged;
+      jr.cause = FailureCause::kTendonAntagonism;
       jr.reason = J.tendon_failure;
     } else if (bad_fraction > o.max_bad_sample_fraction) {
       jr.status = JointStatus::kSaturated;
+      jr.cause = FailureCause::kInvalidSamples;
       jr.reason = std::to_string(100.0 * bad_fraction) +
                   " % of the sensor samples were invalid or saturated";
     } else if (sat_fraction > o.max_current_saturation_fraction) {
       jr.status = JointStatus::kSaturated;
+      jr.cause = FailureCause::kCurrentSaturated;
       jr.reason = "the motors were at their current limit for " +
                   std::to_string(100.0 * sat_fraction) + " % of the samples";
     } else if (!J.phase1_ok) {
       jr.status = J.failure_status;
+      jr.cause = J.failure_cause;
       jr.reason = J.failure;
     } else if (std::isfinite(jr.gravity_moment_n_m) &&
                jr.gravity_moment_n_m < o.min_gravity_fraction * m.max_torque_n_m[u]) {
       jr.status = JointStatus::kUnobservable;
+      jr.cause = FailureCause::kGravityTooSmall;
       jr.reason = "the measured gravity torque amplitude is too small to excite the joint";
     } else if (std::isnan(J.gain.converged_at_s)) {
       jr.status = JointStatus::kNotConverged;
+      jr.cause = FailureCause::kNotSettled;
       jr.reason = "the adaptive estimates were still changing at the end of the gain phase (" +
                   std::to_string(J.gain_attempts) + " attempt" + (J.gain_attempts > 1 ? "s" : "") +
                   ")";
     } else if (!final_fit.ok) {
       jr.status = JointStatus::kNotConverged;
+      jr.cause = FailureCause::kOffsetFitFailed;
       jr.reason = "offset fit failed: " + final_fit.reason;
     } else if (!final_fit.offset_identifiable[u]) {
       jr.status = JointStatus::kUnobservable;
+      jr.cause = FailureCause::kOffsetNotIdentifiable;
       jr.reason = "the offset cannot be separated from the centre of mass direction";
     } else if (o.refine && std::abs(J.gain_sd * 2.0 / J.gain_deg_per_v) > o.max_relative_gain_ci) {
       jr.status = JointStatus::kNotConverged;
+      jr.cause = FailureCause::kGainIntervalTooWide;
       jr.reason = "the gain's 95 % interval is wider than " +
                   std::to_string(100.0 * o.max_relative_gain_ci) + " %";
     } else if (std::isfinite(jr.torque_residual_rms_n_m) && std::isfinite(jr.gravity_moment_n_m) &&
                jr.torque_residual_rms_n_m > o.max_residual_fraction * jr.gravity_moment_n_m) {
       jr.status = JointStatus::kNotConverged;
+      jr.cause = FailureCause::kResidualTooLarge;
       jr.reason = "the torque residual is too large for the gravity model";
     } else if (o.refine && J.recovery.ok &&
                std::abs(std::abs(J.recovery.gain_deg_per_v) / std::abs(J.gain_deg_per_v) - 1.0) >
                    0.05) {
       jr.status = JointStatus::kNotConverged;
+      jr.cause = FailureCause::kGainsDisagree;
       jr.reason = "the adaptive and batch gains disagree by more than 5 %";
     } else {
       jr.status = JointStatus::kConverged;

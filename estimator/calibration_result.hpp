@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "estimator/failure_cause.hpp"
+
 namespace gravitas::estimator {
 
 /// Self-test verdict for one joint (string forms are the JSON contract).
@@ -28,7 +30,8 @@ using Interval = std::array<double, 2>;
 struct JointResult {
   int joint = 0;  ///< 1-based joint number
   JointStatus status = JointStatus::kNotConverged;
-  std::string reason;  ///< why the status is what it is (when converged: empty, or a note)
+  FailureCause cause = FailureCause::kNone;  ///< why the status is what it is, as a type
+  std::string reason;  ///< the same for people (when converged: empty, or a note)
 
   double gain_deg_per_v = kNotAvailable;  ///< alpha in theta = alpha * q + beta
   double offset_deg = kNotAvailable;      ///< beta, relative to the kinematic zero of the joint

@@ -16,6 +16,7 @@ add_library(gravitas_plant
   rigid_body_dynamics.cpp
   simulated_hand.cpp
   transmission_map.cpp
+  unit_variation.cpp
 )
 target_include_directories(gravitas_plant
   PUBLIC ${PROJECT_SOURCE_DIR}

@@ -51,6 +51,14 @@ class TableReader {
     return static_cast<int>(*v);
   }
 
+  [[nodiscard]] bool boolean(std::string_view key) const {
+    const toml::node* node = table_.get(key);
+    if (node == nullptr) fail(key, "is missing");
+    const std::optional<bool> v = node->value_exact<bool>();
+    if (!v) fail(key, "must be true or false");
+    return *v;
+  }
+
   [[nodiscard]] std::string text(std::string_view key) const {
     const toml::node* node = table_.get(key);
     if (node == nullptr) fail(key, "is missing");
@@ -177,6 +185,27 @@ void read_joint(const TableReader& jr, JointDescription& jd, JointTruth& jt) {
   jt.end_stop.damping_n_m_s_per_rad = stop.number("damping_n_m_s_per_rad");
 }
 
+void read_tolerances(const TableReader& tr, ManufacturingTolerances& t) {
+  tr.allow_only({"enabled", "sensor_gain", "sensor_offset_deg", "mass", "friction",
+                 "tendon_stiffness", "torque_constant"});
+  t.enabled = tr.boolean("enabled");
+  // A relative tolerance of 0.5 or more would let a part lose half its value: not a tolerance.
+  const auto relative = [&](std::string_view key) {
+    const double v = tr.number(key);
+    if (v < 0.0 || v >= 0.5) tr.fail(key, "must be a fraction in [0, 0.5)");
+    return v;
+  };
+  t.sensor_gain_relative = relative("sensor_gain");
+  t.sensor_offset_deg = tr.number("sensor_offset_deg");
+  if (t.sensor_offset_deg < 0.0 || t.sensor_offset_deg > 45.0) {
+    tr.fail("sensor_offset_deg", "must be in [0, 45] degrees");
+  }
+  t.mass_relative = relative("mass");
+  t.friction_relative = relative("friction");
+  t.tendon_stiffness_relative = relative("tendon_stiffness");
+  t.torque_constant_relative = relative("torque_constant");
+}
+
 }  // namespace
 
 std::vector<std::string> embedded_device_names() {
@@ -205,7 +234,8 @@ DeviceModel parse_device(std::string_view toml_text, std::string_view source) {
     throw std::invalid_argument(msg.str());
   }
   const TableReader top(root, src, "");
-  top.allow_only({"name", "period_s", "integrator", "substeps", "gravity_m_per_s2", "joint"});
+  top.allow_only(
+      {"name", "period_s", "integrator", "substeps", "gravity_m_per_s2", "tolerances", "joint"});
   DeviceModel model;
   model.source = src;
   model.description.name = top.text("name");
@@ -220,6 +250,7 @@ DeviceModel parse_device(std::string_view toml_text, std::string_view source) {
   model.integrator = *method;
   model.substeps = top.integer("substeps");
   model.description.gravity_m_per_s2 = top.vector3("gravity_m_per_s2");
+  if (root.contains("tolerances")) read_tolerances(top.sub("tolerances"), model.tolerances);
   const toml::array* joints = root["joint"].as_array();
   if (joints == nullptr || joints->empty()) top.fail("joint", "must be a non-empty [[joint]] list");
   for (std::size_t j = 0; j < joints->size(); ++j) {

@@ -79,12 +79,25 @@ enum class Integrator : std::uint8_t {
 [[nodiscard]] std::string_view to_string(Integrator integrator);
 [[nodiscard]] std::optional<Integrator> integrator_from_string(std::string_view name);
 
+/// Manufacturing tolerances of a model: half-widths of the bands a unit's true values fall in
+/// (plant/unit_variation.hpp draws a unit). Relative ones are fractions of the nominal value.
+struct ManufacturingTolerances {
+  bool enabled = false;  ///< false: every unit is the nominal one
+  double sensor_gain_relative = 0.0;
+  double sensor_offset_deg = 0.0;
+  double mass_relative = 0.0;      ///< link mass and inertia together
+  double friction_relative = 0.0;  ///< each Coulomb and viscous coefficient, joint and motor
+  double tendon_stiffness_relative = 0.0;
+  double torque_constant_relative = 0.0;
+};
+
 struct DeviceModel {
   DeviceDescription description;
   std::vector<JointTruth> joints;  ///< same size and order as description.joints
   Integrator integrator = Integrator::kLowDissipationRk4;
-  int substeps = 1;    ///< integration steps inside one sampling period
-  std::string source;  ///< file path or "embedded:<name>", for error messages
+  int substeps = 1;                    ///< integration steps inside one sampling period
+  ManufacturingTolerances tolerances;  ///< unit-to-unit variation (off when not in the file)
+  std::string source;                  ///< file path or "embedded:<name>", for error messages
 };
 
 /// Throws std::invalid_argument naming the source, the key and what is wrong.

@@ -62,6 +62,7 @@ gravitas::msg::CalibrationResult to_msg(const estimator::CalibrationResult& resu
     gravitas::msg::JointCalibration j;
     j.joint(static_cast<std::uint16_t>(joint.joint));
     j.status(std::string(report::joint_status_name(joint.status)));
+    j.cause(std::string(estimator::to_string(joint.cause)));
     j.reason(joint.reason);
     j.gain_deg_per_v(joint.gain_deg_per_v);
     j.offset_deg(joint.offset_deg);
@@ -112,6 +113,7 @@ diagnostic_msgs::msg::dds_::DiagnosticArray_ to_diagnostics(
     values.push_back(key_value("model", joint.model()));
     values.push_back(key_value("cycle", std::to_string(joint.cycle())));
     values.push_back(key_value("calibration_status", joint.calibration_status()));
+    values.push_back(key_value("failure_cause", joint.failure_cause()));
     for (const auto& estimate : joint.estimates()) {
       values.push_back(key_value(estimate.name(), format_number(estimate.value())));
       values.push_back(

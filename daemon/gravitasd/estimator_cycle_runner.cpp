@@ -6,6 +6,7 @@
 #include "daemon/cycle/simulated_cycle.hpp"
 #include "estimator/calibration.hpp"
 #include "plant/device_loader.hpp"
+#include "plant/unit_variation.hpp"
 
 namespace gravitas::daemon {
 
@@ -14,7 +15,10 @@ namespace {
 class EstimatorCycleRunner final : public service::CycleRunner {
  public:
   EstimatorCycleRunner(const service::DeviceConfig& device)
-      : device_(device), model_(plant::load_device(device.model)), options_(options(device)) {}
+      : device_(device),
+        // The device's seed is its unit (manufacturing variation) and seeds its cycles' noise.
+        model_(plant::manufacture_unit(plant::load_device(device.model), device.seed)),
+        options_(options(device)) {}
 
   std::optional<estimator::CalibrationResult> run(std::uint64_t cycle, const std::stop_token& stop,
                                                   const service::ProgressFn& progress) override {

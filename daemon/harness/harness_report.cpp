@@ -54,8 +54,18 @@ json fault_json(const FaultOutcome& f) {
   return j;
 }
 
+/// Faults present from a unit's first or second cycle: no healthy cycle, or one, to compare with.
+/// What can be known then is in docs/DIAGNOSTICS.md; they are summarised apart.
+constexpr int kEarlyOnsetCycles = 2;
+
+bool early_onset(const FaultOutcome& f) { return f.fault.onset_cycle < kEarlyOnsetCycles; }
+
 struct Summary {
   int faults = 0, detected = 0, kind_correct = 0, joint_correct = 0;
+  int at_or_above_minimum = 0, within_acceptance = 0;
+  struct Early {
+    int faults = 0, detected = 0, kind_correct = 0;
+  } early;
   int healthy_joint_cycles = 0, false_alarms = 0;
   std::map<std::string, std::vector<int>> delays;
   struct KindCounts {
@@ -73,13 +83,20 @@ Summary summarise(const std::vector<ScenarioOutcome>& outcomes) {
     s.healthy_joint_cycles += o.healthy_joint_cycles;
     s.false_alarms += o.false_alarms;
     for (const FaultOutcome& f : o.faults) {
+      if (early_onset(f)) {
+        ++s.early.faults;
+        if (f.detected) ++s.early.detected;
+        if (f.detected && f.isolated_kind == kind_name(f.fault)) ++s.early.kind_correct;
+        continue;
+      }
       ++s.faults;
       const std::string kind = kind_name(f.fault);
       Summary::KindCounts& counts = s.by_kind[kind];
       ++counts.faults;
       if (f.minimum_cycle) {
         ++counts.at_or_above_minimum;
-        if (within_acceptance(f)) ++counts.within_acceptance;
+        ++s.at_or_above_minimum;
+        if (within_acceptance(f)) ++counts.within_acceptance, ++s.within_acceptance;
       }
       if (!f.detected) {
         ++s.confusion[kind]["undetected"];
@@ -150,6 +167,15 @@ json report_json(const std::vector<ScenarioOutcome>& outcomes) {
                 1000.0 * ratio(s.false_alarms, s.healthy_joint_cycles)},
                {"kind_isolation_rate", ratio(s.kind_correct, s.detected)},
                {"joint_isolation_rate", ratio(s.joint_correct, s.detected)},
+               {"at_or_above_minimum", s.at_or_above_minimum},
+               {"within_acceptance", s.within_acceptance},
+               {"acceptance_rate", ratio(s.within_acceptance, s.at_or_above_minimum)},
+               {"early_onset",
+                {{"onset_before_cycle", kEarlyOnsetCycles},
+                 {"faults", s.early.faults},
+                 {"detected", s.early.detected},
+                 {"detection_rate", ratio(s.early.detected, s.early.faults)},
+                 {"kind_isolation_rate", ratio(s.early.kind_correct, s.early.detected)}}},
                {"detection_by_kind", detection},
                {"delay_cycles", delay},
                {"confusion", confusion}};
@@ -187,6 +213,13 @@ std::string report_table(const std::vector<ScenarioOutcome>& outcomes) {
                 s.healthy_joint_cycles, 1000.0 * ratio(s.false_alarms, s.healthy_joint_cycles),
                 100.0 * ratio(s.kind_correct, s.detected),
                 100.0 * ratio(s.joint_correct, s.detected));
+  out << line;
+  std::snprintf(line, sizeof line,
+                "in time (at or above the minimum) %d/%d (%.1f %%); onset in cycle 0 or 1, "
+                "reported apart: detected %d/%d\n",
+                s.within_acceptance, s.at_or_above_minimum,
+                100.0 * ratio(s.within_acceptance, s.at_or_above_minimum), s.early.detected,
+                s.early.faults);
   out << line;
   out << "detected per kind (and, at or above the documented minimum, in time): ";
   for (const auto& [kind, c] : s.by_kind) {

@@ -9,6 +9,7 @@
 #include "daemon/cycle/simulated_cycle.hpp"
 #include "diagnostics/monitor.hpp"
 #include "plant/device_loader.hpp"
+#include "plant/unit_variation.hpp"
 
 namespace gravitas::daemon::harness {
 namespace {
@@ -108,7 +109,9 @@ void record_cycle(ScenarioOutcome& out, int c, const diagnostics::DeviceHealth& 
 
 ScenarioOutcome run_scenario(const Scenario& scenario, const HarnessOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  const plant::DeviceModel device = load_scenario_device(scenario);
+  // The scenario's seed is the unit: its manufacturing variation and its cycles' noise.
+  const plant::DeviceModel device =
+      plant::manufacture_unit(load_scenario_device(scenario), scenario.seed);
   const int n = device.description.joint_count();
   const diagnostics::DiagnosticsModel model =
       diagnostics::make_diagnostics_model(device.description.name, n);

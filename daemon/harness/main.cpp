@@ -3,16 +3,21 @@
 // FILE...` injects the same faults into a running gravitasd over DDS and scores its health topic.
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <cctype>
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <fstream>
 #include <iostream>
+#include <stdexcept>
 #include <thread>
 
 #include "daemon/harness/harness_report.hpp"
 #include "daemon/harness/harness_run.hpp"
 #include "daemon/harness/live_run.hpp"
+#include "daemon/harness/scenario_sampler.hpp"
 #include "daemon/harness/signature_measurement.hpp"
+#include "plant/device_loader.hpp"
 
 namespace {
 std::atomic<bool> stop_requested{false};
@@ -47,6 +52,28 @@ int main(int argc, char** argv) {
                   "runs of each scenario, with the file's seed, seed + 1, ... (detection rates "
                   "over seeded runs)")
       ->check(CLI::Range(1, 10000));
+  CLI::App* sample = app.add_subcommand(
+      "sample",
+      "run a sampled scenario library in process (kinds, joints, onsets, profiles, magnitudes "
+      "and units spread as docs/HARNESS.md describes) and report");
+  SamplerSettings sampler;
+  sample->add_option("--device", sampler.device, "embedded device or file");
+  sample->add_option("--joints", sampler.joints, "1-based joints faults may strike (default all)")
+      ->delimiter(',');
+  sample->add_option("--count", sampler.count, "fault scenarios")->check(CLI::Range(0, 1000000));
+  sample->add_option("--healthy", sampler.healthy_count, "fault-free scenarios")
+      ->check(CLI::Range(0, 1000000));
+  sample->add_option("--healthy-cycles", sampler.healthy_cycles, "cycles of each fault-free one")
+      ->check(CLI::Range(1, 100000));
+  sample->add_option("--seed", sampler.seed, "sampler seed (the units follow from it)");
+  sample->add_option("--max-onset", sampler.max_onset_cycle, "onsets uniform over 0..N (0-based)")
+      ->check(CLI::Range(0, 10000));
+  sample
+      ->add_option("--max-factor", sampler.max_factor,
+                   "magnitudes up to this multiple of the documented minimum")
+      ->check(CLI::Range(1.0, 1000.0));
+  sample->add_option("--format", format, "table or json")->check(CLI::IsMember({"table", "json"}));
+  sample->add_option("--jobs", jobs, "scenarios run in parallel")->check(CLI::Range(1, 64));
   CLI::App* live = app.add_subcommand(
       "live", "inject scenario faults into a running gravitasd (--test-mode) over DDS and report");
   std::vector<std::string> live_files;
@@ -61,12 +88,21 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 86400));
   live->add_option("--format", format, "table or json")->check(CLI::IsMember({"table", "json"}));
   CLI::App* sig = app.add_subcommand(
-      "signatures", "measure fault signatures on the simulated plant and print them as C++");
+      "signatures",
+      "measure a device model's cycle-to-cycle spreads and fault signatures on the simulated "
+      "plant and write them as the C++ source diagnostics/measured_<model>.cpp");
   SignatureMeasurement measurement;
+  std::string output;
   sig->add_option("--device", measurement.device, "embedded device or file");
-  sig->add_option("--healthy-seeds", measurement.healthy_seeds)->check(CLI::Range(3, 1000));
-  sig->add_option("--fault-seeds", measurement.fault_seeds)->check(CLI::Range(1, 1000));
-  sig->add_option("--seed", measurement.seed);
+  sig->add_option("--units", measurement.units, "healthy units drawn from the tolerances")
+      ->check(CLI::Range(2, 10000));
+  sig->add_option("--cycles-per-unit", measurement.cycles_per_unit, "healthy cycles per unit")
+      ->check(CLI::Range(2, 10000));
+  sig->add_option("--fault-units", measurement.fault_units,
+                  "units given every fault at its documented minimum")
+      ->check(CLI::Range(1, 10000));
+  sig->add_option("--seed", measurement.seed, "unit u is seeded SEED + u");
+  sig->add_option("--output", output, "write the C++ source here (default: standard output)");
   sig->add_option("--jobs", jobs, "calibrations run in parallel")->check(CLI::Range(1, 64));
   CLI11_PARSE(app, argc, argv);
   try {
@@ -76,7 +112,26 @@ int main(int argc, char** argv) {
           gravitas::estimator::options_for(gravitas::estimator::Method::kDefault);
       std::string command = "gravitas-harness signatures";
       for (int i = 2; i < argc; ++i) command += std::string(" ") + argv[i];
-      std::cout << signatures_as_cpp(measurement.device, measure_signatures(measurement), command);
+      const MeasuredTables tables = measure_signatures(measurement);
+      std::string symbol = "kMeasured";
+      bool upper = true;
+      for (const char ch : tables.device) {
+        if (ch == '-' || ch == '_') {
+          upper = true;
+        } else {
+          symbol += upper ? static_cast<char>(std::toupper(static_cast<unsigned char>(ch))) : ch;
+          upper = false;
+        }
+      }
+      const std::string source = tables_as_cpp(tables, symbol, command);
+      std::cerr << tables_summary(tables);
+      if (output.empty()) {
+        std::cout << source;
+      } else {
+        std::ofstream file(output, std::ios::trunc);
+        file << source;
+        if (!file.flush()) throw std::runtime_error("cannot write " + output);
+      }
       return 0;
     }
     if (live->parsed()) {
@@ -92,6 +147,10 @@ int main(int argc, char** argv) {
       return stop_requested ? 130 : 0;
     }
     std::vector<Scenario> scenarios;
+    if (sample->parsed()) {
+      const int joints = gravitas::plant::load_device(sampler.device).description.joint_count();
+      scenarios = sample_scenarios(sampler, joints);
+    }
     for (const std::string& f : files) {
       const Scenario scenario = load_scenario(f);
       for (int k = 0; k < seeds; ++k) {

@@ -9,8 +9,8 @@
 
 #include "daemon/cycle/simulated_cycle.hpp"
 #include "daemon/harness/scenario.hpp"
-#include "diagnostics/features.hpp"
 #include "plant/device_loader.hpp"
+#include "plant/unit_variation.hpp"
 
 namespace gravitas::daemon::harness {
 namespace {
@@ -29,6 +29,7 @@ constexpr plant::FaultKind kProbes[] = {
 };
 
 using Features = std::vector<FeatureVector>;  // one per joint
+using Row = std::array<double, kFeatureCount>;
 
 Features features_of(const estimator::CalibrationResult& r) {
   Features f;
@@ -36,21 +37,30 @@ Features features_of(const estimator::CalibrationResult& r) {
   return f;
 }
 
+struct Job {
+  int probe = -1;  // -1: healthy
+  int joint = 0;
+  int unit = 0;
+  int cycle = 0;
+};
+
 }  // namespace
 
-std::vector<diagnostics::Signature> measure_signatures(const SignatureMeasurement& s) {
-  const plant::DeviceModel device = plant::load_device(s.device);
-  const int n = device.description.joint_count();
-  struct Job {
-    int probe = -1;  // -1: healthy
-    int joint = 0;
-    int seed_index = 0;
-  };
+MeasuredTables measure_signatures(const SignatureMeasurement& s) {
+  const plant::DeviceModel nominal = plant::load_device(s.device);
+  const int n = nominal.description.joint_count();
+  std::vector<plant::DeviceModel> units;
+  for (int u = 0; u < s.units; ++u) {
+    units.push_back(plant::manufacture_unit(nominal, s.seed + static_cast<std::uint64_t>(u)));
+  }
   std::vector<Job> jobs;
-  for (int i = 0; i < s.healthy_seeds; ++i) jobs.push_back({-1, 0, i});
+  for (int u = 0; u < s.units; ++u) {
+    for (int c = 0; c < s.cycles_per_unit; ++c) jobs.push_back({-1, 0, u, c});
+  }
+  const int fault_units = std::min(s.fault_units, s.units);
   for (int p = 0; p < static_cast<int>(std::size(kProbes)); ++p) {
     for (int j = 0; j < n; ++j) {
-      for (int i = 0; i < s.fault_seeds; ++i) jobs.push_back({p, j, i});
+      for (int u = 0; u < fault_units; ++u) jobs.push_back({p, j, u, 0});
     }
   }
   std::vector<Features> results(jobs.size());
@@ -65,9 +75,12 @@ std::vector<diagnostics::Signature> measure_signatures(const SignatureMeasuremen
           const plant::FaultKind kind = kProbes[static_cast<std::size_t>(job.probe)];
           faults.push_back({kind, job.joint, *documented_minimum(kind)});
         }
-        // Fault runs reuse the healthy seeds so that the shift is not blurred by seed noise.
-        const std::uint64_t seed = cycle::cycle_seed(s.seed, job.seed_index);
-        results[k] = features_of(cycle::run_simulated_cycle(device, seed, faults, s.calibration));
+        // A fault run reuses its unit's healthy cycle 0 seed: the difference is the fault's.
+        const auto unit = static_cast<std::size_t>(job.unit);
+        const std::uint64_t seed =
+            cycle::cycle_seed(s.seed + static_cast<std::uint64_t>(job.unit), job.cycle);
+        results[k] =
+            features_of(cycle::run_simulated_cycle(units[unit], seed, faults, s.calibration));
       } catch (...) {
         errors[k] = std::current_exception();
       }
@@ -79,79 +92,137 @@ std::vector<diagnostics::Signature> measure_signatures(const SignatureMeasuremen
   for (const auto& e : errors) {
     if (e) std::rethrow_exception(e);
   }
-  // Healthy mean and spread of every (joint, feature).
-  std::vector<std::array<double, kFeatureCount>> mean(static_cast<std::size_t>(n)),
-      sd(static_cast<std::size_t>(n));
+  const auto value = [&](std::size_t k, int j, std::size_t f) {
+    return results[k][static_cast<std::size_t>(j)].value[f];
+  };
+  MeasuredTables out;
+  out.device = nominal.description.name;
+  out.joint_count = n;
+  out.spread.assign(static_cast<std::size_t>(n), Row{});
+  out.unit_ratio.assign(static_cast<std::size_t>(n), Row{});
+  // healthy[u]: indices of unit u's healthy cycles, cycle 0 first.
+  std::vector<std::vector<std::size_t>> healthy(static_cast<std::size_t>(s.units));
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    if (jobs[k].probe < 0) healthy[static_cast<std::size_t>(jobs[k].unit)].push_back(k);
+  }
   for (int j = 0; j < n; ++j) {
+    const auto jj = static_cast<std::size_t>(j);
     for (std::size_t f = 0; f < kFeatureCount; ++f) {
-      double sum = 0, sum2 = 0, count = 0;
-      for (std::size_t k = 0; k < jobs.size(); ++k) {
-        if (jobs[k].probe >= 0) continue;
-        const double v = results[k][static_cast<std::size_t>(j)].value[f];
-        if (!std::isfinite(v)) continue;
-        sum += v;
-        sum2 += v * v;
-        count += 1;
+      double within = 0, dof = 0, mean_sum = 0, mean_sum2 = 0, unit_count = 0;
+      for (const auto& cycles : healthy) {
+        double sum = 0, count = 0;
+        for (std::size_t k : cycles) {
+          if (std::isfinite(value(k, j, f))) sum += value(k, j, f), count += 1;
+        }
+        if (count < 2) continue;
+        const double m = sum / count;
+        for (std::size_t k : cycles) {
+          if (std::isfinite(value(k, j, f))) within += (value(k, j, f) - m) * (value(k, j, f) - m);
+        }
+        dof += count - 1;
+        mean_sum += m;
+        mean_sum2 += m * m;
+        unit_count += 1;
       }
-      const auto jj = static_cast<std::size_t>(j);
-      mean[jj][f] = count > 0 ? sum / count : NAN;
-      sd[jj][f] =
-          count > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / count) / (count - 1))) : NAN;
+      const double sd = dof > 0 ? std::sqrt(within / dof) : 0.0;
+      out.spread[jj][f] = std::isfinite(sd) ? sd : 0.0;
+      if (unit_count > 1 && sd > 0) {
+        const double between = std::sqrt(
+            std::max(0.0, (mean_sum2 - mean_sum * mean_sum / unit_count) / (unit_count - 1)));
+        out.unit_ratio[jj][f] = between / sd;
+      }
     }
   }
-  std::vector<diagnostics::Signature> table;
   for (int p = 0; p < static_cast<int>(std::size(kProbes)); ++p) {
     for (int fj = 0; fj < n; ++fj) {
       diagnostics::Signature sig;
       sig.kind = std::string(plant::to_string(kProbes[static_cast<std::size_t>(p)]));
       sig.joint = fj + 1;
-      sig.shift.assign(static_cast<std::size_t>(n), {});
+      sig.shift.assign(static_cast<std::size_t>(n), Row{});
       for (int j = 0; j < n; ++j) {
         const auto jj = static_cast<std::size_t>(j);
         for (std::size_t f = 0; f < kFeatureCount; ++f) {
           double sum = 0, count = 0;
           for (std::size_t k = 0; k < jobs.size(); ++k) {
             if (jobs[k].probe != p || jobs[k].joint != fj) continue;
-            const double v = results[k][jj].value[f];
-            if (!std::isfinite(v)) continue;
-            sum += v;
+            const std::size_t h = healthy[static_cast<std::size_t>(jobs[k].unit)].front();
+            const double d = value(k, j, f) - value(h, j, f);
+            if (!std::isfinite(d)) continue;
+            sum += d;
             count += 1;
           }
-          const double shift =
-              count > 0 && sd[jj][f] > 0 ? (sum / count - mean[jj][f]) / sd[jj][f] : 0.0;
+          const double sd = out.spread[jj][f];
+          const double shift = count > 0 && sd > 0 ? sum / count / sd : 0.0;
           sig.shift[jj][f] = std::isfinite(shift) ? shift : 0.0;
         }
       }
-      table.push_back(std::move(sig));
+      out.signatures.push_back(std::move(sig));
     }
   }
-  return table;
+  return out;
 }
 
-std::string signatures_as_cpp(const std::string& device,
-                              const std::vector<diagnostics::Signature>& table,
-                              const std::string& command) {
+std::string tables_as_cpp(const MeasuredTables& t, const std::string& symbol,
+                          const std::string& command) {
   std::ostringstream out;
-  out << "// Measured on the simulated " << device << " with:\n//   " << command << "\n";
-  out << "// Each row: kind, faulty joint, then per joint the standardised shift of every "
-         "feature\n";
-  out << "// (";
+  char buf[64];
+  const auto number = [&](double v) {
+    std::snprintf(buf, sizeof buf, "%.4g", v);
+    return std::string(buf);
+  };
+  out << "// clang-format off\n"
+      << "// Measured on the simulated " << t.device << " (generated; do not edit) with:\n//   "
+      << command << "\n"
+      << "// Re-measure after any change to the estimator, the plant or the device model.\n"
+      << "// Features, in this order per joint: ";
   for (std::size_t f = 0; f < kFeatureCount; ++f) {
     out << (f ? ", " : "") << diagnostics::to_string(static_cast<diagnostics::Feature>(f));
   }
-  out << ").\n";
-  char buf[64];
-  for (const auto& sig : table) {
-    out << "    {\"" << sig.kind << "\", " << sig.joint << ", {";
-    for (std::size_t j = 0; j < sig.shift.size(); ++j) {
-      out << (j ? ", " : "") << "{";
-      for (std::size_t f = 0; f < kFeatureCount; ++f) {
-        std::snprintf(buf, sizeof buf, "%s%.3g", f ? ", " : "", sig.shift[j][f]);
-        out << buf;
-      }
-      out << "}";
+  out << ".\n// A 0 is a feature that did not vary or is not available (no scale to standardise "
+         "by)."
+      << "\n#include \"diagnostics/measured_models.hpp\"\n\nnamespace gravitas::diagnostics {\n"
+      << "namespace {\n\n// Pooled within-unit cycle-to-cycle standard deviation, per joint.\n"
+      << "constexpr double kSpread[] = {\n";
+  for (const Row& r : t.spread) {
+    out << "   ";
+    for (double v : r) out << " " << number(v) << ",";
+    out << "\n";
+  }
+  out << "};\n\n// Standardised shift of every joint's features, per (kind, faulty joint).\n"
+      << "constexpr double kShift[][" << t.joint_count << " * kFeatureCount] = {\n";
+  for (const auto& sig : t.signatures) {
+    out << "    {  // " << sig.kind << ", joint " << sig.joint << "\n";
+    for (const Row& r : sig.shift) {
+      out << "       ";
+      for (double v : r) out << " " << number(v) << ",";
+      out << "\n";
     }
-    out << "}},\n";
+    out << "    },\n";
+  }
+  out << "};\n\nconstexpr SignatureRow kRows[] = {\n";
+  for (std::size_t i = 0; i < t.signatures.size(); ++i) {
+    out << "    {\"" << t.signatures[i].kind << "\", " << t.signatures[i].joint << ", kShift[" << i
+        << "]},\n";
+  }
+  out << "};\n\n}  // namespace\n\nextern const MeasuredModel " << symbol << ";\n"
+      << "const MeasuredModel " << symbol << "{\"" << t.device << "\", " << t.joint_count << ", \""
+      << command << "\", kSpread, kRows};\n\n}  // namespace gravitas::diagnostics\n";
+  return out.str();
+}
+
+std::string tables_summary(const MeasuredTables& t) {
+  std::ostringstream out;
+  char buf[160];
+  out << "joint feature                          spread      units/spread\n";
+  for (int j = 0; j < t.joint_count; ++j) {
+    for (std::size_t f = 0; f < kFeatureCount; ++f) {
+      const auto jj = static_cast<std::size_t>(j);
+      std::snprintf(
+          buf, sizeof buf, "%5d %-32s %-11.4g %.3g\n", j + 1,
+          std::string(diagnostics::to_string(static_cast<diagnostics::Feature>(f))).c_str(),
+          t.spread[jj][f], t.unit_ratio[jj][f]);
+      out << buf;
+    }
   }
   return out.str();
 }

@@ -118,6 +118,7 @@ json joint_to_json(const JointResult& joint) {
   return json{
       {"joint", joint.joint},
       {"status", joint_status_name(joint.status)},
+      {"cause", estimator::to_string(joint.cause)},
       {"reason", joint.reason},
       {"gain_deg_per_v", number_or_null(joint.gain_deg_per_v)},
       {"offset_deg", number_or_null(joint.offset_deg)},
@@ -211,6 +212,12 @@ JointResult joint_from_json(const json& object) {
     joint.status = parse_joint_status(read_string(member(object, "status", at), at + ".status"));
   } catch (const std::invalid_argument& error) {
     fail(at + ".status", error.what());
+  }
+  // Results written before the cause was recorded have none: "none".
+  if (const std::string cause = optional_string(object, "cause", at); !cause.empty()) {
+    const auto parsed = estimator::failure_cause_from_string(cause);
+    if (!parsed) fail(at + ".cause", "unknown failure cause '" + cause + "'");
+    joint.cause = *parsed;
   }
   joint.reason = optional_string(object, "reason", at);
   joint.gain_deg_per_v = required_number(object, "gain_deg_per_v", at);

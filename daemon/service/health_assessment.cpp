@@ -50,6 +50,7 @@ std::vector<gravitas::msg::JointHealth> assess_cycle(const DeviceConfig& device,
     health.cycle(cycle);
     health.stamp_ns(stamp_ns);
     health.calibration_status(std::string(report::joint_status_name(joint.status)));
+    health.failure_cause(std::string(estimator::to_string(joint.cause)));
     auto& estimates = health.estimates();
     estimates.push_back(
         estimate("gain_deg_per_v", joint.gain_deg_per_v, joint.gain_ci95_deg_per_v));

@@ -8,6 +8,7 @@ add_library(gravitas_store
   drift.cpp
   fault_tracker.cpp
   history_store.cpp
+  rebaseline_marks.cpp
   retention.cpp
   retention_worker.cpp
   schema.cpp

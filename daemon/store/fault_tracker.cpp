@@ -63,4 +63,10 @@ FaultChanges FaultTracker::update(HistoryStore& store, const std::string& device
   return changes;
 }
 
+void FaultTracker::forget(const std::string& device_id, int joint) {
+  std::erase_if(open_, [&](const auto& entry) {
+    return entry.first.first == device_id && (joint == 0 || entry.first.second == joint);
+  });
+}
+
 }  // namespace gravitas::daemon::store

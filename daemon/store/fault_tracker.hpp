@@ -43,6 +43,10 @@ class FaultTracker {
                       std::optional<CycleId> cycle, double time_unix_s,
                       const std::vector<JointCondition>& conditions);
 
+  /// Drops the open events of `device_id`'s joint `joint` (0: every joint) that a re-baseline
+  /// closed in the store (record_rebaseline), so that the next verdicts open fresh ones.
+  void forget(const std::string& device_id, int joint);
+
   /// The events currently open, per (device id, joint), oldest first.
   [[nodiscard]] const std::map<std::pair<std::string, int>, std::vector<FaultEvent>>& open() const {
     return open_;

@@ -34,12 +34,13 @@ constexpr const char* kJointColumns =
     "gain_ci95_high_deg_per_v, offset_ci95_low_deg, offset_ci95_high_deg, converged_after_s, "
     "gravity_moment_n_m, inertia_kg_m2, coulomb_friction_n_m, viscous_friction_n_m_s_per_rad, "
     "polynomial_json, torque_residual_rms_n_m, max_current_fraction, true_gain_deg_per_v, "
-    "true_offset_deg, reversal_distortion";
-constexpr int kJointColumnCount = 19;
+    "true_offset_deg, reversal_distortion, cause";
+constexpr int kJointColumnCount = 20;
 
 // Schema version that added each column after version 1 (older files read it as NULL).
 constexpr int kReversalDistortionVersion = 4;
 constexpr int kGravityModelVersion = 5;
+constexpr int kFailureCauseVersion = 6;
 
 /// kJointColumns as a SELECT list for a file of `schema_version`, each prefixed with `alias.`
 /// (none when empty); columns the file predates are read as NULL.
@@ -57,7 +58,8 @@ std::string joint_columns_for_read(int schema_version, const std::string& alias)
     if (!out.empty()) {
       out += ", ";
     }
-    if (name == "reversal_distortion" && schema_version < kReversalDistortionVersion) {
+    if ((name == "reversal_distortion" && schema_version < kReversalDistortionVersion) ||
+        (name == "cause" && schema_version < kFailureCauseVersion)) {
       out += "NULL";
     } else {
       out += alias.empty() ? name : alias + "." + name;
@@ -142,6 +144,7 @@ void bind_joint(Statement& statement, int first, const JointResult& joint) {
   statement.bind(i++, joint.true_gain_deg_per_v);
   statement.bind(i++, joint.true_offset_deg);
   statement.bind(i++, joint.reversal_distortion);
+  statement.bind(i++, std::string(estimator::to_string(joint.cause)));
 }
 
 /// Reads the kJointColumns starting at column `first`.
@@ -170,6 +173,18 @@ JointResult read_joint(const Statement& row, int first, int joint_number,
   joint.true_gain_deg_per_v = row.column_double(i++);
   joint.true_offset_deg = row.column_double(i++);
   joint.reversal_distortion = row.column_double(i++);
+  // Rows written before the cause was stored read NULL: no cause recorded.
+  const std::string cause = row.column_text(i++);
+  if (!cause.empty()) {
+    const auto parsed = estimator::failure_cause_from_string(cause);
+    if (!parsed) {
+      throw StoreError("history database " + connection.path().string() +
+                           ": unknown failure cause '" + cause + "' of joint " +
+                           std::to_string(joint_number),
+                       SQLITE_CORRUPT);
+    }
+    joint.cause = *parsed;
+  }
   return joint;
 }
 
@@ -501,11 +516,12 @@ CycleId HistoryStore::insert_cycle(const CycleRecord& record) {
     cycle.run();
     const CycleId id = connection_.last_insert_rowid();
 
+    // Four context columns, then kJointColumns: one placeholder each.
+    std::string placeholders = "?1";
+    for (int p = 2; p <= 4 + kJointColumnCount; ++p) placeholders += ", ?" + std::to_string(p);
     Statement joint(connection_, std::string("INSERT INTO joint_results(device_ref, joint, "
                                              "started_unix_s, cycle_ref, ") +
-                                     kJointColumns +
-                                     ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, "
-                                     "?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23)");
+                                     kJointColumns + ") VALUES (" + placeholders + ")");
     for (const auto& result_joint : result.joints) {
       joint.bind(1, device).bind(2, result_joint.joint).bind(3, record.started_unix_s).bind(4, id);
       bind_joint(joint, 5, result_joint);

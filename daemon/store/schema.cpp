@@ -152,8 +152,25 @@ constexpr const char* kMigration5 = R"sql(
 ALTER TABLE cycles ADD COLUMN gravity_model_json TEXT NOT NULL DEFAULT '[]';
 )sql";
 
-constexpr std::array<const char*, kSchemaVersion> kMigrations{kMigration1, kMigration2, kMigration3,
-                                                              kMigration4, kMigration5};
+// Version 6: the self-test's failure cause as a type (estimator/failure_cause.hpp names; rows
+// written before it read NULL: no cause recorded), and re-baseline marks (rebaseline_marks.hpp):
+// an operator's repair or part swap, after which a device's or joint's diagnostics start a new
+// baseline; the fault events a mark closes keep its reason.
+constexpr const char* kMigration6 = R"sql(
+ALTER TABLE joint_results ADD COLUMN cause TEXT;
+CREATE TABLE rebaseline_marks (
+  id INTEGER PRIMARY KEY,
+  device_ref INTEGER NOT NULL REFERENCES devices(id),
+  joint INTEGER NOT NULL CHECK (joint >= 0),
+  time_unix_s REAL NOT NULL,
+  reason TEXT NOT NULL DEFAULT ''
+) STRICT;
+CREATE INDEX rebaseline_marks_by_device_time ON rebaseline_marks(device_ref, time_unix_s);
+ALTER TABLE fault_events ADD COLUMN cleared_reason TEXT;
+)sql";
+
+constexpr std::array<const char*, kSchemaVersion> kMigrations{
+    kMigration1, kMigration2, kMigration3, kMigration4, kMigration5, kMigration6};
 
 }  // namespace
 

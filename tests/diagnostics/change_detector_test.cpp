@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 namespace gravitas::diagnostics {
@@ -87,6 +88,83 @@ TEST(ChangeDetector, NanIsIgnored) {
   const ChangeDetectorData before = d;
   EXPECT_EQ(update(model, d, std::numeric_limits<double>::quiet_NaN(), 0.0), before.state);
   EXPECT_EQ(d.cusum_up, before.cusum_up);
+}
+
+// Self-starting mode: the spread is known (the model's prior scale), only the mean is learned,
+// and detection runs from the second observation on recursive residuals.
+struct SelfStartingRun {
+  int first_alarm = -1;  ///< 0-based cycle of the first WARN or ALARM
+  double mean_at_end = 0.0;
+};
+
+SelfStartingRun run_self_starting(std::uint64_t seed, int cycles, int onset, double step_sigma,
+                                  double ramp_sigma_per_cycle) {
+  const ChangeDetectorModel model;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const double mean = -4.0, sigma = 0.02;
+  ChangeDetectorData data;
+  SelfStartingRun out;
+  for (int c = 0; c < cycles; ++c) {
+    double shift = 0.0;
+    if (c >= onset) shift = step_sigma + ramp_sigma_per_cycle * (c - onset + 1);
+    const ChangeState s = update(model, data, mean + sigma * (noise(rng) + shift), NAN, sigma);
+    if (out.first_alarm < 0 && (s == ChangeState::kWarn || s == ChangeState::kAlarm)) {
+      out.first_alarm = c;
+    }
+  }
+  out.mean_at_end = (data.mean - mean) / sigma;
+  return out;
+}
+
+// Counted from the first cycle: alarm episodes of eight watched streams stay under 0.5 per 1,000
+// joint-cycles (each stream once: the first alarm of a run).
+TEST(ChangeDetector, SelfStartingHealthyStreamsRarelyAlarmFromTheFirstCycle) {
+  int alarms = 0;
+  const int seeds = 2000, cycles = 200;
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    if (run_self_starting(seed, cycles, cycles + 1, 0.0, 0.0).first_alarm >= 0) ++alarms;
+  }
+  const double per_stream_cycle = static_cast<double>(alarms) / (seeds * cycles);
+  EXPECT_LT(per_stream_cycle * 8.0, 0.5e-3) << alarms << " streams of " << seeds << " alarmed";
+}
+
+// A step anywhere from the third cycle on, even inside what used to be a blind 20-cycle
+// baseline, is flagged within two cycles in at least 95 % of streams (onsets spread over 2..29).
+TEST(ChangeDetector, SelfStartingStepDetectedFromTheThirdCycle) {
+  int late = 0, early = 0;
+  const int seeds = 1000;
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    const int onset = 2 + static_cast<int>(seed % 28);
+    const SelfStartingRun r = run_self_starting(seed, onset + 10, onset, 6.0, 0.0);
+    if (r.first_alarm >= 0 && r.first_alarm < onset) ++early;
+    if (r.first_alarm < onset || r.first_alarm > onset + 1) ++late;
+  }
+  EXPECT_LE(late, seeds / 20) << late << " of " << seeds << " outside the 2-cycle window";
+  EXPECT_LE(early, seeds / 100) << early << " alarmed before the onset";
+}
+
+// A change inside the learning window ends it: the baseline stays the segment before the change
+// and the alarm stands while the fault does.
+TEST(ChangeDetector, SelfStartingBaselineDoesNotAbsorbAChange) {
+  for (std::uint64_t seed = 1; seed <= 50; ++seed) {
+    const SelfStartingRun r = run_self_starting(seed, 40, 4, 10.0, 0.0);
+    EXPECT_GE(r.first_alarm, 4) << "seed " << seed;
+    EXPECT_LE(r.first_alarm, 5) << "seed " << seed;
+    EXPECT_LT(std::abs(r.mean_at_end), 2.0) << "seed " << seed << ": baseline absorbed the step";
+  }
+}
+
+TEST(ChangeDetector, SelfStartingRampCaughtWithinThreeCyclesOfTheMinimum) {
+  int missed = 0;
+  const int seeds = 400;
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    const int onset = 2 + static_cast<int>(seed % 20);
+    // 0.5 sigma per cycle crosses 6 sigma 12 cycles after the onset.
+    const SelfStartingRun r = run_self_starting(seed, onset + 30, onset, 0.0, 0.5);
+    if (r.first_alarm < onset || r.first_alarm > onset + 12 + 3) ++missed;
+  }
+  EXPECT_LE(missed, seeds / 20) << missed << " of " << seeds;
 }
 
 }  // namespace

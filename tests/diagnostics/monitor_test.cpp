@@ -43,13 +43,63 @@ TEST(Monitor, SelfTestFailureIsAnImmediateError) {
   std::mt19937_64 rng(1);
   CalibrationResult r = cycle(rng);
   r.joints[1].status = JointStatus::kNotConverged;
-  r.joints[1].reason = "sensor stuck: 300 identical readings while commanded to move";
+  r.joints[1].cause = estimator::FailureCause::kSensorStuck;
   const DeviceHealth h = assess(model, data, "hc-1", r);
   EXPECT_EQ(h.level, Level::kError);
   EXPECT_EQ(h.joints[1].level, Level::kError);
   ASSERT_FALSE(h.joints[1].hypotheses.empty());
   EXPECT_EQ(h.joints[1].hypotheses.front().kind, "sensor_stuck");
   EXPECT_EQ(h.joints[0].level, Level::kOk);
+}
+
+// Hypotheses come from the typed cause, never from the wording of the reason: the same words
+// with another cause give that cause's hypotheses.
+TEST(Monitor, SelfTestHypothesesFollowTheCauseNotTheReason) {
+  const DiagnosticsModel model = make_diagnostics_model("test", 2);
+  const struct {
+    estimator::FailureCause cause;
+    const char* first;
+  } cases[] = {
+      {estimator::FailureCause::kSensorStuck, "sensor_stuck"},
+      {estimator::FailureCause::kTendonAntagonism, "tendon_break"},
+      {estimator::FailureCause::kEndStop, "tendon_break"},
+      {estimator::FailureCause::kTrackingDiverged, "motor_torque"},
+      {estimator::FailureCause::kEstimateDiverged, "motor_torque"},
+      {estimator::FailureCause::kInvalidSamples, "sensor_offset"},
+      {estimator::FailureCause::kNotSettled, "tendon_break"},
+  };
+  for (const auto& c : cases) {
+    DiagnosticsData data;
+    std::mt19937_64 rng(3);
+    CalibrationResult r = cycle(rng);
+    r.joints[0].status = JointStatus::kNotConverged;
+    r.joints[0].cause = c.cause;
+    r.joints[0].reason = "the position sensor is stuck";  // misleading on purpose
+    const DeviceHealth h = assess(model, data, "hc-1", r);
+    ASSERT_FALSE(h.joints[0].hypotheses.empty());
+    EXPECT_EQ(h.joints[0].hypotheses.front().kind, c.first) << estimator::to_string(c.cause);
+  }
+}
+
+// After a repair the old baseline describes another unit: a re-baselined joint learns the new
+// values as its own instead of alarming on them; the other joint keeps its baseline.
+TEST(Monitor, RebaselineStartsANewBaselineForThatJointOnly) {
+  const DiagnosticsModel model = make_diagnostics_model("two-link", 2);
+  ASSERT_FALSE(model.prior_sigma.empty()) << "two-link ships measured spreads";
+  DiagnosticsData data;
+  std::mt19937_64 rng(4);
+  for (int c = 0; c < 5; ++c) (void)assess(model, data, "hc-1", cycle(rng));
+  rebaseline(data, 2);
+  EXPECT_EQ(data.joints[1].streams[0].samples, 0);
+  EXPECT_GT(data.joints[0].streams[0].samples, 0);
+  CalibrationResult moved = cycle(rng);
+  moved.joints[1].gain_deg_per_v += 1.0;  // thousands of sigma: a new sensor
+  for (int c = 0; c < 3; ++c) {
+    moved.joints[0] = cycle(rng).joints[0];
+    EXPECT_EQ(assess(model, data, "hc-1", moved).joints[1].level, Level::kOk) << c;
+  }
+  rebaseline(data, 0);
+  EXPECT_EQ(data.joints[0].streams[0].samples, 0);
 }
 
 TEST(Monitor, UnobservableJointIsNotAFault) {

@@ -8,6 +8,7 @@ add_executable(plant_tests
   gaussian_noise_test.cpp
   integrator_tableau_test.cpp
   allocation_test.cpp
+  unit_variation_test.cpp
 )
 target_link_libraries(plant_tests PRIVATE gravitas_plant GTest::gtest_main gravitas_warnings)
 gtest_discover_tests(plant_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,37 @@
+#pragma once
+// What is measured offline on a device model and shipped with it: the cycle-to-cycle spread of
+// every (joint, feature) of a healthy unit, which the change detectors take as their prior scale,
+// and the fault signatures isolation compares with. Both come from one run of
+// `gravitas-harness signatures --device D --output diagnostics/measured_<model>.cpp`, which
+// writes the table's source file whole, with the command in its header.
+
+#include <cstddef>
+#include <span>
+#include <string_view>
+
+#include "diagnostics/features.hpp"
+
+namespace gravitas::diagnostics {
+
+/// One measured signature: the standardised shift of every (joint, feature) when `kind` strikes
+/// `joint`, row-major (joint_count rows of kFeatureCount values).
+struct SignatureRow {
+  const char* kind;  ///< plant fault name
+  int joint;         ///< 1-based faulty joint
+  const double* shift;
+};
+
+struct MeasuredModel {
+  std::string_view device;  ///< device model name (DeviceDescription::name)
+  int joint_count;
+  std::string_view command;  ///< the command that measured it
+  /// Pooled within-unit standard deviation between cycles, in each feature's unit, row-major
+  /// (joint_count x kFeatureCount); 0 where the feature is not available (no scale).
+  std::span<const double> spread;
+  std::span<const SignatureRow> signatures;
+};
+
+/// The measured tables of `device` with `joint_count` joints, or nullptr when none were measured.
+[[nodiscard]] const MeasuredModel* measured_model(std::string_view device, int joint_count);
+
+}  // namespace gravitas::diagnostics
