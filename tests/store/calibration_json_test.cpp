@@ -21,6 +21,7 @@ bool same_number(double a, double b) { return (std::isnan(a) && std::isnan(b)) |
 void expect_same(const estimator::JointResult& a, const estimator::JointResult& b) {
   EXPECT_EQ(a.joint, b.joint);
   EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.cause, b.cause);
   EXPECT_EQ(a.reason, b.reason);
   EXPECT_TRUE(same_number(a.gain_deg_per_v, b.gain_deg_per_v));
   EXPECT_TRUE(same_number(a.offset_deg, b.offset_deg));
@@ -88,6 +89,26 @@ TEST(CalibrationJson, StatusNamesRoundTrip) {
   }
   EXPECT_EQ(joint_status_name(JointStatus::kNotConverged), "not_converged");
   EXPECT_THROW((void)parse_joint_status("Converged"), std::invalid_argument);
+}
+
+// Every cause has one name, parsed back to itself; a result written before causes were
+// recorded reads "none", an unknown name is refused with its key.
+TEST(CalibrationJson, FailureCausesRoundTrip) {
+  for (const estimator::FailureCause c : estimator::kAllFailureCauses) {
+    EXPECT_EQ(estimator::failure_cause_from_string(estimator::to_string(c)), c);
+  }
+  EXPECT_EQ(estimator::to_string(estimator::FailureCause::kSensorStuck), "sensor_stuck");
+  estimator::CalibrationResult r = test::random_result(3, 2, 0);
+  json j = to_json(r);
+  j["joints"][0].erase("cause");
+  EXPECT_EQ(calibration_from_json(j).joints[0].cause, estimator::FailureCause::kNone);
+  j["joints"][0]["cause"] = "gremlins";
+  try {
+    (void)calibration_from_json(j);
+    ADD_FAILURE() << "an unknown cause was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("cause"), std::string::npos) << e.what();
+  }
 }
 
 TEST(CalibrationJson, RandomResultsRoundTripThroughText) {

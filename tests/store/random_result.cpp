@@ -31,6 +31,9 @@ estimator::CalibrationResult random_result(std::uint64_t seed, int joints, int t
     if (eighth(rng) == 0) {
       joint.status = static_cast<JointStatus>(bad_status(rng));
       joint.reason = "seeded failure " + std::to_string(seed) + "/" + std::to_string(j);
+      joint.cause = estimator::kAllFailureCauses[static_cast<std::size_t>(
+          1 +
+          (seed + static_cast<std::uint64_t>(j)) % (std::size(estimator::kAllFailureCauses) - 1))];
       joint.torque_residual_rms_n_m = 0.1 * std::abs(noise(rng));
       all_ok = false;
     } else {
