@@ -24,12 +24,20 @@ struct SignatureRow {
 struct MeasuredModel {
   std::string_view device;  ///< device model name (DeviceDescription::name)
   int joint_count;
+  /// Degrees of freedom of each pooled spread: units x (cycles per unit - 1).
+  int spread_dof;
   std::string_view command;  ///< the command that measured it
   /// Pooled within-unit standard deviation between cycles, in each feature's unit, row-major
   /// (joint_count x kFeatureCount); 0 where the feature is not available (no scale).
   std::span<const double> spread;
   std::span<const SignatureRow> signatures;
 };
+
+/// The factor that turns a pooled spread measured with `dof` degrees of freedom into its
+/// one-sided 95 % upper confidence bound, sqrt(dof / chi2_0.05(dof)) (Wilson-Hilferty's
+/// approximation of the quantile): a scale measured on finitely many cycles must not be taken
+/// smaller than it may be, or every false-alarm rate grows (1.07 at 360 dof, 1.18 at 60).
+[[nodiscard]] double spread_upper_bound_factor(int dof);
 
 /// The measured tables of `device` with `joint_count` joints, or nullptr when none were measured.
 [[nodiscard]] const MeasuredModel* measured_model(std::string_view device, int joint_count);

@@ -95,6 +95,6 @@ constexpr SignatureRow kRows[] = {
 }  // namespace
 
 extern const MeasuredModel kMeasuredTwoLink;
-const MeasuredModel kMeasuredTwoLink{"two-link", 2, "gravitas-harness signatures --device two-link --units 40 --cycles-per-unit 10 --fault-units 10 --jobs 2 --output diagnostics/measured_two_link.cpp", kSpread, kRows};
+const MeasuredModel kMeasuredTwoLink{"two-link", 2, 360, "gravitas-harness signatures --device two-link --units 40 --cycles-per-unit 10 --fault-units 10 --jobs 2 --output diagnostics/measured_two_link.cpp", kSpread, kRows};
 
 }  // namespace gravitas::diagnostics

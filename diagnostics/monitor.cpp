@@ -177,10 +177,13 @@ DiagnosticsModel make_diagnostics_model(const std::string& device_model, int joi
   m.signatures = signatures_for(device_model, joint_count);
   if (const MeasuredModel* measured = measured_model(device_model, joint_count);
       measured != nullptr && !measured->spread.empty()) {
+    // The measured spread's upper confidence bound: the scale is known only as well as it was
+    // measured, and a scale taken too small inflates every false-alarm rate.
+    const double factor = spread_upper_bound_factor(measured->spread_dof);
     m.prior_sigma.assign(static_cast<std::size_t>(joint_count), {});
     for (std::size_t j = 0; j < m.prior_sigma.size(); ++j) {
       for (std::size_t f = 0; f < kFeatureCount; ++f) {
-        m.prior_sigma[j][f] = measured->spread[j * kFeatureCount + f];
+        m.prior_sigma[j][f] = factor * measured->spread[j * kFeatureCount + f];
       }
     }
   }

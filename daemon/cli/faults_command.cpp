@@ -57,17 +57,17 @@ void run_faults(const FaultsOptions& options, std::ostream& out) {
       break;
     }
     case OutputFormat::kCsv:
-      write_csv_row(
-          out, {"id", "device_id", "joint", "kind", "severity", "confidence", "open", "opened_at",
-                "opened_cycle", "escalated_at", "cleared_at", "cleared_cycle", "evidence"});
+      write_csv_row(out, {"id", "device_id", "joint", "kind", "severity", "confidence", "open",
+                          "opened_at", "opened_cycle", "escalated_at", "cleared_at",
+                          "cleared_cycle", "cleared_reason", "evidence"});
       for (const auto& e : events) {
-        write_csv_row(out,
-                      {std::to_string(e.id), csv_text(e.device_id), std::to_string(e.joint),
-                       csv_text(e.kind), std::string(store::severity_name(e.severity)),
-                       csv_number(e.confidence), e.is_open() ? "true" : "false",
-                       iso_utc(e.opened_unix_s), optional_id_text(e.opened_cycle),
-                       optional_time_text(e.escalated_unix_s), optional_time_text(e.cleared_unix_s),
-                       optional_id_text(e.cleared_cycle), csv_text(e.evidence.dump())});
+        write_csv_row(out, {std::to_string(e.id), csv_text(e.device_id), std::to_string(e.joint),
+                            csv_text(e.kind), std::string(store::severity_name(e.severity)),
+                            csv_number(e.confidence), e.is_open() ? "true" : "false",
+                            iso_utc(e.opened_unix_s), optional_id_text(e.opened_cycle),
+                            optional_time_text(e.escalated_unix_s),
+                            optional_time_text(e.cleared_unix_s), optional_id_text(e.cleared_cycle),
+                            csv_text(e.cleared_reason), csv_text(e.evidence.dump())});
       }
       break;
     case OutputFormat::kTable: {
@@ -83,12 +83,14 @@ void run_faults(const FaultsOptions& options, std::ostream& out) {
       table.add_column("escalated_at", Align::kLeft);
       table.add_column("cleared_at", Align::kLeft);
       for (const auto& e : events) {
-        table.add_row({std::to_string(e.id), e.device_id,
-                       e.joint == 0 ? std::string("device") : std::to_string(e.joint), e.kind,
-                       std::string(store::severity_name(e.severity)),
-                       report::format_fixed(e.confidence, 2), iso_utc(e.opened_unix_s),
-                       e.escalated_unix_s ? iso_utc(*e.escalated_unix_s) : "-",
-                       e.cleared_unix_s ? iso_utc(*e.cleared_unix_s) : "open"});
+        table.add_row(
+            {std::to_string(e.id), e.device_id,
+             e.joint == 0 ? std::string("device") : std::to_string(e.joint), e.kind,
+             std::string(store::severity_name(e.severity)), report::format_fixed(e.confidence, 2),
+             iso_utc(e.opened_unix_s), e.escalated_unix_s ? iso_utc(*e.escalated_unix_s) : "-",
+             e.cleared_unix_s ? iso_utc(*e.cleared_unix_s) +
+                                    (e.cleared_reason.empty() ? "" : " (" + e.cleared_reason + ")")
+                              : "open"});
       }
       out << table.render();
       if (events.empty()) {

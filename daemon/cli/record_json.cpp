@@ -197,7 +197,9 @@ json fault_to_json(const store::FaultEvent& event) {
           {"escalated_unix_s", optional_number(event.escalated_unix_s)},
           {"cleared_at", json_time(event.cleared_unix_s)},
           {"cleared_unix_s", optional_number(event.cleared_unix_s)},
-          {"cleared_cycle", optional_id(event.cleared_cycle)}};
+          {"cleared_cycle", optional_id(event.cleared_cycle)},
+          {"cleared_reason",
+           event.cleared_reason.empty() ? json(nullptr) : json(event.cleared_reason)}};
 }
 
 json verdict_to_json(const store::HealthVerdict& verdict) {

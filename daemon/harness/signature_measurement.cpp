@@ -98,6 +98,7 @@ MeasuredTables measure_signatures(const SignatureMeasurement& s) {
   MeasuredTables out;
   out.device = nominal.description.name;
   out.joint_count = n;
+  out.spread_dof = s.units * (s.cycles_per_unit - 1);
   out.spread.assign(static_cast<std::size_t>(n), Row{});
   out.unit_ratio.assign(static_cast<std::size_t>(n), Row{});
   // healthy[u]: indices of unit u's healthy cycles, cycle 0 first.
@@ -205,8 +206,9 @@ std::string tables_as_cpp(const MeasuredTables& t, const std::string& symbol,
         << "]},\n";
   }
   out << "};\n\n}  // namespace\n\nextern const MeasuredModel " << symbol << ";\n"
-      << "const MeasuredModel " << symbol << "{\"" << t.device << "\", " << t.joint_count << ", \""
-      << command << "\", kSpread, kRows};\n\n}  // namespace gravitas::diagnostics\n";
+      << "const MeasuredModel " << symbol << "{\"" << t.device << "\", " << t.joint_count << ", "
+      << t.spread_dof << ", \"" << command << "\", kSpread, kRows};\n\n"
+      << "}  // namespace gravitas::diagnostics\n";
   return out.str();
 }
 

@@ -29,6 +29,7 @@ struct SignatureMeasurement {
 struct MeasuredTables {
   std::string device;
   int joint_count = 0;
+  int spread_dof = 0;  ///< units x (cycles per unit - 1)
   /// spread[j][f]: pooled within-unit standard deviation (0 where not available)
   std::vector<std::array<double, diagnostics::kFeatureCount>> spread;
   /// between-unit standard deviation of the unit means over spread (how much units differ)

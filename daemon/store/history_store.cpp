@@ -40,7 +40,7 @@ constexpr int kJointColumnCount = 20;
 // Schema version that added each column after version 1 (older files read it as NULL).
 constexpr int kReversalDistortionVersion = 4;
 constexpr int kGravityModelVersion = 5;
-constexpr int kFailureCauseVersion = 6;
+constexpr int kFailureCauseVersion = 6;  // also re-baseline marks and cleared reasons
 
 /// kJointColumns as a SELECT list for a file of `schema_version`, each prefixed with `alias.`
 /// (none when empty); columns the file predates are read as NULL.
@@ -870,7 +870,10 @@ std::vector<FaultEvent> HistoryStore::faults(const FaultFilter& filter) const {
   std::string sql =
       "SELECT f.id, d.device_id, f.joint, f.kind, f.severity, f.confidence, f.evidence_json, "
       "f.opened_unix_s, f.opened_cycle_ref, f.escalated_unix_s, f.cleared_unix_s, "
-      "f.cleared_cycle_ref FROM fault_events f JOIN devices d ON d.id = f.device_ref";
+      "f.cleared_cycle_ref, " +
+      std::string(schema_version_ >= kFailureCauseVersion ? "COALESCE(f.cleared_reason, '')"
+                                                          : "''") +
+      " FROM fault_events f JOIN devices d ON d.id = f.device_ref";
   std::string where;
   const auto add = [&](const std::string& condition) {
     where += where.empty() ? " WHERE " : " AND ";
@@ -904,6 +907,7 @@ std::vector<FaultEvent> HistoryStore::faults(const FaultFilter& filter) const {
     event.escalated_unix_s = select.column_optional_double(9);
     event.cleared_unix_s = select.column_optional_double(10);
     event.cleared_cycle = select.column_optional_int64(11);
+    event.cleared_reason = select.column_text(12);
     events.push_back(std::move(event));
   }
   return events;

@@ -93,6 +93,9 @@ struct FaultEvent {
   std::optional<double> escalated_unix_s{};  ///< last escalation, if any
   std::optional<double> cleared_unix_s{};    ///< empty while the fault is open
   std::optional<CycleId> cleared_cycle{};
+  /// Why it was cleared when an operator's re-baseline closed it ("rebaseline: " + reason);
+  /// empty when the joint returned to OK by itself.
+  std::string cleared_reason{};
 
   [[nodiscard]] bool is_open() const { return !cleared_unix_s.has_value(); }
 };
