@@ -54,11 +54,12 @@ std::vector<gravitas::msg::CommandRequest> CommandServer::take() {
   return requests;
 }
 
-void CommandServer::reply(const gravitas::msg::CommandReply& reply) {
+std::string CommandServer::reply(const gravitas::msg::CommandReply& reply) {
   gravitas::msg::CommandReply sample = reply;
-  if (!replies_->write(&sample)) {
-    throw std::runtime_error("DDS: writing a command reply failed");
-  }
+  const ReturnCode_t code = replies_->write(&sample, eprosima::fastdds::dds::HANDLE_NIL);
+  return code == ReturnCode_t::RETCODE_OK
+             ? std::string()
+             : "writing a command reply failed: " + return_code_text(code);
 }
 
 }  // namespace gravitas::daemon::dds

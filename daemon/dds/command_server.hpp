@@ -3,6 +3,7 @@
 // only wakes the main loop through an eventfd, and the main loop takes and answers them.
 
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <string>
 #include <vector>
 
 #include "daemon/dds/participant.hpp"
@@ -21,7 +22,8 @@ class CommandServer {
   [[nodiscard]] int fd() const { return event_fd_; }
   /// Every request waiting now; clears the fd's readiness first so none is missed.
   std::vector<gravitas::msg::CommandRequest> take();
-  void reply(const gravitas::msg::CommandReply& reply);
+  /// Empty when written, else what failed and why (the caller logs it; the daemon goes on).
+  [[nodiscard]] std::string reply(const gravitas::msg::CommandReply& reply);
 
  private:
   class Listener : public eprosima::fastdds::dds::DataReaderListener {

@@ -1,6 +1,7 @@
 #include "daemon/dds/daemon_publisher.hpp"
 
-#include <stdexcept>
+#include <algorithm>
+#include <string>
 
 #include "daemon/dds/conversions.hpp"
 
@@ -8,9 +9,19 @@ namespace gravitas::daemon::dds {
 
 namespace {
 
-void write_or_throw(eprosima::fastdds::dds::DataWriter& writer, void* sample, const char* what) {
-  if (!writer.write(sample)) {
-    throw std::runtime_error(std::string("DDS: writing ") + what + " failed");
+// Empty when written, else "writing <what> failed: <cause>".
+std::string write_status(eprosima::fastdds::dds::DataWriter& writer, void* sample,
+                         const char* what) {
+  const ReturnCode_t code = writer.write(sample, eprosima::fastdds::dds::HANDLE_NIL);
+  if (code == ReturnCode_t::RETCODE_OK) {
+    return {};
+  }
+  return std::string("writing ") + what + " failed: " + return_code_text(code);
+}
+
+void append(std::string& errors, const std::string& error) {
+  if (!error.empty() && errors.find(error) == std::string::npos) {
+    errors += (errors.empty() ? "" : "; ") + error;
   }
 }
 
@@ -23,11 +34,12 @@ DaemonPublisher::DaemonPublisher(Participant& participant, const TopicSettings& 
       progress_(&participant.create_writer(Channel::kProgress, settings)),
       diagnostics_(&participant.create_writer(Channel::kDiagnostics, settings)) {}
 
-void DaemonPublisher::publish_health(const std::vector<gravitas::msg::JointHealth>& health) {
+std::string DaemonPublisher::publish_health(const std::vector<gravitas::msg::JointHealth>& health) {
+  std::string errors;
   std::int64_t stamp_ns = 0;
   for (const auto& joint : health) {
     gravitas::msg::JointHealth sample = joint;
-    write_or_throw(*health_, &sample, "health");
+    append(errors, write_status(*health_, &sample, "health"));
     latest_[{joint.device_id(), joint.joint()}] = joint;
     stamp_ns = std::max(stamp_ns, joint.stamp_ns());
   }
@@ -37,13 +49,14 @@ void DaemonPublisher::publish_health(const std::vector<gravitas::msg::JointHealt
     all.push_back(joint);
   }
   auto array = to_diagnostics(all, stamp_ns);
-  write_or_throw(*diagnostics_, &array, "diagnostics");
+  append(errors, write_status(*diagnostics_, &array, "diagnostics"));
   participant_->assert_liveliness();
+  return errors;
 }
 
-void DaemonPublisher::publish_result(const gravitas::msg::CalibrationResult& result) {
+std::string DaemonPublisher::publish_result(const gravitas::msg::CalibrationResult& result) {
   gravitas::msg::CalibrationResult sample = result;
-  write_or_throw(*result_, &sample, "calibration result");
+  return write_status(*result_, &sample, "calibration result");
 }
 
 void DaemonPublisher::publish_progress(const gravitas::msg::Progress& progress) {

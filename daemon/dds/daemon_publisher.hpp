@@ -1,6 +1,7 @@
 #pragma once
 // The daemon's writers: health (and its ROS 2 diagnostics twin), calibration results, progress.
-// Used from the daemon's main thread only.
+// Used from the daemon's main thread only (progress also from cycle threads). A write that Fast
+// DDS refuses is reported to the caller with its cause, never thrown: it is that device's error.
 
 #include <map>
 #include <string>
@@ -18,8 +19,9 @@ class DaemonPublisher {
 
   /// Publishes the latest verdict of each joint in `health`, then a DiagnosticArray holding the
   /// latest status of every joint of every device seen so far (the ROS topic keeps one sample).
-  void publish_health(const std::vector<gravitas::msg::JointHealth>& health);
-  void publish_result(const gravitas::msg::CalibrationResult& result);
+  /// Returns what failed ("writing health failed: out of resources ..."), empty when all went.
+  [[nodiscard]] std::string publish_health(const std::vector<gravitas::msg::JointHealth>& health);
+  [[nodiscard]] std::string publish_result(const gravitas::msg::CalibrationResult& result);
   /// Best effort: a lost progress sample is not an error.
   void publish_progress(const gravitas::msg::Progress& progress);
 

@@ -3,6 +3,7 @@
 // like ROS 2's localhost-only mode; publishing on other interfaces is an explicit choice.
 
 #include <chrono>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -20,12 +21,26 @@ struct NetworkSettings {
   std::vector<std::string> peers;
 };
 
-/// Settings of the daemon's topics that depend on its schedule.
+/// How many keyed instances the endpoints of the keyed topics hold (their resource limits,
+/// qos.cpp): one instance per device (calibration result, progress) or per joint (health).
+/// Fast DDS's default, 10 instances, is too small for a fleet of more than 10 joints.
+struct FleetSize {
+  std::uint32_t devices = 1024;  ///< the default: what a client (CLI, harness) reads at most
+  std::uint32_t joints = 8192;
+
+  bool operator==(const FleetSize&) const = default;
+};
+
+/// Settings of the daemon's topics that depend on its schedule and fleet.
 struct TopicSettings {
   /// Health samples are promised at least this often per instance (deadline QoS). Zero: none.
   std::chrono::milliseconds health_deadline{0};
   /// A writer not asserted for this long is considered dead by its readers (liveliness lease).
   std::chrono::milliseconds liveliness_lease{3000};
+  /// Instances the keyed endpoints hold; the daemon sizes it from its devices (fleet_capacity).
+  FleetSize fleet;
+
+  bool operator==(const TopicSettings&) const = default;
 };
 
 }  // namespace gravitas::daemon::dds

@@ -27,6 +27,28 @@ void register_type(fdds::DomainParticipant& participant) {
 
 }  // namespace
 
+std::string return_code_text(const ReturnCode_t& code) {
+  switch (code()) {
+    case ReturnCode_t::RETCODE_OK:
+      return "ok";
+    case ReturnCode_t::RETCODE_OUT_OF_RESOURCES:
+      return "out of resources (a history's resource limits are full)";
+    case ReturnCode_t::RETCODE_TIMEOUT:
+      return "timed out waiting for room in the history (its resource limits are full, or a "
+             "reliable reader has not acknowledged)";
+    case ReturnCode_t::RETCODE_BAD_PARAMETER:
+      return "bad parameter";
+    case ReturnCode_t::RETCODE_PRECONDITION_NOT_MET:
+      return "precondition not met";
+    case ReturnCode_t::RETCODE_NOT_ENABLED:
+      return "writer not enabled";
+    case ReturnCode_t::RETCODE_ALREADY_DELETED:
+      return "writer already deleted";
+    default:
+      return "Fast DDS return code " + std::to_string(code());
+  }
+}
+
 Participant::Participant(int domain_id, const NetworkSettings& network, const std::string& name)
     : domain_id_(domain_id) {
   // 232 is the largest domain id whose ports fit in 16 bits with the standard port mapping.

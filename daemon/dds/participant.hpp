@@ -17,6 +17,10 @@
 
 namespace gravitas::daemon::dds {
 
+/// What a Fast DDS return code means, for messages: "out of resources (the writer's or a
+/// reader's resource limits are full)".
+[[nodiscard]] std::string return_code_text(const ReturnCode_t& code);
+
 /// Owns a participant and everything created in it. Not copyable; entities it returns live as
 /// long as it does. Throws std::runtime_error when Fast DDS refuses to create something, and
 /// std::invalid_argument on a bad domain id (0..232) or network setting.

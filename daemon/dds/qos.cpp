@@ -3,6 +3,8 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include <algorithm>
+#include <bit>
 #include <memory>
 #include <stdexcept>
 
@@ -50,7 +52,38 @@ void set_realloc(Qos& qos) {
       eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
 }
 
+// Explicit resource limits: `instances` keys of `per_instance` samples each (Fast DDS's defaults,
+// 10 instances, refuse the 11th joint of a fleet).
+template <typename Qos>
+void set_limits(Qos& qos, std::uint32_t instances, std::int32_t per_instance) {
+  auto& limits = qos.resource_limits();
+  limits.max_instances = static_cast<std::int32_t>(instances);
+  limits.max_samples_per_instance = per_instance;
+  limits.max_samples = static_cast<std::int32_t>(instances) * per_instance;
+  limits.allocated_samples = std::min(limits.allocated_samples, limits.max_samples);
+}
+
+// Instances of a keyed fleet topic (health per joint, the others per device).
+std::uint32_t fleet_instances(Channel channel, const FleetSize& fleet) {
+  return channel == Channel::kHealth ? fleet.joints : fleet.devices;
+}
+
+std::uint32_t round_up(std::size_t count) {
+  constexpr std::size_t kMinimum = 16;
+  constexpr std::size_t kMaximum = std::size_t{1} << 20;
+  if (count > kMaximum) {
+    throw std::invalid_argument("DDS: a fleet of " + std::to_string(count) +
+                                " devices or joints is more than one daemon supports (" +
+                                std::to_string(kMaximum) + ")");
+  }
+  return static_cast<std::uint32_t>(std::bit_ceil(std::max(count, kMinimum)));
+}
+
 }  // namespace
+
+FleetSize fleet_capacity(std::size_t devices, std::size_t joints) {
+  return FleetSize{round_up(devices), round_up(joints)};
+}
 
 const char* topic_name(Channel channel) {
   switch (channel) {
@@ -166,6 +199,10 @@ fdds::DataWriterQos writer_qos(Channel channel, const TopicSettings& settings) {
       qos.history().depth = 32;
       break;
   }
+  if (channel == Channel::kHealth || channel == Channel::kCalibrationResult ||
+      channel == Channel::kProgress) {
+    set_limits(qos, fleet_instances(channel, settings.fleet), qos.history().depth);
+  }
   return qos;
 }
 
@@ -201,6 +238,10 @@ fdds::DataReaderQos reader_qos(Channel channel, const TopicSettings& settings) {
       qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
       qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
       break;
+  }
+  if (channel == Channel::kHealth || channel == Channel::kCalibrationResult ||
+      channel == Channel::kProgress) {
+    set_limits(qos, fleet_instances(channel, settings.fleet), qos.history().depth);
   }
   return qos;
 }

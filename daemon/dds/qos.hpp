@@ -24,10 +24,17 @@ enum class Channel {
 [[nodiscard]] const char* topic_name(Channel channel);
 [[nodiscard]] const char* type_name(Channel channel);
 
+/// The instance capacity the daemon creates its endpoints with for `devices` devices of `joints`
+/// joints in all: each count rounded up to a power of two, at least 16, so that a reload adding
+/// a few devices usually keeps the running writers.
+[[nodiscard]] FleetSize fleet_capacity(std::size_t devices, std::size_t joints);
+
 /// Participant QoS: transports and discovery per `network` (localhost only by default).
 [[nodiscard]] eprosima::fastdds::dds::DomainParticipantQos participant_qos(
     const NetworkSettings& network, const std::string& name);
 
+/// Every endpoint's resource limits are explicit: instances from settings.fleet (keyed topics),
+/// samples per instance = the history depth (KEEP_LAST) or a fixed queue (KEEP_ALL).
 [[nodiscard]] eprosima::fastdds::dds::DataWriterQos writer_qos(Channel channel,
                                                                const TopicSettings& settings);
 /// Readers of health declare the writer dead after settings.liveliness_lease; a daemon offering a

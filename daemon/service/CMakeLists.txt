@@ -8,6 +8,7 @@ add_library(gravitas_service STATIC
   health_assessment.cpp
   log.cpp
   notifier.cpp
+  cycle_worker.cpp
   service.cpp
   signals.cpp
   synthetic_cycle_runner.cpp)

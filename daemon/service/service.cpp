@@ -21,6 +21,7 @@
 #include "daemon/dds/conversions.hpp"
 #include "daemon/dds/daemon_publisher.hpp"
 #include "daemon/dds/participant.hpp"
+#include "daemon/service/cycle_worker.hpp"
 #include "daemon/service/duration.hpp"
 #include "daemon/service/health_assessment.hpp"
 #include "daemon/service/log.hpp"
@@ -37,12 +38,6 @@ using std::chrono::milliseconds;
 // A cycle told to stop gets this long before the daemon exits without it; with the rest of the
 // shutdown it keeps SIGTERM-to-exit under 1 s.
 constexpr milliseconds kStopGrace{600};
-
-std::int64_t wall_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 bool same_device(const DeviceConfig& a, const DeviceConfig& b) {
   return a.id == b.id && a.model == b.model && a.seed == b.seed && a.method == b.method;
@@ -91,23 +86,6 @@ struct DeviceSlot {
   diagnostics::DiagnosticsData diagnostics_data;  ///< this run's history of the device
 };
 
-// What the worker hands back; guarded by Worker::mutex.
-struct Outcome {
-  bool finished = false;
-  std::optional<estimator::CalibrationResult> result;
-  std::exception_ptr error;
-};
-
-struct Worker {
-  std::size_t device = 0;
-  std::uint64_t cycle = 0;
-  std::int64_t started_ns = 0;
-  Clock::time_point started;
-  std::mutex mutex;
-  Outcome outcome;
-  std::jthread thread;
-};
-
 }  // namespace
 
 struct Service::Impl {
@@ -116,24 +94,63 @@ struct Service::Impl {
   Notifier notifier;
   std::unique_ptr<dds::Participant> participant;
   std::unique_ptr<dds::DaemonPublisher> publisher;
+  dds::TopicSettings publisher_settings;
   std::unique_ptr<dds::CommandServer> commands;
   std::unique_ptr<CycleSink> sink;
   std::vector<DeviceSlot> devices;
   EventFd worker_done;
-  std::unique_ptr<Worker> worker;
+  std::unique_ptr<CycleWorker> worker;
   std::optional<DaemonConfig> pending_config;
   std::uint64_t cycles_completed = 0;
   std::uint64_t cycles_abandoned = 0;
 
   Impl(DaemonConfig c, ServiceHooks h) : config(std::move(c)), hooks(std::move(h)) {}
 
+  // Derived from the configuration and the devices (their joints): the writers' deadline and
+  // resource limits.
   [[nodiscard]] dds::TopicSettings topic_settings() const {
     dds::TopicSettings settings;
     settings.liveliness_lease = config.liveliness_lease;
     if (config.interval.count() > 0) {
       settings.health_deadline = config.interval * config.thresholds.stale_after_intervals;
     }
+    std::size_t joints = 0;
+    for (const auto& slot : devices) {
+      joints += static_cast<std::size_t>(slot.joints);
+    }
+    settings.fleet = dds::fleet_capacity(devices.size(), joints);
     return settings;
+  }
+
+  // A refused DDS write is the device's error, not the daemon's: logged with its cause.
+  static void log_publish_error(const std::string& what, const std::string& error) {
+    if (!error.empty()) {
+      log(Priority::kError, what + ": DDS: " + error);
+    }
+  }
+
+  // Writers are created with the fleet's resource limits and deadline; when a reload changes
+  // them, they are created again and every kept device's latest health republished on them.
+  void update_publisher() {
+    const auto settings = topic_settings();
+    if (publisher && settings == publisher_settings) {
+      return;
+    }
+    const bool recreated = publisher != nullptr;
+    publisher.reset();
+    publisher = std::make_unique<dds::DaemonPublisher>(*participant, settings);
+    publisher_settings = settings;
+    if (!recreated) {
+      return;
+    }
+    log(Priority::kInfo, "DDS: writers created again for " +
+                             std::to_string(settings.fleet.devices) + " device(s) and " +
+                             std::to_string(settings.fleet.joints) + " joint(s)");
+    for (const auto& slot : devices) {
+      if (!slot.last_health.empty()) {
+        log_publish_error(slot.config.id, publisher->publish_health(slot.last_health));
+      }
+    }
   }
 
   DeviceSlot make_slot(const DeviceConfig& device) {
@@ -187,7 +204,7 @@ struct Service::Impl {
       devices.push_back(make_slot(device));
     }
     participant = std::make_unique<dds::Participant>(config.domain_id, config.network, "gravitasd");
-    publisher = std::make_unique<dds::DaemonPublisher>(*participant, topic_settings());
+    update_publisher();
     commands = std::make_unique<dds::CommandServer>(*participant);
     sink = hooks.make_sink(config);
     for (auto& slot : devices) {
@@ -204,83 +221,60 @@ struct Service::Impl {
 
   void start_cycle(std::size_t index) {
     auto& slot = devices[index];
-    worker = std::make_unique<Worker>();
-    worker->device = index;
-    worker->cycle = slot.cycles_done + 1;
-    worker->started_ns = wall_ns();
-    worker->started = Clock::now();
-    Worker* w = worker.get();
-    CycleRunner* runner = slot.runner.get();
-    const dds::CycleStamp stamp{slot.config.id, w->cycle, w->started_ns};
+    const dds::CycleStamp stamp{slot.config.id, slot.cycles_done + 1, wall_ns()};
     dds::DaemonPublisher* pub = publisher.get();
-    const int done_fd = worker_done.fd();
     log(Priority::kDebug,
-        "cycle " + std::to_string(w->cycle) + " of " + slot.config.id + " started");
-    w->thread = std::jthread([w, runner, stamp, pub, done_fd](std::stop_token stop) {
-      Outcome outcome;
-      try {
-        // DataWriter::write is thread-safe; publish_progress touches nothing else.
-        outcome.result = runner->run(stamp.cycle, stop, [&](const estimator::TracePoint& point) {
+        "cycle " + std::to_string(stamp.cycle) + " of " + slot.config.id + " started");
+    // DataWriter::write is thread-safe; publish_progress touches nothing else.
+    worker = std::make_unique<CycleWorker>(
+        index, stamp.cycle, *slot.runner,
+        [pub, stamp](const estimator::TracePoint& point) {
           pub->publish_progress(dds::to_msg(point, stamp));
-        });
-      } catch (...) {
-        outcome.error = std::current_exception();
-      }
-      outcome.finished = true;
-      {
-        std::lock_guard lock(w->mutex);
-        w->outcome = std::move(outcome);
-      }
-      const std::uint64_t one = 1;
-      [[maybe_unused]] const auto written = ::write(done_fd, &one, sizeof one);
-    });
+        },
+        worker_done.fd());
   }
 
   // Joins a finished worker and stores + publishes its cycle.
   void finish_cycle() {
     worker_done.clear();
-    Outcome outcome;
-    {
-      std::lock_guard lock(worker->mutex);
-      if (!worker->outcome.finished) {
-        return;
-      }
-      outcome = std::move(worker->outcome);
+    if (!worker->finished()) {
+      return;
     }
-    worker->thread.join();
-    std::unique_ptr<Worker> w = std::move(worker);
+    CycleOutcome outcome = worker->take();
+    std::unique_ptr<CycleWorker> w = std::move(worker);
     if (outcome.error) {
       std::rethrow_exception(outcome.error);
     }
-    auto& slot = devices[w->device];
+    auto& slot = devices[w->device()];
     if (!outcome.result) {
       ++cycles_abandoned;
-      log(Priority::kNotice, "cycle " + std::to_string(w->cycle) + " of " + slot.config.id +
+      log(Priority::kNotice, "cycle " + std::to_string(w->cycle()) + " of " + slot.config.id +
                                  " abandoned (stop requested); nothing stored");
       return;
     }
     auto& result = *outcome.result;
-    result.wall_time_s = std::chrono::duration<double>(Clock::now() - w->started).count();
+    result.wall_time_s = std::chrono::duration<double>(Clock::now() - w->started()).count();
     const std::int64_t finished_ns = wall_ns();
-    auto health = assess_cycle(slot.config, result, w->cycle, finished_ns, config.thresholds);
+    auto health = assess_cycle(slot.config, result, w->cycle(), finished_ns, config.thresholds);
     apply_diagnostics(health, diagnostics::assess(slot.diagnostics_model, slot.diagnostics_data,
                                                   slot.config.id, result));
 
     CompletedCycle completed;
     completed.device = &slot.config;
-    completed.cycle = w->cycle;
-    completed.started_ns = w->started_ns;
+    completed.cycle = w->cycle();
+    completed.started_ns = w->started_ns();
     completed.finished_ns = finished_ns;
     completed.result = &result;
     completed.health = &health;
     sink->store(completed);  // stored first: what is published is in the history
 
-    publisher->publish_result(
-        dds::to_msg(result, dds::CycleStamp{slot.config.id, w->cycle, finished_ns}));
-    publisher->publish_health(health);
+    const std::string what = slot.config.id + " cycle " + std::to_string(w->cycle());
+    log_publish_error(what, publisher->publish_result(dds::to_msg(
+                                result, dds::CycleStamp{slot.config.id, w->cycle(), finished_ns})));
+    log_publish_error(what, publisher->publish_health(health));
 
     log_changes(slot, health);
-    slot.cycles_done = w->cycle;
+    slot.cycles_done = w->cycle();
     slot.last_completed = Clock::now();
     slot.stale = false;
     slot.last_health = health;
@@ -290,7 +284,7 @@ struct Service::Impl {
     for (const auto& joint : health) {
       worst = std::max(worst, static_cast<int>(joint.level()));
     }
-    const std::string line = slot.config.id + " cycle " + std::to_string(w->cycle) + ": " +
+    const std::string line = slot.config.id + " cycle " + std::to_string(w->cycle()) + ": " +
                              result.status + ", worst joint " +
                              dds::level_name(static_cast<std::uint8_t>(worst)) + " (" +
                              std::to_string(cycles_completed) + " cycles completed)";
@@ -355,7 +349,7 @@ struct Service::Impl {
         reply.reason(check.reason);
         log(Priority::kNotice, "command '" + request.command() + "' from '" + request.client_id() +
                                    "' refused: " + check.reason);
-        commands->reply(reply);
+        log_publish_error("reply to '" + request.client_id() + "'", commands->reply(reply));
         continue;
       }
       const auto& command = *check.command;
@@ -405,7 +399,7 @@ struct Service::Impl {
       }
       log(Priority::kInfo, "command '" + request.command() + "' from '" + request.client_id() +
                                "': " + reply.reason());
-      commands->reply(reply);
+      log_publish_error("reply to '" + request.client_id() + "'", commands->reply(reply));
     }
   }
 
@@ -463,6 +457,7 @@ struct Service::Impl {
     }
     config = std::move(fresh);
     devices = std::move(kept);
+    update_publisher();
     log(Priority::kInfo, "SIGHUP: configuration applied: " + std::to_string(devices.size()) +
                              " device(s), interval " + format_duration(config.interval));
     notifier.status("reloaded: " + std::to_string(devices.size()) + " device(s)");
@@ -478,7 +473,7 @@ struct Service::Impl {
         slot.stale = true;
         slot.last_health = mark_stale(
             slot.last_health, "no completed cycle for " + format_duration(limit), wall_ns());
-        publisher->publish_health(slot.last_health);
+        log_publish_error(slot.config.id, publisher->publish_health(slot.last_health));
         log(Priority::kWarning,
             slot.config.id + " is STALE: no completed cycle for " + format_duration(limit));
       }
@@ -490,23 +485,18 @@ struct Service::Impl {
     if (!worker) {
       return true;
     }
-    worker->thread.request_stop();
+    worker->request_stop();
     const auto deadline = Clock::now() + kStopGrace;
     while (Clock::now() < deadline) {
       pollfd fd{worker_done.fd(), POLLIN, 0};
       const auto left = std::chrono::duration_cast<milliseconds>(deadline - Clock::now()).count();
       ::poll(&fd, 1, static_cast<int>(std::max<std::int64_t>(left, 1)));
-      bool finished = false;
-      {
-        std::lock_guard lock(worker->mutex);
-        finished = worker->outcome.finished;
-      }
-      if (finished) {
-        worker->thread.join();
+      if (worker->finished()) {
+        (void)worker->take();
         // Even a cycle that completed just now is dropped: shutdown never starts a store.
         ++cycles_abandoned;
-        log(Priority::kNotice, "cycle " + std::to_string(worker->cycle) + " of " +
-                                   devices[worker->device].config.id +
+        log(Priority::kNotice, "cycle " + std::to_string(worker->cycle()) + " of " +
+                                   devices[worker->device()].config.id +
                                    " abandoned at stop; nothing of it stored");
         worker.reset();
         return true;

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -69,7 +70,9 @@ void BM_HealthPublishToReceiveLoopback(benchmark::State& state) {
     auto h = sample_health(1);
     h.cycle(++cycle);
     const auto t0 = Clock::now();
-    publisher.publish_health({h});
+    if (const auto error = publisher.publish_health({h}); !error.empty()) {
+      throw std::runtime_error(error);
+    }
     bool got = false;
     while (!got && Clock::now() - t0 < std::chrono::seconds(2)) {
       for (const auto& s : reader.wait_and_take(milliseconds(100))) {

@@ -180,9 +180,10 @@ TEST(DdsLoopback, HealthReachesReadersAndLateJoiners) {
 
   // Wait for discovery before publishing, so the early reader sees live samples.
   collect(early, [&](const auto&) { return early.events().matched_writers > 0; });
-  publisher.publish_result(to_msg(two_link_result(), CycleStamp{"hand-1", 1, 1}));
-  publisher.publish_health(health_for("hand-1", 1));
-  publisher.publish_health(health_for("hand-2", 1, estimator::JointStatus::kDiverged));
+  EXPECT_EQ(publisher.publish_result(to_msg(two_link_result(), CycleStamp{"hand-1", 1, 1})), "");
+  EXPECT_EQ(publisher.publish_health(health_for("hand-1", 1)), "");
+  EXPECT_EQ(publisher.publish_health(health_for("hand-2", 1, estimator::JointStatus::kDiverged)),
+            "");
 
   const auto got = collect(early, [](const auto& all) { return all.size() >= 4; });
   std::set<std::pair<std::string, int>> keys;
@@ -210,6 +211,38 @@ TEST(DdsLoopback, HealthReachesReadersAndLateJoiners) {
   EXPECT_LT(std::chrono::duration_cast<milliseconds>(took).count(), 5000);
 }
 
+TEST(DdsQos, ResourceLimitsFollowTheFleet) {
+  EXPECT_EQ(fleet_capacity(2, 12), (FleetSize{16, 16}));
+  EXPECT_EQ(fleet_capacity(220, 520), (FleetSize{256, 1024}));
+  EXPECT_THROW((void)fleet_capacity(std::size_t{1} << 21, 1), std::invalid_argument);
+  TopicSettings settings;
+  settings.fleet = fleet_capacity(220, 520);
+  const auto health = writer_qos(Channel::kHealth, settings);
+  EXPECT_EQ(health.resource_limits().max_instances, 1024);
+  EXPECT_EQ(health.resource_limits().max_samples_per_instance, 1);
+  EXPECT_EQ(health.resource_limits().max_samples, 1024);
+  const auto results = reader_qos(Channel::kCalibrationResult, settings);
+  EXPECT_EQ(results.resource_limits().max_instances, 256);
+  EXPECT_EQ(results.resource_limits().max_samples, 256 * 16);
+  // A client's reader (default settings) holds a larger fleet than any one daemon here.
+  EXPECT_EQ(reader_qos(Channel::kHealth, TopicSettings{}).resource_limits().max_instances, 8192);
+}
+
+TEST(DdsLoopback, AWriteBeyondTheResourceLimitsIsReportedWithItsCause) {
+  constexpr int kDomain = 212;
+  Participant daemon(kDomain, NetworkSettings{}, "test-daemon");
+  TopicSettings settings;
+  settings.fleet = fleet_capacity(1, 1);  // 16 joints
+  DaemonPublisher publisher(daemon, settings);
+  for (int device = 0; device < 8; ++device) {
+    EXPECT_EQ(publisher.publish_health(health_for("hand-" + std::to_string(device), 1)), "");
+  }
+  const auto error = publisher.publish_health(health_for("hand-8", 1));
+  EXPECT_NE(error.find("writing health failed: "), std::string::npos) << error;
+  // Fast DDS waits max_blocking_time for room among the instances, then times out.
+  EXPECT_NE(error.find("resource limits are full"), std::string::npos) << error;
+}
+
 bool wait_until_lost(SampleReader<gravitas::msg::JointHealth>& reader, bool want_liveliness) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(8);
   while (std::chrono::steady_clock::now() < deadline) {
@@ -231,7 +264,7 @@ TEST(DdsLoopback, ReadersNoticeAHungPublisherByItsLease) {
   SampleReader<gravitas::msg::JointHealth> reader(reader_p, Channel::kHealth, settings);
   Participant daemon(kDomain, NetworkSettings{}, "test-daemon");
   DaemonPublisher publisher(daemon, settings);
-  publisher.publish_health(health_for("hand-1", 1));
+  EXPECT_EQ(publisher.publish_health(health_for("hand-1", 1)), "");
   ASSERT_EQ(collect(reader, [](const auto& all) { return all.size() >= 2; }).size(), 2U);
   // The publisher lives on but stops asserting liveliness, as a hung main loop would.
   const auto t0 = std::chrono::steady_clock::now();
@@ -246,7 +279,7 @@ TEST(DdsLoopback, ReadersNoticeAPublisherThatWentAway) {
   {
     Participant daemon(kDomain, NetworkSettings{}, "test-daemon");
     DaemonPublisher publisher(daemon, TopicSettings{});
-    publisher.publish_health(health_for("hand-1", 1));
+    EXPECT_EQ(publisher.publish_health(health_for("hand-1", 1)), "");
     ASSERT_EQ(collect(reader, [](const auto& all) { return all.size() >= 2; }).size(), 2U);
   }
   EXPECT_TRUE(wait_until_lost(reader, false));
@@ -271,7 +304,7 @@ TEST(DdsLoopback, CommandRoundTrip) {
         reply.request_id(request.request_id());
         reply.accepted(request.command() == "get_state");
         reply.reason("echo " + request.command() + " " + request.device_id());
-        server.reply(reply);
+        EXPECT_EQ(server.reply(reply), "");
       }
     }
   });

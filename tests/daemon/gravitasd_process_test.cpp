@@ -458,6 +458,68 @@ TEST_F(GravitasdTest, SighupReloadsTheDeviceList) {
   EXPECT_NE(log.find("now supervising b"), std::string::npos) << log;
 }
 
+// More than 10 joints: Fast DDS's default resource limits (10 instances) refused the 11th
+// joint's health and the daemon exited 1. The limits now follow the fleet, also after a reload.
+TEST_F(GravitasdTest, AFleetOfMoreThanTenJointsRunsAndAReloadResizesTheWriters) {
+  constexpr int kDomain = 211;
+  gdds::Participant p(kDomain, gdds::NetworkSettings{}, "test-fleet");
+  gdds::SampleReader<gravitas::msg::JointHealth> health(p, gdds::Channel::kHealth);
+  {
+    auto daemon = start({"--runner", "synthetic", "--device", "a=six-dof", "--device", "b=six-dof",
+                         "--interval", "1h", "--domain", std::to_string(kDomain)},
+                        {}, "flags.log");
+    const auto got = collect(health, [](const auto& all) { return keys_of(all).size() >= 12; });
+    EXPECT_EQ(keys_of(got).size(), 12U) << daemon->stderr_text();
+    std::this_thread::sleep_for(milliseconds(300));
+    ASSERT_FALSE(daemon->wait(milliseconds(1)).has_value()) << daemon->stderr_text();
+    daemon->signal(SIGTERM);
+    ASSERT_EQ(daemon->wait(milliseconds(3000)), 0) << daemon->stderr_text();
+    EXPECT_EQ(daemon->stderr_text().find("<3>"), std::string::npos) << daemon->stderr_text();
+  }
+
+  // 12 joints fit the writers' first capacity (16); a reload to 30 joints needs 32.
+  const auto fleet = [](int devices) {
+    std::string text =
+        "[daemon]\nrunner = \"synthetic\"\n[schedule]\ninterval = \"1h\"\n"
+        "[synthetic]\ncycle_time = \"20ms\"\n";
+    for (int d = 0; d < devices; ++d) {
+      text += "[[device]]\nid = \"arm-" + std::to_string(d) + "\"\nmodel = \"six-dof\"\n";
+    }
+    return text;
+  };
+  const auto config = write_config("fleet.toml", fleet(2));
+  auto daemon = start({"--config", config, "--domain", std::to_string(kDomain)});
+  const auto first = collect(health, [](const auto& all) {
+    return keys_of(all).count({"arm-1", 6}) > 0 && keys_of(all).count({"arm-0", 6}) > 0;
+  });
+  ASSERT_EQ(keys_of(first).count({"arm-1", 6}), 1U) << daemon->stderr_text();
+  write_config("fleet.toml", fleet(5));
+  daemon->signal(SIGHUP);
+  const auto after = collect(health, [](const auto& all) {
+    std::set<std::pair<std::string, int>> fleet_keys;
+    for (const auto& key : keys_of(all)) {
+      if (key.first.rfind("arm-", 0) == 0) fleet_keys.insert(key);
+    }
+    return fleet_keys.size() >= 30;
+  });
+  std::set<std::string> devices;
+  for (const auto& key : keys_of(after)) devices.insert(key.first);
+  EXPECT_EQ(devices.count("arm-4"), 1U) << daemon->stderr_text();
+  // A reader that joins now gets every joint of the resized writer.
+  gdds::Participant late_p(kDomain, gdds::NetworkSettings{}, "test-late");
+  gdds::SampleReader<gravitas::msg::JointHealth> late(late_p, gdds::Channel::kHealth);
+  EXPECT_EQ(
+      keys_of(collect(late, [](const auto& all) { return keys_of(all).size() >= 30; })).size(),
+      30U);
+  daemon->signal(SIGTERM);
+  ASSERT_EQ(daemon->wait(milliseconds(3000)), 0) << daemon->stderr_text();
+  const std::string log = daemon->stderr_text();
+  EXPECT_EQ(log.find("<3>"), std::string::npos) << log;
+  EXPECT_NE(log.find("DDS: writers created again for 16 device(s) and 32 joint(s)"),
+            std::string::npos)
+      << log;
+}
+
 TEST_F(GravitasdTest, CommandsAreValidatedAndFaultInjectionNeedsTestMode) {
   constexpr int kDomain = 187;
   gdds::Participant p(kDomain, gdds::NetworkSettings{}, "test-client");
