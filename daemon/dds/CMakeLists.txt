@@ -1,6 +1,7 @@
 # gravitas_dds: participants, QoS, the daemon's writers, readers and the command interface.
 add_library(gravitas_dds STATIC
   command.cpp
+  command_gate.cpp
   command_client.cpp
   command_server.cpp
   conversions.cpp

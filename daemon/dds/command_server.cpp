@@ -12,6 +12,8 @@ namespace gravitas::daemon::dds {
 
 namespace {
 
+constexpr std::size_t kMaxTakenAtOnce = 64;
+
 int make_event_fd() {
   const int fd = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   if (fd < 0) {
@@ -46,10 +48,17 @@ std::vector<gravitas::msg::CommandRequest> CommandServer::take() {
   std::vector<gravitas::msg::CommandRequest> requests;
   gravitas::msg::CommandRequest request;
   eprosima::fastdds::dds::SampleInfo info;
-  while (requests_->take_next_sample(&request, &info) == ReturnCode_t::RETCODE_OK) {
+  // Bounded, so that a flood arriving as fast as it is taken cannot hold the main loop here; what
+  // is left wakes the loop again.
+  while (requests.size() < kMaxTakenAtOnce &&
+         requests_->take_next_sample(&request, &info) == ReturnCode_t::RETCODE_OK) {
     if (info.valid_data) {
       requests.push_back(request);
     }
+  }
+  if (requests.size() >= kMaxTakenAtOnce) {
+    const std::uint64_t one = 1;
+    [[maybe_unused]] const auto written = ::write(event_fd_, &one, sizeof one);
   }
   return requests;
 }

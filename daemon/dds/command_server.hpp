@@ -20,7 +20,8 @@ class CommandServer {
 
   /// Readable (poll POLLIN) when requests may be waiting.
   [[nodiscard]] int fd() const { return event_fd_; }
-  /// Every request waiting now; clears the fd's readiness first so none is missed.
+  /// Requests waiting now, at most 64 (the fd stays readable when more wait); clears the fd's
+  /// readiness first so none is missed.
   std::vector<gravitas::msg::CommandRequest> take();
   /// Empty when written, else what failed and why (the caller logs it; the daemon goes on).
   [[nodiscard]] std::string reply(const gravitas::msg::CommandReply& reply);

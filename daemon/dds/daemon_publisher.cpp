@@ -29,29 +29,47 @@ void append(std::string& errors, const std::string& error) {
 
 DaemonPublisher::DaemonPublisher(Participant& participant, const TopicSettings& settings)
     : participant_(&participant),
+      diagnostics_on_change_only_(settings.diagnostics_period.count() > 0),
       health_(&participant.create_writer(Channel::kHealth, settings)),
       result_(&participant.create_writer(Channel::kCalibrationResult, settings)),
       progress_(&participant.create_writer(Channel::kProgress, settings)),
       diagnostics_(&participant.create_writer(Channel::kDiagnostics, settings)) {}
 
+DaemonPublisher::~DaemonPublisher() {
+  for (auto* writer : {health_, result_, progress_, diagnostics_}) {
+    participant_->delete_writer(*writer);
+  }
+}
+
 std::string DaemonPublisher::publish_health(const std::vector<gravitas::msg::JointHealth>& health) {
   std::string errors;
   std::int64_t stamp_ns = 0;
+  bool level_changed = false;
   for (const auto& joint : health) {
     gravitas::msg::JointHealth sample = joint;
     append(errors, write_status(*health_, &sample, "health"));
-    latest_[{joint.device_id(), joint.joint()}] = joint;
+    const auto key = std::make_pair(joint.device_id(), joint.joint());
+    const auto before = latest_.find(key);
+    level_changed =
+        level_changed || before == latest_.end() || before->second.level() != joint.level();
+    latest_[key] = joint;
     stamp_ns = std::max(stamp_ns, joint.stamp_ns());
   }
+  if (level_changed || !diagnostics_on_change_only_) {
+    append(errors, publish_diagnostics(stamp_ns));
+  }
+  participant_->assert_liveliness();
+  return errors;
+}
+
+std::string DaemonPublisher::publish_diagnostics(std::int64_t stamp_ns) {
   std::vector<gravitas::msg::JointHealth> all;
   all.reserve(latest_.size());
   for (const auto& [key, joint] : latest_) {
     all.push_back(joint);
   }
   auto array = to_diagnostics(all, stamp_ns);
-  append(errors, write_status(*diagnostics_, &array, "diagnostics"));
-  participant_->assert_liveliness();
-  return errors;
+  return write_status(*diagnostics_, &array, "diagnostics");
 }
 
 std::string DaemonPublisher::publish_result(const gravitas::msg::CalibrationResult& result) {

@@ -4,6 +4,7 @@
 // DDS refuses is reported to the caller with its cause, never thrown: it is that device's error.
 
 #include <map>
+#include <mutex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,11 +17,19 @@ namespace gravitas::daemon::dds {
 class DaemonPublisher {
  public:
   DaemonPublisher(Participant& participant, const TopicSettings& settings);
+  /// Deletes its writers (the participant outlives it).
+  ~DaemonPublisher();
+  DaemonPublisher(const DaemonPublisher&) = delete;
+  DaemonPublisher& operator=(const DaemonPublisher&) = delete;
 
   /// Publishes the latest verdict of each joint in `health`, then a DiagnosticArray holding the
-  /// latest status of every joint of every device seen so far (the ROS topic keeps one sample).
-  /// Returns what failed ("writing health failed: out of resources ..."), empty when all went.
+  /// latest status of every joint of every device seen so far (the ROS topic keeps one sample):
+  /// always when settings.diagnostics_period is 0, else only when a joint's level changed or a
+  /// joint is new (the caller republishes it every period). Returns what failed ("writing health
+  /// failed: ..."), empty when every write went.
   [[nodiscard]] std::string publish_health(const std::vector<gravitas::msg::JointHealth>& health);
+  /// Writes the DiagnosticArray of the latest status of every joint, stamped `stamp_ns`.
+  [[nodiscard]] std::string publish_diagnostics(std::int64_t stamp_ns);
   [[nodiscard]] std::string publish_result(const gravitas::msg::CalibrationResult& result);
   /// Best effort: a lost progress sample is not an error.
   void publish_progress(const gravitas::msg::Progress& progress);
@@ -33,11 +42,32 @@ class DaemonPublisher {
 
  private:
   Participant* participant_;
+  bool diagnostics_on_change_only_;
   eprosima::fastdds::dds::DataWriter* health_;
   eprosima::fastdds::dds::DataWriter* result_;
   eprosima::fastdds::dds::DataWriter* progress_;
   eprosima::fastdds::dds::DataWriter* diagnostics_;
   std::map<std::pair<std::string, int>, gravitas::msg::JointHealth> latest_;
+};
+
+/// Progress from cycle threads to whichever publisher is current (the daemon creates its writers
+/// again when a reload changes their limits). Thread-safe.
+class ProgressRelay {
+ public:
+  void set(DaemonPublisher* publisher) {
+    std::lock_guard lock(mutex_);
+    publisher_ = publisher;
+  }
+  void publish(const gravitas::msg::Progress& progress) {
+    std::lock_guard lock(mutex_);
+    if (publisher_ != nullptr) {
+      publisher_->publish_progress(progress);
+    }
+  }
+
+ private:
+  std::mutex mutex_;
+  DaemonPublisher* publisher_ = nullptr;
 };
 
 }  // namespace gravitas::daemon::dds

@@ -19,6 +19,9 @@ struct NetworkSettings {
   std::vector<std::string> interfaces;
   /// Extra unicast discovery peers (IPv4 addresses), e.g. hosts across a router.
   std::vector<std::string> peers;
+  /// Fast DDS Discovery Servers as "IPv4:port", the n-th being server id n (ROS_DISCOVERY_SERVER
+  /// order). Not empty: the participant is a client of these servers (no other discovery).
+  std::vector<std::string> discovery_servers;
 };
 
 /// How many keyed instances the endpoints of the keyed topics hold (their resource limits,
@@ -37,6 +40,9 @@ struct TopicSettings {
   std::chrono::milliseconds health_deadline{0};
   /// A writer not asserted for this long is considered dead by its readers (liveliness lease).
   std::chrono::milliseconds liveliness_lease{3000};
+  /// > 0: rt/diagnostics goes out with health only when a level changes; the daemon republishes
+  /// it this often. 0: with every health publication.
+  std::chrono::milliseconds diagnostics_period{0};
   /// Instances the keyed endpoints hold; the daemon sizes it from its devices (fleet_capacity).
   FleetSize fleet;
 

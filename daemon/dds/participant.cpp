@@ -122,6 +122,10 @@ fdds::DataReader& Participant::create_reader(Channel channel, const TopicSetting
   return *reader;
 }
 
+void Participant::delete_writer(fdds::DataWriter& writer) {
+  (void)publisher_->delete_datawriter(&writer);
+}
+
 void Participant::assert_liveliness() { participant_->assert_liveliness(); }
 
 }  // namespace gravitas::daemon::dds

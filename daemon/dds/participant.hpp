@@ -40,6 +40,9 @@ class Participant {
       Channel channel, const TopicSettings& settings = TopicSettings{},
       eprosima::fastdds::dds::DataReaderListener* listener = nullptr);
 
+  /// Deletes a writer create_writer returned (its readers see it go).
+  void delete_writer(eprosima::fastdds::dds::DataWriter& writer);
+
   /// Tells readers of MANUAL_BY_PARTICIPANT writers (health) that this process is alive.
   void assert_liveliness();
 

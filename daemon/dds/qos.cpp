@@ -1,5 +1,6 @@
 #include "daemon/dds/qos.hpp"
 
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
@@ -40,6 +41,27 @@ Locator_t udpv4_locator(const std::string& address) {
   return locator;
 }
 
+// "IPv4:port" of the discovery server with id `id` (its GUID prefix is derived from the id, as
+// `fast-discovery-server -i <id>` and ROS_DISCOVERY_SERVER do).
+eprosima::fastdds::rtps::RemoteServerAttributes discovery_server(const std::string& text, int id) {
+  const auto colon = text.rfind(':');
+  const std::string port = colon == std::string::npos ? "" : text.substr(colon + 1);
+  if (port.empty() || port.size() > 5 ||
+      port.find_first_not_of("0123456789") != std::string::npos || std::stoul(port) == 0 ||
+      std::stoul(port) > 65535) {
+    throw std::invalid_argument("DDS discovery server '" + text +
+                                "': give IPv4:port, e.g. 127.0.0.1:11811");
+  }
+  eprosima::fastdds::rtps::RemoteServerAttributes server;
+  Locator_t locator = udpv4_locator(text.substr(0, colon));
+  locator.port = static_cast<std::uint32_t>(std::stoul(port));
+  server.metatrafficUnicastLocatorList.push_back(locator);
+  if (!eprosima::fastdds::rtps::get_server_client_default_guidPrefix(id, server.guidPrefix)) {
+    throw std::invalid_argument("DDS discovery server '" + text + "': at most 256 servers");
+  }
+  return server;
+}
+
 // A 100 ms heartbeat lets a late-joining reader get TRANSIENT_LOCAL data promptly.
 void set_fast_heartbeat(fdds::DataWriterQos& qos) {
   qos.reliable_writer_qos().times.heartbeatPeriod = Duration_t{0, 100000000};
@@ -63,9 +85,32 @@ void set_limits(Qos& qos, std::uint32_t instances, std::int32_t per_instance) {
   limits.allocated_samples = std::min(limits.allocated_samples, limits.max_samples);
 }
 
-// Instances of a keyed fleet topic (health per joint, the others per device).
-std::uint32_t fleet_instances(Channel channel, const FleetSize& fleet) {
-  return channel == Channel::kHealth ? fleet.joints : fleet.devices;
+// Queues of the KEEP_ALL command topics: a client's requests in flight, the daemon's requests
+// waiting to be taken (the main loop takes them at every wake-up), a client's unread replies.
+constexpr std::int32_t kRequestWriterQueue = 64;
+constexpr std::int32_t kRequestReaderQueue = 256;
+constexpr std::int32_t kReplyReaderQueue = 1024;
+
+// Instances of a topic: one per joint (health) or device (results, progress); the command and
+// diagnostics topics are keyless.
+std::uint32_t instances(Channel channel, const FleetSize& fleet) {
+  switch (channel) {
+    case Channel::kHealth:
+      return fleet.joints;
+    case Channel::kCalibrationResult:
+    case Channel::kProgress:
+      return fleet.devices;
+    default:
+      return 1;
+  }
+}
+
+template <typename Qos>
+void set_channel_limits(Qos& qos, Channel channel, const FleetSize& fleet,
+                        std::int32_t keep_all_queue) {
+  set_limits(
+      qos, instances(channel, fleet),
+      qos.history().kind == fdds::KEEP_ALL_HISTORY_QOS ? keep_all_queue : qos.history().depth);
 }
 
 std::uint32_t round_up(std::size_t count) {
@@ -133,6 +178,15 @@ fdds::DomainParticipantQos participant_qos(const NetworkSettings& network,
   for (const auto& peer : network.peers) {
     builtin.initialPeersList.push_back(udpv4_locator(peer));
   }
+  // A client of the discovery servers: they relay discovery, no multicast or peer announcements.
+  if (!network.discovery_servers.empty()) {
+    builtin.discovery_config.discoveryProtocol =
+        eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+    for (std::size_t id = 0; id < network.discovery_servers.size(); ++id) {
+      builtin.discovery_config.m_DiscoveryServers.push_back(
+          discovery_server(network.discovery_servers[id], static_cast<int>(id)));
+    }
+  }
 
   if (network.localhost_only) {
     qos.transport().use_builtin_transports = false;
@@ -199,10 +253,7 @@ fdds::DataWriterQos writer_qos(Channel channel, const TopicSettings& settings) {
       qos.history().depth = 32;
       break;
   }
-  if (channel == Channel::kHealth || channel == Channel::kCalibrationResult ||
-      channel == Channel::kProgress) {
-    set_limits(qos, fleet_instances(channel, settings.fleet), qos.history().depth);
-  }
+  set_channel_limits(qos, channel, settings.fleet, kRequestWriterQueue);
   return qos;
 }
 
@@ -239,10 +290,8 @@ fdds::DataReaderQos reader_qos(Channel channel, const TopicSettings& settings) {
       qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
       break;
   }
-  if (channel == Channel::kHealth || channel == Channel::kCalibrationResult ||
-      channel == Channel::kProgress) {
-    set_limits(qos, fleet_instances(channel, settings.fleet), qos.history().depth);
-  }
+  set_channel_limits(qos, channel, settings.fleet,
+                     channel == Channel::kCommandRequest ? kRequestReaderQueue : kReplyReaderQueue);
   return qos;
 }
 

@@ -16,7 +16,7 @@ enum class Channel {
   kHealth,             ///< keyed (device, joint); RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1
   kCalibrationResult,  ///< keyed (device); one sample per cycle; RELIABLE, TRANSIENT_LOCAL
   kProgress,           ///< keyed (device); BEST_EFFORT, VOLATILE stream during a cycle
-  kCommandRequest,     ///< RELIABLE, VOLATILE, KEEP_ALL
+  kCommandRequest,     ///< keyless; RELIABLE, VOLATILE, KEEP_ALL
   kCommandReply,       ///< keyless; RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 32
   kDiagnostics,        ///< ROS 2 rt/diagnostics; RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1
 };

@@ -3,12 +3,15 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
 add_library(gravitas_service STATIC
+  command_admission.cpp
   config.cpp
+  cycle_pool.cpp
+  cycle_worker.cpp
+  device_slot.cpp
   duration.cpp
   health_assessment.cpp
   log.cpp
   notifier.cpp
-  cycle_worker.cpp
   service.cpp
   signals.cpp
   synthetic_cycle_runner.cpp)

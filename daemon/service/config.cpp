@@ -30,11 +30,19 @@ runner = "estimator"
 test_mode = false
 # Stop after this many cycles of every device and exit 0 (0: run until stopped). --cycles.
 cycles = 0
+# Cycles that run at once, each on its own thread (0: one per core the machine has).
+workers = 0
 
 [schedule]
 # Time between the starts of two cycles of a device: "0" (back to back), "500ms", "30s", "5m",
 # "1h", "1h30m". --interval.
 interval = "10s"
+# Each next start is moved by up to this fraction of the interval, seeded per device and
+# cycle, so that a fleet does not calibrate in lock-step. 0..0.5.
+jitter = 0.1
+# A cycle still running after this long is abandoned and reported; the other devices go on
+# ("0": no limit).
+cycle_timeout = "10m"
 
 # One [[device]] table per supervised hand-controller. --device replaces the list.
 [[device]]
@@ -67,11 +75,19 @@ verdict_max_age_days = 0    # health verdicts
 cycle_max_age_days = 0      # whole cycles
 
 [dds]
-domain = 0             # DDS domain id, 0..232. --domain.
+# DDS domain id, 0..232. --domain. When neither sets it: $ROS_DOMAIN_ID, else 0.
+# domain = 0
 localhost_only = true  # UDPv4 on 127.0.0.1 only, unicast discovery, no multicast
 interfaces = []        # with localhost_only = false: IPv4 addresses to use (empty: all)
 peers = []             # extra unicast discovery peers (IPv4 addresses)
 liveliness_lease = "3s"  # 300ms..3s: readers declare the daemon dead after this long silent
+# rt/diagnostics (ROS 2 /diagnostics) is republished this often from the latest verdicts, and at
+# once when a level changes ("0": only when health is published).
+diagnostics_period = "1s"
+# Fast DDS Discovery Servers ("IPv4:port"; the n-th entry is server id n, as in
+# ROS_DISCOVERY_SERVER): when set, the daemon discovers through them instead of multicast or
+# its unicast peers. E.g. ["127.0.0.1:11811"] for `fast-discovery-server -i 0`.
+discovery_servers = []
 
 [commands]
 # When not empty, every DDS command must carry this token.
@@ -206,19 +222,31 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
 
   const auto* daemon = subtable(root, source, "daemon");
   if (daemon != nullptr) {
-    check_keys(*daemon, source, "daemon", {"runner", "test_mode", "cycles"});
+    check_keys(*daemon, source, "daemon", {"runner", "test_mode", "cycles", "workers"});
   }
   read_value(daemon, source, "daemon.", "runner", config.runner, "string");
   read_value(daemon, source, "daemon.", "test_mode", config.test_mode, "boolean");
   std::int64_t cycles = 0;
   read_value(daemon, source, "daemon.", "cycles", cycles, "integer");
   config.cycles = to_unsigned(cycles, source, "daemon.cycles");
+  std::int64_t workers = 0;
+  read_value(daemon, source, "daemon.", "workers", workers, "integer");
+  if (workers < 0 || workers > 1024) {
+    fail(source, "daemon.workers", "must be 0..1024 (0: one per core)");
+  }
+  config.workers = static_cast<unsigned>(workers);
 
   const auto* schedule = subtable(root, source, "schedule");
   if (schedule != nullptr) {
-    check_keys(*schedule, source, "schedule", {"interval"});
+    check_keys(*schedule, source, "schedule", {"interval", "jitter", "cycle_timeout"});
   }
   config.interval = read_duration(schedule, source, "schedule.", "interval", config.interval);
+  read_value(schedule, source, "schedule.", "jitter", config.jitter, "number");
+  if (!(config.jitter >= 0.0 && config.jitter <= 0.5)) {
+    fail(source, "schedule.jitter", "must be a fraction of the interval, 0..0.5");
+  }
+  config.cycle_timeout =
+      read_duration(schedule, source, "schedule.", "cycle_timeout", config.cycle_timeout);
 
   if (const auto* devices = root.get("device"); devices != nullptr) {
     const auto* array = devices->as_array();
@@ -303,9 +331,11 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
   const auto* dds = subtable(root, source, "dds");
   if (dds != nullptr) {
     check_keys(*dds, source, "dds",
-               {"domain", "localhost_only", "interfaces", "peers", "liveliness_lease"});
+               {"domain", "localhost_only", "interfaces", "peers", "liveliness_lease",
+                "diagnostics_period", "discovery_servers"});
   }
   std::int64_t domain = 0;
+  config.domain_given = dds != nullptr && dds->get("domain") != nullptr;
   read_value(dds, source, "dds.", "domain", domain, "integer");
   if (domain < 0 || domain > 232) {
     fail(source, "dds.domain", "must be 0..232 (got " + std::to_string(domain) + ")");
@@ -321,6 +351,9 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
       config.liveliness_lease > std::chrono::milliseconds(3000)) {
     fail(source, "dds.liveliness_lease", "must be 300ms..3s");
   }
+  config.diagnostics_period =
+      read_duration(dds, source, "dds.", "diagnostics_period", config.diagnostics_period);
+  config.network.discovery_servers = read_strings(dds, source, "dds.", "discovery_servers");
 
   const auto* commands = subtable(root, source, "commands");
   if (commands != nullptr) {

@@ -40,14 +40,19 @@ struct DaemonConfig {
   std::string runner = "estimator";  ///< "estimator" or "synthetic" (see embedded_config())
   bool test_mode = false;
   std::uint64_t cycles = 0;  ///< per device; 0: run until stopped
+  unsigned workers = 0;      ///< cycles at once; 0: one per core
   std::chrono::milliseconds interval{10000};
+  double jitter = 0.1;  ///< next start moved by up to this fraction of the interval
+  std::chrono::milliseconds cycle_timeout{600000};  ///< a longer cycle is abandoned; 0: none
   std::vector<DeviceConfig> devices;
   Thresholds thresholds;
   std::string storage_path;  ///< empty: the store's default (store/database_path.hpp)
   RetentionConfig retention;
   int domain_id = 0;
+  bool domain_given = false;  ///< dds.domain or --domain set it (else $ROS_DOMAIN_ID applies)
   dds::NetworkSettings network;
   std::chrono::milliseconds liveliness_lease{3000};
+  std::chrono::milliseconds diagnostics_period{1000};  ///< rt/diagnostics republished; 0: never
   std::string command_token;
   std::chrono::milliseconds synthetic_cycle_time{200};
   std::string source;  ///< where it came from, for messages

@@ -10,9 +10,8 @@ std::int64_t wall_ns() {
       .count();
 }
 
-CycleWorker::CycleWorker(std::size_t device, std::uint64_t cycle, CycleRunner& runner,
-                         ProgressFn progress, int done_fd)
-    : device_(device), cycle_(cycle), started_ns_(wall_ns()), started_(Clock::now()) {
+CycleWorker::CycleWorker(std::uint64_t cycle, CycleRunner& runner, ProgressFn progress, int done_fd)
+    : cycle_(cycle), started_ns_(wall_ns()), started_(Clock::now()) {
   thread_ = std::jthread(
       [this, &runner, progress = std::move(progress), done_fd](const std::stop_token& stop) {
         CycleOutcome outcome;

@@ -24,16 +24,14 @@ class CycleWorker {
  public:
   using Clock = std::chrono::steady_clock;
 
-  /// Starts cycle `cycle` of device index `device` on `runner` (which must outlive the worker);
-  /// writes 1 to `done_fd` (an eventfd) when the cycle ends.
-  CycleWorker(std::size_t device, std::uint64_t cycle, CycleRunner& runner, ProgressFn progress,
-              int done_fd);
+  /// Starts cycle `cycle` on `runner` (which must outlive the worker); writes 1 to `done_fd` (an
+  /// eventfd) when the cycle ends.
+  CycleWorker(std::uint64_t cycle, CycleRunner& runner, ProgressFn progress, int done_fd);
   /// Asks the cycle to stop and joins it (std::jthread).
   ~CycleWorker() = default;
   CycleWorker(const CycleWorker&) = delete;
   CycleWorker& operator=(const CycleWorker&) = delete;
 
-  [[nodiscard]] std::size_t device() const { return device_; }
   [[nodiscard]] std::uint64_t cycle() const { return cycle_; }
   [[nodiscard]] std::int64_t started_ns() const { return started_ns_; }
   [[nodiscard]] Clock::time_point started() const { return started_; }
@@ -44,7 +42,6 @@ class CycleWorker {
   void request_stop() { thread_.request_stop(); }
 
  private:
-  std::size_t device_;
   std::uint64_t cycle_;
   std::int64_t started_ns_;
   Clock::time_point started_;

@@ -1,7 +1,6 @@
 #include "daemon/service/service.hpp"
 
 #include <poll.h>
-#include <sys/eventfd.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,7 +9,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
-#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -21,7 +19,9 @@
 #include "daemon/dds/conversions.hpp"
 #include "daemon/dds/daemon_publisher.hpp"
 #include "daemon/dds/participant.hpp"
-#include "daemon/service/cycle_worker.hpp"
+#include "daemon/service/command_admission.hpp"
+#include "daemon/service/cycle_pool.hpp"
+#include "daemon/service/device_slot.hpp"
 #include "daemon/service/duration.hpp"
 #include "daemon/service/health_assessment.hpp"
 #include "daemon/service/log.hpp"
@@ -46,45 +46,9 @@ bool same_device(const DeviceConfig& a, const DeviceConfig& b) {
 bool same_dds(const DaemonConfig& a, const DaemonConfig& b) {
   return a.domain_id == b.domain_id && a.network.localhost_only == b.network.localhost_only &&
          a.network.interfaces == b.network.interfaces && a.network.peers == b.network.peers &&
+         a.network.discovery_servers == b.network.discovery_servers &&
          a.liveliness_lease == b.liveliness_lease;
 }
-
-class EventFd {
- public:
-  EventFd() : fd_(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
-    if (fd_ < 0) {
-      throw std::runtime_error(std::string("eventfd: ") + std::strerror(errno));
-    }
-  }
-  ~EventFd() { ::close(fd_); }
-  EventFd(const EventFd&) = delete;
-  EventFd& operator=(const EventFd&) = delete;
-  [[nodiscard]] int fd() const { return fd_; }
-  void signal() const {
-    const std::uint64_t one = 1;
-    [[maybe_unused]] const auto written = ::write(fd_, &one, sizeof one);
-  }
-  void clear() const {
-    std::uint64_t count = 0;
-    [[maybe_unused]] const auto got = ::read(fd_, &count, sizeof count);
-  }
-
- private:
-  int fd_;
-};
-
-struct DeviceSlot {
-  DeviceConfig config;
-  std::unique_ptr<CycleRunner> runner;
-  int joints = 0;
-  std::uint64_t cycles_done = 0;
-  Clock::time_point next_due;
-  Clock::time_point last_completed;
-  bool stale = false;
-  std::vector<gravitas::msg::JointHealth> last_health;
-  diagnostics::DiagnosticsModel diagnostics_model;
-  diagnostics::DiagnosticsData diagnostics_data;  ///< this run's history of the device
-};
 
 }  // namespace
 
@@ -96,21 +60,24 @@ struct Service::Impl {
   std::unique_ptr<dds::DaemonPublisher> publisher;
   dds::TopicSettings publisher_settings;
   std::unique_ptr<dds::CommandServer> commands;
+  CommandAdmission admission;
   std::unique_ptr<CycleSink> sink;
   std::vector<DeviceSlot> devices;
-  EventFd worker_done;
-  std::unique_ptr<CycleWorker> worker;
+  dds::ProgressRelay progress;  // before the pool: its threads publish through it until joined
   std::optional<DaemonConfig> pending_config;
   std::uint64_t cycles_completed = 0;
   std::uint64_t cycles_abandoned = 0;
+  CyclePool pool;  // last member: destroyed (its threads asked to stop and joined) first
 
-  Impl(DaemonConfig c, ServiceHooks h) : config(std::move(c)), hooks(std::move(h)) {}
+  Impl(DaemonConfig c, ServiceHooks h)
+      : config(std::move(c)), hooks(std::move(h)), pool(config.workers) {}
 
   // Derived from the configuration and the devices (their joints): the writers' deadline and
   // resource limits.
   [[nodiscard]] dds::TopicSettings topic_settings() const {
     dds::TopicSettings settings;
     settings.liveliness_lease = config.liveliness_lease;
+    settings.diagnostics_period = config.diagnostics_period;
     if (config.interval.count() > 0) {
       settings.health_deadline = config.interval * config.thresholds.stale_after_intervals;
     }
@@ -137,8 +104,10 @@ struct Service::Impl {
       return;
     }
     const bool recreated = publisher != nullptr;
+    progress.set(nullptr);
     publisher.reset();
     publisher = std::make_unique<dds::DaemonPublisher>(*participant, settings);
+    progress.set(publisher.get());
     publisher_settings = settings;
     if (!recreated) {
       return;
@@ -164,30 +133,6 @@ struct Service::Impl {
     return slot;
   }
 
-  // Replays the device's stored results through diagnostics, publishing and storing nothing, so
-  // that after a restart (or a device added by SIGHUP) drift detection continues from the
-  // history's baseline instead of relearning it from scratch.
-  void warm_up(DeviceSlot& slot) const {
-    const auto& detector = slot.diagnostics_model.detector;
-    const auto max_cycles =
-        static_cast<std::size_t>(std::max(detector.baseline_cycles, detector.max_baseline_cycles));
-    const auto stored = sink->recent_results(slot.config.id, slot.joints, max_cycles);
-    if (stored.empty()) {
-      return;
-    }
-    diagnostics::DeviceHealth last;
-    for (const auto& result : stored) {
-      last = diagnostics::assess(slot.diagnostics_model, slot.diagnostics_data, slot.config.id,
-                                 result);
-    }
-    const auto ready = std::count_if(last.joints.begin(), last.joints.end(),
-                                     [](const auto& joint) { return joint.baseline_ready; });
-    log(Priority::kInfo, slot.config.id + ": diagnostics warmed up from " +
-                             std::to_string(stored.size()) +
-                             " stored cycle(s); baseline ready on " + std::to_string(ready) +
-                             " of " + std::to_string(last.joints.size()) + " joint(s)");
-  }
-
   [[nodiscard]] bool device_finished(const DeviceSlot& slot) const {
     return config.cycles > 0 && slot.cycles_done >= config.cycles;
   }
@@ -208,7 +153,7 @@ struct Service::Impl {
     commands = std::make_unique<dds::CommandServer>(*participant);
     sink = hooks.make_sink(config);
     for (auto& slot : devices) {
-      warm_up(slot);
+      warm_up(slot, *sink);
     }
     const std::string summary = std::to_string(devices.size()) + " device(s), DDS domain " +
                                 std::to_string(config.domain_id) + ", interval " +
@@ -219,62 +164,78 @@ struct Service::Impl {
     notifier.ready("ready: " + summary);
   }
 
-  void start_cycle(std::size_t index) {
-    auto& slot = devices[index];
+  void start_cycle(DeviceSlot& slot, Clock::time_point now) {
     const dds::CycleStamp stamp{slot.config.id, slot.cycles_done + 1, wall_ns()};
-    dds::DaemonPublisher* pub = publisher.get();
+    // The interval is between cycle starts, moved by the jitter.
+    slot.next_due =
+        now + jittered_interval(config.interval, config.jitter, slot.config.id, stamp.cycle);
+    slot.running = true;
     log(Priority::kDebug,
         "cycle " + std::to_string(stamp.cycle) + " of " + slot.config.id + " started");
-    // DataWriter::write is thread-safe; publish_progress touches nothing else.
-    worker = std::make_unique<CycleWorker>(
-        index, stamp.cycle, *slot.runner,
-        [pub, stamp](const estimator::TracePoint& point) {
-          pub->publish_progress(dds::to_msg(point, stamp));
-        },
-        worker_done.fd());
+    dds::ProgressRelay* relay = &progress;
+    pool.start(slot.config.id, stamp.cycle, slot.runner,
+               [relay, stamp](const estimator::TracePoint& point) {
+                 relay->publish(dds::to_msg(point, stamp));
+               });
   }
 
-  // Joins a finished worker and stores + publishes its cycle.
-  void finish_cycle() {
-    worker_done.clear();
-    if (!worker->finished()) {
-      return;
+  DeviceSlot* find_slot(const std::string& id) {
+    const auto it = std::find_if(devices.begin(), devices.end(),
+                                 [&](const DeviceSlot& slot) { return slot.config.id == id; });
+    return it == devices.end() ? nullptr : &*it;
+  }
+
+  // Stores and publishes every cycle that ended; the ones abandoned earlier are only noted.
+  void finish_cycles() {
+    for (auto& done : pool.take_finished()) {
+      DeviceSlot* slot = find_slot(done.device_id);
+      if (slot != nullptr) {
+        slot->running = false;
+      }
+      if (done.abandoned) {
+        log(Priority::kNotice, "cycle " + std::to_string(done.cycle) + " of " + done.device_id +
+                                   " ended after it was abandoned; nothing of it stored");
+      } else if (slot != nullptr) {
+        finish_cycle(*slot, done);
+      }
     }
-    CycleOutcome outcome = worker->take();
-    std::unique_ptr<CycleWorker> w = std::move(worker);
+  }
+
+  // Stores and publishes a cycle that ended.
+  void finish_cycle(DeviceSlot& slot, FinishedCycle& w) {
+    auto& outcome = w.outcome;
     if (outcome.error) {
       std::rethrow_exception(outcome.error);
     }
-    auto& slot = devices[w->device()];
     if (!outcome.result) {
       ++cycles_abandoned;
-      log(Priority::kNotice, "cycle " + std::to_string(w->cycle()) + " of " + slot.config.id +
+      log(Priority::kNotice, "cycle " + std::to_string(w.cycle) + " of " + slot.config.id +
                                  " abandoned (stop requested); nothing stored");
       return;
     }
     auto& result = *outcome.result;
-    result.wall_time_s = std::chrono::duration<double>(Clock::now() - w->started()).count();
+    result.wall_time_s = std::chrono::duration<double>(Clock::now() - w.started).count();
     const std::int64_t finished_ns = wall_ns();
-    auto health = assess_cycle(slot.config, result, w->cycle(), finished_ns, config.thresholds);
+    auto health = assess_cycle(slot.config, result, w.cycle, finished_ns, config.thresholds);
     apply_diagnostics(health, diagnostics::assess(slot.diagnostics_model, slot.diagnostics_data,
                                                   slot.config.id, result));
 
     CompletedCycle completed;
     completed.device = &slot.config;
-    completed.cycle = w->cycle();
-    completed.started_ns = w->started_ns();
+    completed.cycle = w.cycle;
+    completed.started_ns = w.started_ns;
     completed.finished_ns = finished_ns;
     completed.result = &result;
     completed.health = &health;
     sink->store(completed);  // stored first: what is published is in the history
 
-    const std::string what = slot.config.id + " cycle " + std::to_string(w->cycle());
+    const std::string what = slot.config.id + " cycle " + std::to_string(w.cycle);
     log_publish_error(what, publisher->publish_result(dds::to_msg(
-                                result, dds::CycleStamp{slot.config.id, w->cycle(), finished_ns})));
+                                result, dds::CycleStamp{slot.config.id, w.cycle, finished_ns})));
     log_publish_error(what, publisher->publish_health(health));
 
     log_changes(slot, health);
-    slot.cycles_done = w->cycle();
+    slot.cycles_done = w.cycle;
     slot.last_completed = Clock::now();
     slot.stale = false;
     slot.last_health = health;
@@ -284,7 +245,7 @@ struct Service::Impl {
     for (const auto& joint : health) {
       worst = std::max(worst, static_cast<int>(joint.level()));
     }
-    const std::string line = slot.config.id + " cycle " + std::to_string(w->cycle()) + ": " +
+    const std::string line = slot.config.id + " cycle " + std::to_string(w.cycle) + ": " +
                              result.status + ", worst joint " +
                              dds::level_name(static_cast<std::uint8_t>(worst)) + " (" +
                              std::to_string(cycles_completed) + " cycles completed)";
@@ -292,31 +253,11 @@ struct Service::Impl {
     notifier.status(line);
   }
 
-  // The journal shows health as it changes: one record per joint whose level moved.
-  static void log_changes(const DeviceSlot& slot,
-                          const std::vector<gravitas::msg::JointHealth>& health) {
-    for (const auto& joint : health) {
-      std::optional<std::uint8_t> before;
-      for (const auto& old : slot.last_health) {
-        if (old.joint() == joint.joint()) {
-          before = old.level();
-        }
-      }
-      if (before && *before == joint.level()) {
-        continue;
-      }
-      log(joint.level() >= 2 ? Priority::kWarning : Priority::kNotice,
-          slot.config.id + " joint " + std::to_string(joint.joint()) + ": " +
-              (before ? std::string(dds::level_name(*before)) + " -> " : std::string()) +
-              dds::level_name(joint.level()) + ": " + joint.message());
-    }
-  }
-
   std::optional<std::size_t> next_device_due(Clock::time_point now) const {
     std::optional<std::size_t> best;
     for (std::size_t i = 0; i < devices.size(); ++i) {
       const auto& slot = devices[i];
-      if (device_finished(slot) || slot.next_due > now) {
+      if (slot.running || device_finished(slot) || slot.next_due > now) {
         continue;
       }
       if (!best || slot.next_due < devices[*best].next_due) {
@@ -340,6 +281,9 @@ struct Service::Impl {
   void handle_commands() {
     const auto policy = command_policy();
     for (const auto& request : commands->take()) {
+      if (!admission.admit(request, policy.token)) {
+        continue;  // over a rate limit: no reply
+      }
       gravitas::msg::CommandReply reply;
       reply.client_id(request.client_id());
       reply.request_id(request.request_id());
@@ -412,7 +356,7 @@ struct Service::Impl {
       for (const auto& device : fresh.devices) (void)hooks.joint_count(device);
       pending_config = std::move(fresh);
       log(Priority::kInfo, "SIGHUP: configuration re-read from " + pending_config->source +
-                               (worker ? "; applied after the running cycle" : ""));
+                               (pool.none_running() ? "" : "; applied after the running cycles"));
     } catch (const std::exception& e) {
       log(Priority::kError,
           std::string("SIGHUP: configuration not reloaded, keeping the old one: ") + e.what());
@@ -420,7 +364,7 @@ struct Service::Impl {
   }
 
   void apply_pending_config() {
-    if (!pending_config || worker) {
+    if (!pending_config || !pool.none_running()) {
       return;
     }
     DaemonConfig fresh = std::move(*pending_config);
@@ -451,7 +395,7 @@ struct Service::Impl {
       } else {
         config = fresh;  // the runner factory reads the new settings
         kept.push_back(make_slot(device));
-        warm_up(kept.back());
+        warm_up(kept.back(), *sink);
         log(Priority::kInfo, "SIGHUP: now supervising " + device.id + " (" + device.model + ")");
       }
     }
@@ -480,55 +424,84 @@ struct Service::Impl {
     }
   }
 
-  // Stops the running cycle; returns false if it did not stop within the grace period.
-  bool stop_worker() {
-    if (!worker) {
-      return true;
-    }
-    worker->request_stop();
-    const auto deadline = Clock::now() + kStopGrace;
-    while (Clock::now() < deadline) {
-      pollfd fd{worker_done.fd(), POLLIN, 0};
-      const auto left = std::chrono::duration_cast<milliseconds>(deadline - Clock::now()).count();
-      ::poll(&fd, 1, static_cast<int>(std::max<std::int64_t>(left, 1)));
-      if (worker->finished()) {
-        (void)worker->take();
-        // Even a cycle that completed just now is dropped: shutdown never starts a store.
-        ++cycles_abandoned;
-        log(Priority::kNotice, "cycle " + std::to_string(worker->cycle()) + " of " +
-                                   devices[worker->device()].config.id +
-                                   " abandoned at stop; nothing of it stored");
-        worker.reset();
-        return true;
+  // A cycle that overran schedule.cycle_timeout is abandoned: reported, its device marked
+  // STALE; the other devices go on. Its outcome, if its thread ever ends, is discarded.
+  void abandon_overdue(Clock::time_point now) {
+    for (const auto& overdue : pool.abandon_overdue(now, config.cycle_timeout)) {
+      ++cycles_abandoned;
+      const std::string why = "cycle " + std::to_string(overdue.cycle) + " abandoned after " +
+                              format_duration(overdue.ran) + " (schedule.cycle_timeout " +
+                              format_duration(config.cycle_timeout) + ")";
+      log(Priority::kError, overdue.device_id + ": " + why + "; nothing of it stored");
+      notifier.status(overdue.device_id + ": " + why);
+      DeviceSlot* slot = find_slot(overdue.device_id);
+      if (slot != nullptr && !slot->last_health.empty()) {
+        slot->stale = true;
+        slot->last_health = mark_stale(slot->last_health, why, wall_ns());
+        log_publish_error(slot->config.id, publisher->publish_health(slot->last_health));
       }
     }
-    return false;
+  }
+
+  // Stops every cycle; false if some did not stop within the grace period.
+  bool stop_cycles() {
+    std::vector<FinishedCycle> ended;
+    const bool stopped = pool.stop_all(Clock::now() + kStopGrace, ended);
+    for (const auto& done : ended) {
+      // Even a cycle that completed just now is dropped: shutdown never starts a store.
+      ++cycles_abandoned;
+      log(Priority::kNotice, "cycle " + std::to_string(done.cycle) + " of " + done.device_id +
+                                 " abandoned at stop; nothing of it stored");
+    }
+    return stopped;
+  }
+
+  // The daemon exits without cycles that would not stop (the estimator has no stop hook).
+  [[noreturn]] void exit_without_cycles() {
+    log(Priority::kWarning, "a running cycle did not stop within " + format_duration(kStopGrace) +
+                                "; exiting without it (nothing of it was stored)");
+    sink.reset();
+    std::_Exit(0);
   }
 
   int run(SignalFd& signals) {
     start();
     auto next_watchdog = Clock::now();
     auto next_liveliness = Clock::now();
+    auto next_diagnostics = Clock::now() + config.diagnostics_period;
     const milliseconds liveliness_period = config.liveliness_lease / 3;
     while (true) {
       auto now = Clock::now();
-      if (!worker) {
-        apply_pending_config();
-        if (all_finished()) {
-          log(Priority::kInfo,
-              "completed " + std::to_string(config.cycles) + " cycle(s) per device; exiting");
-          notifier.stopping("done: " + std::to_string(cycles_completed) + " cycles completed");
-          return 0;
+      apply_pending_config();
+      if (pool.none_running() && all_finished()) {
+        log(Priority::kInfo,
+            "completed " + std::to_string(config.cycles) + " cycle(s) per device; exiting");
+        notifier.stopping("done: " + std::to_string(cycles_completed) + " cycles completed");
+        if (!stop_cycles()) {
+          exit_without_cycles();
         }
-        if (const auto due = next_device_due(now)) {
-          devices[*due].next_due = now + config.interval;  // interval between cycle starts
-          start_cycle(*due);
-        }
+        return 0;
       }
+      // A pending reload waits for the running cycles: none starts meanwhile.
+      while (!pending_config && !pool.full()) {
+        const auto due = next_device_due(now);
+        if (!due) {
+          break;
+        }
+        start_cycle(devices[*due], now);
+      }
+      abandon_overdue(now);
       check_stale(now);
       if (now >= next_liveliness) {
         participant->assert_liveliness();
         next_liveliness = now + liveliness_period;
+      }
+      // ROS 2 tools expect /diagnostics about once a second (diagnostic_updater's period).
+      if (config.diagnostics_period.count() > 0 && now >= next_diagnostics) {
+        if (!publisher->latest().empty()) {
+          log_publish_error("rt/diagnostics", publisher->publish_diagnostics(wall_ns()));
+        }
+        next_diagnostics = now + config.diagnostics_period;
       }
       if (notifier.watchdog_period() && now >= next_watchdog) {
         notifier.watchdog();
@@ -536,21 +509,27 @@ struct Service::Impl {
       }
 
       auto wake = next_liveliness;
+      if (config.diagnostics_period.count() > 0) {
+        wake = std::min(wake, next_diagnostics);
+      }
       if (notifier.watchdog_period()) {
         wake = std::min(wake, next_watchdog);
       }
-      if (!worker) {
+      if (!pool.full()) {
         for (const auto& slot : devices) {
-          if (!device_finished(slot)) {
+          if (!slot.running && !device_finished(slot)) {
             wake = std::min(wake, slot.next_due);
           }
         }
+      }
+      if (const auto timeout = pool.next_timeout(config.cycle_timeout)) {
+        wake = std::min(wake, *timeout);
       }
       const auto timeout_ms = std::clamp<std::int64_t>(
           std::chrono::duration_cast<milliseconds>(wake - Clock::now()).count() + 1, 0, 1000);
 
       pollfd fds[3] = {
-          {signals.fd(), POLLIN, 0}, {commands->fd(), POLLIN, 0}, {worker_done.fd(), POLLIN, 0}};
+          {signals.fd(), POLLIN, 0}, {commands->fd(), POLLIN, 0}, {pool.fd(), POLLIN, 0}};
       const int ready = ::poll(fds, 3, static_cast<int>(timeout_ms));
       if (ready < 0 && errno != EINTR) {
         throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
@@ -561,20 +540,16 @@ struct Service::Impl {
             log(Priority::kInfo, "stop requested; stopping");
             notifier.stopping("stopping: " + std::to_string(cycles_completed) +
                               " cycles completed");
-            if (!stop_worker()) {
-              log(Priority::kWarning, "the running cycle did not stop within " +
-                                          format_duration(kStopGrace) +
-                                          "; exiting without it (nothing of it was stored)");
-              sink.reset();
-              std::_Exit(0);
+            if (!stop_cycles()) {
+              exit_without_cycles();
             }
             return 0;
           }
           request_reload();
         }
       }
-      if ((fds[2].revents & POLLIN) != 0 && worker) {
-        finish_cycle();
+      if ((fds[2].revents & POLLIN) != 0) {
+        finish_cycles();
       }
       if ((fds[1].revents & POLLIN) != 0) {
         handle_commands();

@@ -7,11 +7,13 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -23,6 +25,7 @@
 #include "daemon/dds/health_view.hpp"
 #include "daemon/dds/sample_reader.hpp"
 #include "daemon/store/history_store.hpp"
+#include "idl/ros2_diagnostics.h"
 #include "tests/daemon/child_process.hpp"
 
 namespace gravitas::test {
@@ -518,6 +521,124 @@ TEST_F(GravitasdTest, AFleetOfMoreThanTenJointsRunsAndAReloadResizesTheWriters) 
   EXPECT_NE(log.find("DDS: writers created again for 16 device(s) and 32 joint(s)"),
             std::string::npos)
       << log;
+}
+
+// A local participant writing requests under 50 client ids with a wrong token, as fast as it
+// can: a client with the token still gets every reply, promptly; so does a client that first
+// appears during the flood. (With the request topic keyed by client id, the flood filled the
+// daemon reader's instances and the other clients got no reply.)
+TEST_F(GravitasdTest, ACommandFlooderDoesNotLockOutClientsWithTheToken) {
+  constexpr int kDomain = 213;
+  const auto config =
+      one_synthetic_device("flood.toml", "20ms", "[commands]\ntoken = \"secret\"\n");
+  auto daemon = start({"--config", config, "--domain", std::to_string(kDomain)});
+  gdds::Participant p(kDomain, gdds::NetworkSettings{}, "test-client");
+  gdds::CommandClient client(p, "legit-" + std::to_string(::getpid()));
+  ASSERT_TRUE(client.wait_for_server(milliseconds(10000))) << daemon->stderr_text();
+  const auto first = client.call("get_state", "", {}, "secret", milliseconds(5000));
+  ASSERT_TRUE(first.has_value()) << daemon->stderr_text();
+
+  ChildProcess flooder({COMMAND_FLOODER_PATH, std::to_string(kDomain), "50", "15000"}, {},
+                       path("flooder.log"));
+  std::this_thread::sleep_for(milliseconds(1000));  // discovered and flooding
+  ASSERT_FALSE(flooder.wait(milliseconds(1)).has_value()) << flooder.stderr_text();
+
+  constexpr int kCalls = 20;
+  constexpr milliseconds kInTime{2000};
+  int answered = 0;
+  milliseconds slowest{0};
+  for (int i = 0; i < kCalls; ++i) {
+    const auto t0 = Clock::now();
+    const auto reply = client.call("get_state", "", {}, "secret", kInTime);
+    slowest = std::max(slowest, std::chrono::duration_cast<milliseconds>(Clock::now() - t0));
+    if (reply && reply->accepted()) {
+      ++answered;
+    }
+  }
+  gdds::Participant q(kDomain, gdds::NetworkSettings{}, "test-newcomer");
+  gdds::CommandClient newcomer(q, "newcomer-" + std::to_string(::getpid()));
+  const auto late = newcomer.call("get_state", "", {}, "secret", milliseconds(5000));
+
+  flooder.signal(SIGTERM);
+  ASSERT_EQ(flooder.wait(milliseconds(5000)), 0);
+  EXPECT_EQ(answered, kCalls) << "slowest " << slowest.count() << " ms\n" << daemon->stderr_text();
+  EXPECT_LT(slowest, kInTime);
+  ASSERT_TRUE(late.has_value()) << daemon->stderr_text();
+  EXPECT_TRUE(late->accepted()) << late->reason();
+  // The flood was real, and the daemon dropped what went over its limits.
+  const std::string flood_log = flooder.stderr_text();
+  const auto wrote = flood_log.find("wrote ");
+  ASSERT_NE(wrote, std::string::npos) << flood_log;
+  EXPECT_GT(std::stoull(flood_log.substr(wrote + 6)), 1000U) << flood_log;
+  ASSERT_FALSE(daemon->wait(milliseconds(1)).has_value()) << daemon->stderr_text();
+  daemon->signal(SIGTERM);
+  ASSERT_EQ(daemon->wait(milliseconds(3000)), 0);
+  const std::string log = daemon->stderr_text();
+  EXPECT_NE(log.find("over the unauthenticated rate limit; no reply sent"), std::string::npos)
+      << log.substr(0, 4000);
+  std::cout << "legit client: " << answered << " of " << kCalls << " replies, slowest "
+            << slowest.count() << " ms; " << flood_log;
+}
+
+// ROS 2 aggregators mark items STALE that are quiet for long: rt/diagnostics is republished every
+// second (the default) between cycles, and at once when a level changes. The daemon is given no
+// --domain and its configuration names none, so it takes ROS_DOMAIN_ID's.
+TEST_F(GravitasdTest, DiagnosticsAreRepublishedEverySecondAndAtOnceOnALevelChange) {
+  constexpr int kDomain = 214;
+  using Array = diagnostic_msgs::msg::dds_::DiagnosticArray_;
+  const auto stamp_ns = [](const Array& a) {
+    return static_cast<std::int64_t>(a.header().stamp().sec()) * 1000000000 +
+           a.header().stamp().nanosec();
+  };
+  gdds::Participant p(kDomain, gdds::NetworkSettings{}, "test-ros");
+  gdds::SampleReader<Array> diagnostics(p, gdds::Channel::kDiagnostics);
+  gdds::SampleReader<gravitas::msg::JointHealth> health(p, gdds::Channel::kHealth);
+  gdds::CommandClient client(p, "ros-" + std::to_string(::getpid()));
+  const auto config = one_synthetic_device("ros.toml", "20ms");
+  auto daemon =
+      start({"--config", config, "--test-mode"}, {{"ROS_DOMAIN_ID", std::to_string(kDomain)}});
+  // The first cycle's array, then republications of the same verdicts about once a second.
+  const auto t0 = Clock::now();
+  const auto arrays = collect(
+      diagnostics, [](const auto& all) { return all.size() >= 4; }, milliseconds(8000));
+  const auto took = std::chrono::duration_cast<milliseconds>(Clock::now() - t0);
+  ASSERT_GE(arrays.size(), 4U) << daemon->stderr_text();
+  EXPECT_GE(took.count(), 2000);  // 1 s apart, not a burst
+  for (std::size_t i = 1; i < arrays.size(); ++i) {
+    EXPECT_EQ(arrays[i].status().size(), 2U);
+    EXPECT_GT(stamp_ns(arrays[i]), stamp_ns(arrays[i - 1]));
+    EXPECT_EQ(arrays[i].status()[0].values()[1].value(), "1");  // still cycle 1
+  }
+  EXPECT_NE(daemon->stderr_text().find("DDS domain 214"), std::string::npos);
+
+  // A stuck sensor turns joint 2 to ERROR: the array goes out with that cycle's health, stamped
+  // like it, not at the next republication.
+  ASSERT_TRUE(client.call("inject_fault", "hand-1", {{"kind", "sensor_stuck"}, {"joint", "2"}}, "",
+                          milliseconds(5000)));
+  ASSERT_TRUE(client.call("calibrate", "hand-1", {}, "", milliseconds(5000)));
+  const auto errors = collect(health, [](const auto& all) {
+    return std::any_of(all.begin(), all.end(), [](const auto& h) { return h.level() == 2; });
+  });
+  const auto error =
+      std::find_if(errors.begin(), errors.end(), [](const auto& h) { return h.level() == 2; });
+  ASSERT_NE(error, errors.end()) << daemon->stderr_text();
+  const auto changed = collect(diagnostics, [&](const auto& all) {
+    return std::any_of(all.begin(), all.end(),
+                       [&](const Array& a) { return stamp_ns(a) == error->stamp_ns(); });
+  });
+  const auto at_once = std::find_if(changed.begin(), changed.end(), [&](const Array& a) {
+    return stamp_ns(a) == error->stamp_ns();
+  });
+  ASSERT_NE(at_once, changed.end());
+  EXPECT_EQ(at_once->status()[1].level(), 2);
+  daemon->signal(SIGTERM);
+  ASSERT_EQ(daemon->wait(milliseconds(3000)), 0) << daemon->stderr_text();
+
+  // A bad ROS_DOMAIN_ID is refused like a bad --domain.
+  auto bad = start({"--config", config}, {{"ROS_DOMAIN_ID", "300"}}, "bad.log");
+  EXPECT_EQ(bad->wait(milliseconds(5000)), 2);
+  EXPECT_NE(bad->stderr_text().find("ROS_DOMAIN_ID '300'"), std::string::npos)
+      << bad->stderr_text();
 }
 
 TEST_F(GravitasdTest, CommandsAreValidatedAndFaultInjectionNeedsTestMode) {

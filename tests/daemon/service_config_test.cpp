@@ -150,6 +150,37 @@ TEST(Config, BadFilesNameTheKeyAndTheProblem) {
   expect_rejected("[daemon]\ncycles = 1\n", "no device configured");
 }
 
+TEST(Config, FleetKeysHaveDefaultsAndChecks) {
+  const auto embedded = parse_config(embedded_config(), "embedded");
+  EXPECT_EQ(embedded.workers, 0U);
+  EXPECT_DOUBLE_EQ(embedded.jitter, 0.1);
+  EXPECT_EQ(embedded.cycle_timeout, milliseconds(600000));
+  EXPECT_EQ(embedded.diagnostics_period, milliseconds(1000));
+  EXPECT_TRUE(embedded.network.discovery_servers.empty());
+  EXPECT_FALSE(embedded.domain_given);  // so ROS_DOMAIN_ID may choose it
+
+  const std::string device = "[[device]]\nid = \"a\"\nmodel = \"two-link\"\n";
+  const auto config = parse_config(
+      "[daemon]\nworkers = 3\n[schedule]\njitter = 0.25\ncycle_timeout = \"30s\"\n"
+      "[dds]\ndomain = 7\ndiagnostics_period = \"0\"\n"
+      "discovery_servers = [\"127.0.0.1:11811\"]\n" +
+          device,
+      "fleet.toml");
+  EXPECT_EQ(config.workers, 3U);
+  EXPECT_DOUBLE_EQ(config.jitter, 0.25);
+  EXPECT_EQ(config.cycle_timeout, milliseconds(30000));
+  EXPECT_EQ(config.diagnostics_period, milliseconds(0));
+  EXPECT_EQ(config.network.discovery_servers, std::vector<std::string>{"127.0.0.1:11811"});
+  EXPECT_TRUE(config.domain_given);
+
+  expect_rejected("[daemon]\nworkers = -1\n" + device, "daemon.workers");
+  expect_rejected("[schedule]\njitter = 0.6\n" + device, "schedule.jitter");
+  expect_rejected("[schedule]\ncycle_timeout = \"10\"\n" + device, "schedule.cycle_timeout");
+  expect_rejected("[dds]\ndiagnostics_period = 1\n" + device, "dds.diagnostics_period");
+  expect_rejected("[dds]\ndiscovery_servers = \"127.0.0.1:11811\"\n" + device,
+                  "dds.discovery_servers");
+}
+
 TEST(Config, DeviceFlagForms) {
   auto d = parse_device_flag("six-dof", 0);
   EXPECT_EQ(d.id, "hand-1");

@@ -1,0 +1,40 @@
+#include "daemon/service/command_admission.hpp"
+
+#include "daemon/service/log.hpp"
+
+namespace gravitas::daemon::service {
+
+namespace {
+
+// Client ids are the sender's choice: log a bounded prefix and count at most this many.
+constexpr std::size_t kClientIdLogged = 64;
+constexpr std::size_t kClientsCounted = 1024;
+
+}  // namespace
+
+bool CommandAdmission::admit(const gravitas::msg::CommandRequest& request,
+                             const std::string& token) {
+  const bool authenticated = token.empty() || request.token() == token;
+  const auto now = dds::CommandGate::Clock::now();
+  const auto admission = gate_.admit(request.client_id(), authenticated, now);
+  if (admission == dds::Admission::kAdmit) {
+    return true;
+  }
+  ++dropped_;
+  if (dropped_clients_.size() < kClientsCounted) {
+    dropped_clients_.insert(request.client_id().substr(0, kClientIdLogged));
+  }
+  if (now >= next_log_) {
+    log(Priority::kWarning,
+        "commands: dropped " + std::to_string(dropped_) + " request(s) of " +
+            std::to_string(dropped_clients_.size()) + " client(s) over the " +
+            (admission == dds::Admission::kClientRateLimit ? "per-client" : "unauthenticated") +
+            " rate limit; no reply sent");
+    dropped_ = 0;
+    dropped_clients_.clear();
+    next_log_ = now + std::chrono::seconds(10);
+  }
+  return false;
+}
+
+}  // namespace gravitas::daemon::service

@@ -1,0 +1,51 @@
+#include "daemon/service/device_slot.hpp"
+
+#include <algorithm>
+#include <optional>
+#include <string>
+
+#include "daemon/dds/conversions.hpp"
+#include "daemon/service/log.hpp"
+
+namespace gravitas::daemon::service {
+
+void warm_up(DeviceSlot& slot, CycleSink& sink) {
+  const auto& detector = slot.diagnostics_model.detector;
+  const auto max_cycles =
+      static_cast<std::size_t>(std::max(detector.baseline_cycles, detector.max_baseline_cycles));
+  const auto stored = sink.recent_results(slot.config.id, slot.joints, max_cycles);
+  if (stored.empty()) {
+    return;
+  }
+  diagnostics::DeviceHealth last;
+  for (const auto& result : stored) {
+    last =
+        diagnostics::assess(slot.diagnostics_model, slot.diagnostics_data, slot.config.id, result);
+  }
+  const auto ready = std::count_if(last.joints.begin(), last.joints.end(),
+                                   [](const auto& joint) { return joint.baseline_ready; });
+  log(Priority::kInfo, slot.config.id + ": diagnostics warmed up from " +
+                           std::to_string(stored.size()) + " stored cycle(s); baseline ready on " +
+                           std::to_string(ready) + " of " + std::to_string(last.joints.size()) +
+                           " joint(s)");
+}
+
+void log_changes(const DeviceSlot& slot, const std::vector<gravitas::msg::JointHealth>& health) {
+  for (const auto& joint : health) {
+    std::optional<std::uint8_t> before;
+    for (const auto& old : slot.last_health) {
+      if (old.joint() == joint.joint()) {
+        before = old.level();
+      }
+    }
+    if (before && *before == joint.level()) {
+      continue;
+    }
+    log(joint.level() >= 2 ? Priority::kWarning : Priority::kNotice,
+        slot.config.id + " joint " + std::to_string(joint.joint()) + ": " +
+            (before ? std::string(dds::level_name(*before)) + " -> " : std::string()) +
+            dds::level_name(joint.level()) + ": " + joint.message());
+  }
+}
+
+}  // namespace gravitas::daemon::service

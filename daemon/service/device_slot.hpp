@@ -1,0 +1,43 @@
+#pragma once
+// What the main loop keeps per supervised device, and the two things done with it outside a
+// cycle: the diagnostics warm-up from the store and the journal's record of level changes.
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "daemon/service/config.hpp"
+#include "daemon/service/cycle_runner.hpp"
+#include "daemon/service/cycle_sink.hpp"
+#include "diagnostics/monitor.hpp"
+#include "idl/gravitas.h"
+
+namespace gravitas::daemon::service {
+
+struct DeviceSlot {
+  using Clock = std::chrono::steady_clock;
+
+  DeviceConfig config;
+  std::shared_ptr<CycleRunner> runner;  ///< shared with its cycle's thread
+  bool running = false;                 ///< a cycle of it runs (or, abandoned, still unwinds)
+  int joints = 0;
+  std::uint64_t cycles_done = 0;
+  Clock::time_point next_due;
+  Clock::time_point last_completed;
+  bool stale = false;
+  std::vector<gravitas::msg::JointHealth> last_health;
+  diagnostics::DiagnosticsModel diagnostics_model;
+  diagnostics::DiagnosticsData diagnostics_data;  ///< this run's history of the device
+};
+
+/// Replays the device's stored results through diagnostics, publishing and storing nothing, so
+/// that after a restart (or a device added by SIGHUP) drift detection continues from the
+/// history's baseline instead of relearning it from scratch. Logs one line when it replayed any.
+void warm_up(DeviceSlot& slot, CycleSink& sink);
+
+/// The journal shows health as it changes: one record per joint whose level moved from the
+/// slot's last health.
+void log_changes(const DeviceSlot& slot, const std::vector<gravitas::msg::JointHealth>& health);
+
+}  // namespace gravitas::daemon::service
