@@ -6,6 +6,8 @@
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "daemon/dds/health_view.hpp"
 
@@ -23,6 +25,10 @@ struct HealthOptions {
   bool follow = false;
   std::string format = "table";
   bool network = false;
+  std::vector<std::string> devices;
+  std::string level = "OK";
+  std::string sort = "device";
+  std::vector<std::string> discovery_servers;
 };
 
 void run_health(const HealthOptions& options) {
@@ -31,6 +37,10 @@ void run_health(const HealthOptions& options) {
   view.follow = options.follow;
   view.format = options.format;
   view.network.localhost_only = !options.network;
+  view.network.discovery_servers = options.discovery_servers;
+  view.devices = options.devices;
+  view.min_level = dds::parse_level(options.level);
+  view.sort = options.sort == "level" ? dds::HealthSort::kLevel : dds::HealthSort::kDevice;
   if (options.follow) {
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
@@ -65,6 +75,14 @@ void add_health_command(CLI::App& app) {
       ->check(CLI::IsMember({"table", "json"}));
   command->add_flag("--network", options->network,
                     "also look beyond localhost (for a daemon with dds.localhost_only = false)");
+  command->add_option("--device", options->devices,
+                      "only this device (repeatable; a trailing * matches a prefix)");
+  command->add_option("--level", options->level, "only joints at this level or worse")
+      ->check(CLI::IsMember({"OK", "WARN", "ERROR", "STALE"}, CLI::ignore_case));
+  command->add_option("--sort", options->sort, "device (then joint) or level (worst first)")
+      ->check(CLI::IsMember({"device", "level"}));
+  command->add_option("--discovery-server", options->discovery_servers,
+                      "IPv4:port of a Fast DDS discovery server (repeatable; n-th is server id n)");
   command->callback([options] { run_health(*options); });
 }
 

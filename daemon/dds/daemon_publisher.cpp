@@ -43,26 +43,31 @@ DaemonPublisher::~DaemonPublisher() {
 
 std::string DaemonPublisher::publish_health(const std::vector<gravitas::msg::JointHealth>& health) {
   std::string errors;
-  std::int64_t stamp_ns = 0;
-  bool level_changed = false;
   for (const auto& joint : health) {
     gravitas::msg::JointHealth sample = joint;
     append(errors, write_status(*health_, &sample, "health"));
     const auto key = std::make_pair(joint.device_id(), joint.joint());
     const auto before = latest_.find(key);
-    level_changed =
-        level_changed || before == latest_.end() || before->second.level() != joint.level();
+    if (before != latest_.end() && before->second.level() != joint.level()) {
+      level_changed_ = true;
+    }
     latest_[key] = joint;
-    stamp_ns = std::max(stamp_ns, joint.stamp_ns());
+    changed_stamp_ns_ = std::max(changed_stamp_ns_, joint.stamp_ns());
   }
-  if (level_changed || !diagnostics_on_change_only_) {
-    append(errors, publish_diagnostics(stamp_ns));
+  if (!diagnostics_on_change_only_) {
+    append(errors, publish_diagnostics(changed_stamp_ns_));
   }
   participant_->assert_liveliness();
   return errors;
 }
 
+std::string DaemonPublisher::publish_level_changes() {
+  return level_changed_ ? publish_diagnostics(changed_stamp_ns_) : std::string();
+}
+
 std::string DaemonPublisher::publish_diagnostics(std::int64_t stamp_ns) {
+  level_changed_ = false;
+  changed_stamp_ns_ = 0;
   std::vector<gravitas::msg::JointHealth> all;
   all.reserve(latest_.size());
   for (const auto& [key, joint] : latest_) {

@@ -22,14 +22,17 @@ class DaemonPublisher {
   DaemonPublisher(const DaemonPublisher&) = delete;
   DaemonPublisher& operator=(const DaemonPublisher&) = delete;
 
-  /// Publishes the latest verdict of each joint in `health`, then a DiagnosticArray holding the
-  /// latest status of every joint of every device seen so far (the ROS topic keeps one sample):
-  /// always when settings.diagnostics_period is 0, else only when a joint's level changed or a
-  /// joint is new (the caller republishes it every period). Returns what failed ("writing health
-  /// failed: ..."), empty when every write went.
+  /// Publishes the latest verdict of each joint in `health`. With settings.diagnostics_period
+  /// 0 it then writes the DiagnosticArray of the latest status of every joint of every device
+  /// seen so far (the ROS topic keeps one sample); otherwise the caller writes it: every period
+  /// (publish_diagnostics) and, when a joint's level changed, at once (publish_level_changes).
+  /// Returns what failed ("writing health failed: ..."), empty when every write went.
   [[nodiscard]] std::string publish_health(const std::vector<gravitas::msg::JointHealth>& health);
-  /// Writes the DiagnosticArray of the latest status of every joint, stamped `stamp_ns`.
+  /// Writes the DiagnosticArray, stamped `stamp_ns`.
   [[nodiscard]] std::string publish_diagnostics(std::int64_t stamp_ns);
+  /// Writes the DiagnosticArray if a published joint changed its level since the last array,
+  /// stamped with the newest verdict published since; several cycles' changes make one array.
+  [[nodiscard]] std::string publish_level_changes();
   [[nodiscard]] std::string publish_result(const gravitas::msg::CalibrationResult& result);
   /// Best effort: a lost progress sample is not an error.
   void publish_progress(const gravitas::msg::Progress& progress);
@@ -43,6 +46,8 @@ class DaemonPublisher {
  private:
   Participant* participant_;
   bool diagnostics_on_change_only_;
+  bool level_changed_ = false;
+  std::int64_t changed_stamp_ns_ = 0;
   eprosima::fastdds::dds::DataWriter* health_;
   eprosima::fastdds::dds::DataWriter* result_;
   eprosima::fastdds::dds::DataWriter* progress_;

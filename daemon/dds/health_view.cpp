@@ -1,11 +1,16 @@
 #include "daemon/dds/health_view.hpp"
 
+#include <algorithm>
+#include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "daemon/dds/conversions.hpp"
 #include "daemon/dds/sample_reader.hpp"
@@ -76,7 +81,74 @@ gravitas::msg::JointHealth as_stale(gravitas::msg::JointHealth joint) {
   return joint;
 }
 
+struct Counts {
+  std::size_t devices = 0;
+  std::size_t joints = 0;
+  std::array<std::size_t, 4> levels{};
+};
+
+Counts count(const std::vector<gravitas::msg::JointHealth>& health) {
+  Counts counts;
+  std::set<std::string> devices;
+  for (const auto& joint : health) {
+    devices.insert(joint.device_id());
+    ++counts.joints;
+    ++counts.levels[std::min<std::size_t>(joint.level(), 3)];
+  }
+  counts.devices = devices.size();
+  return counts;
+}
+
+// The rows to print, in order: filtered by level (the device filter applies when sampling).
+std::vector<gravitas::msg::JointHealth> rows(const std::map<Key, gravitas::msg::JointHealth>& state,
+                                             const HealthViewOptions& options) {
+  std::vector<gravitas::msg::JointHealth> all;
+  for (const auto& [key, joint] : state) {
+    if (joint.level() >= options.min_level) {
+      all.push_back(joint);
+    }
+  }
+  if (options.sort == HealthSort::kLevel) {
+    std::stable_sort(all.begin(), all.end(),
+                     [](const auto& a, const auto& b) { return a.level() > b.level(); });
+  }
+  return all;
+}
+
 }  // namespace
+
+std::uint8_t parse_level(const std::string& name) {
+  std::string upper;
+  for (const char c : name) {
+    upper += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  }
+  for (std::uint8_t level = 0; level <= 3; ++level) {
+    if (upper == level_name(level)) {
+      return level;
+    }
+  }
+  throw std::invalid_argument("level '" + name + "' is none of OK, WARN, ERROR, STALE");
+}
+
+bool device_matches(const std::string& device_id, const std::vector<std::string>& patterns) {
+  if (patterns.empty()) {
+    return true;
+  }
+  return std::any_of(patterns.begin(), patterns.end(), [&](const std::string& pattern) {
+    if (!pattern.empty() && pattern.back() == '*') {
+      return device_id.rfind(pattern.substr(0, pattern.size() - 1), 0) == 0;
+    }
+    return device_id == pattern;
+  });
+}
+
+std::string health_summary(const std::vector<gravitas::msg::JointHealth>& health) {
+  const auto counts = count(health);
+  return std::to_string(counts.devices) + " device(s), " + std::to_string(counts.joints) +
+         " joint(s): " + std::to_string(counts.levels[0]) + " OK, " +
+         std::to_string(counts.levels[1]) + " WARN, " + std::to_string(counts.levels[2]) +
+         " ERROR, " + std::to_string(counts.levels[3]) + " STALE";
+}
 
 std::string health_json(const gravitas::msg::JointHealth& joint) { return to_json(joint).dump(); }
 
@@ -105,6 +177,10 @@ int run_health_view(const HealthViewOptions& options, std::ostream& out, std::os
     err << "gravitas health: --format must be table or json, not '" << options.format << "'\n";
     return 2;
   }
+  if (options.min_level > 3) {
+    err << "gravitas health: the level must be OK, WARN, ERROR or STALE\n";
+    return 2;
+  }
   Participant participant(options.domain_id, options.network, "gravitas-health");
   SampleReader<gravitas::msg::JointHealth> reader(participant, Channel::kHealth);
   std::map<Key, gravitas::msg::JointHealth> state;
@@ -117,18 +193,31 @@ int run_health_view(const HealthViewOptions& options, std::ostream& out, std::os
     const auto deadline = std::chrono::steady_clock::now() + options.discovery_timeout;
     auto stop_at = std::chrono::steady_clock::time_point::max();
     auto quiet_until = std::chrono::steady_clock::time_point::max();
+    bool any = false;  // any health at all, whether the device filter keeps it or not
     while (!stop.load()) {
       const auto now = std::chrono::steady_clock::now();
-      if ((now >= deadline && state.empty()) || now >= quiet_until || now >= stop_at) {
+      if ((now >= deadline && !any) || now >= quiet_until || now >= stop_at) {
         break;
       }
+      bool received = false;
       for (auto& joint : reader.wait_and_take(std::chrono::milliseconds(50))) {
-        if (state.empty()) {
+        received = any = true;
+        if (device_matches(joint.device_id(), options.devices)) {
+          state[{joint.device_id(), joint.joint()}] = joint;
+        }
+      }
+      // Each daemon's burst follows its discovery: a newly matched one extends the collection.
+      const bool matched = reader.events().matched_changed;
+      if (any && (received || matched)) {
+        if (stop_at == std::chrono::steady_clock::time_point::max() || matched) {
           stop_at = std::chrono::steady_clock::now() + std::chrono::seconds(2);
         }
-        state[{joint.device_id(), joint.joint()}] = joint;
         quiet_until = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
       }
+    }
+    if (any && state.empty()) {
+      err << "gravitas health: no device matches --device (health of other devices received)\n";
+      return 1;
     }
     if (state.empty()) {
       err << "gravitas health: no health received on DDS domain " << options.domain_id << " within "
@@ -136,18 +225,25 @@ int run_health_view(const HealthViewOptions& options, std::ostream& out, std::os
           << " ms: is gravitasd running with the same --domain and network settings?\n";
       return 1;
     }
-    std::vector<gravitas::msg::JointHealth> all;
+    std::vector<gravitas::msg::JointHealth> everything;
     for (const auto& [key, joint] : state) {
-      all.push_back(joint);
+      everything.push_back(joint);
     }
+    const auto shown = rows(state, options);
+    const auto counts = count(everything);
     if (json) {
       nlohmann::json array = nlohmann::json::array();
-      for (const auto& joint : all) {
+      for (const auto& joint : shown) {
         array.push_back(to_json(joint));
       }
-      out << nlohmann::json{{"health", array}}.dump(2) << "\n";
+      const nlohmann::json summary = {{"devices", counts.devices}, {"joints", counts.joints},
+                                      {"ok", counts.levels[0]},    {"warn", counts.levels[1]},
+                                      {"error", counts.levels[2]}, {"stale", counts.levels[3]},
+                                      {"shown", shown.size()}};
+      out << nlohmann::json{{"health", array}, {"summary", summary}}.dump(2) << "\n";
     } else {
-      out << health_table(all);
+      out << health_table(shown) << health_summary(everything) << " (" << shown.size()
+          << " shown)\n";
     }
     return 0;
   }
@@ -166,14 +262,19 @@ int run_health_view(const HealthViewOptions& options, std::ostream& out, std::os
   };
   while (!stop.load()) {
     for (auto& joint : reader.wait_and_take(std::chrono::milliseconds(200))) {
+      if (!device_matches(joint.device_id(), options.devices)) {
+        continue;
+      }
       state[{joint.device_id(), joint.joint()}] = joint;
-      print(joint);
+      if (joint.level() >= options.min_level) {
+        print(joint);
+      }
     }
     const auto events = reader.events();
     if (SampleReader<gravitas::msg::JointHealth>::writers_lost(events)) {
       for (auto& [key, joint] : state) {
         joint = as_stale(joint);
-        print(joint);
+        print(joint);  // STALE is at or above every level filter
       }
     }
   }

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -14,10 +15,21 @@
 
 namespace gravitas::daemon::dds {
 
+/// Row order of `gravitas health`.
+enum class HealthSort {
+  kDevice,  ///< by device id, then joint (the default)
+  kLevel,   ///< worst level first (STALE, ERROR, WARN, OK), then device and joint
+};
+
 struct HealthViewOptions {
   int domain_id = 0;
   bool follow = false;
   std::string format = "table";  ///< "table" or "json"
+  /// Only these devices (exact ids, or a prefix ending in '*'); empty: every device.
+  std::vector<std::string> devices;
+  /// Only joints at this level or above (0 OK, 1 WARN, 2 ERROR, 3 STALE).
+  std::uint8_t min_level = 0;
+  HealthSort sort = HealthSort::kDevice;
   /// Without --follow: how long to wait for the first sample before reporting no daemon.
   std::chrono::milliseconds discovery_timeout{5000};
   NetworkSettings network;
@@ -27,6 +39,17 @@ struct HealthViewOptions {
 /// With follow, runs until `stop` becomes true.
 int run_health_view(const HealthViewOptions& options, std::ostream& out, std::ostream& err,
                     const std::atomic<bool>& stop);
+
+/// Parses a level name (OK, WARN, ERROR, STALE; any case). Throws std::invalid_argument.
+[[nodiscard]] std::uint8_t parse_level(const std::string& name);
+
+/// Whether `device_id` is one of `patterns` (exact, or prefix with a trailing '*'); every id
+/// matches an empty list.
+[[nodiscard]] bool device_matches(const std::string& device_id,
+                                  const std::vector<std::string>& patterns);
+
+/// `<d> device(s), <j> joint(s): <a> OK, <b> WARN, <c> ERROR, <e> STALE` over `health`.
+[[nodiscard]] std::string health_summary(const std::vector<gravitas::msg::JointHealth>& health);
 
 /// Text forms, also used by tests.
 [[nodiscard]] std::string health_table(const std::vector<gravitas::msg::JointHealth>& health);

@@ -67,11 +67,12 @@ void set_fast_heartbeat(fdds::DataWriterQos& qos) {
   qos.reliable_writer_qos().times.heartbeatPeriod = Duration_t{0, 100000000};
 }
 
-// Sizes of strings and sequences vary; let the history grow beyond the generated maximum.
+// Sizes of strings and sequences vary: each sample gets the memory its serialized size needs.
+// (Preallocation reserves the generated maximum, 100 elements per sequence and 255 characters per
+// string, for every sample kept: about 140 kB per health instance, 280 MB for 2,000 joints.)
 template <typename Qos>
-void set_realloc(Qos& qos) {
-  qos.endpoint().history_memory_policy =
-      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+void set_memory_policy(Qos& qos) {
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
 }
 
 // Explicit resource limits: `instances` keys of `per_instance` samples each (Fast DDS's defaults,
@@ -217,7 +218,7 @@ fdds::DomainParticipantQos participant_qos(const NetworkSettings& network,
 
 fdds::DataWriterQos writer_qos(Channel channel, const TopicSettings& settings) {
   fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
-  set_realloc(qos);
+  set_memory_policy(qos);
   qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
@@ -240,7 +241,9 @@ fdds::DataWriterQos writer_qos(Channel channel, const TopicSettings& settings) {
       break;
     case Channel::kProgress:
       qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
-      qos.history().depth = 64;
+      // Best effort and volatile: written samples go out at once; keeping more per device only
+      // costs memory (64 per device was 280 MB with 1,000 devices).
+      qos.history().depth = 4;
       break;
     case Channel::kCommandRequest:
       // Volatile: a restarted daemon must not re-run old requests.
@@ -259,7 +262,7 @@ fdds::DataWriterQos writer_qos(Channel channel, const TopicSettings& settings) {
 
 fdds::DataReaderQos reader_qos(Channel channel, const TopicSettings& settings) {
   fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
-  set_realloc(qos);
+  set_memory_policy(qos);
   qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;

@@ -554,6 +554,8 @@ struct Service::Impl {
       if ((fds[1].revents & POLLIN) != 0) {
         handle_commands();
       }
+      // A level change goes to rt/diagnostics at once, one array for the cycles of this wake-up.
+      log_publish_error("rt/diagnostics", publisher->publish_level_changes());
     }
   }
 };

@@ -7,13 +7,11 @@
 #include <sys/un.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -25,79 +23,11 @@
 #include "daemon/dds/health_view.hpp"
 #include "daemon/dds/sample_reader.hpp"
 #include "daemon/store/history_store.hpp"
-#include "idl/ros2_diagnostics.h"
 #include "tests/daemon/child_process.hpp"
+#include "tests/daemon/gravitasd_fixture.hpp"
 
 namespace gravitas::test {
 namespace {
-
-using std::chrono::milliseconds;
-using Clock = std::chrono::steady_clock;
-namespace fs = std::filesystem;
-namespace gdds = gravitas::daemon::dds;
-
-class GravitasdTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("gravitasd-test-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  /// A config file of one synthetic two-link device `hand-1` that runs its first cycle at start
-  /// and then only on command (interval 1h); `extra` is appended TOML.
-  std::string one_synthetic_device(const std::string& name, const std::string& cycle_time,
-                                   const std::string& extra = "") const {
-    return write_config(name,
-                        "[daemon]\nrunner = \"synthetic\"\n[schedule]\ninterval = \"1h\"\n"
-                        "[[device]]\nid = \"hand-1\"\nmodel = \"two-link\"\n"
-                        "[synthetic]\ncycle_time = \"" +
-                            cycle_time + "\"\n" + extra);
-  }
-
-  std::string write_config(const std::string& name, const std::string& text) const {
-    std::ofstream(path(name)) << text;
-    return path(name);
-  }
-
-  /// A daemon started again on the same database needs its own `log_name`.
-  std::unique_ptr<ChildProcess> start(std::vector<std::string> args,
-                                      std::map<std::string, std::string> env = {},
-                                      const std::string& log_name = "gravitasd.log") {
-    args.insert(args.begin(), GRAVITASD_PATH);
-    args.push_back("--db");
-    args.push_back(path("history.db"));
-    return std::make_unique<ChildProcess>(args, env, path(log_name));
-  }
-
-  fs::path dir_;
-};
-
-template <typename Sample, typename Done>
-std::vector<Sample> collect(gdds::SampleReader<Sample>& reader, Done done,
-                            milliseconds timeout = milliseconds(10000)) {
-  std::vector<Sample> all;
-  const auto deadline = Clock::now() + timeout;
-  while (!done(all) && Clock::now() < deadline) {
-    for (auto& s : reader.wait_and_take(milliseconds(50))) {
-      all.push_back(std::move(s));
-    }
-  }
-  return all;
-}
-
-std::set<std::pair<std::string, int>> keys_of(const std::vector<gravitas::msg::JointHealth>& all) {
-  std::set<std::pair<std::string, int>> keys;
-  for (const auto& h : all) {
-    keys.insert({h.device_id(), h.joint()});
-  }
-  return keys;
-}
 
 TEST_F(GravitasdTest, RunsCyclesForAFleetAndServesLiveAndLateSubscribers) {
   constexpr int kDomain = 181;
@@ -459,186 +389,6 @@ TEST_F(GravitasdTest, SighupReloadsTheDeviceList) {
   const std::string log = daemon->stderr_text();
   EXPECT_NE(log.find("<3>SIGHUP: configuration not reloaded"), std::string::npos) << log;
   EXPECT_NE(log.find("now supervising b"), std::string::npos) << log;
-}
-
-// More than 10 joints: Fast DDS's default resource limits (10 instances) refused the 11th
-// joint's health and the daemon exited 1. The limits now follow the fleet, also after a reload.
-TEST_F(GravitasdTest, AFleetOfMoreThanTenJointsRunsAndAReloadResizesTheWriters) {
-  constexpr int kDomain = 211;
-  gdds::Participant p(kDomain, gdds::NetworkSettings{}, "test-fleet");
-  gdds::SampleReader<gravitas::msg::JointHealth> health(p, gdds::Channel::kHealth);
-  {
-    auto daemon = start({"--runner", "synthetic", "--device", "a=six-dof", "--device", "b=six-dof",
-                         "--interval", "1h", "--domain", std::to_string(kDomain)},
-                        {}, "flags.log");
-    const auto got = collect(health, [](const auto& all) { return keys_of(all).size() >= 12; });
-    EXPECT_EQ(keys_of(got).size(), 12U) << daemon->stderr_text();
-    std::this_thread::sleep_for(milliseconds(300));
-    ASSERT_FALSE(daemon->wait(milliseconds(1)).has_value()) << daemon->stderr_text();
-    daemon->signal(SIGTERM);
-    ASSERT_EQ(daemon->wait(milliseconds(3000)), 0) << daemon->stderr_text();
-    EXPECT_EQ(daemon->stderr_text().find("<3>"), std::string::npos) << daemon->stderr_text();
-  }
-
-  // 12 joints fit the writers' first capacity (16); a reload to 30 joints needs 32.
-  const auto fleet = [](int devices) {
-    std::string text =
-        "[daemon]\nrunner = \"synthetic\"\n[schedule]\ninterval = \"1h\"\n"
-        "[synthetic]\ncycle_time = \"20ms\"\n";
-    for (int d = 0; d < devices; ++d) {
-      text += "[[device]]\nid = \"arm-" + std::to_string(d) + "\"\nmodel = \"six-dof\"\n";
-    }
-    return text;
-  };
-  const auto config = write_config("fleet.toml", fleet(2));
-  auto daemon = start({"--config", config, "--domain", std::to_string(kDomain)});
-  const auto first = collect(health, [](const auto& all) {
-    return keys_of(all).count({"arm-1", 6}) > 0 && keys_of(all).count({"arm-0", 6}) > 0;
-  });
-  ASSERT_EQ(keys_of(first).count({"arm-1", 6}), 1U) << daemon->stderr_text();
-  write_config("fleet.toml", fleet(5));
-  daemon->signal(SIGHUP);
-  const auto after = collect(health, [](const auto& all) {
-    std::set<std::pair<std::string, int>> fleet_keys;
-    for (const auto& key : keys_of(all)) {
-      if (key.first.rfind("arm-", 0) == 0) fleet_keys.insert(key);
-    }
-    return fleet_keys.size() >= 30;
-  });
-  std::set<std::string> devices;
-  for (const auto& key : keys_of(after)) devices.insert(key.first);
-  EXPECT_EQ(devices.count("arm-4"), 1U) << daemon->stderr_text();
-  // A reader that joins now gets every joint of the resized writer.
-  gdds::Participant late_p(kDomain, gdds::NetworkSettings{}, "test-late");
-  gdds::SampleReader<gravitas::msg::JointHealth> late(late_p, gdds::Channel::kHealth);
-  EXPECT_EQ(
-      keys_of(collect(late, [](const auto& all) { return keys_of(all).size() >= 30; })).size(),
-      30U);
-  daemon->signal(SIGTERM);
-  ASSERT_EQ(daemon->wait(milliseconds(3000)), 0) << daemon->stderr_text();
-  const std::string log = daemon->stderr_text();
-  EXPECT_EQ(log.find("<3>"), std::string::npos) << log;
-  EXPECT_NE(log.find("DDS: writers created again for 16 device(s) and 32 joint(s)"),
-            std::string::npos)
-      << log;
-}
-
-// A local participant writing requests under 50 client ids with a wrong token, as fast as it
-// can: a client with the token still gets every reply, promptly; so does a client that first
-// appears during the flood. (With the request topic keyed by client id, the flood filled the
-// daemon reader's instances and the other clients got no reply.)
-TEST_F(GravitasdTest, ACommandFlooderDoesNotLockOutClientsWithTheToken) {
-  constexpr int kDomain = 213;
-  const auto config =
-      one_synthetic_device("flood.toml", "20ms", "[commands]\ntoken = \"secret\"\n");
-  auto daemon = start({"--config", config, "--domain", std::to_string(kDomain)});
-  gdds::Participant p(kDomain, gdds::NetworkSettings{}, "test-client");
-  gdds::CommandClient client(p, "legit-" + std::to_string(::getpid()));
-  ASSERT_TRUE(client.wait_for_server(milliseconds(10000))) << daemon->stderr_text();
-  const auto first = client.call("get_state", "", {}, "secret", milliseconds(5000));
-  ASSERT_TRUE(first.has_value()) << daemon->stderr_text();
-
-  ChildProcess flooder({COMMAND_FLOODER_PATH, std::to_string(kDomain), "50", "15000"}, {},
-                       path("flooder.log"));
-  std::this_thread::sleep_for(milliseconds(1000));  // discovered and flooding
-  ASSERT_FALSE(flooder.wait(milliseconds(1)).has_value()) << flooder.stderr_text();
-
-  constexpr int kCalls = 20;
-  constexpr milliseconds kInTime{2000};
-  int answered = 0;
-  milliseconds slowest{0};
-  for (int i = 0; i < kCalls; ++i) {
-    const auto t0 = Clock::now();
-    const auto reply = client.call("get_state", "", {}, "secret", kInTime);
-    slowest = std::max(slowest, std::chrono::duration_cast<milliseconds>(Clock::now() - t0));
-    if (reply && reply->accepted()) {
-      ++answered;
-    }
-  }
-  gdds::Participant q(kDomain, gdds::NetworkSettings{}, "test-newcomer");
-  gdds::CommandClient newcomer(q, "newcomer-" + std::to_string(::getpid()));
-  const auto late = newcomer.call("get_state", "", {}, "secret", milliseconds(5000));
-
-  flooder.signal(SIGTERM);
-  ASSERT_EQ(flooder.wait(milliseconds(5000)), 0);
-  EXPECT_EQ(answered, kCalls) << "slowest " << slowest.count() << " ms\n" << daemon->stderr_text();
-  EXPECT_LT(slowest, kInTime);
-  ASSERT_TRUE(late.has_value()) << daemon->stderr_text();
-  EXPECT_TRUE(late->accepted()) << late->reason();
-  // The flood was real, and the daemon dropped what went over its limits.
-  const std::string flood_log = flooder.stderr_text();
-  const auto wrote = flood_log.find("wrote ");
-  ASSERT_NE(wrote, std::string::npos) << flood_log;
-  EXPECT_GT(std::stoull(flood_log.substr(wrote + 6)), 1000U) << flood_log;
-  ASSERT_FALSE(daemon->wait(milliseconds(1)).has_value()) << daemon->stderr_text();
-  daemon->signal(SIGTERM);
-  ASSERT_EQ(daemon->wait(milliseconds(3000)), 0);
-  const std::string log = daemon->stderr_text();
-  EXPECT_NE(log.find("over the unauthenticated rate limit; no reply sent"), std::string::npos)
-      << log.substr(0, 4000);
-  std::cout << "legit client: " << answered << " of " << kCalls << " replies, slowest "
-            << slowest.count() << " ms; " << flood_log;
-}
-
-// ROS 2 aggregators mark items STALE that are quiet for long: rt/diagnostics is republished every
-// second (the default) between cycles, and at once when a level changes. The daemon is given no
-// --domain and its configuration names none, so it takes ROS_DOMAIN_ID's.
-TEST_F(GravitasdTest, DiagnosticsAreRepublishedEverySecondAndAtOnceOnALevelChange) {
-  constexpr int kDomain = 214;
-  using Array = diagnostic_msgs::msg::dds_::DiagnosticArray_;
-  const auto stamp_ns = [](const Array& a) {
-    return static_cast<std::int64_t>(a.header().stamp().sec()) * 1000000000 +
-           a.header().stamp().nanosec();
-  };
-  gdds::Participant p(kDomain, gdds::NetworkSettings{}, "test-ros");
-  gdds::SampleReader<Array> diagnostics(p, gdds::Channel::kDiagnostics);
-  gdds::SampleReader<gravitas::msg::JointHealth> health(p, gdds::Channel::kHealth);
-  gdds::CommandClient client(p, "ros-" + std::to_string(::getpid()));
-  const auto config = one_synthetic_device("ros.toml", "20ms");
-  auto daemon =
-      start({"--config", config, "--test-mode"}, {{"ROS_DOMAIN_ID", std::to_string(kDomain)}});
-  // The first cycle's array, then republications of the same verdicts about once a second.
-  const auto t0 = Clock::now();
-  const auto arrays = collect(
-      diagnostics, [](const auto& all) { return all.size() >= 4; }, milliseconds(8000));
-  const auto took = std::chrono::duration_cast<milliseconds>(Clock::now() - t0);
-  ASSERT_GE(arrays.size(), 4U) << daemon->stderr_text();
-  EXPECT_GE(took.count(), 2000);  // 1 s apart, not a burst
-  for (std::size_t i = 1; i < arrays.size(); ++i) {
-    EXPECT_EQ(arrays[i].status().size(), 2U);
-    EXPECT_GT(stamp_ns(arrays[i]), stamp_ns(arrays[i - 1]));
-    EXPECT_EQ(arrays[i].status()[0].values()[1].value(), "1");  // still cycle 1
-  }
-  EXPECT_NE(daemon->stderr_text().find("DDS domain 214"), std::string::npos);
-
-  // A stuck sensor turns joint 2 to ERROR: the array goes out with that cycle's health, stamped
-  // like it, not at the next republication.
-  ASSERT_TRUE(client.call("inject_fault", "hand-1", {{"kind", "sensor_stuck"}, {"joint", "2"}}, "",
-                          milliseconds(5000)));
-  ASSERT_TRUE(client.call("calibrate", "hand-1", {}, "", milliseconds(5000)));
-  const auto errors = collect(health, [](const auto& all) {
-    return std::any_of(all.begin(), all.end(), [](const auto& h) { return h.level() == 2; });
-  });
-  const auto error =
-      std::find_if(errors.begin(), errors.end(), [](const auto& h) { return h.level() == 2; });
-  ASSERT_NE(error, errors.end()) << daemon->stderr_text();
-  const auto changed = collect(diagnostics, [&](const auto& all) {
-    return std::any_of(all.begin(), all.end(),
-                       [&](const Array& a) { return stamp_ns(a) == error->stamp_ns(); });
-  });
-  const auto at_once = std::find_if(changed.begin(), changed.end(), [&](const Array& a) {
-    return stamp_ns(a) == error->stamp_ns();
-  });
-  ASSERT_NE(at_once, changed.end());
-  EXPECT_EQ(at_once->status()[1].level(), 2);
-  daemon->signal(SIGTERM);
-  ASSERT_EQ(daemon->wait(milliseconds(3000)), 0) << daemon->stderr_text();
-
-  // A bad ROS_DOMAIN_ID is refused like a bad --domain.
-  auto bad = start({"--config", config}, {{"ROS_DOMAIN_ID", "300"}}, "bad.log");
-  EXPECT_EQ(bad->wait(milliseconds(5000)), 2);
-  EXPECT_NE(bad->stderr_text().find("ROS_DOMAIN_ID '300'"), std::string::npos)
-      << bad->stderr_text();
 }
 
 TEST_F(GravitasdTest, CommandsAreValidatedAndFaultInjectionNeedsTestMode) {

@@ -1,0 +1,93 @@
+#pragma once
+// The fixture of the process tests that start the real gravitasd: a temporary directory per
+// test, config files, the daemon as a child process, bounded sample collection.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "daemon/dds/sample_reader.hpp"
+#include "idl/gravitas.h"
+#include "tests/daemon/child_process.hpp"
+
+namespace gravitas::test {
+
+using std::chrono::milliseconds;
+using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
+namespace gdds = gravitas::daemon::dds;
+
+class GravitasdTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("gravitasd-test-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  /// A config file of one synthetic two-link device `hand-1` that runs its first cycle at start
+  /// and then only on command (interval 1h); `extra` is appended TOML.
+  std::string one_synthetic_device(const std::string& name, const std::string& cycle_time,
+                                   const std::string& extra = "") const {
+    return write_config(name,
+                        "[daemon]\nrunner = \"synthetic\"\n[schedule]\ninterval = \"1h\"\n"
+                        "[[device]]\nid = \"hand-1\"\nmodel = \"two-link\"\n"
+                        "[synthetic]\ncycle_time = \"" +
+                            cycle_time + "\"\n" + extra);
+  }
+
+  std::string write_config(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name)) << text;
+    return path(name);
+  }
+
+  /// A daemon started again on the same database needs its own `log_name`.
+  std::unique_ptr<ChildProcess> start(std::vector<std::string> args,
+                                      std::map<std::string, std::string> env = {},
+                                      const std::string& log_name = "gravitasd.log") {
+    args.insert(args.begin(), GRAVITASD_PATH);
+    args.push_back("--db");
+    args.push_back(path("history.db"));
+    return std::make_unique<ChildProcess>(args, env, path(log_name));
+  }
+
+  fs::path dir_;
+};
+
+template <typename Sample, typename Done>
+inline std::vector<Sample> collect(gdds::SampleReader<Sample>& reader, Done done,
+                                   milliseconds timeout = milliseconds(10000)) {
+  std::vector<Sample> all;
+  const auto deadline = Clock::now() + timeout;
+  while (!done(all) && Clock::now() < deadline) {
+    for (auto& s : reader.wait_and_take(milliseconds(50))) {
+      all.push_back(std::move(s));
+    }
+  }
+  return all;
+}
+
+inline std::set<std::pair<std::string, int>> keys_of(
+    const std::vector<gravitas::msg::JointHealth>& all) {
+  std::set<std::pair<std::string, int>> keys;
+  for (const auto& h : all) {
+    keys.insert({h.device_id(), h.joint()});
+  }
+  return keys;
+}
+
+}  // namespace gravitas::test
