@@ -1,8 +1,24 @@
 #include "daemon/service/cycle_worker.hpp"
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
 namespace gravitas::daemon::service {
+
+namespace {
+
+// Calibrations yield to the main loop and Fast DDS's threads (same process, normal priority)
+// when the cores are busy, so health keeps its latency while the pool calibrates. Raising one's
+// own nice value needs no privilege; where it is refused (a seccomp filter) it is left as is.
+constexpr int kCycleNice = 10;
+
+void lower_this_thread_priority() {
+  const auto tid = static_cast<id_t>(::syscall(SYS_gettid));
+  [[maybe_unused]] const int ignored = ::setpriority(PRIO_PROCESS, tid, kCycleNice);
+}
+
+}  // namespace
 
 std::int64_t wall_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -14,6 +30,7 @@ CycleWorker::CycleWorker(std::uint64_t cycle, CycleRunner& runner, ProgressFn pr
     : cycle_(cycle), started_ns_(wall_ns()), started_(Clock::now()) {
   thread_ = std::jthread(
       [this, &runner, progress = std::move(progress), done_fd](const std::stop_token& stop) {
+        lower_this_thread_priority();
         CycleOutcome outcome;
         try {
           outcome.result = runner.run(cycle_, stop, progress);

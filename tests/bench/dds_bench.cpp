@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -173,6 +174,64 @@ model = "two-link"
 )");
 }
 BENCHMARK(BM_GravitasdDuringBackToBackCalibrations)->Iterations(1)->Unit(benchmark::kSecond);
+
+// The daemon's own health publications while its pool calibrates a fleet back to back: latency
+// from the write (the sample's source timestamp) to the reception by a reader in this process
+// (Fast DDS's reception timestamp). Argument: daemon.workers (the machine's cores, or one less).
+void BM_DaemonHealthLatencyWhilePoolCalibrates(benchmark::State& state) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("gravitas-dds-bench-pool-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::string config = "[daemon]\nworkers = " + std::to_string(state.range(0)) +
+                       "\n[schedule]\ninterval = \"0\"\n[storage]\nretention_interval = \"0\"\n";
+  for (int d = 1; d <= 40; ++d) {
+    config += "[[device]]\nid = \"hand-" + std::to_string(d) +
+              "\"\nmodel = \"two-link\"\nseed = " + std::to_string(d) + "\n";
+  }
+  std::ofstream((dir / "pool.toml").string()) << config;
+  constexpr int kDomain = 203;
+  for (auto _ : state) {
+    gdds::Participant reader_p(kDomain, gdds::NetworkSettings{}, "bench-reader");
+    auto& reader = reader_p.create_reader(gdds::Channel::kHealth);
+    gravitas::test::ChildProcess daemon(
+        {GRAVITASD_PATH, "--config", (dir / "pool.toml").string(), "--db",
+         (dir / "history.db").string(), "--domain", std::to_string(kDomain)},
+        {}, (dir / "gravitasd.log").string());
+    std::vector<double> latencies_us;
+    const auto end = Clock::now() + std::chrono::seconds(25);
+    const auto measure_from = Clock::now() + std::chrono::seconds(5);  // after start-up
+    gravitas::msg::JointHealth sample;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (Clock::now() < end) {
+      while (reader.take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+        if (info.valid_data && Clock::now() >= measure_from) {
+          latencies_us.push_back(static_cast<double>(info.reception_timestamp.to_ns() -
+                                                     info.source_timestamp.to_ns()) /
+                                 1000.0);
+        }
+      }
+      std::this_thread::sleep_for(milliseconds(20));
+    }
+    daemon.signal(SIGTERM);
+    daemon.wait(milliseconds(3000));
+    std::sort(latencies_us.begin(), latencies_us.end());
+    const auto at = [&](double q) {
+      return latencies_us.empty() ? 0.0
+                                  : latencies_us[static_cast<std::size_t>(
+                                        q * static_cast<double>(latencies_us.size() - 1))];
+    };
+    state.counters["samples"] = static_cast<double>(latencies_us.size());
+    state.counters["median_us"] = at(0.5);
+    state.counters["p99_us"] = at(0.99);
+    state.counters["max_us"] = latencies_us.empty() ? 0.0 : latencies_us.back();
+  }
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_DaemonHealthLatencyWhilePoolCalibrates)
+    ->Arg(2)
+    ->Arg(1)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
 
 }  // namespace
 
