@@ -1,10 +1,18 @@
 #include "daemon/dds/command_client.hpp"
 
+#include <algorithm>
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <stdexcept>
 #include <thread>
 
 namespace gravitas::daemon::dds {
+
+namespace {
+
+// How long an "unknown device" refusal waits for another daemon's answer to the same request.
+constexpr std::chrono::milliseconds kOtherDaemonsWindow{300};
+
+}  // namespace
 
 CommandClient::CommandClient(Participant& participant, std::string client_id)
     : client_id_(std::move(client_id)),
@@ -52,15 +60,26 @@ std::optional<gravitas::msg::CommandReply> CommandClient::call(
   if (!requests_->write(&request)) {
     throw std::runtime_error("DDS: writing a command request failed");
   }
+  // Every daemon on the domain answers; one that does not supervise the device refuses with
+  // "unknown device". Such a refusal is kept while a short window waits for the daemon that does.
+  std::optional<gravitas::msg::CommandReply> not_mine;
+  auto wait_until = deadline;
   while (true) {
     const auto now = std::chrono::steady_clock::now();
-    if (now >= deadline) {
-      return std::nullopt;
+    if (now >= wait_until) {
+      return not_mine;
     }
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now);
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(wait_until - now);
     for (auto& reply : replies_.wait_and_take(left)) {
-      if (reply.client_id() == client_id_ && reply.request_id() == request.request_id()) {
+      if (reply.client_id() != client_id_ || reply.request_id() != request.request_id()) {
+        continue;
+      }
+      if (reply.accepted() || reply.reason().rfind("unknown device ", 0) != 0) {
         return reply;
+      }
+      if (!not_mine) {
+        not_mine = reply;
+        wait_until = std::min(deadline, std::chrono::steady_clock::now() + kOtherDaemonsWindow);
       }
     }
   }

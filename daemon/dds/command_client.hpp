@@ -22,7 +22,8 @@ class CommandClient {
   bool wait_for_server(std::chrono::milliseconds timeout);
 
   /// Waits for the daemon, sends `command` for `device_id` and waits for its reply, all within
-  /// `timeout`; nullopt on timeout (no daemon, or no reply).
+  /// `timeout`; nullopt on timeout (no daemon, or no reply). With several daemons on the domain,
+  /// an "unknown device" refusal is returned only if no other daemon answers within 300 ms.
   std::optional<gravitas::msg::CommandReply> call(
       const std::string& command, const std::string& device_id,
       const std::map<std::string, std::string>& arguments, const std::string& token,

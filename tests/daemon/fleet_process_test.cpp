@@ -13,6 +13,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
@@ -292,11 +293,20 @@ TEST_F(GravitasdTest, TwoFleetsThroughOneDiscoveryServerAreSeenByOneHealthComman
   gdds::Participant p(kDomain, through_server, "test-client");
   gdds::CommandClient client(p, "ds-" + std::to_string(::getpid()));
   ASSERT_TRUE(client.wait_for_server(milliseconds(15000))) << b->stderr_text();
-  const auto injected = client.call(
-      "inject_fault", "b-7", {{"kind", "sensor_stuck"}, {"joint", "2"}}, "", milliseconds(5000));
-  ASSERT_TRUE(injected && injected->accepted()) << b->stderr_text();
-  const auto queued = client.call("calibrate", "b-7", {}, "", milliseconds(5000));
-  ASSERT_TRUE(queued && queued->accepted());
+  // Both daemons answer; a's "unknown device" until b's command reader is matched too (bounded).
+  const auto command_b = [&](const std::string& command, std::map<std::string, std::string> args) {
+    std::optional<gravitas::msg::CommandReply> reply;
+    for (int attempt = 0; attempt < 20 && !(reply && reply->accepted()); ++attempt) {
+      reply = client.call(command, "b-7", args, "", milliseconds(5000));
+      if (!(reply && reply->accepted())) {
+        std::this_thread::sleep_for(milliseconds(200));
+      }
+    }
+    return reply && reply->accepted();
+  };
+  ASSERT_TRUE(command_b("inject_fault", {{"kind", "sensor_stuck"}, {"joint", "2"}}))
+      << b->stderr_text();
+  ASSERT_TRUE(command_b("calibrate", {}));
 
   const auto health = [&](std::vector<std::string> extra) {
     std::vector<std::string> argv{GRAVITAS_CLI_PATH,    "health",
