@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "daemon/dds/health_view.hpp"
+#include "daemon/dds/participant.hpp"
 
 namespace gravitas::daemon::cli {
 
@@ -22,6 +23,7 @@ extern "C" void request_stop(int /*signo*/) { stop_requested.store(true); }
 
 struct HealthOptions {
   int domain = 0;
+  bool domain_given = false;  ///< --domain; else $ROS_DOMAIN_ID, else 0
   bool follow = false;
   std::string format = "table";
   bool network = false;
@@ -33,7 +35,7 @@ struct HealthOptions {
 
 void run_health(const HealthOptions& options) {
   dds::HealthViewOptions view;
-  view.domain_id = options.domain;
+  view.domain_id = options.domain_given ? options.domain : dds::ros_domain_id().value_or(0);
   view.follow = options.follow;
   view.format = options.format;
   view.network.localhost_only = !options.network;
@@ -66,8 +68,11 @@ void add_health_command(CLI::App& app) {
   auto options = std::make_shared<HealthOptions>();
   auto* command = app.add_subcommand(
       "health", "Live health of every device and joint, from gravitasd over DDS");
-  command->add_option("--domain", options->domain, "DDS domain id of the daemon (0..232)")
-      ->check(CLI::Range(0, 232));
+  auto* domain =
+      command
+          ->add_option("--domain", options->domain,
+                       "DDS domain id of the daemon (0..232; default $ROS_DOMAIN_ID, else 0)")
+          ->check(CLI::Range(0, 232));
   command->add_flag("--follow,-f", options->follow,
                     "keep printing every change (and STALE when the daemon dies) until Ctrl-C");
   command
@@ -83,7 +88,10 @@ void add_health_command(CLI::App& app) {
       ->check(CLI::IsMember({"device", "level"}));
   command->add_option("--discovery-server", options->discovery_servers,
                       "IPv4:port of a Fast DDS discovery server (repeatable; n-th is server id n)");
-  command->callback([options] { run_health(*options); });
+  command->callback([options, domain] {
+    options->domain_given = domain->count() > 0;
+    run_health(*options);
+  });
 }
 
 }  // namespace gravitas::daemon::cli

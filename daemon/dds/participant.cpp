@@ -1,5 +1,6 @@
 #include "daemon/dds/participant.hpp"
 
+#include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <stdexcept>
@@ -26,6 +27,20 @@ void register_type(fdds::DomainParticipant& participant) {
 }
 
 }  // namespace
+
+std::optional<int> ros_domain_id() {
+  const char* value = std::getenv("ROS_DOMAIN_ID");
+  if (value == nullptr || *value == '\0') {
+    return std::nullopt;
+  }
+  const std::string text(value);
+  if (text.size() > 3 || text.find_first_not_of("0123456789") != std::string::npos ||
+      std::stoi(text) > 232) {
+    throw std::invalid_argument("ROS_DOMAIN_ID '" + text +
+                                "' is not a DDS domain id 0..232 (unset it, or give --domain)");
+  }
+  return std::stoi(text);
+}
 
 std::string return_code_text(const ReturnCode_t& code) {
   switch (code()) {

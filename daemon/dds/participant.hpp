@@ -10,6 +10,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "daemon/dds/network_settings.hpp"
@@ -20,6 +21,10 @@ namespace gravitas::daemon::dds {
 /// What a Fast DDS return code means, for messages: "out of resources (the writer's or a
 /// reader's resource limits are full)".
 [[nodiscard]] std::string return_code_text(const ReturnCode_t& code);
+
+/// $ROS_DOMAIN_ID (ROS 2's variable), for when neither a flag nor the configuration gives the
+/// domain; nullopt when unset or empty. Throws std::invalid_argument unless it is 0..232.
+[[nodiscard]] std::optional<int> ros_domain_id();
 
 /// Owns a participant and everything created in it. Not copyable; entities it returns live as
 /// long as it does. Throws std::runtime_error when Fast DDS refuses to create something, and

@@ -1,33 +1,13 @@
 #include "daemon/gravitasd/options.hpp"
 
-#include <cstdlib>
-#include <optional>
 #include <stdexcept>
 #include <string>
 
+#include "daemon/dds/participant.hpp"
 #include "daemon/service/duration.hpp"
 #include "daemon/store/database_path.hpp"
 
 namespace gravitas::daemon {
-
-namespace {
-
-// ROS 2's variable, honoured when neither --domain nor dds.domain gives the domain.
-std::optional<int> ros_domain_id() {
-  const char* value = std::getenv("ROS_DOMAIN_ID");
-  if (value == nullptr || *value == '\0') {
-    return std::nullopt;
-  }
-  const std::string text(value);
-  if (text.size() > 3 || text.find_first_not_of("0123456789") != std::string::npos ||
-      std::stoi(text) > 232) {
-    throw std::invalid_argument("ROS_DOMAIN_ID '" + text +
-                                "' is not a DDS domain id 0..232 (unset it, or give --domain)");
-  }
-  return std::stoi(text);
-}
-
-}  // namespace
 
 service::DaemonConfig resolve_config(const DaemonOptions& options) {
   service::DaemonConfig config =
@@ -46,7 +26,7 @@ service::DaemonConfig resolve_config(const DaemonOptions& options) {
     config.domain_given = true;
   }
   if (!config.domain_given) {
-    config.domain_id = ros_domain_id().value_or(0);
+    config.domain_id = dds::ros_domain_id().value_or(0);
   }
   if (options.interval) {
     config.interval = service::parse_duration(*options.interval);

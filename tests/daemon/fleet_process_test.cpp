@@ -198,6 +198,13 @@ TEST_F(GravitasdTest, DiagnosticsAreRepublishedEverySecondAndAtOnceOnALevelChang
   });
   ASSERT_NE(at_once, changed.end());
   EXPECT_EQ(at_once->status()[1].level(), 2);
+  // `gravitas health` without --domain follows ROS_DOMAIN_ID too.
+  const auto [code, shown] =
+      run_capture({"/usr/bin/env", "ROS_DOMAIN_ID=" + std::to_string(kDomain), GRAVITAS_CLI_PATH,
+                   "health", "--format", "json"},
+                  milliseconds(20000));
+  ASSERT_EQ(code, 0) << shown;
+  EXPECT_EQ(nlohmann::json::parse(shown).at("summary").at("joints"), 2);
   daemon->signal(SIGTERM);
   ASSERT_EQ(daemon->wait(milliseconds(3000)), 0) << daemon->stderr_text();
 
