@@ -6,8 +6,11 @@
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "daemon/dds/health_view.hpp"
+#include "daemon/dds/participant.hpp"
 
 namespace gravitas::daemon::cli {
 
@@ -20,17 +23,26 @@ extern "C" void request_stop(int /*signo*/) { stop_requested.store(true); }
 
 struct HealthOptions {
   int domain = 0;
+  bool domain_given = false;  ///< --domain; else $ROS_DOMAIN_ID, else 0
   bool follow = false;
   std::string format = "table";
   bool network = false;
+  std::vector<std::string> devices;
+  std::string level = "OK";
+  std::string sort = "device";
+  std::vector<std::string> discovery_servers;
 };
 
 void run_health(const HealthOptions& options) {
   dds::HealthViewOptions view;
-  view.domain_id = options.domain;
+  view.domain_id = options.domain_given ? options.domain : dds::ros_domain_id().value_or(0);
   view.follow = options.follow;
   view.format = options.format;
   view.network.localhost_only = !options.network;
+  view.network.discovery_servers = options.discovery_servers;
+  view.devices = options.devices;
+  view.min_level = dds::parse_level(options.level);
+  view.sort = options.sort == "level" ? dds::HealthSort::kLevel : dds::HealthSort::kDevice;
   if (options.follow) {
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
@@ -56,8 +68,11 @@ void add_health_command(CLI::App& app) {
   auto options = std::make_shared<HealthOptions>();
   auto* command = app.add_subcommand(
       "health", "Live health of every device and joint, from gravitasd over DDS");
-  command->add_option("--domain", options->domain, "DDS domain id of the daemon (0..232)")
-      ->check(CLI::Range(0, 232));
+  auto* domain =
+      command
+          ->add_option("--domain", options->domain,
+                       "DDS domain id of the daemon (0..232; default $ROS_DOMAIN_ID, else 0)")
+          ->check(CLI::Range(0, 232));
   command->add_flag("--follow,-f", options->follow,
                     "keep printing every change (and STALE when the daemon dies) until Ctrl-C");
   command
@@ -65,7 +80,18 @@ void add_health_command(CLI::App& app) {
       ->check(CLI::IsMember({"table", "json"}));
   command->add_flag("--network", options->network,
                     "also look beyond localhost (for a daemon with dds.localhost_only = false)");
-  command->callback([options] { run_health(*options); });
+  command->add_option("--device", options->devices,
+                      "only this device (repeatable; a trailing * matches a prefix)");
+  command->add_option("--level", options->level, "only joints at this level or worse")
+      ->check(CLI::IsMember({"OK", "WARN", "ERROR", "STALE"}, CLI::ignore_case));
+  command->add_option("--sort", options->sort, "device (then joint) or level (worst first)")
+      ->check(CLI::IsMember({"device", "level"}));
+  command->add_option("--discovery-server", options->discovery_servers,
+                      "IPv4:port of a Fast DDS discovery server (repeatable; n-th is server id n)");
+  command->callback([options, domain] {
+    options->domain_given = domain->count() > 0;
+    run_health(*options);
+  });
 }
 
 }  // namespace gravitas::daemon::cli

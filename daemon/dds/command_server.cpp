@@ -12,6 +12,8 @@ namespace gravitas::daemon::dds {
 
 namespace {
 
+constexpr std::size_t kMaxTakenAtOnce = 64;
+
 int make_event_fd() {
   const int fd = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   if (fd < 0) {
@@ -46,19 +48,27 @@ std::vector<gravitas::msg::CommandRequest> CommandServer::take() {
   std::vector<gravitas::msg::CommandRequest> requests;
   gravitas::msg::CommandRequest request;
   eprosima::fastdds::dds::SampleInfo info;
-  while (requests_->take_next_sample(&request, &info) == ReturnCode_t::RETCODE_OK) {
+  // Bounded, so that a flood arriving as fast as it is taken cannot hold the main loop here; what
+  // is left wakes the loop again.
+  while (requests.size() < kMaxTakenAtOnce &&
+         requests_->take_next_sample(&request, &info) == ReturnCode_t::RETCODE_OK) {
     if (info.valid_data) {
       requests.push_back(request);
     }
   }
+  if (requests.size() >= kMaxTakenAtOnce) {
+    const std::uint64_t one = 1;
+    [[maybe_unused]] const auto written = ::write(event_fd_, &one, sizeof one);
+  }
   return requests;
 }
 
-void CommandServer::reply(const gravitas::msg::CommandReply& reply) {
+std::string CommandServer::reply(const gravitas::msg::CommandReply& reply) {
   gravitas::msg::CommandReply sample = reply;
-  if (!replies_->write(&sample)) {
-    throw std::runtime_error("DDS: writing a command reply failed");
-  }
+  const ReturnCode_t code = replies_->write(&sample, eprosima::fastdds::dds::HANDLE_NIL);
+  return code == ReturnCode_t::RETCODE_OK
+             ? std::string()
+             : "writing a command reply failed: " + return_code_text(code);
 }
 
 }  // namespace gravitas::daemon::dds

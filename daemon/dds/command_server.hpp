@@ -3,6 +3,7 @@
 // only wakes the main loop through an eventfd, and the main loop takes and answers them.
 
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <string>
 #include <vector>
 
 #include "daemon/dds/participant.hpp"
@@ -19,9 +20,11 @@ class CommandServer {
 
   /// Readable (poll POLLIN) when requests may be waiting.
   [[nodiscard]] int fd() const { return event_fd_; }
-  /// Every request waiting now; clears the fd's readiness first so none is missed.
+  /// Requests waiting now, at most 64 (the fd stays readable when more wait); clears the fd's
+  /// readiness first so none is missed.
   std::vector<gravitas::msg::CommandRequest> take();
-  void reply(const gravitas::msg::CommandReply& reply);
+  /// Empty when written, else what failed and why (the caller logs it; the daemon goes on).
+  [[nodiscard]] std::string reply(const gravitas::msg::CommandReply& reply);
 
  private:
   class Listener : public eprosima::fastdds::dds::DataReaderListener {

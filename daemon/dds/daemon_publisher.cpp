@@ -1,6 +1,7 @@
 #include "daemon/dds/daemon_publisher.hpp"
 
-#include <stdexcept>
+#include <algorithm>
+#include <string>
 
 #include "daemon/dds/conversions.hpp"
 
@@ -8,9 +9,19 @@ namespace gravitas::daemon::dds {
 
 namespace {
 
-void write_or_throw(eprosima::fastdds::dds::DataWriter& writer, void* sample, const char* what) {
-  if (!writer.write(sample)) {
-    throw std::runtime_error(std::string("DDS: writing ") + what + " failed");
+// Empty when written, else "writing <what> failed: <cause>".
+std::string write_status(eprosima::fastdds::dds::DataWriter& writer, void* sample,
+                         const char* what) {
+  const ReturnCode_t code = writer.write(sample, eprosima::fastdds::dds::HANDLE_NIL);
+  if (code == ReturnCode_t::RETCODE_OK) {
+    return {};
+  }
+  return std::string("writing ") + what + " failed: " + return_code_text(code);
+}
+
+void append(std::string& errors, const std::string& error) {
+  if (!error.empty() && errors.find(error) == std::string::npos) {
+    errors += (errors.empty() ? "" : "; ") + error;
   }
 }
 
@@ -18,32 +29,57 @@ void write_or_throw(eprosima::fastdds::dds::DataWriter& writer, void* sample, co
 
 DaemonPublisher::DaemonPublisher(Participant& participant, const TopicSettings& settings)
     : participant_(&participant),
+      diagnostics_on_change_only_(settings.diagnostics_period.count() > 0),
       health_(&participant.create_writer(Channel::kHealth, settings)),
       result_(&participant.create_writer(Channel::kCalibrationResult, settings)),
       progress_(&participant.create_writer(Channel::kProgress, settings)),
       diagnostics_(&participant.create_writer(Channel::kDiagnostics, settings)) {}
 
-void DaemonPublisher::publish_health(const std::vector<gravitas::msg::JointHealth>& health) {
-  std::int64_t stamp_ns = 0;
+DaemonPublisher::~DaemonPublisher() {
+  for (auto* writer : {health_, result_, progress_, diagnostics_}) {
+    participant_->delete_writer(*writer);
+  }
+}
+
+std::string DaemonPublisher::publish_health(const std::vector<gravitas::msg::JointHealth>& health) {
+  std::string errors;
   for (const auto& joint : health) {
     gravitas::msg::JointHealth sample = joint;
-    write_or_throw(*health_, &sample, "health");
-    latest_[{joint.device_id(), joint.joint()}] = joint;
-    stamp_ns = std::max(stamp_ns, joint.stamp_ns());
+    append(errors, write_status(*health_, &sample, "health"));
+    const auto key = std::make_pair(joint.device_id(), joint.joint());
+    const auto before = latest_.find(key);
+    if (before != latest_.end() && before->second.level() != joint.level()) {
+      level_changed_ = true;
+    }
+    latest_[key] = joint;
+    changed_stamp_ns_ = std::max(changed_stamp_ns_, joint.stamp_ns());
   }
+  if (!diagnostics_on_change_only_) {
+    append(errors, publish_diagnostics(changed_stamp_ns_));
+  }
+  participant_->assert_liveliness();
+  return errors;
+}
+
+std::string DaemonPublisher::publish_level_changes() {
+  return level_changed_ ? publish_diagnostics(changed_stamp_ns_) : std::string();
+}
+
+std::string DaemonPublisher::publish_diagnostics(std::int64_t stamp_ns) {
+  level_changed_ = false;
+  changed_stamp_ns_ = 0;
   std::vector<gravitas::msg::JointHealth> all;
   all.reserve(latest_.size());
   for (const auto& [key, joint] : latest_) {
     all.push_back(joint);
   }
   auto array = to_diagnostics(all, stamp_ns);
-  write_or_throw(*diagnostics_, &array, "diagnostics");
-  participant_->assert_liveliness();
+  return write_status(*diagnostics_, &array, "diagnostics");
 }
 
-void DaemonPublisher::publish_result(const gravitas::msg::CalibrationResult& result) {
+std::string DaemonPublisher::publish_result(const gravitas::msg::CalibrationResult& result) {
   gravitas::msg::CalibrationResult sample = result;
-  write_or_throw(*result_, &sample, "calibration result");
+  return write_status(*result_, &sample, "calibration result");
 }
 
 void DaemonPublisher::publish_progress(const gravitas::msg::Progress& progress) {

@@ -1,5 +1,6 @@
 #include "daemon/dds/participant.hpp"
 
+#include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <stdexcept>
@@ -26,6 +27,42 @@ void register_type(fdds::DomainParticipant& participant) {
 }
 
 }  // namespace
+
+std::optional<int> ros_domain_id() {
+  const char* value = std::getenv("ROS_DOMAIN_ID");
+  if (value == nullptr || *value == '\0') {
+    return std::nullopt;
+  }
+  const std::string text(value);
+  if (text.size() > 3 || text.find_first_not_of("0123456789") != std::string::npos ||
+      std::stoi(text) > 232) {
+    throw std::invalid_argument("ROS_DOMAIN_ID '" + text +
+                                "' is not a DDS domain id 0..232 (unset it, or give --domain)");
+  }
+  return std::stoi(text);
+}
+
+std::string return_code_text(const ReturnCode_t& code) {
+  switch (code()) {
+    case ReturnCode_t::RETCODE_OK:
+      return "ok";
+    case ReturnCode_t::RETCODE_OUT_OF_RESOURCES:
+      return "out of resources (a history's resource limits are full)";
+    case ReturnCode_t::RETCODE_TIMEOUT:
+      return "timed out waiting for room in the history (its resource limits are full, or a "
+             "reliable reader has not acknowledged)";
+    case ReturnCode_t::RETCODE_BAD_PARAMETER:
+      return "bad parameter";
+    case ReturnCode_t::RETCODE_PRECONDITION_NOT_MET:
+      return "precondition not met";
+    case ReturnCode_t::RETCODE_NOT_ENABLED:
+      return "writer not enabled";
+    case ReturnCode_t::RETCODE_ALREADY_DELETED:
+      return "writer already deleted";
+    default:
+      return "Fast DDS return code " + std::to_string(code());
+  }
+}
 
 Participant::Participant(int domain_id, const NetworkSettings& network, const std::string& name)
     : domain_id_(domain_id) {
@@ -98,6 +135,10 @@ fdds::DataReader& Participant::create_reader(Channel channel, const TopicSetting
     throw std::runtime_error(std::string("DDS: cannot create a reader on ") + topic_name(channel));
   }
   return *reader;
+}
+
+void Participant::delete_writer(fdds::DataWriter& writer) {
+  (void)publisher_->delete_datawriter(&writer);
 }
 
 void Participant::assert_liveliness() { participant_->assert_liveliness(); }

@@ -1,8 +1,11 @@
 #include "daemon/dds/qos.hpp"
 
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include <algorithm>
+#include <bit>
 #include <memory>
 #include <stdexcept>
 
@@ -38,19 +41,95 @@ Locator_t udpv4_locator(const std::string& address) {
   return locator;
 }
 
+// "IPv4:port" of the discovery server with id `id` (its GUID prefix is derived from the id, as
+// `fast-discovery-server -i <id>` and ROS_DISCOVERY_SERVER do).
+eprosima::fastdds::rtps::RemoteServerAttributes discovery_server(const std::string& text, int id) {
+  const auto colon = text.rfind(':');
+  const std::string port = colon == std::string::npos ? "" : text.substr(colon + 1);
+  if (port.empty() || port.size() > 5 ||
+      port.find_first_not_of("0123456789") != std::string::npos || std::stoul(port) == 0 ||
+      std::stoul(port) > 65535) {
+    throw std::invalid_argument("DDS discovery server '" + text +
+                                "': give IPv4:port, e.g. 127.0.0.1:11811");
+  }
+  eprosima::fastdds::rtps::RemoteServerAttributes server;
+  Locator_t locator = udpv4_locator(text.substr(0, colon));
+  locator.port = static_cast<std::uint32_t>(std::stoul(port));
+  server.metatrafficUnicastLocatorList.push_back(locator);
+  if (!eprosima::fastdds::rtps::get_server_client_default_guidPrefix(id, server.guidPrefix)) {
+    throw std::invalid_argument("DDS discovery server '" + text + "': at most 256 servers");
+  }
+  return server;
+}
+
 // A 100 ms heartbeat lets a late-joining reader get TRANSIENT_LOCAL data promptly.
 void set_fast_heartbeat(fdds::DataWriterQos& qos) {
   qos.reliable_writer_qos().times.heartbeatPeriod = Duration_t{0, 100000000};
 }
 
-// Sizes of strings and sequences vary; let the history grow beyond the generated maximum.
+// Sizes of strings and sequences vary: each sample gets the memory its serialized size needs.
+// (Preallocation reserves the generated maximum, 100 elements per sequence and 255 characters per
+// string, for every sample kept: about 140 kB per health instance, 280 MB for 2,000 joints.)
 template <typename Qos>
-void set_realloc(Qos& qos) {
-  qos.endpoint().history_memory_policy =
-      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+void set_memory_policy(Qos& qos) {
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
+}
+
+// Explicit resource limits: `instances` keys of `per_instance` samples each (Fast DDS's defaults,
+// 10 instances, refuse the 11th joint of a fleet).
+template <typename Qos>
+void set_limits(Qos& qos, std::uint32_t instances, std::int32_t per_instance) {
+  auto& limits = qos.resource_limits();
+  limits.max_instances = static_cast<std::int32_t>(instances);
+  limits.max_samples_per_instance = per_instance;
+  limits.max_samples = static_cast<std::int32_t>(instances) * per_instance;
+  limits.allocated_samples = std::min(limits.allocated_samples, limits.max_samples);
+}
+
+// Queues of the KEEP_ALL command topics: a client's requests in flight, the daemon's requests
+// waiting to be taken (the main loop takes them at every wake-up), a client's unread replies.
+constexpr std::int32_t kRequestWriterQueue = 64;
+constexpr std::int32_t kRequestReaderQueue = 256;
+constexpr std::int32_t kReplyReaderQueue = 1024;
+
+// Instances of a topic: one per joint (health) or device (results, progress); the command and
+// diagnostics topics are keyless.
+std::uint32_t instances(Channel channel, const FleetSize& fleet) {
+  switch (channel) {
+    case Channel::kHealth:
+      return fleet.joints;
+    case Channel::kCalibrationResult:
+    case Channel::kProgress:
+      return fleet.devices;
+    default:
+      return 1;
+  }
+}
+
+template <typename Qos>
+void set_channel_limits(Qos& qos, Channel channel, const FleetSize& fleet,
+                        std::int32_t keep_all_queue) {
+  set_limits(
+      qos, instances(channel, fleet),
+      qos.history().kind == fdds::KEEP_ALL_HISTORY_QOS ? keep_all_queue : qos.history().depth);
+}
+
+std::uint32_t round_up(std::size_t count) {
+  constexpr std::size_t kMinimum = 16;
+  constexpr std::size_t kMaximum = std::size_t{1} << 20;
+  if (count > kMaximum) {
+    throw std::invalid_argument("DDS: a fleet of " + std::to_string(count) +
+                                " devices or joints is more than one daemon supports (" +
+                                std::to_string(kMaximum) + ")");
+  }
+  return static_cast<std::uint32_t>(std::bit_ceil(std::max(count, kMinimum)));
 }
 
 }  // namespace
+
+FleetSize fleet_capacity(std::size_t devices, std::size_t joints) {
+  return FleetSize{round_up(devices), round_up(joints)};
+}
 
 const char* topic_name(Channel channel) {
   switch (channel) {
@@ -100,6 +179,15 @@ fdds::DomainParticipantQos participant_qos(const NetworkSettings& network,
   for (const auto& peer : network.peers) {
     builtin.initialPeersList.push_back(udpv4_locator(peer));
   }
+  // A client of the discovery servers: they relay discovery, no multicast or peer announcements.
+  if (!network.discovery_servers.empty()) {
+    builtin.discovery_config.discoveryProtocol =
+        eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+    for (std::size_t id = 0; id < network.discovery_servers.size(); ++id) {
+      builtin.discovery_config.m_DiscoveryServers.push_back(
+          discovery_server(network.discovery_servers[id], static_cast<int>(id)));
+    }
+  }
 
   if (network.localhost_only) {
     qos.transport().use_builtin_transports = false;
@@ -130,7 +218,7 @@ fdds::DomainParticipantQos participant_qos(const NetworkSettings& network,
 
 fdds::DataWriterQos writer_qos(Channel channel, const TopicSettings& settings) {
   fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
-  set_realloc(qos);
+  set_memory_policy(qos);
   qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
@@ -153,7 +241,9 @@ fdds::DataWriterQos writer_qos(Channel channel, const TopicSettings& settings) {
       break;
     case Channel::kProgress:
       qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
-      qos.history().depth = 64;
+      // Best effort and volatile: written samples go out at once; keeping more per device only
+      // costs memory (64 per device was 280 MB with 1,000 devices).
+      qos.history().depth = 4;
       break;
     case Channel::kCommandRequest:
       // Volatile: a restarted daemon must not re-run old requests.
@@ -166,12 +256,13 @@ fdds::DataWriterQos writer_qos(Channel channel, const TopicSettings& settings) {
       qos.history().depth = 32;
       break;
   }
+  set_channel_limits(qos, channel, settings.fleet, kRequestWriterQueue);
   return qos;
 }
 
 fdds::DataReaderQos reader_qos(Channel channel, const TopicSettings& settings) {
   fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
-  set_realloc(qos);
+  set_memory_policy(qos);
   qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
@@ -202,6 +293,8 @@ fdds::DataReaderQos reader_qos(Channel channel, const TopicSettings& settings) {
       qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
       break;
   }
+  set_channel_limits(qos, channel, settings.fleet,
+                     channel == Channel::kCommandRequest ? kRequestReaderQueue : kReplyReaderQueue);
   return qos;
 }
 

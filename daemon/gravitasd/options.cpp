@@ -1,5 +1,9 @@
 #include "daemon/gravitasd/options.hpp"
 
+#include <stdexcept>
+#include <string>
+
+#include "daemon/dds/participant.hpp"
 #include "daemon/service/duration.hpp"
 #include "daemon/store/database_path.hpp"
 
@@ -19,6 +23,10 @@ service::DaemonConfig resolve_config(const DaemonOptions& options) {
                                   " is out of range: use 0..232");
     }
     config.domain_id = *options.domain;
+    config.domain_given = true;
+  }
+  if (!config.domain_given) {
+    config.domain_id = dds::ros_domain_id().value_or(0);
   }
   if (options.interval) {
     config.interval = service::parse_duration(*options.interval);
