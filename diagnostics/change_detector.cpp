@@ -110,8 +110,18 @@ ChangeState update(const ChangeDetectorModel& model, ChangeDetectorData& data, d
       data.samples < model.max_baseline_cycles) {
     accumulate(data, value, reported_sigma);
     if (data.self_starting) {
-      data.mean = data.reference + data.baseline_sum / data.samples;
+      const double n = data.samples;
+      const double shifted_mean = data.baseline_sum / n;
+      data.mean = data.reference + shifted_mean;
       data.sigma = std::max(prior_sigma, model.relative_floor * std::abs(data.mean));
+      // The prior is the model's pooled spread; a unit whose own spread is wider (units differ
+      // in friction and stiffness, so in how noisy their estimates are) is judged by its own,
+      // once enough cycles give it: the prior is a floor, never a ceiling.
+      if (data.samples >= model.own_scale_after_cycles) {
+        const double variance =
+            std::max(0.0, (data.baseline_sum_sq - n * shifted_mean * shifted_mean) / (n - 1.0));
+        data.sigma = std::max(data.sigma, std::sqrt(variance));
+      }
     } else {
       recompute(model, data);
     }

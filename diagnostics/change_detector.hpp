@@ -18,7 +18,8 @@
 // is exactly N(0, 1) for an in-control Gaussian stream, whatever n is: the rules run on it from
 // the second cycle, with the false-alarm rates of a known baseline. A cycle with |z| >= 3 or any
 // alarm is not absorbed, so a change inside the learning window ends the window there: the
-// baseline stays the segment before the change. In-control cycles keep refining the mean.
+// baseline stays the segment before the change. In-control cycles keep refining the mean, and
+// from own_scale_after_cycles on a unit whose own spread is wider than the prior's uses its own.
 // Without a prior scale (a device model nobody measured) the spread must be learned too: the
 // first baseline_cycles cycles are averaged before detection starts.
 
@@ -34,6 +35,9 @@ struct ChangeDetectorModel {
   /// In-control cycles (|z| < 3) keep refining the baseline up to this many samples, so that the
   /// small-sample error of the first baseline does not drive the CUSUM into false alarms.
   int max_baseline_cycles = 200;
+  /// With a prior scale: from this many absorbed cycles on, the unit's own sample spread
+  /// replaces the prior where it is wider (at 20 cycles it is known to +/-16 %).
+  int own_scale_after_cycles = 20;
   double relative_floor = 2e-5;  ///< sigma never below this fraction of |baseline mean|
   double cusum_k = 0.75;         ///< CUSUM reference value, sigma
   double cusum_warn = 10.0;      ///< CUSUM level that opens a WARN, sigma

@@ -101,6 +101,10 @@ int main(int argc, char** argv) {
   sig->add_option("--fault-units", measurement.fault_units,
                   "units given every fault at its documented minimum")
       ->check(CLI::Range(1, 10000));
+  sig->add_option("--multiples", measurement.multiples,
+                  "fault magnitudes as multiples of the documented minimum, one signature each")
+      ->delimiter(',')
+      ->check(CLI::Range(1.0, 100.0));
   sig->add_option("--seed", measurement.seed, "unit u is seeded SEED + u");
   sig->add_option("--output", output, "write the C++ source here (default: standard output)");
   sig->add_option("--jobs", jobs, "calibrations run in parallel")->check(CLI::Range(1, 64));

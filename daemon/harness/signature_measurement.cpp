@@ -1,5 +1,6 @@
 #include "daemon/harness/signature_measurement.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -18,9 +19,12 @@ namespace {
 using diagnostics::FeatureVector;
 using diagnostics::kFeatureCount;
 
-/// The kinds measured, each at its documented minimum detectable magnitude (documented_minimum,
-/// scenario.hpp). Larger ones push some joints out of convergence (measured: motor_torque 0.1
-/// on joint 1), which is a different symptom, handled by the self-test verdicts.
+/// The kinds measured, each at multiples of its documented minimum detectable magnitude
+/// (documented_minimum, scenario.hpp): a fault's pattern need not scale linearly (a tendon that
+/// loses most of its stiffness moves the backlash probe the other way than one that loses half),
+/// so each multiple gives a signature row of its own. Much larger faults push joints out of
+/// convergence (measured: motor_torque 0.1 on joint 1), a different symptom that the self-test
+/// verdicts handle.
 constexpr plant::FaultKind kProbes[] = {
     plant::FaultKind::kSensorGain,      plant::FaultKind::kSensorOffset,
     plant::FaultKind::kSensorNoise,     plant::FaultKind::kTendonSlack,
@@ -37,8 +41,18 @@ Features features_of(const estimator::CalibrationResult& r) {
   return f;
 }
 
+/// A fraction lost stays below 1: all of it is a broken tendon or a dead motor.
+constexpr double kLargestFractionLost = 0.9;
+
+double probe_magnitude(plant::FaultKind kind, double multiple) {
+  const double m = *documented_minimum(kind) * multiple;
+  const bool fraction_lost =
+      kind == plant::FaultKind::kTendonStiffness || kind == plant::FaultKind::kMotorTorque;
+  return fraction_lost ? std::min(m, kLargestFractionLost) : m;
+}
+
 struct Job {
-  int probe = -1;  // -1: healthy
+  int probe = -1;  // -1: healthy; else kind index * multiples + multiple index
   int joint = 0;
   int unit = 0;
   int cycle = 0;
@@ -58,7 +72,9 @@ MeasuredTables measure_signatures(const SignatureMeasurement& s) {
     for (int c = 0; c < s.cycles_per_unit; ++c) jobs.push_back({-1, 0, u, c});
   }
   const int fault_units = std::min(s.fault_units, s.units);
-  for (int p = 0; p < static_cast<int>(std::size(kProbes)); ++p) {
+  const int multiples = static_cast<int>(s.multiples.size());
+  const int probes = static_cast<int>(std::size(kProbes)) * multiples;
+  for (int p = 0; p < probes; ++p) {
     for (int j = 0; j < n; ++j) {
       for (int u = 0; u < fault_units; ++u) jobs.push_back({p, j, u, 0});
     }
@@ -72,8 +88,9 @@ MeasuredTables measure_signatures(const SignatureMeasurement& s) {
         const Job& job = jobs[k];
         std::vector<cycle::ActiveFault> faults;
         if (job.probe >= 0) {
-          const plant::FaultKind kind = kProbes[static_cast<std::size_t>(job.probe)];
-          faults.push_back({kind, job.joint, *documented_minimum(kind)});
+          const plant::FaultKind kind = kProbes[static_cast<std::size_t>(job.probe / multiples)];
+          const double multiple = s.multiples[static_cast<std::size_t>(job.probe % multiples)];
+          faults.push_back({kind, job.joint, probe_magnitude(kind, multiple)});
         }
         // A fault run reuses its unit's healthy cycle 0 seed: the difference is the fault's.
         const auto unit = static_cast<std::size_t>(job.unit);
@@ -134,10 +151,13 @@ MeasuredTables measure_signatures(const SignatureMeasurement& s) {
       }
     }
   }
-  for (int p = 0; p < static_cast<int>(std::size(kProbes)); ++p) {
+  for (int p = 0; p < probes; ++p) {
     for (int fj = 0; fj < n; ++fj) {
       diagnostics::Signature sig;
-      sig.kind = std::string(plant::to_string(kProbes[static_cast<std::size_t>(p)]));
+      const plant::FaultKind kind = kProbes[static_cast<std::size_t>(p / multiples)];
+      sig.kind = std::string(plant::to_string(kind));
+      out.magnitudes.push_back(
+          probe_magnitude(kind, s.multiples[static_cast<std::size_t>(p % multiples)]));
       sig.joint = fj + 1;
       sig.shift.assign(static_cast<std::size_t>(n), Row{});
       for (int j = 0; j < n; ++j) {
@@ -191,8 +211,10 @@ std::string tables_as_cpp(const MeasuredTables& t, const std::string& symbol,
   }
   out << "};\n\n// Standardised shift of every joint's features, per (kind, faulty joint).\n"
       << "constexpr double kShift[][" << t.joint_count << " * kFeatureCount] = {\n";
-  for (const auto& sig : t.signatures) {
-    out << "    {  // " << sig.kind << ", joint " << sig.joint << "\n";
+  for (std::size_t i = 0; i < t.signatures.size(); ++i) {
+    const auto& sig = t.signatures[i];
+    out << "    {  // " << sig.kind << ", joint " << sig.joint << ", magnitude "
+        << number(t.magnitudes[i]) << "\n";
     for (const Row& r : sig.shift) {
       out << "       ";
       for (double v : r) out << " " << number(v) << ",";

@@ -18,9 +18,10 @@ namespace gravitas::daemon::harness {
 
 struct SignatureMeasurement {
   std::string device = "two-link";
-  int units = 20;                ///< healthy units drawn from the model's tolerances
-  int cycles_per_unit = 10;      ///< healthy cycles of each, with their own noise seeds
-  int fault_units = 6;           ///< the first units, each given every fault at its minimum
+  int units = 20;            ///< healthy units drawn from the model's tolerances
+  int cycles_per_unit = 10;  ///< healthy cycles of each, with their own noise seeds
+  int fault_units = 6;       ///< the first units, each given every fault at these multiples
+  std::vector<double> multiples{1.0, 2.5};  ///< of the documented minimum (fractions lost <= 0.9)
   std::uint64_t seed = 1000000;  ///< unit u is seeded seed + u (apart from the scenario seeds)
   int jobs = 1;
   estimator::CalibrationOptions calibration;
@@ -35,6 +36,7 @@ struct MeasuredTables {
   /// between-unit standard deviation of the unit means over spread (how much units differ)
   std::vector<std::array<double, diagnostics::kFeatureCount>> unit_ratio;
   std::vector<diagnostics::Signature> signatures;
+  std::vector<double> magnitudes;  ///< the fault magnitude of each signature
 };
 
 [[nodiscard]] MeasuredTables measure_signatures(const SignatureMeasurement& settings);
