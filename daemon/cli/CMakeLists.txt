@@ -18,5 +18,6 @@ target_link_libraries(gravitas_cli
   PRIVATE gravitas_warnings)
 
 add_executable(gravitas main.cpp)
-target_link_libraries(gravitas PRIVATE gravitas_cli gravitas_health_command gravitas_warnings)
+target_link_libraries(gravitas PRIVATE gravitas_cli gravitas_health_command gravitas_rebaseline_command
+  gravitas_warnings)
 install(TARGETS gravitas RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

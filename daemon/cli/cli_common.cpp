@@ -2,6 +2,7 @@
 
 #include <iostream>
 #include <stdexcept>
+#include <string>
 
 #include "daemon/cli/time_parse.hpp"
 #include "daemon/store/database_path.hpp"
@@ -63,7 +64,10 @@ int run_cli(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
-    return app.exit(error);
+    const int code = app.exit(error);
+    // `gravitas rebaseline` is scripted by operators: its usage errors exit 2, like most tools.
+    const bool rebaseline = argc > 1 && std::string(argv[1]) == "rebaseline";
+    return rebaseline && code != 0 ? 2 : code;
   } catch (const std::exception& error) {
     std::cout.flush();
     std::cerr << "gravitas: error: " << error.what() << '\n';

@@ -2,7 +2,10 @@
 
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "daemon/cli/cli_common.hpp"
 #include "daemon/cli/output_format.hpp"
@@ -11,6 +14,7 @@
 #include "daemon/report/calibration_table.hpp"
 #include "daemon/report/joint_status_name.hpp"
 #include "daemon/report/text_table.hpp"
+#include "daemon/store/rebaseline_marks.hpp"
 
 namespace gravitas::daemon::cli {
 
@@ -117,6 +121,43 @@ void print_table_row(std::ostream& out, const store::HistoryRow& row) {
   out << line;
 }
 
+// The table shows each re-baseline mark of the shown devices (and joint) as a line among the
+// rows, in time order: before the first cycle that started after it.
+class MarkLines {
+ public:
+  MarkLines(const store::HistoryStore& store, const store::HistoryFilter& filter) {
+    for (auto& mark : store::rebaseline_marks(store, filter.device_id.value_or(""))) {
+      const bool joint_shown = !filter.joint || mark.joint == 0 || mark.joint == *filter.joint;
+      const bool in_window = (!filter.since_unix_s || mark.time_unix_s >= *filter.since_unix_s) &&
+                             (!filter.until_unix_s || mark.time_unix_s <= *filter.until_unix_s);
+      if (joint_shown && in_window) marks_.push_back(std::move(mark));
+    }
+    skip_older_ = filter.limit.has_value();  // --limit: only marks from the first shown row on
+  }
+
+  void print_until(std::ostream& out, double time_unix_s) {
+    for (; next_ < marks_.size() && marks_[next_].time_unix_s <= time_unix_s; ++next_) {
+      if (!skip_older_) print(out, marks_[next_]);
+    }
+    skip_older_ = false;
+  }
+
+  void print_rest(std::ostream& out) {
+    if (!skip_older_) print_until(out, std::numeric_limits<double>::infinity());
+  }
+
+ private:
+  static void print(std::ostream& out, const store::RebaselineMark& mark) {
+    out << "--- " << iso_utc(mark.time_unix_s) << ' ' << mark.device_id << ' '
+        << (mark.joint == 0 ? std::string("all joints") : "joint " + std::to_string(mark.joint))
+        << " re-baselined: " << (mark.reason.empty() ? "(no reason given)" : mark.reason) << '\n';
+  }
+
+  std::vector<store::RebaselineMark> marks_;
+  std::size_t next_ = 0;
+  bool skip_older_ = false;
+};
+
 void run_history(const HistoryOptions& options, std::ostream& out) {
   const double now = now_unix_s();
   store::HistoryFilter filter;
@@ -152,16 +193,20 @@ void run_history(const HistoryOptions& options, std::ostream& out) {
         ++rows;
       });
       break;
-    case OutputFormat::kTable:
+    case OutputFormat::kTable: {
       print_table_header(out);
+      MarkLines marks(store, filter);
       store.for_each_history_row(filter, [&](const store::HistoryRow& row) {
+        marks.print_until(out, row.started_unix_s);
         print_table_row(out, row);
         ++rows;
       });
+      marks.print_rest(out);
       if (rows == 0) {
         std::cerr << "gravitas history: no results match\n";
       }
       break;
+    }
   }
 }
 
@@ -169,8 +214,10 @@ void run_history(const HistoryOptions& options, std::ostream& out) {
 
 void add_history_command(CLI::App& app) {
   auto options = std::make_shared<HistoryOptions>();
-  auto* command =
-      app.add_subcommand("history", "Per-joint calibration results over time, oldest first");
+  auto* command = app.add_subcommand(
+      "history",
+      "Per-joint calibration results over time, oldest first; the table also "
+      "shows re-baseline marks as '--- TIME DEVICE joint N re-baselined: REASON'");
   add_database_option(*command, options->db);
   command->add_option("--device", options->device, "Only this device id");
   command->add_option("--joint", options->joint, "Only this joint (1-based)")

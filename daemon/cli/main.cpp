@@ -8,6 +8,7 @@
 #include "daemon/cli/health_command.hpp"
 #include "daemon/cli/history_command.hpp"
 #include "daemon/cli/plot_command.hpp"
+#include "daemon/cli/rebaseline_command.hpp"
 #include "daemon/cli/show_command.hpp"
 
 int main(int argc, char** argv) {
@@ -22,5 +23,6 @@ int main(int argc, char** argv) {
   gravitas::daemon::cli::add_faults_command(app);
   gravitas::daemon::cli::add_plot_command(app);
   gravitas::daemon::cli::add_health_command(app);
+  gravitas::daemon::cli::add_rebaseline_command(app);
   return gravitas::daemon::cli::run_cli(app, argc, argv);
 }

@@ -21,3 +21,11 @@ target_include_directories(gravitas_health_command PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_health_command
   PUBLIC gravitas_dds CLI11::CLI11
   PRIVATE gravitas_warnings)
+
+# `gravitas rebaseline`: like `gravitas health`, a CLI file with its target here.
+add_library(gravitas_rebaseline_command STATIC
+  ${PROJECT_SOURCE_DIR}/daemon/cli/rebaseline_command.cpp)
+target_include_directories(gravitas_rebaseline_command PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gravitas_rebaseline_command
+  PUBLIC gravitas_dds CLI11::CLI11
+  PRIVATE gravitas_warnings)

@@ -38,6 +38,51 @@ bool takes_no_magnitude(const std::string& kind) {
   return kind == "sensor_stuck" || kind == "tendon_break";
 }
 
+struct RebaselineCheck {
+  RebaselineArguments arguments;
+  std::string error;
+  explicit operator bool() const { return error.empty(); }
+};
+
+RebaselineCheck rebaseline_error(std::string error) { return {{}, std::move(error)}; }
+
+// joint (optional, 1..joint_count; absent: every joint) and reason (optional, printable text).
+RebaselineCheck check_rebaseline(const std::map<std::string, std::string>& arguments,
+                                 const std::string& device_id, int joint_count) {
+  RebaselineCheck check;
+  for (const auto& [key, value] : arguments) {
+    if (key == "joint") {
+      const auto joint = parse_int(value);
+      if (!joint || *joint < 1 || *joint > joint_count) {
+        return rebaseline_error("malformed request: joint '" + value + "' is not a joint of " +
+                                device_id + " (1.." + std::to_string(joint_count) +
+                                "; leave it out to re-baseline every joint)");
+      }
+      check.arguments.joint = *joint;
+    } else if (key == "reason") {
+      if (value.size() > kMaxRebaselineReason) {
+        return rebaseline_error("malformed request: reason is " + std::to_string(value.size()) +
+                                " bytes long (at most " + std::to_string(kMaxRebaselineReason) +
+                                ")");
+      }
+      const auto control = std::find_if(value.begin(), value.end(), [](char c) {
+        const auto byte = static_cast<unsigned char>(c);
+        return byte < 0x20 || byte == 0x7f;
+      });
+      if (control != value.end()) {
+        return rebaseline_error("malformed request: reason holds a control character at byte " +
+                                std::to_string(control - value.begin() + 1) +
+                                " (one line of printable text)");
+      }
+      check.arguments.reason = value;
+    } else {
+      return rebaseline_error("malformed request: rebaseline has no argument '" + key +
+                              "' (allowed: joint, reason)");
+    }
+  }
+  return check;
+}
+
 }  // namespace
 
 const std::vector<std::string>& fault_kind_names() {
@@ -64,6 +109,8 @@ const char* command_name(CommandKind kind) {
       return "inject_fault";
     case CommandKind::kClearFaults:
       return "clear_faults";
+    case CommandKind::kRebaseline:
+      return "rebaseline";
   }
   return "unknown";
 }
@@ -78,15 +125,14 @@ CommandCheck check_command(const gravitas::msg::CommandRequest& request,
   }
 
   static const std::map<std::string, CommandKind> kinds{
-      {"calibrate", CommandKind::kCalibrate},
-      {"self_test", CommandKind::kSelfTest},
-      {"get_state", CommandKind::kGetState},
-      {"inject_fault", CommandKind::kInjectFault},
-      {"clear_faults", CommandKind::kClearFaults}};
+      {"calibrate", CommandKind::kCalibrate},      {"self_test", CommandKind::kSelfTest},
+      {"get_state", CommandKind::kGetState},       {"inject_fault", CommandKind::kInjectFault},
+      {"clear_faults", CommandKind::kClearFaults}, {"rebaseline", CommandKind::kRebaseline}};
   const auto kind = kinds.find(request.command());
   if (kind == kinds.end()) {
-    return refuse("malformed request: unknown command '" + request.command() +
-                  "' (known: calibrate, self_test, get_state, inject_fault, clear_faults)");
+    return refuse(
+        "malformed request: unknown command '" + request.command() +
+        "' (known: calibrate, self_test, get_state, inject_fault, clear_faults, rebaseline)");
   }
 
   Command command;
@@ -120,6 +166,18 @@ CommandCheck check_command(const gravitas::msg::CommandRequest& request,
   if (fault_command && command.device_id.empty()) {
     return refuse(std::string("malformed request: ") + command_name(command.kind) +
                   " needs a device_id");
+  }
+
+  if (command.kind == CommandKind::kRebaseline) {
+    if (command.device_id.empty()) {
+      return refuse("malformed request: rebaseline needs a device_id (the repaired device)");
+    }
+    auto rebaseline = check_rebaseline(arguments, command.device_id, joint_count);
+    if (!rebaseline) {
+      return refuse(std::move(rebaseline.error));
+    }
+    command.rebaseline = std::move(rebaseline.arguments);
+    return CommandCheck{command, ""};
   }
 
   if (command.kind != CommandKind::kInjectFault) {

@@ -3,6 +3,7 @@
 // well formed, carries the configured token (when one is set) and asks for something the daemon
 // may do; otherwise the reply says why it was refused.
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@ enum class CommandKind {
   kGetState,     ///< "get_state": reply with the latest health of the device(s)
   kInjectFault,  ///< "inject_fault": test mode only; arguments joint, kind, magnitude, ...
   kClearFaults,  ///< "clear_faults": test mode only
+  kRebaseline,   ///< "rebaseline": a device (or joint) was repaired; arguments joint, reason
 };
 
 /// A fault to inject, as the command carries it (the plant's FaultSpec vocabulary; times are
@@ -30,10 +32,20 @@ struct FaultArguments {
   double ramp_s = 0.0;
 };
 
+/// Longest re-baseline reason accepted, in bytes.
+inline constexpr std::size_t kMaxRebaselineReason = 200;
+
+/// What a re-baseline covers, as the command carries it.
+struct RebaselineArguments {
+  int joint = 0;       ///< 1-based, or 0 for every joint of the device
+  std::string reason;  ///< the operator's words: printable, at most kMaxRebaselineReason bytes
+};
+
 struct Command {
   CommandKind kind = CommandKind::kGetState;
   std::string device_id;  ///< empty: every device
   std::optional<FaultArguments> fault;
+  std::optional<RebaselineArguments> rebaseline;
 };
 
 struct CommandPolicy {

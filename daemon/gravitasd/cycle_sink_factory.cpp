@@ -13,6 +13,7 @@
 #include "daemon/service/synthetic_cycle_runner.hpp"
 #include "daemon/store/fault_tracker.hpp"
 #include "daemon/store/history_store.hpp"
+#include "daemon/store/rebaseline_marks.hpp"
 #include "daemon/store/retention_worker.hpp"
 
 namespace gravitas::daemon {
@@ -201,25 +202,42 @@ class StoreCycleSink final : public service::CycleSink {
     }
   }
 
-  std::vector<estimator::CalibrationResult> recent_results(const std::string& device_id,
-                                                           int joint_count,
-                                                           std::size_t max_cycles) const override {
+  std::vector<service::StoredResult> recent_results(const std::string& device_id, int joint_count,
+                                                    std::size_t max_cycles) const override {
     store::HistoryFilter filter;
     filter.device_id = device_id;
     filter.limit = static_cast<std::int64_t>(max_cycles) * std::max(joint_count, 1);
-    std::vector<estimator::CalibrationResult> results;
+    std::vector<service::StoredResult> results;
     std::optional<store::CycleId> current;
     store_.for_each_history_row(filter, [&](const store::HistoryRow& row) {
       if (!current || *current != row.cycle) {
         current = row.cycle;
         results.emplace_back();
-        results.back().device = row.model;
-        results.back().method = row.method;
-        results.back().status = row.cycle_status;
+        results.back().started_unix_s = row.started_unix_s;
+        results.back().result.device = row.model;
+        results.back().result.method = row.method;
+        results.back().result.status = row.cycle_status;
       }
-      results.back().joints.push_back(row.result);
+      results.back().result.joints.push_back(row.result);
     });
     return results;
+  }
+
+  std::vector<service::RebaselinePoint> rebaseline_marks(
+      const std::string& device_id) const override {
+    std::vector<service::RebaselinePoint> points;
+    for (const auto& mark : store::rebaseline_marks(store_, device_id)) {
+      points.push_back({mark.device_id, mark.joint, mark.time_unix_s, mark.reason});
+    }
+    return points;
+  }
+
+  int rebaseline(const service::RebaselinePoint& point) override {
+    const int closed = store::record_rebaseline(
+        store_,
+        store::RebaselineMark{point.device_id, point.joint, point.time_unix_s, point.reason});
+    faults_.forget(point.device_id, point.joint);
+    return closed;
   }
 
  private:

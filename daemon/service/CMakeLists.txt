@@ -11,6 +11,7 @@ add_library(gravitas_service STATIC
   duration.cpp
   health_assessment.cpp
   log.cpp
+  rebaseline.cpp
   notifier.cpp
   service.cpp
   signals.cpp

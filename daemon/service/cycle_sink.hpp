@@ -1,7 +1,9 @@
 #pragma once
 // Where completed cycles go (the SQLite history). A cycle is handed over whole, once, from the
 // service's main thread; the sink stores it in one transaction or throws. The sink also hands
-// back a device's stored results, so that diagnostics continue from the history after a restart.
+// back a device's stored results and re-baseline marks, so that diagnostics continue from the
+// history after a restart, and records an operator's re-baseline (the store's one writer is the
+// main thread, for marks as for cycles).
 
 #include <cstddef>
 #include <cstdint>
@@ -23,6 +25,20 @@ struct CompletedCycle {
   const std::vector<gravitas::msg::JointHealth>* health = nullptr;
 };
 
+/// A stored cycle's joint results with the cycle's start (wall time, s since the Unix epoch).
+struct StoredResult {
+  double started_unix_s = 0.0;
+  estimator::CalibrationResult result;
+};
+
+/// An operator's re-baseline of a device or of one of its joints.
+struct RebaselinePoint {
+  std::string device_id;
+  int joint = 0;  ///< 1-based, or 0 for every joint
+  double time_unix_s = 0.0;
+  std::string reason;
+};
+
 class CycleSink {
  public:
   virtual ~CycleSink() = default;
@@ -34,8 +50,18 @@ class CycleSink {
 
   /// The device's newest stored results, at most `max_cycles`, oldest first; `joint_count` is
   /// the device's joints per cycle. Only the joint results are filled in (no trace).
-  [[nodiscard]] virtual std::vector<estimator::CalibrationResult> recent_results(
-      const std::string& device_id, int joint_count, std::size_t max_cycles) const = 0;
+  [[nodiscard]] virtual std::vector<StoredResult> recent_results(const std::string& device_id,
+                                                                 int joint_count,
+                                                                 std::size_t max_cycles) const = 0;
+
+  /// Every re-baseline mark of the device, oldest first.
+  [[nodiscard]] virtual std::vector<RebaselinePoint> rebaseline_marks(
+      const std::string& device_id) const = 0;
+
+  /// Records the mark and closes the device's (joint's) open fault events with its reason, in
+  /// one transaction; returns how many it closed. Throws std::invalid_argument when the device
+  /// has no stored history yet, and the store's error on a database failure.
+  virtual int rebaseline(const RebaselinePoint& mark) = 0;
 
  protected:
   CycleSink() = default;

@@ -6,6 +6,7 @@
 
 #include "daemon/dds/conversions.hpp"
 #include "daemon/service/log.hpp"
+#include "daemon/service/rebaseline.hpp"
 
 namespace gravitas::daemon::service {
 
@@ -17,17 +18,19 @@ void warm_up(DeviceSlot& slot, CycleSink& sink) {
   if (stored.empty()) {
     return;
   }
+  const auto marks = sink.rebaseline_marks(slot.config.id);
   diagnostics::DeviceHealth last;
-  for (const auto& result : stored) {
-    last =
-        diagnostics::assess(slot.diagnostics_model, slot.diagnostics_data, slot.config.id, result);
-  }
+  const std::size_t current = replay_with_marks(slot, stored, marks, last);
   const auto ready = std::count_if(last.joints.begin(), last.joints.end(),
                                    [](const auto& joint) { return joint.baseline_ready; });
-  log(Priority::kInfo, slot.config.id + ": diagnostics warmed up from " +
-                           std::to_string(stored.size()) + " stored cycle(s); baseline ready on " +
-                           std::to_string(ready) + " of " + std::to_string(last.joints.size()) +
-                           " joint(s)");
+  log(Priority::kInfo,
+      slot.config.id + ": diagnostics warmed up from " + std::to_string(stored.size()) +
+          " stored cycle(s)" +
+          (marks.empty() ? std::string()
+                         : " (" + std::to_string(current) + " after the last of " +
+                               std::to_string(marks.size()) + " re-baseline mark(s))") +
+          "; baseline ready on " + std::to_string(ready) + " of " +
+          std::to_string(last.joints.size()) + " joint(s)");
 }
 
 void log_changes(const DeviceSlot& slot, const std::vector<gravitas::msg::JointHealth>& health) {

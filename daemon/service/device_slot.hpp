@@ -29,6 +29,8 @@ struct DeviceSlot {
   std::vector<gravitas::msg::JointHealth> last_health;
   diagnostics::DiagnosticsModel diagnostics_model;
   diagnostics::DiagnosticsData diagnostics_data;  ///< this run's history of the device
+  /// Joints (0: all) re-baselined while a cycle of the device ran: reset again when it ends.
+  std::vector<int> rebaselined_while_running;
 };
 
 /// Replays the device's stored results through diagnostics, publishing and storing nothing, so

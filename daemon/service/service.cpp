@@ -26,6 +26,7 @@
 #include "daemon/service/health_assessment.hpp"
 #include "daemon/service/log.hpp"
 #include "daemon/service/notifier.hpp"
+#include "daemon/service/rebaseline.hpp"
 #include "diagnostics/monitor.hpp"
 
 namespace gravitas::daemon::service {
@@ -198,6 +199,9 @@ struct Service::Impl {
       } else if (slot != nullptr) {
         finish_cycle(*slot, done);
       }
+      if (slot != nullptr) {
+        apply_rebaselines_after_cycle(*slot);
+      }
     }
   }
 
@@ -340,10 +344,32 @@ struct Service::Impl {
           reply.reason("faults of " + command.device_id + " cleared from the next cycle");
           log(Priority::kWarning, "TEST MODE: " + reply.reason());
           break;
+        case dds::CommandKind::kRebaseline:
+          rebaseline(*targets.front(), *command.rebaseline, reply);
+          break;
       }
       log(Priority::kInfo, "command '" + request.command() + "' from '" + request.client_id() +
                                "': " + reply.reason());
       log_publish_error("reply to '" + request.client_id() + "'", commands->reply(reply));
+    }
+  }
+
+  // Through the store's one writer (this thread): the mark, the closed events, the new baseline
+  // and the health subscribers see.
+  void rebaseline(DeviceSlot& slot, const dds::RebaselineArguments& arguments,
+                  gravitas::msg::CommandReply& reply) {
+    try {
+      auto done = rebaseline_device(slot, *sink, arguments.joint, arguments.reason, wall_ns());
+      if (!done.health.empty()) {
+        log_publish_error(slot.config.id, publisher->publish_health(done.health));
+        log_changes(slot, done.health);
+        slot.last_health = std::move(done.health);
+      }
+      reply.reason(done.summary);
+      log(Priority::kNotice, done.summary);
+    } catch (const std::invalid_argument& e) {
+      reply.accepted(false);
+      reply.reason(std::string("refused: ") + e.what());
     }
   }
 

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+#include <string>
+
 #include "daemon/dds/command.hpp"
 
 namespace gravitas::daemon::dds {
@@ -123,6 +126,61 @@ TEST(Command, EveryFaultKindNameIsAccepted) {
     const auto check = check_command(request("inject_fault", "hand-1", args), policy(true));
     EXPECT_TRUE(check.command) << kind << ": " << check.reason;
   }
+}
+
+TEST(Command, RebaselineIsAnOperatorsCommandWithOptionalJointAndReason) {
+  // Outside test mode: a repair is not a test.
+  const auto all = check_command(request("rebaseline", "hand-2"), policy(false));
+  ASSERT_TRUE(all.command) << all.reason;
+  EXPECT_EQ(all.command->kind, CommandKind::kRebaseline);
+  EXPECT_EQ(all.command->device_id, "hand-2");
+  ASSERT_TRUE(all.command->rebaseline);
+  EXPECT_EQ(all.command->rebaseline->joint, 0);
+  EXPECT_EQ(all.command->rebaseline->reason, "");
+
+  const auto one = check_command(
+      request("rebaseline", "hand-2", {{"joint", "6"}, {"reason", "sensor replaced"}}),
+      policy(false));
+  ASSERT_TRUE(one.command) << one.reason;
+  EXPECT_EQ(one.command->rebaseline->joint, 6);
+  EXPECT_EQ(one.command->rebaseline->reason, "sensor replaced");
+  EXPECT_STREQ(command_name(CommandKind::kRebaseline), "rebaseline");
+
+  const std::string longest(kMaxRebaselineReason, 'x');
+  EXPECT_TRUE(
+      check_command(request("rebaseline", "hand-1", {{"reason", longest}}), policy(false)).command);
+}
+
+TEST(Command, RebaselineRefusalsSayWhatIsWrong) {
+  const auto refused = [](const gravitas::msg::CommandRequest& r, const std::string& token = "") {
+    const auto check = check_command(r, policy(false, token));
+    EXPECT_FALSE(check.command) << "accepted: " << r.command() << " " << r.device_id();
+    return check.reason;
+  };
+  EXPECT_NE(refused(request("rebaseline")).find("needs a device_id"), std::string::npos);
+  EXPECT_NE(refused(request("rebaseline", "hand-9")).find("unknown device 'hand-9'"),
+            std::string::npos);
+  for (const char* joint : {"0", "3", "-1", "one", "1.5", ""}) {
+    const auto why = refused(request("rebaseline", "hand-1", {{"joint", joint}}));
+    EXPECT_NE(why.find("joint '" + std::string(joint) + "' is not a joint of hand-1 (1..2"),
+              std::string::npos)
+        << why;
+  }
+  const auto too_long = refused(
+      request("rebaseline", "hand-1", {{"reason", std::string(kMaxRebaselineReason + 1, 'x')}}));
+  EXPECT_NE(too_long.find("201 bytes long (at most 200)"), std::string::npos) << too_long;
+  for (const char* text : {"line\nbreak", "tab\there", "bell\a", "esc\x1b[31m", "del\x7f"}) {
+    const auto why = refused(request("rebaseline", "hand-1", {{"reason", text}}));
+    EXPECT_NE(why.find("control character"), std::string::npos) << why;
+  }
+  EXPECT_NE(refused(request("rebaseline", "hand-1", {{"magnitude", "1"}}))
+                .find("rebaseline has no argument 'magnitude' (allowed: joint, reason)"),
+            std::string::npos);
+  EXPECT_NE(refused(request("rebaseline", "hand-1"), "secret").find("unauthorised"),
+            std::string::npos);
+  auto with_token = request("rebaseline", "hand-1");
+  with_token.token("secret");
+  EXPECT_TRUE(check_command(with_token, policy(false, "secret")).command);
 }
 
 }  // namespace

@@ -10,8 +10,10 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -79,6 +81,30 @@ inline std::vector<Sample> collect(gdds::SampleReader<Sample>& reader, Done done
     }
   }
   return all;
+}
+
+/// Polls the daemon's log (bounded) until it contains `needle`.
+inline bool wait_for_log(const ChildProcess& daemon, const std::string& needle,
+                         milliseconds timeout = milliseconds(10000)) {
+  const auto deadline = Clock::now() + timeout;
+  while (Clock::now() < deadline) {
+    if (daemon.stderr_text().find(needle) != std::string::npos) {
+      return true;
+    }
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  return daemon.stderr_text().find(needle) != std::string::npos;
+}
+
+/// `gravitas faults --format json` on the test's database, parsed.
+inline nlohmann::json cli_faults(const std::string& db, bool open_only) {
+  std::vector<std::string> argv{GRAVITAS_CLI_PATH, "faults", "--db", db, "--format", "json"};
+  if (open_only) {
+    argv.emplace_back("--open");
+  }
+  const auto [code, output] = run_capture(argv, milliseconds(20000));
+  EXPECT_EQ(code, 0) << output;
+  return nlohmann::json::parse(output.empty() ? "[]" : output);
 }
 
 inline std::set<std::pair<std::string, int>> keys_of(
