@@ -68,7 +68,7 @@ void add_rebaseline_command(CLI::App& app) {
       "events close with the reason and its diagnostics start a new baseline");
   command->add_option("DEVICE", options->device, "the repaired device's id")->required();
   command->add_option("--joint", options->joint, "only this joint (1-based; default every joint)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 1024));
   command
       ->add_option("--reason", options->reason,
                    "what was done, e.g. \"sensor replaced\" (one line, at most " +
