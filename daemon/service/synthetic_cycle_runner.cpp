@@ -8,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "diagnostics/measured_models.hpp"
 #include "plant/device_loader.hpp"
 
 namespace gravitas::daemon::service {
@@ -23,6 +24,7 @@ class SyntheticCycleRunner final : public CycleRunner {
   SyntheticCycleRunner(const DaemonConfig& config, const DeviceConfig& device)
       : device_(device),
         joints_(synthetic_joint_count(device)),
+        measured_(diagnostics::measured_model(device.model, joints_)),
         cycle_time_(config.synthetic_cycle_time) {}
 
   std::optional<estimator::CalibrationResult> run(std::uint64_t cycle, const std::stop_token& stop,
@@ -80,15 +82,23 @@ class SyntheticCycleRunner final : public CycleRunner {
         } else if (fault.kind == "sensor_offset") {
           offset += fault.magnitude;
         } else if (fault.kind == "sensor_stuck" || fault.kind == "tendon_break") {
+          // As the estimator reports them: a stuck reading, a tendon that fails the antagonism
+          // test.
           joint.status = estimator::JointStatus::kNotConverged;
+          joint.cause = fault.kind == "sensor_stuck" ? estimator::FailureCause::kSensorStuck
+                                                     : estimator::FailureCause::kTendonAntagonism;
           joint.reason = "synthetic " + fault.kind;
           result.status = "failed";
         }
       }
       joint.true_gain_deg_per_v = gain;
       joint.true_offset_deg = offset;
-      joint.gain_deg_per_v = gain * (1.0 + 2e-4 * noise(random));
-      joint.offset_deg = offset + 0.01 * noise(random);
+      // A healthy unit's cycle-to-cycle spread is the model's measured one (what diagnostics
+      // expect of it); a model nobody measured gets a plausible one.
+      const double gain_sd = spread(j, diagnostics::Feature::kGain, 2e-4 * std::abs(gain));
+      const double offset_sd = spread(j, diagnostics::Feature::kOffset, 0.01);
+      joint.gain_deg_per_v = gain + gain_sd * noise(random);
+      joint.offset_deg = offset + offset_sd * noise(random);
       const double gain_hw = std::abs(gain) * 1e-3;
       joint.gain_ci95_deg_per_v = {joint.gain_deg_per_v - gain_hw, joint.gain_deg_per_v + gain_hw};
       joint.offset_ci95_deg = {joint.offset_deg - 0.03, joint.offset_deg + 0.03};
@@ -103,6 +113,14 @@ class SyntheticCycleRunner final : public CycleRunner {
       result.joints.push_back(joint);
     }
     return result;
+  }
+
+  /// The measured spread of joint j's feature for this model, or `otherwise`.
+  [[nodiscard]] double spread(int j, diagnostics::Feature feature, double otherwise) const {
+    if (measured_ == nullptr || measured_->spread.empty()) return otherwise;
+    const double sd = measured_->spread[static_cast<std::size_t>(j) * diagnostics::kFeatureCount +
+                                        static_cast<std::size_t>(feature)];
+    return sd > 0.0 ? sd : otherwise;
   }
 
   std::string inject_fault(const dds::FaultArguments& fault) override {
@@ -125,6 +143,7 @@ class SyntheticCycleRunner final : public CycleRunner {
  private:
   DeviceConfig device_;
   int joints_;
+  const diagnostics::MeasuredModel* measured_;  ///< the model's measured spreads, if any
   std::chrono::milliseconds cycle_time_;
   std::mutex mutex_;
   std::vector<dds::FaultArguments> faults_;

@@ -32,12 +32,9 @@ std::size_t count_of(const std::string& text, const std::string& needle) {
   return count;
 }
 
-// Disabled: with the synthetic runner, drift diagnostics alarm on healthy cycles 2 and 3 (events
-// "sensor_offset on joint 1" at cycle 2 and "sensor_gain on joint 2" at cycle 3 before any
-// fault), so the healthy-run assertions fail before the re-baseline is reached. It needs healthy
-// cycles that diagnostics accept as healthy (the estimator runner, or a synthetic spread that
-// matches the model's measured one). Run it with --gtest_also_run_disabled_tests.
-TEST_F(GravitasdTest, DISABLED_RebaselineClosesTheFaultStartsANewBaselineAndSurvivesARestart) {
+// The synthetic runner's healthy cycles have the model's measured spread, so diagnostics see a
+// healthy unit until the fault.
+TEST_F(GravitasdTest, RebaselineClosesTheFaultStartsANewBaselineAndSurvivesARestart) {
   gdds::Participant p(kDomain, gdds::NetworkSettings{}, "test-rebaseline");
   gdds::CommandClient client(p, "tester-" + std::to_string(::getpid()));
   gdds::SampleReader<gravitas::msg::JointHealth> health(p, gdds::Channel::kHealth);
