@@ -126,6 +126,7 @@ void append_history_row_json(std::string& out, const store::HistoryRow& row) {
   const auto& r = row.result;
   // Keys in the byte order nlohmann::json uses, so both writers give the same object.
   out += '{';
+  string_field(out, "cause", estimator::to_string(r.cause));
   number_field(out, "converged_after_s", r.converged_after_s);
   number_field(out, "coulomb_friction_n_m", r.coulomb_friction_n_m);
   append_key(out, "cycle");

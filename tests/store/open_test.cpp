@@ -49,7 +49,8 @@ TEST(StoreOpen, CreatesAndMigratesAMissingFile) {
               1);
     EXPECT_EQ(table_names(store.connection()),
               (std::vector<std::string>{"cycles", "daemon_runs", "devices", "fault_events",
-                                        "health_verdicts", "joint_results", "trace_points"}));
+                                        "health_verdicts", "joint_results", "rebaseline_marks",
+                                        "trace_points"}));
   }
   auto again = HistoryStore::open_writer(path);
   EXPECT_EQ(again.schema_version(), kSchemaVersion);
