@@ -154,6 +154,13 @@ std::optional<double> documented_minimum(plant::FaultKind kind) {
   return std::nullopt;
 }
 
+double largest_plausible_magnitude(plant::FaultKind kind, double magnitude) {
+  constexpr double kLargestFractionLost = 0.9;
+  const bool fraction_lost =
+      kind == plant::FaultKind::kTendonStiffness || kind == plant::FaultKind::kMotorTorque;
+  return fraction_lost ? std::min(magnitude, kLargestFractionLost) : magnitude;
+}
+
 std::optional<int> minimum_reached_cycle(const ScenarioFault& fault, int cycles) {
   const std::optional<double> minimum = documented_minimum(fault.kind);
   for (int c = fault.onset_cycle; c < cycles; ++c) {

@@ -51,6 +51,11 @@ struct Scenario {
 /// scenario's magnitude unit; nullopt for the kinds that take none (stuck sensor, broken tendon).
 [[nodiscard]] std::optional<double> documented_minimum(plant::FaultKind kind);
 
+/// `magnitude` of `kind` within what the kind can be: a fraction lost (tendon stiffness, motor
+/// torque) stays at most 0.9, since all of it is a broken tendon or a dead motor; other kinds
+/// are returned as they are.
+[[nodiscard]] double largest_plausible_magnitude(plant::FaultKind kind, double magnitude);
+
 /// First cycle in which `fault` is at or above its documented minimum: the onset for kinds
 /// without a magnitude; nullopt when it never gets there within `cycles`.
 [[nodiscard]] std::optional<int> minimum_reached_cycle(const ScenarioFault& fault, int cycles);

@@ -16,8 +16,6 @@ constexpr plant::FaultKind kKinds[] = {
     plant::FaultKind::kMotorTorque,
 };
 
-constexpr double kLargestFractionLost = 0.9;
-
 /// Uniform integer in [low, high] from the engine's raw output (no library distribution, so the
 /// library is the same on every C++ standard library).
 int uniform_int(std::mt19937_64& rng, int low, int high) {
@@ -63,11 +61,7 @@ std::vector<Scenario> sample_scenarios(const SamplerSettings& s, int joint_count
     int reach = f.onset_cycle;  // cycle at which the full magnitude is in effect
     if (const auto minimum = documented_minimum(f.kind)) {
       const double factor = std::exp(std::log(s.max_factor) * uniform01(rng));
-      f.magnitude = *minimum * factor;
-      // A fraction lost stays below 1: losing all of a tendon's stiffness is a broken tendon.
-      const bool fraction_lost =
-          f.kind == plant::FaultKind::kTendonStiffness || f.kind == plant::FaultKind::kMotorTorque;
-      if (fraction_lost) f.magnitude = std::min(f.magnitude, kLargestFractionLost);
+      f.magnitude = largest_plausible_magnitude(f.kind, *minimum * factor);
       const bool signed_kind =
           f.kind == plant::FaultKind::kSensorGain || f.kind == plant::FaultKind::kSensorOffset;
       if (signed_kind && (rng() & 1U) != 0U) f.magnitude = -f.magnitude;

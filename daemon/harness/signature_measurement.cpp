@@ -41,14 +41,8 @@ Features features_of(const estimator::CalibrationResult& r) {
   return f;
 }
 
-/// A fraction lost stays below 1: all of it is a broken tendon or a dead motor.
-constexpr double kLargestFractionLost = 0.9;
-
 double probe_magnitude(plant::FaultKind kind, double multiple) {
-  const double m = *documented_minimum(kind) * multiple;
-  const bool fraction_lost =
-      kind == plant::FaultKind::kTendonStiffness || kind == plant::FaultKind::kMotorTorque;
-  return fraction_lost ? std::min(m, kLargestFractionLost) : m;
+  return largest_plausible_magnitude(kind, *documented_minimum(kind) * multiple);
 }
 
 struct Job {
