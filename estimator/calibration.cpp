@@ -168,7 +168,8 @@ struct JointStats {
 // Sensor reading, command and per-joint statistics: the plumbing every phase shares.
 class Io {
  public:
-  Io(const CalibrationModel& m, plant::HardwareInterface& hw) : m_(m), hw_(hw) {
+  Io(const CalibrationModel& m, plant::HardwareInterface& hw, const std::stop_token& stop)
+      : m_(m), hw_(hw), stop_(stop) {
     const int n = m.description.joint_count();
     reading_.position_v = plant::JointVector::Zero(n);
     reading_.velocity_v_per_s = plant::JointVector::Zero(n);
@@ -210,8 +211,13 @@ class Io {
   }
 
   // Clips and sends the torques of the moving joints (zero for the others); returns false if
-  // the hardware refused the command.
+  // the hardware refused the command or a stop was requested (then nothing is sent, so every
+  // phase loop ends at the sample the stop is seen).
   bool write(bool moving_mask[plant::kMaxJoints]) {
+    if (stopped_ || stop_.stop_requested()) {
+      stopped_ = true;
+      return false;
+    }
     const int n = m_.description.joint_count();
     for (int j = 0; j < n; ++j) {
       const auto u = static_cast<std::size_t>(j);
@@ -273,11 +279,15 @@ class Io {
   [[nodiscard]] const plant::JointVector& position() const { return q_; }
   JointStats& stats(int j) { return stats_[static_cast<std::size_t>(j)]; }
   plant::HardwareInterface& hw() { return hw_; }
+  /// A stop request has been seen: no command has been written since.
+  [[nodiscard]] bool stopped() const { return stopped_; }
   double sim_time_s = 0.0;
 
  private:
   const CalibrationModel& m_;
   plant::HardwareInterface& hw_;
+  std::stop_token stop_;
+  bool stopped_ = false;
   plant::SensorReading reading_;
   plant::MotorCommand command_;
   plant::JointVector torque_;
@@ -975,7 +985,7 @@ OffsetFit run_paper_offset_phase(const CalibrationModel& m, CalibrationData& dat
 }  // namespace
 
 CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
-                            plant::HardwareInterface& hw) {
+                            plant::HardwareInterface& hw, const std::stop_token& stop) {
   const CalibrationOptions& o = m.options;
   const int n = m.description.joint_count();
   const double dt = m.description.period_s;
@@ -993,8 +1003,23 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
   data.trace_time.reserve(trace_capacity);
   data.trace_values.assign(trace_capacity,
                            std::vector<double>(static_cast<std::size_t>(kMaxParameters)));
-  Io io(m, hw);
+  Io io(m, hw, stop);
   lock_all(hw, n);
+  // After a stop: brake every joint and hand back a result that claims nothing.
+  const auto interrupted = [&] {
+    lock_all(hw, n);
+    result.interrupted = true;
+    result.status = "interrupted";
+    result.sim_time_s = io.sim_time_s;
+    result.gravity_model.clear();
+    for (int j = 0; j < n; ++j) {
+      JointResult& jr = result.joints[static_cast<std::size_t>(j)];
+      jr = JointResult{};
+      jr.joint = j + 1;
+      jr.reason = "interrupted by a stop request";
+    }
+    return result;
+  };
 
   struct PerJoint {
     bool phase1_ok = false;
@@ -1024,6 +1049,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     io.read(g.mask);
   }
   for (int j : observable) {
+    if (io.stopped()) return interrupted();
     const auto u = static_cast<std::size_t>(j);
     PerJoint& J = pj[u];
     (void)hw.unlock(j);
@@ -1150,6 +1176,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     J.phase1_ok = true;
   }
 
+  if (io.stopped()) return interrupted();
   // Offsets together.
   std::vector<int> moving;
   for (int j : observable) {
@@ -1234,6 +1261,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     }
     final_fit = run_paper_offset_phase(m, data, io, moving, gains, coulomb, result);
   }
+  if (io.stopped()) return interrupted();
   // Assemble the per-joint results and verdicts.
   bool all_ok = true;
   for (int j = 0; j < n; ++j) {
@@ -1381,10 +1409,11 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
   return result;
 }
 
-CalibrationResult calibrate(plant::HardwareInterface& hardware, const CalibrationOptions& options) {
+CalibrationResult calibrate(plant::HardwareInterface& hardware, const CalibrationOptions& options,
+                            const std::stop_token& stop) {
   const CalibrationModel model = make_calibration_model(hardware.description(), options);
   CalibrationData data;
-  return calibrate(model, data, hardware);
+  return calibrate(model, data, hardware, stop);
 }
 
 }  // namespace gravitas::estimator

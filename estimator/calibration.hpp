@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <stop_token>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -176,11 +177,18 @@ struct CalibrationData {
 
 /// Runs the whole procedure on `hardware` (which must describe the same device). Never throws on
 /// bad samples or faults: they end in a non-converged verdict with the reason.
+///
+/// `stop` is polled once per sample, before each command is written: once it is requested no
+/// further command moves a joint, every joint is locked, and the result comes back with
+/// `interrupted` set after at most a few more samples (no phase, probe or fit runs after it).
+/// A default `std::stop_token` never stops.
 [[nodiscard]] CalibrationResult calibrate(const CalibrationModel& model, CalibrationData& data,
-                                          plant::HardwareInterface& hardware);
+                                          plant::HardwareInterface& hardware,
+                                          const std::stop_token& stop = {});
 
 /// Convenience: builds the model and data, then runs.
 [[nodiscard]] CalibrationResult calibrate(plant::HardwareInterface& hardware,
-                                          const CalibrationOptions& options);
+                                          const CalibrationOptions& options,
+                                          const std::stop_token& stop = {});
 
 }  // namespace gravitas::estimator

@@ -81,12 +81,17 @@ struct CalibrationResult {
   std::string device;  ///< device model name, e.g. "two-link"
   std::uint64_t seed = 0;
   std::string method;  ///< "paper" or "default"
-  std::string status;  ///< "ok" when every observable joint converged, else "failed"
+  /// "ok" when every observable joint converged, "interrupted" when a stop ended the run before
+  /// the procedure completed (see `interrupted`), else "failed".
+  std::string status;
+  /// A stop request ended the run early: its verdicts describe no calibration and callers must
+  /// neither store nor diagnose it.
+  bool interrupted = false;
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;  ///< filled by the caller that owns a clock
   std::vector<JointResult> joints;
   std::vector<TracePoint> trace;
-  /// Gravity-compensation model (empty when the offsets could not be fitted). Added field.
+  /// Gravity-compensation model (empty when the offsets could not be fitted).
   std::vector<GravityTerm> gravity_model;
 };
 

@@ -17,7 +17,8 @@ std::uint64_t cycle_seed(std::uint64_t device_seed, std::int64_t cycle) {
 estimator::CalibrationResult run_simulated_cycle(const plant::DeviceModel& device,
                                                  std::uint64_t seed,
                                                  const std::vector<ActiveFault>& faults,
-                                                 const estimator::CalibrationOptions& options) {
+                                                 const estimator::CalibrationOptions& options,
+                                                 const std::stop_token& stop) {
   const auto start = std::chrono::steady_clock::now();
   plant::SimulatedHand hand(device, seed);
   for (const ActiveFault& f : faults) {
@@ -27,7 +28,7 @@ estimator::CalibrationResult run_simulated_cycle(const plant::DeviceModel& devic
     spec.magnitude = f.magnitude;
     hand.inject(spec);
   }
-  estimator::CalibrationResult result = estimator::calibrate(hand, options);
+  estimator::CalibrationResult result = estimator::calibrate(hand, options, stop);
   result.seed = seed;
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

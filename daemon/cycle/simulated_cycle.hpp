@@ -4,6 +4,7 @@
 // so the harness measures exactly what the daemon does.
 
 #include <cstdint>
+#include <stop_token>
 #include <vector>
 
 #include "estimator/calibration.hpp"
@@ -25,9 +26,10 @@ struct ActiveFault {
 [[nodiscard]] std::uint64_t cycle_seed(std::uint64_t device_seed, std::int64_t cycle);
 
 /// Runs one cycle. Throws std::invalid_argument only for a fault that does not fit the device;
-/// everything that goes wrong physically ends up in the result's verdicts.
+/// everything that goes wrong physically ends up in the result's verdicts. A requested `stop`
+/// ends the calibration within a sample; the result is then `interrupted`.
 [[nodiscard]] estimator::CalibrationResult run_simulated_cycle(
     const plant::DeviceModel& device, std::uint64_t seed, const std::vector<ActiveFault>& faults,
-    const estimator::CalibrationOptions& options);
+    const estimator::CalibrationOptions& options, const std::stop_token& stop = {});
 
 }  // namespace gravitas::daemon::cycle

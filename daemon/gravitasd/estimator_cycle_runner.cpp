@@ -27,12 +27,12 @@ class EstimatorCycleRunner final : public service::CycleRunner {
       std::lock_guard lock(mutex_);
       faults = faults_;
     }
-    // The estimator has no stop hook: a stop during the calibration is honoured when it returns
-    // (two-link: well under the daemon's 600 ms grace; see the report for six-dof).
+    // The estimator polls `stop` every sample: a stop ends the calibration within one sample
+    // period of device time, joints locked.
     auto result = cycle::run_simulated_cycle(
-        model_, cycle::cycle_seed(device_.seed, static_cast<std::int64_t>(cycle)), faults,
-        options_);
-    if (stop.stop_requested()) {
+        model_, cycle::cycle_seed(device_.seed, static_cast<std::int64_t>(cycle)), faults, options_,
+        stop);
+    if (result.interrupted || stop.stop_requested()) {
       return std::nullopt;
     }
     // The estimator reports its parameter evolution with the result, so the stream follows the

@@ -49,6 +49,7 @@ json fault_json(const FaultOutcome& f) {
     if (!f.isolated_kind.empty()) {
       j["isolated_kind"] = f.isolated_kind;
       j["isolated_joint"] = f.isolated_joint;
+      j["isolated_confidence"] = f.isolated_confidence;
     }
   }
   return j;

@@ -24,6 +24,7 @@ void top_hypothesis(const diagnostics::DeviceHealth& h, FaultOutcome& out) {
         best = hyp.confidence;
         out.isolated_kind = hyp.kind;
         out.isolated_joint = hyp.joint;
+        out.isolated_confidence = hyp.confidence;
       }
     }
   }

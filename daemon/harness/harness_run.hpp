@@ -21,6 +21,7 @@ struct FaultOutcome {
   int delay_cycles = -1;
   std::string isolated_kind;  ///< top hypothesis at detection ("" when none)
   int isolated_joint = 0;
+  double isolated_confidence = 0.0;  ///< the top hypothesis's confidence (0 when none)
   diagnostics::Level level = diagnostics::Level::kOk;  ///< at detection
   /// First cycle at or above the kind's documented minimum (nullopt: never reached).
   std::optional<int> minimum_cycle;

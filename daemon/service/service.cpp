@@ -482,7 +482,8 @@ struct Service::Impl {
     return stopped;
   }
 
-  // The daemon exits without cycles that would not stop (the estimator has no stop hook).
+  // The daemon exits without cycles that would not stop. The estimator stops within a sample,
+  // so this is the last resort for a runner that does not return (a hung device read).
   [[noreturn]] void exit_without_cycles() {
     log(Priority::kWarning, "a running cycle did not stop within " + format_duration(kStopGrace) +
                                 "; exiting without it (nothing of it was stored)");

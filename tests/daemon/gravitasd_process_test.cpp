@@ -29,6 +29,16 @@
 namespace gravitas::test {
 namespace {
 
+// SIGTERM, then exit 0 within 1 s (systemd's stop expectations for the unit).
+void expect_sigterm_exits_zero_within_one_second(ChildProcess& daemon) {
+  const auto t0 = Clock::now();
+  daemon.signal(SIGTERM);
+  const auto code = daemon.wait(milliseconds(3000));
+  const auto took = std::chrono::duration_cast<milliseconds>(Clock::now() - t0).count();
+  ASSERT_EQ(code, 0) << daemon.stderr_text();
+  EXPECT_LT(took, 1000);
+}
+
 TEST_F(GravitasdTest, RunsCyclesForAFleetAndServesLiveAndLateSubscribers) {
   constexpr int kDomain = 181;
   gdds::Participant live_p(kDomain, gdds::NetworkSettings{}, "test-live");
@@ -224,12 +234,7 @@ cycle_time = "10s"
   // The cycle is running once its progress stream arrives.
   ASSERT_FALSE(collect(progress, [](const auto& all) { return all.size() >= 3; }).empty())
       << daemon->stderr_text();
-  const auto t0 = Clock::now();
-  daemon->signal(SIGTERM);
-  const auto code = daemon->wait(milliseconds(3000));
-  const auto took = std::chrono::duration_cast<milliseconds>(Clock::now() - t0).count();
-  ASSERT_EQ(code, 0) << daemon->stderr_text();
-  EXPECT_LT(took, 1000);
+  expect_sigterm_exits_zero_within_one_second(*daemon);
   const std::string log = daemon->stderr_text();
   EXPECT_NE(log.find("abandoned at stop; nothing of it stored"), std::string::npos) << log;
   EXPECT_EQ(log.find("slow cycle 1:"), std::string::npos) << log;
@@ -241,26 +246,41 @@ cycle_time = "10s"
 }
 
 TEST_F(GravitasdTest, SigtermDuringAnEstimatorCalibrationExitsZeroWithinOneSecond) {
-  // The real runner: the estimator calibrating the simulated two-link (which has no stop hook;
-  // the daemon exits without waiting for it and stores nothing of it).
+  // The real runner: the estimator calibrating the simulated two-link stops at its next sample
+  // and the daemon stores nothing of the cycle.
   NotifySocket socket(path("notify.sock"));
   auto daemon = start({"--runner", "estimator", "--domain", "191", "--interval", "0"},
                       {{"NOTIFY_SOCKET", path("notify.sock")}});
   ASSERT_EQ(count_with(socket.receive(milliseconds(10000), "READY=1"), "READY=1"), 1U)
       << daemon->stderr_text();
   std::this_thread::sleep_for(milliseconds(30));  // the first cycle starts right after READY
-  const auto t0 = Clock::now();
-  daemon->signal(SIGTERM);
-  const auto code = daemon->wait(milliseconds(3000));
-  const auto took = std::chrono::duration_cast<milliseconds>(Clock::now() - t0).count();
-  ASSERT_EQ(code, 0) << daemon->stderr_text();
-  EXPECT_LT(took, 1000);
+  expect_sigterm_exits_zero_within_one_second(*daemon);
   auto history = daemon::store::HistoryStore::open_reader(path("history.db"));
   EXPECT_EQ(history.integrity_check(), "ok");
   const std::string log = daemon->stderr_text();
   // Either the calibration finished before the signal (and was stored whole) or it was dropped.
   const bool completed = log.find("hand-1 cycle 1:") != std::string::npos;
   EXPECT_EQ(history.cycle_count(), completed ? 1 : 0) << log;
+}
+
+TEST_F(GravitasdTest, SigtermDuringASixDofCalibrationStopsTheEstimatorAndExitsCleanly) {
+  // A six-dof calibration takes seconds of CPU: the signal lands inside it. The estimator sees
+  // the stop at its next sample, so the daemon exits through its normal shutdown (DDS entities
+  // deleted, store closed), not through the last-resort exit for a cycle that would not stop.
+  NotifySocket socket(path("notify.sock"));
+  auto daemon = start(
+      {"--runner", "estimator", "--domain", "197", "--interval", "0", "--device", "arm=six-dof"},
+      {{"NOTIFY_SOCKET", path("notify.sock")}});
+  ASSERT_EQ(count_with(socket.receive(milliseconds(10000), "READY=1"), "READY=1"), 1U)
+      << daemon->stderr_text();
+  std::this_thread::sleep_for(milliseconds(200));
+  expect_sigterm_exits_zero_within_one_second(*daemon);
+  const std::string log = daemon->stderr_text();
+  EXPECT_EQ(log.find("did not stop within"), std::string::npos) << log;
+  EXPECT_NE(log.find("abandoned at stop; nothing of it stored"), std::string::npos) << log;
+  auto history = daemon::store::HistoryStore::open_reader(path("history.db"));
+  EXPECT_EQ(history.integrity_check(), "ok");
+  EXPECT_EQ(history.cycle_count(), 0) << log;
 }
 
 TEST_F(GravitasdTest, SigtermBetweenCyclesKeepsEveryCompletedCycle) {

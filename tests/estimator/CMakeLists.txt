@@ -2,6 +2,7 @@ add_executable(estimator_tests
   calibration_test.cpp
   calibration_fixture_test.cpp
   bad_readings_test.cpp
+  stop_request_test.cpp
   batch_signals_test.cpp
   ideal_two_link.cpp
   composite_adaptive_test.cpp
