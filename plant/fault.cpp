@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <utility>
+
+#include "plant/fault_range.hpp"
 
 namespace gravitas::plant {
 namespace {
@@ -48,6 +51,44 @@ std::optional<FaultKind> fault_kind_from_string(std::string_view name) {
 
 bool fault_takes_magnitude(FaultKind kind) {
   return kind != FaultKind::kSensorStuck && kind != FaultKind::kTendonBreak;
+}
+
+std::string magnitude_error(FaultKind kind, double magnitude) {
+  if (!std::isfinite(magnitude)) {
+    return "magnitude must be finite";
+  }
+  switch (kind) {
+    case FaultKind::kTendonStiffness:
+    case FaultKind::kMotorTorque:
+      // Losing all of it (1) leaves the joint without stiffness or torque: the model is singular.
+      if (magnitude < 0.0 || magnitude >= 1.0) {
+        return "magnitude is the fraction lost and must be in [0, 1)";
+      }
+      break;
+    case FaultKind::kSensorNoise:
+      if (magnitude < 1.0) {
+        return "magnitude is a multiple of the nominal noise and must be >= 1";
+      }
+      break;
+    case FaultKind::kTendonSlack:
+    case FaultKind::kTendonFriction:
+      if (magnitude < 0.0) {
+        return "magnitude must be >= 0";
+      }
+      break;
+    case FaultKind::kSensorGain:
+      // -1 would make the sensor's gain zero (or its sign flip below): no longer a sensor.
+      if (magnitude <= -1.0) {
+        return "relative change must be > -1";
+      }
+      break;
+    case FaultKind::kSensorStuck:
+    case FaultKind::kTendonBreak:  // no magnitude: whatever is given is not used
+    case FaultKind::kSensorOffset:
+    case FaultKind::kSensorNonlinearity:
+      break;
+  }
+  return {};
 }
 
 }  // namespace gravitas::plant

@@ -9,6 +9,7 @@
 #include <type_traits>
 
 #include "plant/chain_kernel.hpp"
+#include "plant/fault_range.hpp"
 #include "plant/gaussian_noise.hpp"
 #include "plant/integrator_tableau.hpp"
 #include "plant/rigid_body_dynamics.hpp"
@@ -749,24 +750,8 @@ void SimulatedHand::inject(const FaultSpec& fault) {
     throw std::invalid_argument("fault " + std::string(to_string(fault.kind)) +
                                 ": a ramp needs ramp_s > 0");
   }
-  const bool fraction_kind =
-      fault.kind == FaultKind::kTendonStiffness || fault.kind == FaultKind::kMotorTorque;
-  if (fraction_kind && (fault.magnitude < 0.0 || fault.magnitude >= 1.0)) {
-    throw std::invalid_argument("fault " + std::string(to_string(fault.kind)) +
-                                ": magnitude is the fraction lost and must be in [0, 1)");
-  }
-  if (fault.kind == FaultKind::kSensorNoise && fault.magnitude < 1.0) {
-    throw std::invalid_argument(
-        "fault sensor_noise: magnitude is a multiple of the nominal "
-        "noise and must be >= 1");
-  }
-  if ((fault.kind == FaultKind::kTendonSlack || fault.kind == FaultKind::kTendonFriction) &&
-      fault.magnitude < 0.0) {
-    throw std::invalid_argument("fault " + std::string(to_string(fault.kind)) +
-                                ": magnitude must be >= 0");
-  }
-  if (fault.kind == FaultKind::kSensorGain && fault.magnitude <= -1.0) {
-    throw std::invalid_argument("fault sensor_gain: relative change must be > -1");
+  if (const auto error = magnitude_error(fault.kind, fault.magnitude); !error.empty()) {
+    throw std::invalid_argument("fault " + std::string(to_string(fault.kind)) + ": " + error);
   }
   std::erase_if(s.faults,
                 [&](const FaultSpec& f) { return f.kind == fault.kind && f.joint == fault.joint; });

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <map>
 
-#include "plant/fault.hpp"
+#include "plant/fault_range.hpp"
 
 namespace gravitas::daemon::dds {
 
@@ -33,11 +33,6 @@ std::optional<int> parse_int(const std::string& text) {
   return value;
 }
 
-// Kinds without a magnitude.
-bool takes_no_magnitude(const std::string& kind) {
-  return kind == "sensor_stuck" || kind == "tendon_break";
-}
-
 struct RebaselineCheck {
   RebaselineArguments arguments;
   std::string error;
@@ -54,9 +49,9 @@ RebaselineCheck check_rebaseline(const std::map<std::string, std::string>& argum
     if (key == "joint") {
       const auto joint = parse_int(value);
       if (!joint || *joint < 1 || *joint > joint_count) {
-        return rebaseline_error("malformed request: joint '" + value + "' is not a joint of " +
-                                device_id + " (1.." + std::to_string(joint_count) +
-                                "; leave it out to re-baseline every joint)");
+        return rebaseline_error(
+            "malformed request: joint '" + excerpt(value) + "' is not a joint of " + device_id +
+            " (1.." + std::to_string(joint_count) + "; leave it out to re-baseline every joint)");
       }
       check.arguments.joint = *joint;
     } else if (key == "reason") {
@@ -76,7 +71,7 @@ RebaselineCheck check_rebaseline(const std::map<std::string, std::string>& argum
       }
       check.arguments.reason = value;
     } else {
-      return rebaseline_error("malformed request: rebaseline has no argument '" + key +
+      return rebaseline_error("malformed request: rebaseline has no argument '" + excerpt(key) +
                               "' (allowed: joint, reason)");
     }
   }
@@ -84,6 +79,42 @@ RebaselineCheck check_rebaseline(const std::map<std::string, std::string>& argum
 }
 
 }  // namespace
+
+bool token_matches(std::string_view given, std::string_view expected) {
+  // Every byte of the longer string is visited and differences are OR-ed together; the
+  // accumulator is volatile so that the compiler cannot turn the loop back into an early exit.
+  const std::size_t length = std::max(given.size(), expected.size());
+  volatile unsigned char difference = given.size() == expected.size() ? 0 : 1;
+  for (std::size_t i = 0; i < length; ++i) {
+    const auto a = i < given.size() ? static_cast<unsigned char>(given[i]) : 0;
+    const auto b = i < expected.size() ? static_cast<unsigned char>(expected[i]) : 0;
+    difference = static_cast<unsigned char>(difference | (a ^ b));
+  }
+  return difference == 0;
+}
+
+bool changes_state(CommandKind kind) { return kind != CommandKind::kGetState; }
+
+std::string excerpt(std::string_view text, std::size_t max_bytes) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  const std::size_t kept = std::min(text.size(), max_bytes);
+  out.reserve(kept + 16);
+  for (std::size_t i = 0; i < kept; ++i) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    if (byte >= 0x20 && byte < 0x7f && byte != '\\') {
+      out.push_back(static_cast<char>(byte));
+    } else {
+      out += "\\x";
+      out.push_back(kHex[byte >> 4]);
+      out.push_back(kHex[byte & 0xf]);
+    }
+  }
+  if (kept < text.size()) {
+    out += "...(" + std::to_string(text.size()) + " bytes)";
+  }
+  return out;
+}
 
 const std::vector<std::string>& fault_kind_names() {
   // The plant's fault hooks, in its order (its names are the contract).
@@ -120,7 +151,7 @@ CommandCheck check_command(const gravitas::msg::CommandRequest& request,
   if (request.client_id().empty()) {
     return refuse("malformed request: client_id is empty (set it so the reply can find you)");
   }
-  if (!policy.token.empty() && request.token() != policy.token) {
+  if (!policy.token.empty() && !token_matches(request.token(), policy.token)) {
     return refuse("unauthorised: wrong or missing token (use the daemon's [commands] token)");
   }
 
@@ -131,7 +162,7 @@ CommandCheck check_command(const gravitas::msg::CommandRequest& request,
   const auto kind = kinds.find(request.command());
   if (kind == kinds.end()) {
     return refuse(
-        "malformed request: unknown command '" + request.command() +
+        "malformed request: unknown command '" + excerpt(request.command()) +
         "' (known: calibrate, self_test, get_state, inject_fault, clear_faults, rebaseline)");
   }
 
@@ -143,7 +174,7 @@ CommandCheck check_command(const gravitas::msg::CommandRequest& request,
     const auto it =
         std::find(policy.device_ids.begin(), policy.device_ids.end(), command.device_id);
     if (it == policy.device_ids.end()) {
-      return refuse("unknown device '" + command.device_id + "' (this daemon supervises " +
+      return refuse("unknown device '" + excerpt(command.device_id) + "' (this daemon supervises " +
                     std::to_string(policy.device_ids.size()) + " device(s); get_state lists them)");
     }
     const auto index = static_cast<std::size_t>(it - policy.device_ids.begin());
@@ -153,7 +184,7 @@ CommandCheck check_command(const gravitas::msg::CommandRequest& request,
   std::map<std::string, std::string> arguments;
   for (const auto& argument : request.arguments()) {
     if (!arguments.emplace(argument.key(), argument.value()).second) {
-      return refuse("malformed request: argument '" + argument.key() + "' given twice");
+      return refuse("malformed request: argument '" + excerpt(argument.key()) + "' given twice");
     }
   }
 
@@ -166,6 +197,12 @@ CommandCheck check_command(const gravitas::msg::CommandRequest& request,
   if (fault_command && command.device_id.empty()) {
     return refuse(std::string("malformed request: ") + command_name(command.kind) +
                   " needs a device_id");
+  }
+
+  if (changes_state(command.kind) && policy.token.empty() && !policy.secure && !policy.test_mode) {
+    return refuse(std::string("unauthorised: ") + command_name(command.kind) +
+                  " changes state and this daemon has no authority for it: configure a [commands] "
+                  "token or [dds.security] (get_state is answered without either)");
   }
 
   if (command.kind == CommandKind::kRebaseline) {
@@ -183,7 +220,7 @@ CommandCheck check_command(const gravitas::msg::CommandRequest& request,
   if (command.kind != CommandKind::kInjectFault) {
     if (!arguments.empty()) {
       return refuse(std::string("malformed request: ") + command_name(command.kind) +
-                    " takes no arguments, got '" + arguments.begin()->first + "'");
+                    " takes no arguments, got '" + excerpt(arguments.begin()->first) + "'");
     }
     return CommandCheck{command, ""};
   }
@@ -193,7 +230,7 @@ CommandCheck check_command(const gravitas::msg::CommandRequest& request,
                                                 "profile", "onset_s", "ramp_s"};
   for (const auto& [key, value] : arguments) {
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-      return refuse("malformed request: inject_fault has no argument '" + key +
+      return refuse("malformed request: inject_fault has no argument '" + excerpt(key) +
                     "' (allowed: kind, joint, magnitude, profile, onset_s, ramp_s)");
     }
   }
@@ -202,54 +239,65 @@ CommandCheck check_command(const gravitas::msg::CommandRequest& request,
     return it == arguments.end() ? nullptr : &it->second;
   };
   if (const auto* kind_text = get("kind"); kind_text != nullptr) {
-    if (!plant::fault_kind_from_string(*kind_text)) {
-      return refuse("malformed request: unknown fault kind '" + *kind_text + "'");
+    const auto fault_kind = plant::fault_kind_from_string(*kind_text);
+    if (!fault_kind) {
+      return refuse("malformed request: unknown fault kind '" + excerpt(*kind_text) + "'");
     }
-    fault.kind = *kind_text;
+    fault.kind = *fault_kind;
   } else {
     return refuse("malformed request: inject_fault needs a 'kind' argument");
   }
   if (const auto* joint_text = get("joint"); joint_text != nullptr) {
     const auto joint = parse_int(*joint_text);
     if (!joint || *joint < 1 || *joint > joint_count) {
-      return refuse("malformed request: joint '" + *joint_text + "' is not a joint of " +
+      return refuse("malformed request: joint '" + excerpt(*joint_text) + "' is not a joint of " +
                     command.device_id + " (1.." + std::to_string(joint_count) + ")");
     }
     fault.joint = *joint;
   } else {
     return refuse("malformed request: inject_fault needs a 'joint' argument (1-based)");
   }
+  const std::string kind_name(plant::to_string(fault.kind));
   if (const auto* magnitude_text = get("magnitude"); magnitude_text != nullptr) {
-    if (takes_no_magnitude(fault.kind)) {
-      return refuse("malformed request: " + fault.kind + " takes no magnitude");
+    if (!plant::fault_takes_magnitude(fault.kind)) {
+      return refuse("malformed request: " + kind_name + " takes no magnitude");
     }
     const auto magnitude = parse_double(*magnitude_text);
     if (!magnitude) {
-      return refuse("malformed request: magnitude '" + *magnitude_text +
+      return refuse("malformed request: magnitude '" + excerpt(*magnitude_text) +
                     "' is not a finite number");
     }
+    // The plant's range: a magnitude outside it would be accepted here and end the cycle later.
+    if (const auto error = plant::magnitude_error(fault.kind, *magnitude); !error.empty()) {
+      return refuse("malformed request: " + kind_name + " magnitude " + excerpt(*magnitude_text) +
+                    " is out of range: " + error);
+    }
     fault.magnitude = *magnitude;
-  } else if (!takes_no_magnitude(fault.kind)) {
-    return refuse("malformed request: " + fault.kind + " needs a 'magnitude' argument");
+  } else if (plant::fault_takes_magnitude(fault.kind)) {
+    return refuse("malformed request: " + kind_name + " needs a 'magnitude' argument");
   }
   if (const auto* profile = get("profile"); profile != nullptr) {
-    if (*profile != "step" && *profile != "ramp") {
-      return refuse("malformed request: profile '" + *profile + "' is neither step nor ramp");
+    if (*profile == "step") {
+      fault.profile = plant::FaultProfile::kStep;
+    } else if (*profile == "ramp") {
+      fault.profile = plant::FaultProfile::kRamp;
+    } else {
+      return refuse("malformed request: profile '" + excerpt(*profile) +
+                    "' is neither step nor ramp");
     }
-    fault.profile = *profile;
   }
   for (const auto& [key, target] :
        {std::pair<const char*, double*>{"onset_s", &fault.onset_s}, {"ramp_s", &fault.ramp_s}}) {
     if (const auto* text = get(key); text != nullptr) {
       const auto value = parse_double(*text);
       if (!value || *value < 0.0) {
-        return refuse(std::string("malformed request: ") + key + " '" + *text +
+        return refuse(std::string("malformed request: ") + key + " '" + excerpt(*text) +
                       "' is not a non-negative number of seconds");
       }
       *target = *value;
     }
   }
-  if (fault.profile == "ramp" && fault.ramp_s <= 0.0) {
+  if (fault.profile == plant::FaultProfile::kRamp && fault.ramp_s <= 0.0) {
     return refuse("malformed request: a ramp needs ramp_s > 0");
   }
   command.fault = fault;

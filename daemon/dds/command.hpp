@@ -1,14 +1,18 @@
 #pragma once
 // The command interface's vocabulary and its validation. A request is accepted only when it is
 // well formed, carries the configured token (when one is set) and asks for something the daemon
-// may do; otherwise the reply says why it was refused.
+// may do; otherwise the reply says why it was refused. Commands that change state (every one but
+// get_state) need an authority: a configured token, DDS security (only participants whose
+// permissions grant publishing on the command topic can send), or --test-mode.
 
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "idl/gravitas.h"
+#include "plant/fault.hpp"
 
 namespace gravitas::daemon::dds {
 
@@ -24,10 +28,10 @@ enum class CommandKind {
 /// A fault to inject, as the command carries it (the plant's FaultSpec vocabulary; times are
 /// device time relative to the start of the next cycle).
 struct FaultArguments {
-  std::string kind;  ///< plant fault name, e.g. "sensor_gain"
-  int joint = 1;     ///< 1-based
-  double magnitude = 0.0;
-  std::string profile = "step";  ///< "step" or "ramp"
+  plant::FaultKind kind = plant::FaultKind::kSensorGain;
+  int joint = 1;           ///< 1-based
+  double magnitude = 0.0;  ///< within the plant's range for the kind (plant::magnitude_error)
+  plant::FaultProfile profile = plant::FaultProfile::kStep;
   double onset_s = 0.0;
   double ramp_s = 0.0;
 };
@@ -51,6 +55,10 @@ struct Command {
 struct CommandPolicy {
   std::string token;  ///< required token; empty: none required
   bool test_mode = false;
+  /// DDS security is on: only participants permitted to publish on the command topic reach the
+  /// daemon, so that permission authorises state-changing commands (a token, if set, is still
+  /// required).
+  bool secure = false;
   std::vector<std::string> device_ids;  ///< the supervised devices
   std::vector<int> joint_counts;        ///< joints of each device, same order as device_ids
 };
@@ -63,6 +71,18 @@ struct CommandCheck {
 
 [[nodiscard]] CommandCheck check_command(const gravitas::msg::CommandRequest& request,
                                          const CommandPolicy& policy);
+
+/// Compares a request's token with the configured one in time that depends on the lengths only,
+/// not on where they first differ (a byte-by-byte early exit would let a sender find the token a
+/// byte at a time).
+[[nodiscard]] bool token_matches(std::string_view given, std::string_view expected);
+
+/// True when `kind` changes the daemon's or a device's state (everything but get_state).
+[[nodiscard]] bool changes_state(CommandKind kind);
+
+/// Sender-chosen text for a log line or a reply: at most `max_bytes` bytes of it, with bytes
+/// outside printable ASCII and the backslash written as \xNN, and "...(N bytes)" when cut.
+[[nodiscard]] std::string excerpt(std::string_view text, std::size_t max_bytes = 64);
 
 /// The fault names the command accepts (the plant's fault hooks).
 [[nodiscard]] const std::vector<std::string>& fault_kind_names();

@@ -5,7 +5,7 @@
 
 namespace gravitas::daemon::dds {
 
-bool CommandGate::Bucket::take(double rate, double burst, Clock::time_point now) {
+bool RateBucket::take(double rate, double burst, Clock::time_point now) {
   const double elapsed_s = std::chrono::duration<double>(now - refilled).count();
   if (elapsed_s > 0.0) {
     tokens = std::min(burst, tokens + elapsed_s * rate);
@@ -16,6 +16,21 @@ bool CommandGate::Bucket::take(double rate, double burst, Clock::time_point now)
   }
   tokens -= 1.0;
   return true;
+}
+
+LineBudget::LineBudget(RateBucket::Clock::time_point now) {
+  bucket_.tokens = kBurst;
+  bucket_.refilled = now;
+}
+
+std::optional<std::uint64_t> LineBudget::take(RateBucket::Clock::time_point now) {
+  if (!bucket_.take(kRatePerS, kBurst, now)) {
+    ++suppressed_;
+    return std::nullopt;
+  }
+  const auto suppressed = suppressed_;
+  suppressed_ = 0;
+  return suppressed;
 }
 
 CommandGate::CommandGate(CommandGateLimits limits) : limits_(limits) {

@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <list>
+#include <optional>
 #include <string>
 #include <unordered_map>
 
@@ -22,6 +23,33 @@ struct CommandGateLimits {
   /// Shared by every request that fails the token check (they are answered "unauthorised").
   double unauthenticated_rate_per_s = 10.0;
   double unauthenticated_burst = 20.0;
+};
+
+/// A token bucket: `rate` tokens a second, at most `burst` saved up.
+struct RateBucket {
+  using Clock = std::chrono::steady_clock;
+  double tokens = 0.0;
+  Clock::time_point refilled;
+  /// Takes one token after refilling at `rate` up to `burst`; false when none is left.
+  bool take(double rate, double burst, Clock::time_point now);
+};
+
+/// How many log lines about single requests the daemon writes: at most `burst` at once and
+/// `rate_per_s` after that; the rest are counted, and the count goes out with the next line.
+class LineBudget {
+ public:
+  static constexpr double kRatePerS = 1.0;
+  static constexpr double kBurst = 10.0;
+
+  explicit LineBudget(RateBucket::Clock::time_point now = RateBucket::Clock::now());
+  /// The number of lines suppressed since the last one written when this one may be written,
+  /// nullopt when it is to be suppressed (and counted).
+  [[nodiscard]] std::optional<std::uint64_t> take(RateBucket::Clock::time_point now);
+  [[nodiscard]] std::uint64_t suppressed() const { return suppressed_; }
+
+ private:
+  RateBucket bucket_;
+  std::uint64_t suppressed_ = 0;
 };
 
 enum class Admission {
@@ -45,12 +73,7 @@ class CommandGate {
   [[nodiscard]] const CommandGateLimits& limits() const { return limits_; }
 
  private:
-  struct Bucket {
-    double tokens = 0.0;
-    Clock::time_point refilled;
-    /// Takes one token after refilling at `rate` up to `burst`; false when none is left.
-    bool take(double rate, double burst, Clock::time_point now);
-  };
+  using Bucket = RateBucket;
   struct Client {
     Bucket bucket;
     bool trusted = false;

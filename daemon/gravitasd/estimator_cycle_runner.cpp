@@ -47,11 +47,7 @@ class EstimatorCycleRunner final : public service::CycleRunner {
   }
 
   std::string inject_fault(const dds::FaultArguments& fault) override {
-    const auto kind = plant::fault_kind_from_string(fault.kind);
-    if (!kind) {
-      return "unknown fault kind '" + fault.kind + "'";
-    }
-    if (fault.profile != "step" || fault.onset_s != 0.0) {
+    if (fault.profile != plant::FaultProfile::kStep || fault.onset_s != 0.0) {
       return "gravitasd applies a fault to whole cycles (step from the start of each cycle); "
              "for a ramp, inject increasing magnitudes cycle by cycle";
     }
@@ -60,9 +56,9 @@ class EstimatorCycleRunner final : public service::CycleRunner {
     }
     std::lock_guard lock(mutex_);
     std::erase_if(faults_, [&](const cycle::ActiveFault& f) {
-      return f.kind == *kind && f.joint == fault.joint - 1;
+      return f.kind == fault.kind && f.joint == fault.joint - 1;
     });
-    faults_.push_back(cycle::ActiveFault{*kind, fault.joint - 1, fault.magnitude});
+    faults_.push_back(cycle::ActiveFault{fault.kind, fault.joint - 1, fault.magnitude});
     return {};
   }
 

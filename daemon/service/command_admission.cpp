@@ -1,6 +1,6 @@
 #include "daemon/service/command_admission.hpp"
 
-#include "daemon/service/log.hpp"
+#include "daemon/dds/command.hpp"
 
 namespace gravitas::daemon::service {
 
@@ -14,7 +14,7 @@ constexpr std::size_t kClientsCounted = 1024;
 
 bool CommandAdmission::admit(const gravitas::msg::CommandRequest& request,
                              const std::string& token) {
-  const bool authenticated = token.empty() || request.token() == token;
+  const bool authenticated = token.empty() || dds::token_matches(request.token(), token);
   const auto now = dds::CommandGate::Clock::now();
   const auto admission = gate_.admit(request.client_id(), authenticated, now);
   if (admission == dds::Admission::kAdmit) {
@@ -22,7 +22,7 @@ bool CommandAdmission::admit(const gravitas::msg::CommandRequest& request,
   }
   ++dropped_;
   if (dropped_clients_.size() < kClientsCounted) {
-    dropped_clients_.insert(request.client_id().substr(0, kClientIdLogged));
+    dropped_clients_.insert(dds::excerpt(request.client_id(), kClientIdLogged));
   }
   if (now >= next_log_) {
     log(Priority::kWarning,
@@ -35,6 +35,19 @@ bool CommandAdmission::admit(const gravitas::msg::CommandRequest& request,
     next_log_ = now + std::chrono::seconds(10);
   }
   return false;
+}
+
+void CommandAdmission::log_request_line(Priority priority, const std::string& line) {
+  const auto suppressed = lines_.take(dds::CommandGate::Clock::now());
+  if (!suppressed) {
+    return;
+  }
+  if (*suppressed > 0) {
+    log(Priority::kNotice,
+        "commands: " + std::to_string(*suppressed) + " request line(s) not logged (over " +
+            std::to_string(static_cast<int>(dds::LineBudget::kRatePerS)) + " line(s) a second)");
+  }
+  log(priority, line);
 }
 
 }  // namespace gravitas::daemon::service

@@ -162,6 +162,11 @@ struct Service::Impl {
     log(Priority::kInfo, "gravitasd ready: " + summary +
                              (config.network.localhost_only ? ", localhost only" : ", network") +
                              (config.test_mode ? ", TEST MODE (fault injection accepted)" : ""));
+    if (config.command_token.empty() && !config.test_mode) {
+      log(Priority::kNotice,
+          "commands: no [commands] token and no [dds.security]: only get_state is answered; "
+          "calibrate, self_test and rebaseline are refused until one is configured");
+    }
     notifier.ready("ready: " + summary);
   }
 
@@ -295,9 +300,12 @@ struct Service::Impl {
       if (!check.command) {
         reply.accepted(false);
         reply.reason(check.reason);
-        log(Priority::kNotice, "command '" + request.command() + "' from '" + request.client_id() +
-                                   "' refused: " + check.reason);
-        log_publish_error("reply to '" + request.client_id() + "'", commands->reply(reply));
+        admission.log_request_line(Priority::kNotice,
+                                   "command '" + dds::excerpt(request.command()) + "' from '" +
+                                       dds::excerpt(request.client_id()) +
+                                       "' refused: " + check.reason);
+        log_publish_error("reply to '" + dds::excerpt(request.client_id()) + "'",
+                          commands->reply(reply));
         continue;
       }
       const auto& command = *check.command;
@@ -332,9 +340,9 @@ struct Service::Impl {
             reply.accepted(false);
             reply.reason(refused);
           } else {
-            reply.reason("fault " + command.fault->kind + " on joint " +
-                         std::to_string(command.fault->joint) + " of " + command.device_id +
-                         " takes effect from the next cycle");
+            reply.reason("fault " + std::string(plant::to_string(command.fault->kind)) +
+                         " on joint " + std::to_string(command.fault->joint) + " of " +
+                         command.device_id + " takes effect from the next cycle");
             log(Priority::kWarning, "TEST MODE: " + reply.reason());
           }
           break;
@@ -348,9 +356,18 @@ struct Service::Impl {
           rebaseline(*targets.front(), *command.rebaseline, reply);
           break;
       }
-      log(Priority::kInfo, "command '" + request.command() + "' from '" + request.client_id() +
-                               "': " + reply.reason());
-      log_publish_error("reply to '" + request.client_id() + "'", commands->reply(reply));
+      // Read-only answers are as frequent as their senders like; what changes state is always
+      // logged (its sender passed the authority check and the per-client rate limit).
+      const std::string line = "command '" + std::string(dds::command_name(command.kind)) +
+                               "' from '" + dds::excerpt(request.client_id()) +
+                               "': " + reply.reason();
+      if (dds::changes_state(command.kind)) {
+        log(Priority::kInfo, line);
+      } else {
+        admission.log_request_line(Priority::kInfo, line);
+      }
+      log_publish_error("reply to '" + dds::excerpt(request.client_id()) + "'",
+                        commands->reply(reply));
     }
   }
 

@@ -77,17 +77,19 @@ class SyntheticCycleRunner final : public CycleRunner {
         if (fault.joint != j + 1) {
           continue;
         }
-        if (fault.kind == "sensor_gain") {
+        if (fault.kind == plant::FaultKind::kSensorGain) {
           gain *= 1.0 + fault.magnitude;
-        } else if (fault.kind == "sensor_offset") {
+        } else if (fault.kind == plant::FaultKind::kSensorOffset) {
           offset += fault.magnitude;
-        } else if (fault.kind == "sensor_stuck" || fault.kind == "tendon_break") {
+        } else if (fault.kind == plant::FaultKind::kSensorStuck ||
+                   fault.kind == plant::FaultKind::kTendonBreak) {
           // As the estimator reports them: a stuck reading, a tendon that fails the antagonism
           // test.
           joint.status = estimator::JointStatus::kNotConverged;
-          joint.cause = fault.kind == "sensor_stuck" ? estimator::FailureCause::kSensorStuck
-                                                     : estimator::FailureCause::kTendonAntagonism;
-          joint.reason = "synthetic " + fault.kind;
+          joint.cause = fault.kind == plant::FaultKind::kSensorStuck
+                            ? estimator::FailureCause::kSensorStuck
+                            : estimator::FailureCause::kTendonAntagonism;
+          joint.reason = "synthetic " + std::string(plant::to_string(fault.kind));
           result.status = "failed";
         }
       }

@@ -78,5 +78,26 @@ TEST(CommandGate, BadLimitsAreRefused) {
   EXPECT_THROW(CommandGate{limits}, std::invalid_argument);
 }
 
+// Lines about single requests: 10 at once, then 1 a second; the count of those left out goes
+// with the next line written.
+TEST(LineBudget, BoundsRequestLinesAndCountsTheRest) {
+  const auto t0 = RateBucket::Clock::now();
+  LineBudget budget(t0);
+  int written = 0;
+  for (int i = 0; i < 1000; ++i) {
+    if (const auto suppressed = budget.take(t0)) {
+      EXPECT_EQ(*suppressed, 0U);
+      ++written;
+    }
+  }
+  EXPECT_EQ(written, 10);
+  EXPECT_EQ(budget.suppressed(), 990U);
+  EXPECT_FALSE(budget.take(t0 + milliseconds(500)));
+  const auto next = budget.take(t0 + milliseconds(1000));
+  ASSERT_TRUE(next);
+  EXPECT_EQ(*next, 991U);
+  EXPECT_EQ(budget.suppressed(), 0U);
+}
+
 }  // namespace
 }  // namespace gravitas::daemon::dds

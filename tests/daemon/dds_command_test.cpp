@@ -26,10 +26,13 @@ gravitas::msg::CommandRequest request(const std::string& command, const std::str
   return r;
 }
 
-CommandPolicy policy(bool test_mode, const std::string& token = "") {
+// `secure`: DDS security authorises state-changing commands (an operator's daemon); without it
+// and without a token only get_state is accepted outside test mode.
+CommandPolicy policy(bool test_mode, const std::string& token = "", bool secure = true) {
   CommandPolicy p;
   p.test_mode = test_mode;
   p.token = token;
+  p.secure = secure;
   p.device_ids = {"hand-1", "hand-2"};
   p.joint_counts = {2, 6};
   return p;
@@ -49,7 +52,8 @@ TEST(Command, AcceptsTheWellFormedOnes) {
   EXPECT_EQ(check.command->kind, CommandKind::kInjectFault);
   EXPECT_EQ(check.command->fault->joint, 6);
   EXPECT_DOUBLE_EQ(check.command->fault->magnitude, 0.01);
-  EXPECT_EQ(check.command->fault->profile, "step");
+  EXPECT_EQ(check.command->fault->kind, plant::FaultKind::kSensorGain);
+  EXPECT_EQ(check.command->fault->profile, plant::FaultProfile::kStep);
 }
 
 TEST(Command, FaultInjectionOnlyInTestMode) {
@@ -121,11 +125,108 @@ TEST(Command, EveryFaultKindNameIsAccepted) {
   for (const auto& kind : fault_kind_names()) {
     std::map<std::string, std::string> args{{"kind", kind}, {"joint", "2"}};
     if (kind != "sensor_stuck" && kind != "tendon_break") {
-      args["magnitude"] = "0.1";
+      args["magnitude"] = kind == "sensor_noise" ? "2" : "0.1";  // noise: a multiple, >= 1
     }
     const auto check = check_command(request("inject_fault", "hand-1", args), policy(true));
     EXPECT_TRUE(check.command) << kind << ": " << check.reason;
   }
+}
+
+// Each magnitude the plant refuses (plant::SimulatedHand::inject) ended the daemon at its next
+// cycle when the command accepted it; the command refuses it now, naming the range.
+TEST(Command, FaultMagnitudesOutsideThePlantsRangeAreRefused) {
+  struct Case {
+    const char* kind;
+    const char* magnitude;
+    const char* range;
+  };
+  const std::vector<Case> refused{
+      {"sensor_gain", "-1", "> -1"},       {"sensor_gain", "-2.5", "> -1"},
+      {"motor_torque", "1", "[0, 1)"},     {"motor_torque", "-0.1", "[0, 1)"},
+      {"tendon_stiffness", "1", "[0, 1)"}, {"tendon_stiffness", "7", "[0, 1)"},
+      {"sensor_noise", "0.5", ">= 1"},     {"tendon_slack", "-0.1", ">= 0"},
+      {"tendon_friction", "-1", ">= 0"},
+  };
+  for (const auto& c : refused) {
+    const auto check =
+        check_command(request("inject_fault", "hand-1",
+                              {{"kind", c.kind}, {"joint", "1"}, {"magnitude", c.magnitude}}),
+                      policy(true));
+    EXPECT_FALSE(check.command) << c.kind << " " << c.magnitude;
+    EXPECT_NE(
+        check.reason.find(std::string(c.kind) + " magnitude " + c.magnitude + " is out of range"),
+        std::string::npos)
+        << check.reason;
+    EXPECT_NE(check.reason.find(c.range), std::string::npos) << check.reason;
+  }
+  const std::vector<std::pair<const char*, const char*>> accepted{
+      {"sensor_gain", "-0.99"}, {"motor_torque", "0.99"}, {"tendon_stiffness", "0"},
+      {"sensor_noise", "1"},    {"tendon_slack", "0"},    {"sensor_offset", "-30"}};
+  for (const auto& [kind, magnitude] : accepted) {
+    const auto check =
+        check_command(request("inject_fault", "hand-1",
+                              {{"kind", kind}, {"joint", "1"}, {"magnitude", magnitude}}),
+                      policy(true));
+    EXPECT_TRUE(check.command) << kind << " " << magnitude << ": " << check.reason;
+  }
+}
+
+TEST(Command, TokensAreComparedWholly) {
+  EXPECT_TRUE(token_matches("s3cret", "s3cret"));
+  EXPECT_TRUE(token_matches("", ""));
+  EXPECT_FALSE(token_matches("s3cre", "s3cret"));
+  EXPECT_FALSE(token_matches("s3cret!", "s3cret"));
+  EXPECT_FALSE(token_matches("", "s3cret"));
+  EXPECT_FALSE(token_matches("S3cret", "s3cret"));
+  EXPECT_FALSE(token_matches("s3crex", "s3cret"));
+  // A NUL inside is part of the token, not its end.
+  EXPECT_FALSE(token_matches(std::string_view("s3cret\0x", 8), "s3cret"));
+  EXPECT_TRUE(token_matches(std::string_view("a\0b", 3), std::string_view("a\0b", 3)));
+}
+
+TEST(Command, StateChangingCommandsNeedAnAuthority) {
+  // No token, no DDS security, no test mode: anyone on the machine could calibrate.
+  const auto open = policy(false, "", false);
+  for (const char* name : {"calibrate", "self_test"}) {
+    const auto refused = check_command(request(name), open);
+    EXPECT_FALSE(refused.command) << name;
+    EXPECT_NE(refused.reason.find("unauthorised: " + std::string(name) + " changes state"),
+              std::string::npos)
+        << refused.reason;
+    EXPECT_NE(refused.reason.find("[commands] token or [dds.security]"), std::string::npos);
+  }
+  EXPECT_FALSE(check_command(request("rebaseline", "hand-1"), open).command);
+  EXPECT_TRUE(check_command(request("get_state"), open).command);
+  // Each authority on its own is enough.
+  auto with_token = request("calibrate");
+  with_token.token("t");
+  EXPECT_TRUE(check_command(with_token, policy(false, "t", false)).command);
+  EXPECT_TRUE(check_command(request("calibrate"), policy(false, "", true)).command);
+  EXPECT_TRUE(check_command(request("calibrate"), policy(true, "", false)).command);
+  EXPECT_TRUE(changes_state(CommandKind::kRebaseline));
+  EXPECT_FALSE(changes_state(CommandKind::kGetState));
+}
+
+TEST(Command, SenderTextInReasonsIsBoundedAndEscaped) {
+  const std::string hostile = "\x1b[2J\r" + std::string(1 << 20, 'A') + "\\";
+  for (const auto& r :
+       {request(hostile), request("calibrate", hostile),
+        request("inject_fault", "hand-1", {{"kind", hostile}, {"joint", "1"}}),
+        request("inject_fault", "hand-1", {{"kind", "sensor_gain"}, {"joint", hostile}}),
+        request("get_state", "", {{hostile, "1"}})}) {
+    const auto check = check_command(r, policy(true));
+    ASSERT_FALSE(check.command);
+    EXPECT_LT(check.reason.size(), 400U) << check.reason.substr(0, 400);
+    EXPECT_EQ(check.reason.find('\x1b'), std::string::npos) << check.reason;
+    EXPECT_EQ(check.reason.find('\r'), std::string::npos) << check.reason;
+    EXPECT_NE(check.reason.find("\\x1b[2J\\x0dAAA"), std::string::npos) << check.reason;
+    EXPECT_NE(check.reason.find("...(" + std::to_string(hostile.size()) + " bytes)"),
+              std::string::npos)
+        << check.reason;
+  }
+  EXPECT_EQ(excerpt("a\\b\x7f\xc3\xa9", 64), "a\\x5cb\\x7f\\xc3\\xa9");
+  EXPECT_EQ(excerpt("abcdef", 3), "abc...(6 bytes)");
+  EXPECT_EQ(excerpt("abc", 3), "abc");
 }
 
 TEST(Command, RebaselineIsAnOperatorsCommandWithOptionalJointAndReason) {
