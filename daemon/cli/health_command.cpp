@@ -11,6 +11,7 @@
 
 #include "daemon/dds/health_view.hpp"
 #include "daemon/dds/participant.hpp"
+#include "daemon/dds/security.hpp"
 
 namespace gravitas::daemon::cli {
 
@@ -31,6 +32,7 @@ struct HealthOptions {
   std::string level = "OK";
   std::string sort = "device";
   std::vector<std::string> discovery_servers;
+  std::string security;  ///< directory of this user's DDS Security identity; empty: none
 };
 
 void run_health(const HealthOptions& options) {
@@ -40,6 +42,9 @@ void run_health(const HealthOptions& options) {
   view.format = options.format;
   view.network.localhost_only = !options.network;
   view.network.discovery_servers = options.discovery_servers;
+  if (!options.security.empty()) {
+    view.network.security = dds::security_from_directory(options.security);
+  }
   view.devices = options.devices;
   view.min_level = dds::parse_level(options.level);
   view.sort = options.sort == "level" ? dds::HealthSort::kLevel : dds::HealthSort::kDevice;
@@ -88,6 +93,10 @@ void add_health_command(CLI::App& app) {
       ->check(CLI::IsMember({"device", "level"}));
   command->add_option("--discovery-server", options->discovery_servers,
                       "IPv4:port of a Fast DDS discovery server (repeatable; n-th is server id n)");
+  command->add_option("--security", options->security,
+                      "directory of a DDS Security identity (identity_ca.pem, cert.pem, key.pem, "
+                      "permissions_ca.pem, governance.p7s, permissions.p7s) for a daemon with "
+                      "[dds.security]");
   command->callback([options, domain] {
     options->domain_given = domain->count() > 0;
     run_health(*options);

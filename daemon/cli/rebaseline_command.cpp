@@ -14,6 +14,7 @@
 #include "daemon/dds/command.hpp"
 #include "daemon/dds/command_client.hpp"
 #include "daemon/dds/participant.hpp"
+#include "daemon/dds/security.hpp"
 
 namespace gravitas::daemon::cli {
 
@@ -27,6 +28,7 @@ struct RebaselineOptions {
   bool domain_given = false;  ///< --domain; else $ROS_DOMAIN_ID, else 0
   bool network = false;
   std::vector<std::string> discovery_servers;
+  std::string security;  ///< directory of this user's DDS Security identity; empty: none
   std::string token;
   double timeout_s = 5.0;
 };
@@ -35,6 +37,9 @@ void run_rebaseline(const RebaselineOptions& options) {
   dds::NetworkSettings network;
   network.localhost_only = !options.network;
   network.discovery_servers = options.discovery_servers;
+  if (!options.security.empty()) {
+    network.security = dds::security_from_directory(options.security);
+  }
   const int domain = options.domain_given ? options.domain : dds::ros_domain_id().value_or(0);
   dds::Participant participant(domain, network, "gravitas-rebaseline");
   dds::CommandClient client(participant, "gravitas-rebaseline-" + std::to_string(::getpid()));
@@ -48,9 +53,10 @@ void run_rebaseline(const RebaselineOptions& options) {
   const auto timeout = std::chrono::milliseconds(std::lround(options.timeout_s * 1000.0));
   const auto reply = client.call("rebaseline", options.device, arguments, options.token, timeout);
   if (!reply) {
-    throw std::runtime_error("no gravitasd answered on DDS domain " + std::to_string(domain) +
-                             " within " + std::to_string(options.timeout_s) +
-                             " s (is it running? same --domain, --network, --discovery-server?)");
+    throw std::runtime_error(
+        "no gravitasd answered on DDS domain " + std::to_string(domain) + " within " +
+        std::to_string(options.timeout_s) +
+        " s (is it running? same --domain, --network, --discovery-server, --security?)");
   }
   if (!reply->accepted()) {
     throw std::runtime_error("rebaseline refused by gravitasd: " + reply->reason());
@@ -100,6 +106,10 @@ void add_rebaseline_command(CLI::App& app) {
                     "also look beyond localhost (for a daemon with dds.localhost_only = false)");
   command->add_option("--discovery-server", options->discovery_servers,
                       "IPv4:port of a Fast DDS discovery server (repeatable; n-th is server id n)");
+  command->add_option("--security", options->security,
+                      "directory of a DDS Security identity (identity_ca.pem, cert.pem, key.pem, "
+                      "permissions_ca.pem, governance.p7s, permissions.p7s) for a daemon with "
+                      "[dds.security]");
   command->callback([options, domain] {
     options->domain_given = domain->count() > 0;
     run_rebaseline(*options);

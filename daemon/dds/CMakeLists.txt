@@ -8,7 +8,8 @@ add_library(gravitas_dds STATIC
   daemon_publisher.cpp
   health_view.cpp
   participant.cpp
-  qos.cpp)
+  qos.cpp
+  security.cpp)
 target_include_directories(gravitas_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_dds
   PUBLIC gravitas_idl gravitas_estimator gravitas_plant gravitas_report nlohmann_json::nlohmann_json

@@ -4,10 +4,25 @@
 
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace gravitas::daemon::dds {
+
+/// DDS Security with Fast DDS's builtin plugins (PKI-DH authentication, Access-Permissions access
+/// control, AES-GCM-GMAC encryption): the files of one participant's identity, all required,
+/// absolute paths (security.hpp checks them; security_from_directory names them by convention).
+struct SecuritySettings {
+  std::string identity_ca;     ///< PEM certificate of the CA that signs every identity
+  std::string certificate;     ///< this participant's PEM identity certificate (by identity_ca)
+  std::string private_key;     ///< its PEM private key, unencrypted: readable by its user only
+  std::string permissions_ca;  ///< PEM certificate of the CA that signs governance, permissions
+  std::string governance;      ///< the domain's governance document, S/MIME signed
+  std::string permissions;     ///< this identity's permissions document, S/MIME signed
+
+  bool operator==(const SecuritySettings&) const = default;
+};
 
 struct NetworkSettings {
   /// true: UDPv4 on 127.0.0.1 only, builtin transports (shared memory, other interfaces) off,
@@ -22,6 +37,10 @@ struct NetworkSettings {
   /// Fast DDS Discovery Servers as "IPv4:port", the n-th being server id n (ROS_DISCOVERY_SERVER
   /// order). Not empty: the participant is a client of these servers (no other discovery).
   std::vector<std::string> discovery_servers;
+  /// Set: every participant must authenticate, and reads and writes only what its permissions
+  /// grant; all traffic is encrypted. Unset: no DDS security (anyone on the reachable network
+  /// can read and write the topics).
+  std::optional<SecuritySettings> security;
 };
 
 /// How many keyed instances the endpoints of the keyed topics hold (their resource limits,

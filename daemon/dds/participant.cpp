@@ -5,6 +5,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <stdexcept>
 
+#include "daemon/dds/security.hpp"
 #include "idl/gravitasPubSubTypes.h"
 #include "idl/ros2_diagnosticsPubSubTypes.h"
 
@@ -65,15 +66,25 @@ std::string return_code_text(const ReturnCode_t& code) {
 }
 
 Participant::Participant(int domain_id, const NetworkSettings& network, const std::string& name)
-    : domain_id_(domain_id) {
+    : domain_id_(domain_id), secure_(network.security.has_value()) {
   // 232 is the largest domain id whose ports fit in 16 bits with the standard port mapping.
   if (domain_id < 0 || domain_id > 232) {
     throw std::invalid_argument("DDS domain id " + std::to_string(domain_id) +
                                 " is out of range: use 0..232");
   }
+  if (network.security) {
+    check_security_files(*network.security, "DDS security: ");
+  }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id),
                                              participant_qos(network, name));
+  if (participant_ == nullptr && network.security) {
+    throw std::runtime_error(
+        "DDS: cannot create a secure participant on domain " + std::to_string(domain_id) +
+        ": Fast DDS refused its security files (is the certificate signed by identity_ca and "
+        "the private key its own? are governance and permissions signed by permissions_ca, and "
+        "do the permissions name this certificate's subject and the domain?)");
+  }
   if (participant_ == nullptr) {
     throw std::runtime_error("DDS: cannot create a participant on domain " +
                              std::to_string(domain_id) +
@@ -121,7 +132,10 @@ fdds::DataWriter& Participant::create_writer(Channel channel, const TopicSetting
   fdds::DataWriter* writer =
       publisher_->create_datawriter(&topic(channel), writer_qos(channel, settings));
   if (writer == nullptr) {
-    throw std::runtime_error(std::string("DDS: cannot create a writer on ") + topic_name(channel));
+    throw std::runtime_error(std::string("DDS: cannot create a writer on ") + topic_name(channel) +
+                             (secure_ ? " (DDS security: this identity's permissions do not grant "
+                                        "publishing on it)"
+                                      : ""));
   }
   return *writer;
 }
@@ -132,7 +146,10 @@ fdds::DataReader& Participant::create_reader(Channel channel, const TopicSetting
       &topic(channel), reader_qos(channel, settings), listener,
       listener == nullptr ? fdds::StatusMask::none() : fdds::StatusMask::data_available());
   if (reader == nullptr) {
-    throw std::runtime_error(std::string("DDS: cannot create a reader on ") + topic_name(channel));
+    throw std::runtime_error(std::string("DDS: cannot create a reader on ") + topic_name(channel) +
+                             (secure_ ? " (DDS security: this identity's permissions do not grant "
+                                        "subscribing to it)"
+                                      : ""));
   }
   return *reader;
 }

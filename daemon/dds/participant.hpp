@@ -28,7 +28,8 @@ namespace gravitas::daemon::dds {
 
 /// Owns a participant and everything created in it. Not copyable; entities it returns live as
 /// long as it does. Throws std::runtime_error when Fast DDS refuses to create something, and
-/// std::invalid_argument on a bad domain id (0..232) or network setting.
+/// std::invalid_argument on a bad domain id (0..232) or network setting. With network.security,
+/// creating a writer or reader that the identity's permissions do not grant throws.
 class Participant {
  public:
   Participant(int domain_id, const NetworkSettings& network, const std::string& name);
@@ -55,6 +56,7 @@ class Participant {
   eprosima::fastdds::dds::Topic& topic(Channel channel);
 
   int domain_id_;
+  bool secure_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

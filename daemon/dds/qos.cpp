@@ -62,6 +62,28 @@ eprosima::fastdds::rtps::RemoteServerAttributes discovery_server(const std::stri
   return server;
 }
 
+// Fast DDS's builtin security plugins, configured by participant properties (the only place
+// they are): PKI-DH authentication, access control by signed governance and permissions, AES-GCM
+// encryption (the governance decides what is encrypted).
+void set_security(fdds::DomainParticipantQos& qos, const SecuritySettings& security) {
+  auto& properties = qos.properties().properties();
+  // Fast DDS reads "file://" + path (here absolute, so three slashes).
+  const auto file = [](const std::string& path) { return "file://" + path; };
+  properties.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  properties.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file(security.identity_ca));
+  properties.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate",
+                          file(security.certificate));
+  properties.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file(security.private_key));
+  properties.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  properties.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca",
+                          file(security.permissions_ca));
+  properties.emplace_back("dds.sec.access.builtin.Access-Permissions.governance",
+                          file(security.governance));
+  properties.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions",
+                          file(security.permissions));
+  properties.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 // A 100 ms heartbeat lets a late-joining reader get TRANSIENT_LOCAL data promptly.
 void set_fast_heartbeat(fdds::DataWriterQos& qos) {
   qos.reliable_writer_qos().times.heartbeatPeriod = Duration_t{0, 100000000};
@@ -212,6 +234,9 @@ fdds::DomainParticipantQos participant_qos(const NetworkSettings& network,
     }
     udp->maxInitialPeersRange = kMaxParticipantsPerHost;
     qos.transport().user_transports.push_back(udp);
+  }
+  if (network.security) {
+    set_security(qos, *network.security);
   }
   return qos;
 }

@@ -29,7 +29,9 @@ enum class Channel {
 /// a few devices usually keeps the running writers.
 [[nodiscard]] FleetSize fleet_capacity(std::size_t devices, std::size_t joints);
 
-/// Participant QoS: transports and discovery per `network` (localhost only by default).
+/// Participant QoS: transports and discovery per `network` (localhost only by default); with
+/// network.security, the builtin DDS Security plugins on those files (checked beforehand:
+/// security.hpp).
 [[nodiscard]] eprosima::fastdds::dds::DomainParticipantQos participant_qos(
     const NetworkSettings& network, const std::string& name);
 

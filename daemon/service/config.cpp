@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "daemon/dds/security.hpp"
 #include "daemon/service/duration.hpp"
 
 namespace gravitas::daemon::service {
@@ -89,8 +90,21 @@ diagnostics_period = "1s"
 # its unicast peers. E.g. ["127.0.0.1:11811"] for `fast-discovery-server -i 0`.
 discovery_servers = []
 
+# DDS Security (docs/DAEMON.md, "Authenticated DDS"): with this table every participant must
+# prove an identity signed by identity_ca, reads and writes only the topics its signed
+# permissions grant, and all traffic is encrypted; commands then need the permission to publish
+# on gravitas/command/request. Six absolute paths, all required:
+# [dds.security]
+# identity_ca = "/etc/gravitas/dds/identity_ca.pem"
+# certificate = "/etc/gravitas/dds/cert.pem"
+# private_key = "/etc/gravitas/dds/key.pem"
+# permissions_ca = "/etc/gravitas/dds/permissions_ca.pem"
+# governance = "/etc/gravitas/dds/governance.p7s"
+# permissions = "/etc/gravitas/dds/permissions.p7s"
+
 [commands]
-# When not empty, every DDS command must carry this token.
+# When not empty, every DDS command must carry this token. Without a token and without
+# [dds.security] only get_state is answered (--test-mode accepts every command).
 token = ""
 
 [synthetic]
@@ -332,7 +346,7 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
   if (dds != nullptr) {
     check_keys(*dds, source, "dds",
                {"domain", "localhost_only", "interfaces", "peers", "liveliness_lease",
-                "diagnostics_period", "discovery_servers"});
+                "diagnostics_period", "discovery_servers", "security"});
   }
   std::int64_t domain = 0;
   config.domain_given = dds != nullptr && dds->get("domain") != nullptr;
@@ -354,6 +368,27 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
   config.diagnostics_period =
       read_duration(dds, source, "dds.", "diagnostics_period", config.diagnostics_period);
   config.network.discovery_servers = read_strings(dds, source, "dds.", "discovery_servers");
+  if (const auto* node = dds == nullptr ? nullptr : dds->get("security"); node != nullptr) {
+    if (!node->is_table()) {
+      fail(source, "dds.security", "must be a table ([dds.security])");
+    }
+    const auto* security = node->as_table();
+    check_keys(*security, source, "dds.security",
+               {"identity_ca", "certificate", "private_key", "permissions_ca", "governance",
+                "permissions"});
+    dds::SecuritySettings files;
+    for (const auto& [key, target] :
+         {std::pair<const char*, std::string*>{"identity_ca", &files.identity_ca},
+          {"certificate", &files.certificate},
+          {"private_key", &files.private_key},
+          {"permissions_ca", &files.permissions_ca},
+          {"governance", &files.governance},
+          {"permissions", &files.permissions}}) {
+      read_value(security, source, "dds.security.", key, *target, "string (an absolute path)");
+    }
+    dds::check_security_files(files, std::string(source) + ": dds.security.");
+    config.network.security = std::move(files);
+  }
 
   const auto* commands = subtable(root, source, "commands");
   if (commands != nullptr) {

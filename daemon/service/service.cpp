@@ -48,7 +48,7 @@ bool same_dds(const DaemonConfig& a, const DaemonConfig& b) {
   return a.domain_id == b.domain_id && a.network.localhost_only == b.network.localhost_only &&
          a.network.interfaces == b.network.interfaces && a.network.peers == b.network.peers &&
          a.network.discovery_servers == b.network.discovery_servers &&
-         a.liveliness_lease == b.liveliness_lease;
+         a.network.security == b.network.security && a.liveliness_lease == b.liveliness_lease;
 }
 
 }  // namespace
@@ -161,8 +161,9 @@ struct Service::Impl {
                                 format_duration(config.interval);
     log(Priority::kInfo, "gravitasd ready: " + summary +
                              (config.network.localhost_only ? ", localhost only" : ", network") +
+                             (config.network.security ? ", DDS security on" : "") +
                              (config.test_mode ? ", TEST MODE (fault injection accepted)" : ""));
-    if (config.command_token.empty() && !config.test_mode) {
+    if (config.command_token.empty() && !config.network.security && !config.test_mode) {
       log(Priority::kNotice,
           "commands: no [commands] token and no [dds.security]: only get_state is answered; "
           "calibrate, self_test and rebaseline are refused until one is configured");
@@ -280,6 +281,7 @@ struct Service::Impl {
     dds::CommandPolicy policy;
     policy.token = config.command_token;
     policy.test_mode = config.test_mode;
+    policy.secure = config.network.security.has_value();
     for (const auto& slot : devices) {
       policy.device_ids.push_back(slot.config.id);
       policy.joint_counts.push_back(slot.joints);

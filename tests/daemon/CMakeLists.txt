@@ -20,12 +20,13 @@ add_executable(command_flooder command_flooder.cpp)
 target_link_libraries(command_flooder PRIVATE gravitas_dds gravitas_warnings)
 
 add_executable(gravitasd_tests gravitasd_process_test.cpp fleet_process_test.cpp
-  command_process_test.cpp rebaseline_process_test.cpp)
+  command_process_test.cpp rebaseline_process_test.cpp secure_process_test.cpp)
 target_link_libraries(gravitasd_tests
   PRIVATE gravitas_dds gravitas_store gravitas_test_process GTest::gtest_main gravitas_warnings)
 target_compile_definitions(gravitasd_tests PRIVATE
   GRAVITASD_PATH="$<TARGET_FILE:gravitasd>" GRAVITAS_CLI_PATH="$<TARGET_FILE:gravitas>"
-  COMMAND_FLOODER_PATH="$<TARGET_FILE:command_flooder>")
+  COMMAND_FLOODER_PATH="$<TARGET_FILE:command_flooder>"
+  MAKE_PKI_PATH="${CMAKE_CURRENT_SOURCE_DIR}/security/make_pki.sh")
 add_dependencies(gravitasd_tests gravitasd gravitas command_flooder)
 gtest_discover_tests(gravitasd_tests PROPERTIES TIMEOUT 120)
 

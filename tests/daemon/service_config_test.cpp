@@ -1,10 +1,16 @@
 // Configuration, durations, --device flags: the user-facing parsing of gravitasd.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
+#include <map>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 
+#include "daemon/dds/qos.hpp"
 #include "daemon/service/config.hpp"
 #include "daemon/service/duration.hpp"
 
@@ -179,6 +185,69 @@ TEST(Config, FleetKeysHaveDefaultsAndChecks) {
   expect_rejected("[dds]\ndiagnostics_period = 1\n" + device, "dds.diagnostics_period");
   expect_rejected("[dds]\ndiscovery_servers = \"127.0.0.1:11811\"\n" + device,
                   "dds.discovery_servers");
+}
+
+// [dds.security]: six absolute paths of readable files, each missing one named with its key;
+// the participant's properties select Fast DDS's three builtin plugins on those files.
+TEST(Config, DdsSecurityTableNamesMissingFilesAndSetsThePlugins) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("gravitas-security-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const char* keys[] = {"identity_ca",    "certificate", "private_key",
+                        "permissions_ca", "governance",  "permissions"};
+  std::string table = "[dds.security]\n";
+  for (const char* key : keys) {
+    const auto file = dir / (std::string(key) + ".pem");
+    std::ofstream(file) << "x";
+    table += std::string(key) + " = \"" + file.string() + "\"\n";
+  }
+  const auto config = parse_config(table, "secure.toml");
+  ASSERT_TRUE(config.network.security);
+  EXPECT_EQ(config.network.security->private_key, (dir / "private_key.pem").string());
+  const auto qos = dds::participant_qos(config.network, "test");
+  std::map<std::string, std::string> properties;
+  for (const auto& property : qos.properties().properties()) {
+    properties[property.name()] = property.value();
+  }
+  EXPECT_EQ(properties["dds.sec.auth.plugin"], "builtin.PKI-DH");
+  EXPECT_EQ(properties["dds.sec.access.plugin"], "builtin.Access-Permissions");
+  EXPECT_EQ(properties["dds.sec.crypto.plugin"], "builtin.AES-GCM-GMAC");
+  EXPECT_EQ(properties["dds.sec.auth.builtin.PKI-DH.private_key"],
+            "file://" + (dir / "private_key.pem").string());
+  EXPECT_EQ(properties["dds.sec.access.builtin.Access-Permissions.permissions"],
+            "file://" + (dir / "permissions.pem").string());
+  const auto plain = dds::participant_qos(dds::NetworkSettings{}, "plain");
+  for (const auto& property : plain.properties().properties()) {
+    EXPECT_NE(property.name().rfind("dds.sec.", 0), 0U) << property.name();
+  }
+
+  const auto refused = [&](const std::string& text, const std::string& needle) {
+    try {
+      (void)parse_config(text, "secure.toml");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  fs::remove(dir / "governance.pem");
+  refused(table, "secure.toml: dds.security.governance: file '" +
+                     (dir / "governance.pem").string() + "' does not exist");
+  std::ofstream(dir / "governance.pem") << "x";
+  const auto without = [&](const std::string& key) {
+    std::string text;
+    std::istringstream lines(table);
+    for (std::string line; std::getline(lines, line);) {
+      if (line.rfind(key + " =", 0) != 0) text += line + "\n";
+    }
+    return text;
+  };
+  refused(without("permissions"), "dds.security.permissions: missing");
+  refused(table + "token = \"x\"\n", "dds.security.token: unknown key");
+  refused("[dds.security]\nidentity_ca = \"identity_ca.pem\"\n",
+          "dds.security.identity_ca: 'identity_ca.pem' is not an absolute path");
+  refused("[dds]\nsecurity = 1\n", "dds.security: must be a table");
+  fs::remove_all(dir);
 }
 
 TEST(Config, DeviceFlagForms) {
