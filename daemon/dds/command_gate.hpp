@@ -13,6 +13,7 @@
 #include <optional>
 #include <string>
 #include <unordered_map>
+#include <utility>
 
 namespace gravitas::daemon::dds {
 
@@ -46,6 +47,8 @@ class LineBudget {
   /// nullopt when it is to be suppressed (and counted).
   [[nodiscard]] std::optional<std::uint64_t> take(RateBucket::Clock::time_point now);
   [[nodiscard]] std::uint64_t suppressed() const { return suppressed_; }
+  /// The count of lines suppressed since the last one written, reset to 0 (for a final line).
+  [[nodiscard]] std::uint64_t take_suppressed() { return std::exchange(suppressed_, 0); }
 
  private:
   RateBucket bucket_;

@@ -42,6 +42,14 @@ void check_security_files(const SecuritySettings& security, const std::string& w
       throw std::invalid_argument(name + ": file '" + *path +
                                   "' is not readable by this user (check its permissions)");
     }
+    // Whoever can read the key is this participant: like ssh, refuse a key others may read.
+    const auto others = fs::perms::group_all | fs::perms::others_all;
+    if (path == &security.private_key &&
+        (fs::status(*path, error).permissions() & others) != fs::perms::none) {
+      throw std::invalid_argument(name + ": file '" + *path +
+                                  "' is accessible to group or others (chmod 600 it; only the "
+                                  "participant's user may read its private key)");
+    }
   }
 }
 

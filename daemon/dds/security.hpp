@@ -25,7 +25,8 @@ inline constexpr const char* kPermissionsFile = "permissions.p7s";
 [[nodiscard]] SecuritySettings security_from_directory(const std::string& directory);
 
 /// Throws std::invalid_argument, "<where><key>: file '<path>' ...", unless every path is
-/// absolute and names a readable regular file. `where` prefixes the key names, e.g.
+/// absolute and names a readable regular file, and the private key's mode grants nothing to
+/// group or others. `where` prefixes the key names, e.g.
 /// "config.toml: dds.security.".
 void check_security_files(const SecuritySettings& security, const std::string& where);
 

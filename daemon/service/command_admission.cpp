@@ -37,17 +37,27 @@ bool CommandAdmission::admit(const gravitas::msg::CommandRequest& request,
   return false;
 }
 
+namespace {
+
+void log_not_logged(std::uint64_t count) {
+  if (count > 0) {
+    log(Priority::kNotice,
+        "commands: " + std::to_string(count) + " request line(s) not logged (over " +
+            std::to_string(static_cast<int>(dds::LineBudget::kRatePerS)) + " line(s) a second)");
+  }
+}
+
+}  // namespace
+
 void CommandAdmission::log_request_line(Priority priority, const std::string& line) {
   const auto suppressed = lines_.take(dds::CommandGate::Clock::now());
   if (!suppressed) {
     return;
   }
-  if (*suppressed > 0) {
-    log(Priority::kNotice,
-        "commands: " + std::to_string(*suppressed) + " request line(s) not logged (over " +
-            std::to_string(static_cast<int>(dds::LineBudget::kRatePerS)) + " line(s) a second)");
-  }
+  log_not_logged(*suppressed);
   log(priority, line);
 }
+
+void CommandAdmission::log_suppressed_count() { log_not_logged(lines_.take_suppressed()); }
 
 }  // namespace gravitas::daemon::service

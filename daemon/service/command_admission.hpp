@@ -23,6 +23,8 @@ class CommandAdmission {
   /// Logs `line` (already made of excerpts) unless over the line budget; the first line after
   /// suppressed ones is preceded by their count.
   void log_request_line(Priority priority, const std::string& line);
+  /// Logs the count of request lines left out since the last one written, if any (at stop).
+  void log_suppressed_count();
 
  private:
   dds::CommandGate gate_;

@@ -583,6 +583,7 @@ struct Service::Impl {
         for (auto event = signals.read(); event != SignalEvent::kNone; event = signals.read()) {
           if (event == SignalEvent::kStop) {
             log(Priority::kInfo, "stop requested; stopping");
+            admission.log_suppressed_count();
             notifier.stopping("stopping: " + std::to_string(cycles_completed) +
                               " cycles completed");
             if (!stop_cycles()) {

@@ -97,6 +97,10 @@ TEST(LineBudget, BoundsRequestLinesAndCountsTheRest) {
   ASSERT_TRUE(next);
   EXPECT_EQ(*next, 991U);
   EXPECT_EQ(budget.suppressed(), 0U);
+  // The count at stop: whatever was left out since the last line.
+  EXPECT_FALSE(budget.take(t0 + milliseconds(1000)));
+  EXPECT_EQ(budget.take_suppressed(), 1U);
+  EXPECT_EQ(budget.suppressed(), 0U);
 }
 
 }  // namespace

@@ -200,6 +200,7 @@ TEST(Config, DdsSecurityTableNamesMissingFilesAndSetsThePlugins) {
   for (const char* key : keys) {
     const auto file = dir / (std::string(key) + ".pem");
     std::ofstream(file) << "x";
+    fs::permissions(file, fs::perms::owner_read | fs::perms::owner_write);
     table += std::string(key) + " = \"" + file.string() + "\"\n";
   }
   const auto config = parse_config(table, "secure.toml");
@@ -243,6 +244,10 @@ TEST(Config, DdsSecurityTableNamesMissingFilesAndSetsThePlugins) {
     return text;
   };
   refused(without("permissions"), "dds.security.permissions: missing");
+  fs::permissions(dir / "private_key.pem", fs::perms::group_read, fs::perm_options::add);
+  refused(table, "dds.security.private_key: file '" + (dir / "private_key.pem").string() +
+                     "' is accessible to group or others (chmod 600 it");
+  fs::permissions(dir / "private_key.pem", fs::perms::group_read, fs::perm_options::remove);
   refused(table + "token = \"x\"\n", "dds.security.token: unknown key");
   refused("[dds.security]\nidentity_ca = \"identity_ca.pem\"\n",
           "dds.security.identity_ca: 'identity_ca.pem' is not an absolute path");
