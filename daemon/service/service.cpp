@@ -48,7 +48,7 @@ bool same_dds(const DaemonConfig& a, const DaemonConfig& b) {
   return a.domain_id == b.domain_id && a.network.localhost_only == b.network.localhost_only &&
          a.network.interfaces == b.network.interfaces && a.network.peers == b.network.peers &&
          a.network.discovery_servers == b.network.discovery_servers &&
-         a.liveliness_lease == b.liveliness_lease;
+         a.network.security == b.network.security && a.liveliness_lease == b.liveliness_lease;
 }
 
 }  // namespace
@@ -161,7 +161,13 @@ struct Service::Impl {
                                 format_duration(config.interval);
     log(Priority::kInfo, "gravitasd ready: " + summary +
                              (config.network.localhost_only ? ", localhost only" : ", network") +
+                             (config.network.security ? ", DDS security on" : "") +
                              (config.test_mode ? ", TEST MODE (fault injection accepted)" : ""));
+    if (config.command_token.empty() && !config.network.security && !config.test_mode) {
+      log(Priority::kNotice,
+          "commands: no [commands] token and no [dds.security]: only get_state is answered; "
+          "calibrate, self_test and rebaseline are refused until one is configured");
+    }
     notifier.ready("ready: " + summary);
   }
 
@@ -275,6 +281,7 @@ struct Service::Impl {
     dds::CommandPolicy policy;
     policy.token = config.command_token;
     policy.test_mode = config.test_mode;
+    policy.secure = config.network.security.has_value();
     for (const auto& slot : devices) {
       policy.device_ids.push_back(slot.config.id);
       policy.joint_counts.push_back(slot.joints);
@@ -295,9 +302,12 @@ struct Service::Impl {
       if (!check.command) {
         reply.accepted(false);
         reply.reason(check.reason);
-        log(Priority::kNotice, "command '" + request.command() + "' from '" + request.client_id() +
-                                   "' refused: " + check.reason);
-        log_publish_error("reply to '" + request.client_id() + "'", commands->reply(reply));
+        admission.log_request_line(Priority::kNotice,
+                                   "command '" + dds::excerpt(request.command()) + "' from '" +
+                                       dds::excerpt(request.client_id()) +
+                                       "' refused: " + check.reason);
+        log_publish_error("reply to '" + dds::excerpt(request.client_id()) + "'",
+                          commands->reply(reply));
         continue;
       }
       const auto& command = *check.command;
@@ -332,9 +342,9 @@ struct Service::Impl {
             reply.accepted(false);
             reply.reason(refused);
           } else {
-            reply.reason("fault " + command.fault->kind + " on joint " +
-                         std::to_string(command.fault->joint) + " of " + command.device_id +
-                         " takes effect from the next cycle");
+            reply.reason("fault " + std::string(plant::to_string(command.fault->kind)) +
+                         " on joint " + std::to_string(command.fault->joint) + " of " +
+                         command.device_id + " takes effect from the next cycle");
             log(Priority::kWarning, "TEST MODE: " + reply.reason());
           }
           break;
@@ -348,9 +358,18 @@ struct Service::Impl {
           rebaseline(*targets.front(), *command.rebaseline, reply);
           break;
       }
-      log(Priority::kInfo, "command '" + request.command() + "' from '" + request.client_id() +
-                               "': " + reply.reason());
-      log_publish_error("reply to '" + request.client_id() + "'", commands->reply(reply));
+      // Read-only answers are as frequent as their senders like; what changes state is always
+      // logged (its sender passed the authority check and the per-client rate limit).
+      const std::string line = "command '" + std::string(dds::command_name(command.kind)) +
+                               "' from '" + dds::excerpt(request.client_id()) +
+                               "': " + reply.reason();
+      if (dds::changes_state(command.kind)) {
+        log(Priority::kInfo, line);
+      } else {
+        admission.log_request_line(Priority::kInfo, line);
+      }
+      log_publish_error("reply to '" + dds::excerpt(request.client_id()) + "'",
+                        commands->reply(reply));
     }
   }
 
@@ -565,6 +584,7 @@ struct Service::Impl {
         for (auto event = signals.read(); event != SignalEvent::kNone; event = signals.read()) {
           if (event == SignalEvent::kStop) {
             log(Priority::kInfo, "stop requested; stopping");
+            admission.log_suppressed_count();
             notifier.stopping("stopping: " + std::to_string(cycles_completed) +
                               " cycles completed");
             if (!stop_cycles()) {
