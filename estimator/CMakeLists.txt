@@ -1,15 +1,20 @@
 # gravitas_estimator: pure calibration algorithms (no I/O, no logging, no globals).
 add_library(gravitas_estimator
+  antagonism_probe.cpp
+  backlash_probe.cpp
   batch_signals.cpp
   calibration.cpp
+  calibration_io.cpp
   composite_adaptive.cpp
   failure_cause.cpp
+  gain_phase.cpp
   gravity_compensation.cpp
   gravity_model.cpp
   gravity_polynomial.cpp
   lag_filter.cpp
   least_squares.cpp
   offset_fit.cpp
+  paper_offset_phase.cpp
   sensor_scaling.cpp
   single_joint_fit.cpp
   triangle_excitation.cpp

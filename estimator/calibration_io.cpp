@@ -1,0 +1,113 @@
+#include "estimator/calibration_io.hpp"
+
+#include <cstdio>
+
+#include "estimator/gravity_polynomial.hpp"
+
+namespace gravitas::estimator::procedure {
+
+void prepare_segment(RecordedSegment& seg, int joints, const std::vector<int>& moving,
+                     std::size_t capacity) {
+  seg.moving = moving;
+  seg.position_v.resize(static_cast<std::size_t>(joints));
+  for (auto& v : seg.position_v) {
+    v.clear();
+    v.reserve(capacity);
+  }
+  seg.torque_n_m.resize(moving.size());
+  for (auto& v : seg.torque_n_m) {
+    v.clear();
+    v.reserve(capacity);
+  }
+  seg.valid.clear();
+  seg.valid.reserve(capacity);
+  seg.first = 0;
+}
+
+// Safety and fault checks shared by every moving phase; returns false to abort the phase.
+bool check_joint(const CalibrationModel& m, Io& io, int j, double error, double ref_velocity,
+                 double dt) {
+  JointStats& s = io.stats(j);
+  // Where the reference was when the reading entered its band: a stiction hold during a slow
+  // soft start also keeps the reading in its band, but the reference has hardly moved then.
+  const double reference = io.scaled(j) - error;
+  if (s.same_run <= 1) s.run_reference = reference;
+  if (std::abs(ref_velocity) > 0.05 && s.same_run >= static_cast<long>(m.options.stuck_samples) &&
+      std::abs(reference - s.run_reference) >= m.options.stuck_travel_scaled) {
+    s.stuck = true;
+    const double at = io.scaled(j);
+    char text[256];
+    s.abort_cause = std::abs(at) >= m.options.end_stop_scaled ? FailureCause::kEndStop
+                                                              : FailureCause::kSensorStuck;
+    if (std::abs(at) >= m.options.end_stop_scaled) {
+      // A joint pinned on its end stop reads its limit; a dead channel reads wherever it died.
+      std::snprintf(text, sizeof text,
+                    "the joint stayed at its %s end stop (%.3f V) for %ld samples while commanded "
+                    "to move away: a tendon does not pull or the motor does not drive",
+                    at > 0.0 ? "upper" : "lower", io.volts(j), s.same_run);
+    } else {
+      std::snprintf(text, sizeof text,
+                    "the position sensor is stuck: its reading stayed within %.3f V of %.3f V for "
+                    "%ld samples while the joint was commanded to move",
+                    m.options.stuck_band_v, io.volts(j), s.same_run);
+    }
+    s.abort_reason = text;
+    return false;
+  }
+  if (std::abs(error) > m.options.max_tracking_error) {
+    s.error_time_s += dt;
+  } else {
+    s.error_time_s = 0.0;
+  }
+  if (s.error_time_s > m.options.divergence_s) {
+    s.diverged = true;
+    s.abort_cause = FailureCause::kTrackingDiverged;
+    s.abort_reason = "the tracking error exceeded " + std::to_string(m.options.max_tracking_error) +
+                     " of the half range for " + std::to_string(m.options.divergence_s) + " s";
+    return false;
+  }
+  return true;
+}
+
+JointSeries series_of(const RecordedSegment& seg, const CalibrationModel& m, std::size_t index,
+                      double block_s) {
+  JointSeries s;
+  s.dt_s = m.description.period_s;
+  const int j = seg.moving[index];
+  const auto& q = seg.position_v[static_cast<std::size_t>(j)];
+  s.s.resize(q.size());
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    s.s[i] = m.scaling[static_cast<std::size_t>(j)].to_scaled(q[i]);
+  }
+  s.torque_n_m = seg.torque_n_m[index];
+  s.valid = seg.valid;
+  s.first = seg.first;
+  s.block_s = block_s;
+  return s;
+}
+
+bool move_to(const CalibrationModel& m, Io& io, int j, double target, const Eigen::VectorXd& poly) {
+  const double from = io.scaled(j);
+  const double duration_s = m.options.move_s;
+  return run_pd(
+      m, io, {j}, duration_s,
+      [&](std::size_t, double t) { return quintic_move(from, target, duration_s, t); },
+      [&](std::size_t, double, const ReferenceSample& r) {
+        return evaluate_polynomial(poly, r.position);
+      },
+      nullptr);
+}
+
+std::vector<int> observable_joints(const CalibrationModel& m) {
+  std::vector<int> v;
+  for (int j = 0; j < m.description.joint_count(); ++j) {
+    if (m.unobservable_reason[static_cast<std::size_t>(j)].empty()) v.push_back(j);
+  }
+  return v;
+}
+
+void lock_all(plant::HardwareInterface& hw, int n) {
+  for (int j = 0; j < n; ++j) (void)hw.lock(j);
+}
+
+}  // namespace gravitas::estimator::procedure

@@ -1,0 +1,245 @@
+#pragma once
+// The plumbing every calibration phase shares (internal to estimator/): the sensor reading, the
+// command with its clipping and co-contraction, per-joint statistics, the safety checks of every
+// moving phase and PD tracking of references. One Io per calibrate() call, on its stack.
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <stop_token>
+#include <string>
+#include <vector>
+
+#include "estimator/calibration.hpp"
+#include "estimator/failure_cause.hpp"
+#include "estimator/triangle_excitation.hpp"
+#include "plant/hardware_interface.hpp"
+#include "plant/transmission_map.hpp"
+
+namespace gravitas::estimator::procedure {
+
+inline constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+struct JointStats {
+  long samples = 0;
+  long bad = 0;
+  long current_saturated = 0;
+  double max_current_fraction = 0.0;
+  long same_run = 0;
+  double run_anchor_v = kNan;
+  double run_reference = 0.0;  ///< scaled reference when the current in-band run began
+  bool stuck = false;
+  double error_time_s = 0.0;
+  bool diverged = false;
+  FailureCause abort_cause = FailureCause::kNone;
+  std::string abort_reason;
+};
+
+// Sensor reading, command and per-joint statistics: the plumbing every phase shares.
+class Io {
+ public:
+  Io(const CalibrationModel& m, plant::HardwareInterface& hw, const std::stop_token& stop)
+      : m_(m), hw_(hw), stop_(stop) {
+    const int n = m.description.joint_count();
+    reading_.position_v = plant::JointVector::Zero(n);
+    reading_.velocity_v_per_s = plant::JointVector::Zero(n);
+    command_.current_a_amp = plant::JointVector::Zero(n);
+    command_.current_b_amp = plant::JointVector::Zero(n);
+    torque_ = plant::JointVector::Zero(n);
+    q_ = plant::JointVector::Zero(n);
+    qd_ = plant::JointVector::Zero(n);
+    valid_.fill(false);
+    stats_.resize(static_cast<std::size_t>(n));
+  }
+
+  void read(bool moving_mask[plant::kMaxJoints]) {
+    const bool ok = hw_.read(reading_) == plant::ReturnType::kOk;
+    const int n = m_.description.joint_count();
+    for (int j = 0; j < n; ++j) {
+      const auto u = static_cast<std::size_t>(j);
+      const double q = reading_.position_v(j);
+      const double qd = reading_.velocity_v_per_s(j);
+      const bool v =
+          ok && reading_.position_status[u] == plant::ChannelStatus::kOk && std::isfinite(q);
+      const bool vd =
+          ok && reading_.velocity_status[u] == plant::ChannelStatus::kOk && std::isfinite(qd);
+      valid_[u] = v && vd;
+      if (v) q_(j) = q;
+      if (vd) qd_(j) = qd;
+      if (moving_mask[u]) {
+        JointStats& s = stats_[u];
+        ++s.samples;
+        if (!valid_[u]) ++s.bad;
+        if (v && std::abs(q - s.run_anchor_v) <= m_.options.stuck_band_v) {
+          ++s.same_run;
+        } else if (v) {
+          s.run_anchor_v = q;
+          s.same_run = 0;
+        }
+      }
+    }
+  }
+
+  // Clips and sends the torques of the moving joints (zero for the others); returns false if
+  // the hardware refused the command or a stop was requested (then nothing is sent, so every
+  // phase loop ends at the sample the stop is seen).
+  bool write(bool moving_mask[plant::kMaxJoints]) {
+    if (stopped_ || stop_.stop_requested()) {
+      stopped_ = true;
+      return false;
+    }
+    const int n = m_.description.joint_count();
+    for (int j = 0; j < n; ++j) {
+      const auto u = static_cast<std::size_t>(j);
+      if (!moving_mask[u]) {
+        torque_(j) = 0.0;
+        continue;
+      }
+      const double limit = 0.95 * m_.max_torque_n_m[u];
+      const double t = std::isfinite(torque_(j)) ? torque_(j) : 0.0;
+      if (std::abs(t) > limit) ++stats_[u].current_saturated;
+      torque_(j) = std::clamp(t, -limit, limit);
+    }
+    plant::currents_for_torque(m_.description, torque_, command_);
+    for (int j = 0; j < n; ++j) {
+      const auto u = static_cast<std::size_t>(j);
+      if (!moving_mask[u]) continue;
+      const auto& tr = m_.description.joints[u].transmission;
+      const double lim = tr.current_limit_a;
+      // Co-contraction: lift both currents together so the unloaded tendon keeps its nominal
+      // pretension; a slack tendon would make the transmission switch sides (lost motion).
+      if (m_.options.keep_tendons_taut && tr.torque_constant_n_m_per_a > 0.0) {
+        const double floor_a =
+            tr.pretension_n * tr.motor_capstan_radius_m / tr.torque_constant_n_m_per_a;
+        const double low = std::min(command_.current_a_amp(j), command_.current_b_amp(j));
+        const double high = std::max(command_.current_a_amp(j), command_.current_b_amp(j));
+        const double lift = std::clamp(floor_a - low, 0.0, std::max(0.0, lim - high));
+        command_.current_a_amp(j) += lift;
+        command_.current_b_amp(j) += lift;
+      }
+      const double extra = extra_cocontraction_a_[u];
+      if (extra > 0.0) {
+        command_.current_a_amp(j) = std::min(lim, command_.current_a_amp(j) + extra);
+        command_.current_b_amp(j) = std::min(lim, command_.current_b_amp(j) + extra);
+      }
+      if (lim > 0.0) {
+        stats_[u].max_current_fraction =
+            std::max({stats_[u].max_current_fraction, command_.current_a_amp(j) / lim,
+                      command_.current_b_amp(j) / lim});
+      }
+    }
+    return hw_.write(command_) == plant::ReturnType::kOk;
+  }
+
+  /// Current added to both motors of joint j on top of the torque's currents: no net torque
+  /// while both tendons pull (the antagonism test).
+  void set_cocontraction(int j, double amps) {
+    extra_cocontraction_a_[static_cast<std::size_t>(j)] = amps;
+  }
+
+  [[nodiscard]] double scaled(int j) const {
+    return m_.scaling[static_cast<std::size_t>(j)].to_scaled(q_(j));
+  }
+  [[nodiscard]] double scaled_rate(int j) const {
+    return qd_(j) / m_.scaling[static_cast<std::size_t>(j)].half_range_v;
+  }
+  [[nodiscard]] double volts(int j) const { return q_(j); }
+  [[nodiscard]] bool valid(int j) const { return valid_[static_cast<std::size_t>(j)]; }
+  plant::JointVector& torque() { return torque_; }
+  [[nodiscard]] const plant::JointVector& position() const { return q_; }
+  JointStats& stats(int j) { return stats_[static_cast<std::size_t>(j)]; }
+  plant::HardwareInterface& hw() { return hw_; }
+  /// A stop request has been seen: no command has been written since.
+  [[nodiscard]] bool stopped() const { return stopped_; }
+  double sim_time_s = 0.0;
+
+ private:
+  const CalibrationModel& m_;
+  plant::HardwareInterface& hw_;
+  std::stop_token stop_;
+  bool stopped_ = false;
+  plant::SensorReading reading_;
+  plant::MotorCommand command_;
+  plant::JointVector torque_;
+  plant::JointVector q_;
+  plant::JointVector qd_;
+  std::array<bool, plant::kMaxJoints> valid_{};
+  std::vector<JointStats> stats_;
+  std::array<double, plant::kMaxJoints> extra_cocontraction_a_{};
+};
+
+void prepare_segment(RecordedSegment& seg, int joints, const std::vector<int>& moving,
+                     std::size_t capacity);
+
+// Safety and fault checks shared by every moving phase; returns false to abort the phase.
+bool check_joint(const CalibrationModel& m, Io& io, int j, double error, double ref_velocity,
+                 double dt);
+
+JointSeries series_of(const RecordedSegment& seg, const CalibrationModel& m, std::size_t index,
+                      double block_s);
+
+struct MaskGuard {
+  bool mask[plant::kMaxJoints] = {false, false, false, false, false, false};
+};
+
+// PD (plus optional feed-forward) tracking of per-joint references; used for friction
+// identification, moves and the default offset phase.
+template <typename Reference, typename FeedForward>
+bool run_pd(const CalibrationModel& m, Io& io, const std::vector<int>& moving, double duration_s,
+            Reference&& reference, FeedForward&& feed_forward, RecordedSegment* record) {
+  const double dt = m.description.period_s;
+  const auto steps = static_cast<long>(std::llround(duration_s / dt));
+  MaskGuard g;
+  for (int j : moving) g.mask[j] = true;
+  std::array<double, plant::kMaxJoints> previous_torque{};
+  bool first = true;
+  for (long k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    io.read(g.mask);
+    bool all_valid = true;
+    for (std::size_t i = 0; i < moving.size(); ++i) {
+      const int j = moving[i];
+      const auto u = static_cast<std::size_t>(j);
+      const ReferenceSample r = reference(i, t);
+      const double kp = m.options.stiffness_fraction * m.max_torque_n_m[u];
+      const double kd = kp / m.options.sliding_bandwidth_rad_per_s;
+      const double e = io.scaled(j) - r.position;
+      const double ed = io.scaled_rate(j) - r.velocity;
+      io.torque()(j) = -kp * e - kd * ed + feed_forward(i, t, r);
+      all_valid = all_valid && io.valid(j);
+      if (!check_joint(m, io, j, e, r.velocity, dt)) return false;
+    }
+    if (!io.write(g.mask)) return false;
+    if (record != nullptr) {
+      for (int j = 0; j < m.description.joint_count(); ++j) {
+        record->position_v[static_cast<std::size_t>(j)].push_back(io.volts(j));
+      }
+      for (std::size_t i = 0; i < moving.size(); ++i) {
+        const auto u = static_cast<std::size_t>(moving[i]);
+        const double tq = io.torque()(moving[i]);
+        record->torque_n_m[i].push_back(first ? tq : 0.5 * (tq + previous_torque[u]));
+        previous_torque[u] = tq;
+      }
+      record->valid.push_back(all_valid ? 1 : 0);
+    }
+    first = false;
+    io.sim_time_s += dt;
+  }
+  return true;
+}
+
+/// Quintic move of joint j to `target` (scaled) under PD with the gravity feed-forward `poly` (a
+/// zero polynomial: none). False when a safety check aborted it. The joint's statistics are the
+/// caller's to keep or restore.
+bool move_to(const CalibrationModel& m, Io& io, int j, double target, const Eigen::VectorXd& poly);
+
+/// The joints gravity loads (the others are reported unobservable and never moved).
+std::vector<int> observable_joints(const CalibrationModel& m);
+
+/// Locks joints 0..n-1.
+void lock_all(plant::HardwareInterface& hw, int n);
+
+}  // namespace gravitas::estimator::procedure
