@@ -68,6 +68,8 @@ constexpr CauseHypotheses kCauseTable[] = {
      {{{"motor_torque", 0.55}, {"tendon_break", 0.25}, {"tendon_friction", 0.2}}}},
     {estimator::FailureCause::kInvalidSamples,
      {{{"sensor_offset", 0.5}, {"sensor_gain", 0.3}, {"sensor_stuck", 0.2}}}},
+    // The device or its driver said no: nothing is known about the joint's mechanics.
+    {estimator::FailureCause::kHardwareRefused, {{kNoHypothesis, kNoHypothesis, kNoHypothesis}}},
 };
 
 /// Any other cause: a joint that does not calibrate, most often for a mechanical reason.

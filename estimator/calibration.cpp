@@ -13,10 +13,12 @@
 #include "estimator/calibration_io.hpp"
 #include "estimator/gain_phase.hpp"
 #include "estimator/gravity_polynomial.hpp"
+#include "estimator/joint_verdict.hpp"
 #include "estimator/lag_filter.hpp"
 #include "estimator/least_squares.hpp"
 #include "estimator/paper_offset_phase.hpp"
 #include "estimator/triangle_excitation.hpp"
+#include "plant/demand.hpp"
 #include "plant/transmission_map.hpp"
 
 namespace gravitas::estimator {
@@ -173,10 +175,10 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
   data.trace_values.assign(trace_capacity,
                            std::vector<double>(static_cast<std::size_t>(kMaxParameters)));
   Io io(m, hw, stop);
-  lock_all(hw, n);
+  io.lock_all();
   // After a stop: brake every joint and hand back a result that claims nothing.
   const auto interrupted = [&] {
-    lock_all(hw, n);
+    io.lock_all();
     result.interrupted = true;
     result.status = "interrupted";
     result.sim_time_s = io.sim_time_s;
@@ -186,6 +188,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       jr = JointResult{};
       jr.joint = j + 1;
       jr.reason = "interrupted by a stop request";
+      if (!io.refusal(j).empty()) jr.reason += "; " + io.refusal(j);
     }
     return result;
   };
@@ -221,7 +224,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     if (io.stopped()) return interrupted();
     const auto u = static_cast<std::size_t>(j);
     PerJoint& J = pj[u];
-    (void)hw.unlock(j);
+    io.unlock(j);
     // Friction identification under PD control at two speeds.
     const double friction_s =
         2 * o.friction_soft_start_s +
@@ -311,7 +314,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       }
       io.stats(j) = saved;
     }
-    (void)hw.lock(j);
+    io.lock(j);
     {
       MaskGuard g;
       io.read(g.mask);
@@ -392,7 +395,11 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
         gravity_regressor(m.chain, cd, a);
         // Own-link term only (the first term of this joint).
         int term = 0;
-        while (m.chain.term_joint[static_cast<std::size_t>(term)] != j) ++term;
+        while (term < m.chain.terms && m.chain.term_joint[static_cast<std::size_t>(term)] != j) {
+          ++term;
+        }
+        // A joint gravity loads has its own link's term (observable_joints() holds no other).
+        GRAVITAS_DEMAND(term < m.chain.terms);
         tc[branch] = a(j, term);
       }
       const double chi = std::atan2(tc[1], tc[0]);
@@ -489,74 +496,35 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       }
     }
 
-    // Verdict, most specific cause first.
-    const double samples = static_cast<double>(std::max(1L, st.samples));
-    const double bad_fraction = static_cast<double>(st.bad) / samples;
-    const double sat_fraction = static_cast<double>(st.current_saturated) / samples;
-    if (st.stuck) {
-      jr.status = JointStatus::kNotConverged;
-      jr.cause = st.abort_cause;
-      jr.reason = st.abort_reason;
-    } else if (!J.tendon_failure.empty()) {
-      jr.status = JointStatus::kNotConverged;
-      jr.cause = FailureCause::kTendonAntagonism;
-      jr.reason = J.tendon_failure;
-    } else if (bad_fraction > o.max_bad_sample_fraction) {
-      jr.status = JointStatus::kSaturated;
-      jr.cause = FailureCause::kInvalidSamples;
-      jr.reason = std::to_string(100.0 * bad_fraction) +
-                  " % of the sensor samples were invalid or saturated";
-    } else if (sat_fraction > o.max_current_saturation_fraction) {
-      jr.status = JointStatus::kSaturated;
-      jr.cause = FailureCause::kCurrentSaturated;
-      jr.reason = "the motors were at their current limit for " +
-                  std::to_string(100.0 * sat_fraction) + " % of the samples";
-    } else if (!J.phase1_ok) {
-      jr.status = J.failure_status;
-      jr.cause = J.failure_cause;
-      jr.reason = J.failure;
-    } else if (std::isfinite(jr.gravity_moment_n_m) &&
-               jr.gravity_moment_n_m < o.min_gravity_fraction * m.max_torque_n_m[u]) {
-      jr.status = JointStatus::kUnobservable;
-      jr.cause = FailureCause::kGravityTooSmall;
-      jr.reason = "the measured gravity torque amplitude is too small to excite the joint";
-    } else if (std::isnan(J.gain.converged_at_s)) {
-      jr.status = JointStatus::kNotConverged;
-      jr.cause = FailureCause::kNotSettled;
-      jr.reason = "the adaptive estimates were still changing at the end of the gain phase (" +
-                  std::to_string(J.gain_attempts) + " attempt" + (J.gain_attempts > 1 ? "s" : "") +
-                  ")";
-    } else if (!final_fit.ok) {
-      jr.status = JointStatus::kNotConverged;
-      jr.cause = FailureCause::kOffsetFitFailed;
-      jr.reason = "offset fit failed: " + final_fit.reason;
-    } else if (!final_fit.offset_identifiable[u]) {
-      jr.status = JointStatus::kUnobservable;
-      jr.cause = FailureCause::kOffsetNotIdentifiable;
-      jr.reason = "the offset cannot be separated from the centre of mass direction";
-    } else if (o.refine && std::abs(J.gain_sd * 2.0 / J.gain_deg_per_v) > o.max_relative_gain_ci) {
-      jr.status = JointStatus::kNotConverged;
-      jr.cause = FailureCause::kGainIntervalTooWide;
-      jr.reason = "the gain's 95 % interval is wider than " +
-                  std::to_string(100.0 * o.max_relative_gain_ci) + " %";
-    } else if (std::isfinite(jr.torque_residual_rms_n_m) && std::isfinite(jr.gravity_moment_n_m) &&
-               jr.torque_residual_rms_n_m > o.max_residual_fraction * jr.gravity_moment_n_m) {
-      jr.status = JointStatus::kNotConverged;
-      jr.cause = FailureCause::kResidualTooLarge;
-      jr.reason = "the torque residual is too large for the gravity model";
-    } else if (o.refine && J.recovery.ok &&
-               std::abs(std::abs(J.recovery.gain_deg_per_v) / std::abs(J.gain_deg_per_v) - 1.0) >
-                   0.05) {
-      jr.status = JointStatus::kNotConverged;
-      jr.cause = FailureCause::kGainsDisagree;
-      jr.reason = "the adaptive and batch gains disagree by more than 5 %";
-    } else {
-      jr.status = JointStatus::kConverged;
-      if (J.gain_attempts > 1) {
-        jr.reason = "converged on gain phase attempt " + std::to_string(J.gain_attempts) +
-                    " (the earlier run had not settled)";
-      }
-    }
+    VerdictEvidence e;
+    e.hardware_refusal = io.refusal(j);
+    e.stuck = st.stuck;
+    e.stuck_cause = st.abort_cause;
+    e.stuck_reason = st.abort_reason;
+    e.tendon_failure = J.tendon_failure;
+    e.samples = st.samples;
+    e.bad_samples = st.bad;
+    e.current_saturated_samples = st.current_saturated;
+    e.gain_phase_ok = J.phase1_ok;
+    e.gain_phase_failure_status = J.failure_status;
+    e.gain_phase_failure_cause = J.failure_cause;
+    e.gain_phase_failure = J.failure;
+    e.gravity_moment_n_m = jr.gravity_moment_n_m;
+    e.max_torque_n_m = m.max_torque_n_m[u];
+    e.gain_settled = !std::isnan(J.gain.converged_at_s);
+    e.gain_attempts = J.gain_attempts;
+    e.offset_fit_ok = final_fit.ok;
+    e.offset_fit_reason = final_fit.reason;
+    e.offset_identifiable = final_fit.ok && final_fit.offset_identifiable[u];
+    e.gain_deg_per_v = J.gain_deg_per_v;
+    e.gain_sd_deg_per_v = J.gain_sd;
+    e.torque_residual_rms_n_m = jr.torque_residual_rms_n_m;
+    e.adaptive_gain_available = J.recovery.ok;
+    e.adaptive_gain_deg_per_v = J.recovery.gain_deg_per_v;
+    Verdict verdict = decide_verdict(e, o);
+    jr.status = verdict.status;
+    jr.cause = verdict.cause;
+    jr.reason = std::move(verdict.reason);
     if (jr.status != JointStatus::kConverged && jr.status != JointStatus::kUnobservable) {
       all_ok = false;
     }

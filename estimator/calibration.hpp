@@ -139,6 +139,8 @@ struct CalibrationOptions {
   double min_gravity_fraction = 0.02;   ///< gravity amplitude below this * max torque: unobservable
   double max_relative_gain_ci = 0.02;   ///< a wider 95 % interval is not converged
   double max_residual_fraction = 0.15;  ///< torque residual RMS over gravity amplitude
+  /// |batch gain / adaptive gain - 1| above this: the two estimates of one gain disagree.
+  double max_gain_disagreement = 0.05;
   double trace_rate_hz = 10.0;
 };
 

@@ -106,8 +106,4 @@ std::vector<int> observable_joints(const CalibrationModel& m) {
   return v;
 }
 
-void lock_all(plant::HardwareInterface& hw, int n) {
-  for (int j = 0; j < n; ++j) (void)hw.lock(j);
-}
-
 }  // namespace gravitas::estimator::procedure

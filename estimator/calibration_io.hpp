@@ -131,7 +131,14 @@ class Io {
                       command_.current_b_amp(j) / lim});
       }
     }
-    return hw_.write(command_) == plant::ReturnType::kOk;
+    if (hw_.write(command_) != plant::ReturnType::kOk) {
+      refused_ = true;
+      for (int j = 0; j < n; ++j) {
+        if (moving_mask[static_cast<std::size_t>(j)]) note_refusal(j, "command");
+      }
+      return false;
+    }
+    return true;
   }
 
   /// Current added to both motors of joint j on top of the torque's currents: no net torque
@@ -154,6 +161,23 @@ class Io {
   plant::HardwareInterface& hw() { return hw_; }
   /// A stop request has been seen: no command has been written since.
   [[nodiscard]] bool stopped() const { return stopped_; }
+  /// The device refused a command: the phase that sent it ended there.
+  [[nodiscard]] bool refused() const { return refused_; }
+
+  /// Lock and unlock through the hardware, remembering a refusal for the joint's verdict.
+  void lock(int j) {
+    if (hw_.lock(j) != plant::ReturnType::kOk) note_refusal(j, "lock");
+  }
+  void unlock(int j) {
+    if (hw_.unlock(j) != plant::ReturnType::kOk) note_refusal(j, "unlock");
+  }
+  void lock_all() {
+    for (int j = 0; j < m_.description.joint_count(); ++j) lock(j);
+  }
+  /// What the device refused for joint j (empty: nothing).
+  [[nodiscard]] const std::string& refusal(int j) const {
+    return refusals_[static_cast<std::size_t>(j)];
+  }
   double sim_time_s = 0.0;
 
  private:
@@ -161,6 +185,14 @@ class Io {
   plant::HardwareInterface& hw_;
   std::stop_token stop_;
   bool stopped_ = false;
+  bool refused_ = false;
+  std::array<std::string, plant::kMaxJoints> refusals_{};
+
+  void note_refusal(int j, const char* what) {
+    std::string& r = refusals_[static_cast<std::size_t>(j)];
+    if (r.empty())
+      r = std::string("the device refused to ") + what + " joint " + std::to_string(j + 1);
+  }
   plant::SensorReading reading_;
   plant::MotorCommand command_;
   plant::JointVector torque_;
@@ -238,8 +270,5 @@ bool move_to(const CalibrationModel& m, Io& io, int j, double target, const Eige
 
 /// The joints gravity loads (the others are reported unobservable and never moved).
 std::vector<int> observable_joints(const CalibrationModel& m);
-
-/// Locks joints 0..n-1.
-void lock_all(plant::HardwareInterface& hw, int n);
 
 }  // namespace gravitas::estimator::procedure

@@ -40,6 +40,8 @@ std::string_view to_string(FailureCause cause) {
       return "offset_not_identifiable";
     case FailureCause::kStructurallyUnobservable:
       return "structurally_unobservable";
+    case FailureCause::kHardwareRefused:
+      return "hardware_refused";
   }
   return "unknown";
 }

@@ -28,6 +28,7 @@ enum class FailureCause : std::uint8_t {
   kGravityTooSmall,           ///< "gravity_too_small": unobservable, gravity barely loads the joint
   kOffsetNotIdentifiable,     ///< "offset_not_identifiable": unobservable offset
   kStructurallyUnobservable,  ///< "structurally_unobservable": no pose lets gravity load it
+  kHardwareRefused,           ///< "hardware_refused": the device refused a lock, unlock or command
 };
 
 inline constexpr FailureCause kAllFailureCauses[] = {
@@ -49,6 +50,7 @@ inline constexpr FailureCause kAllFailureCauses[] = {
     FailureCause::kGravityTooSmall,
     FailureCause::kOffsetNotIdentifiable,
     FailureCause::kStructurallyUnobservable,
+    FailureCause::kHardwareRefused,
 };
 
 [[nodiscard]] std::string_view to_string(FailureCause cause);

@@ -33,7 +33,7 @@ OffsetFit run_paper_offset_phase(const CalibrationModel& m, CalibrationData& dat
     a[j] = gains[u] * kRadPerDeg * m.scaling[u].half_range_v;
     sign[j] = gains[u] >= 0.0 ? 1.0 : -1.0;
     qc[j] = m.scaling[u].center_v;
-    (void)io.hw().unlock(j);
+    io.unlock(j);
   }
   const double lambda = o.sliding_bandwidth_rad_per_s;
   const double eps = o.coulomb_velocity_scale;
@@ -185,7 +185,7 @@ OffsetFit run_paper_offset_phase(const CalibrationModel& m, CalibrationData& dat
         nullptr);
     io.stats(0) = saved[0];
     io.stats(1) = saved[1];
-    lock_all(io.hw(), n);
+    io.lock_all();
   }
   if (k < steps) {
     fit.reason = "the offset phase was aborted";

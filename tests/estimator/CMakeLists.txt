@@ -3,6 +3,8 @@ add_executable(estimator_tests
   calibration_fixture_test.cpp
   bad_readings_test.cpp
   stop_request_test.cpp
+  joint_verdict_test.cpp
+  hardware_refusal_test.cpp
   batch_signals_test.cpp
   ideal_two_link.cpp
   composite_adaptive_test.cpp
