@@ -8,10 +8,17 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "estimator/antagonism_probe.hpp"
+#include "estimator/backlash_probe.hpp"
+#include "estimator/calibration_io.hpp"
+#include "estimator/gain_phase.hpp"
 #include "estimator/gravity_polynomial.hpp"
+#include "estimator/joint_verdict.hpp"
 #include "estimator/lag_filter.hpp"
 #include "estimator/least_squares.hpp"
+#include "estimator/paper_offset_phase.hpp"
 #include "estimator/triangle_excitation.hpp"
+#include "plant/demand.hpp"
 #include "plant/transmission_map.hpp"
 
 namespace gravitas::estimator {
@@ -146,843 +153,7 @@ CalibrationModel make_calibration_model(const plant::DeviceDescription& descript
   return m;
 }
 
-namespace {
-
-constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
-
-struct JointStats {
-  long samples = 0;
-  long bad = 0;
-  long current_saturated = 0;
-  double max_current_fraction = 0.0;
-  long same_run = 0;
-  double run_anchor_v = kNan;
-  double run_reference = 0.0;  ///< scaled reference when the current in-band run began
-  bool stuck = false;
-  double error_time_s = 0.0;
-  bool diverged = false;
-  FailureCause abort_cause = FailureCause::kNone;
-  std::string abort_reason;
-};
-
-// Sensor reading, command and per-joint statistics: the plumbing every phase shares.
-class Io {
- public:
-  Io(const CalibrationModel& m, plant::HardwareInterface& hw, const std::stop_token& stop)
-      : m_(m), hw_(hw), stop_(stop) {
-    const int n = m.description.joint_count();
-    reading_.position_v = plant::JointVector::Zero(n);
-    reading_.velocity_v_per_s = plant::JointVector::Zero(n);
-    command_.current_a_amp = plant::JointVector::Zero(n);
-    command_.current_b_amp = plant::JointVector::Zero(n);
-    torque_ = plant::JointVector::Zero(n);
-    q_ = plant::JointVector::Zero(n);
-    qd_ = plant::JointVector::Zero(n);
-    valid_.fill(false);
-    stats_.resize(static_cast<std::size_t>(n));
-  }
-
-  void read(bool moving_mask[plant::kMaxJoints]) {
-    const bool ok = hw_.read(reading_) == plant::ReturnType::kOk;
-    const int n = m_.description.joint_count();
-    for (int j = 0; j < n; ++j) {
-      const auto u = static_cast<std::size_t>(j);
-      const double q = reading_.position_v(j);
-      const double qd = reading_.velocity_v_per_s(j);
-      const bool v =
-          ok && reading_.position_status[u] == plant::ChannelStatus::kOk && std::isfinite(q);
-      const bool vd =
-          ok && reading_.velocity_status[u] == plant::ChannelStatus::kOk && std::isfinite(qd);
-      valid_[u] = v && vd;
-      if (v) q_(j) = q;
-      if (vd) qd_(j) = qd;
-      if (moving_mask[u]) {
-        JointStats& s = stats_[u];
-        ++s.samples;
-        if (!valid_[u]) ++s.bad;
-        if (v && std::abs(q - s.run_anchor_v) <= m_.options.stuck_band_v) {
-          ++s.same_run;
-        } else if (v) {
-          s.run_anchor_v = q;
-          s.same_run = 0;
-        }
-      }
-    }
-  }
-
-  // Clips and sends the torques of the moving joints (zero for the others); returns false if
-  // the hardware refused the command or a stop was requested (then nothing is sent, so every
-  // phase loop ends at the sample the stop is seen).
-  bool write(bool moving_mask[plant::kMaxJoints]) {
-    if (stopped_ || stop_.stop_requested()) {
-      stopped_ = true;
-      return false;
-    }
-    const int n = m_.description.joint_count();
-    for (int j = 0; j < n; ++j) {
-      const auto u = static_cast<std::size_t>(j);
-      if (!moving_mask[u]) {
-        torque_(j) = 0.0;
-        continue;
-      }
-      const double limit = 0.95 * m_.max_torque_n_m[u];
-      const double t = std::isfinite(torque_(j)) ? torque_(j) : 0.0;
-      if (std::abs(t) > limit) ++stats_[u].current_saturated;
-      torque_(j) = std::clamp(t, -limit, limit);
-    }
-    plant::currents_for_torque(m_.description, torque_, command_);
-    for (int j = 0; j < n; ++j) {
-      const auto u = static_cast<std::size_t>(j);
-      if (!moving_mask[u]) continue;
-      const auto& tr = m_.description.joints[u].transmission;
-      const double lim = tr.current_limit_a;
-      // Co-contraction: lift both currents together so the unloaded tendon keeps its nominal
-      // pretension; a slack tendon would make the transmission switch sides (lost motion).
-      if (m_.options.keep_tendons_taut && tr.torque_constant_n_m_per_a > 0.0) {
-        const double floor_a =
-            tr.pretension_n * tr.motor_capstan_radius_m / tr.torque_constant_n_m_per_a;
-        const double low = std::min(command_.current_a_amp(j), command_.current_b_amp(j));
-        const double high = std::max(command_.current_a_amp(j), command_.current_b_amp(j));
-        const double lift = std::clamp(floor_a - low, 0.0, std::max(0.0, lim - high));
-        command_.current_a_amp(j) += lift;
-        command_.current_b_amp(j) += lift;
-      }
-      const double extra = extra_cocontraction_a_[u];
-      if (extra > 0.0) {
-        command_.current_a_amp(j) = std::min(lim, command_.current_a_amp(j) + extra);
-        command_.current_b_amp(j) = std::min(lim, command_.current_b_amp(j) + extra);
-      }
-      if (lim > 0.0) {
-        stats_[u].max_current_fraction =
-            std::max({stats_[u].max_current_fraction, command_.current_a_amp(j) / lim,
-                      command_.current_b_amp(j) / lim});
-      }
-    }
-    return hw_.write(command_) == plant::ReturnType::kOk;
-  }
-
-  /// Current added to both motors of joint j on top of the torque's currents: no net torque
-  /// while both tendons pull (the antagonism test).
-  void set_cocontraction(int j, double amps) {
-    extra_cocontraction_a_[static_cast<std::size_t>(j)] = amps;
-  }
-
-  [[nodiscard]] double scaled(int j) const {
-    return m_.scaling[static_cast<std::size_t>(j)].to_scaled(q_(j));
-  }
-  [[nodiscard]] double scaled_rate(int j) const {
-    return qd_(j) / m_.scaling[static_cast<std::size_t>(j)].half_range_v;
-  }
-  [[nodiscard]] double volts(int j) const { return q_(j); }
-  [[nodiscard]] bool valid(int j) const { return valid_[static_cast<std::size_t>(j)]; }
-  plant::JointVector& torque() { return torque_; }
-  [[nodiscard]] const plant::JointVector& position() const { return q_; }
-  JointStats& stats(int j) { return stats_[static_cast<std::size_t>(j)]; }
-  plant::HardwareInterface& hw() { return hw_; }
-  /// A stop request has been seen: no command has been written since.
-  [[nodiscard]] bool stopped() const { return stopped_; }
-  double sim_time_s = 0.0;
-
- private:
-  const CalibrationModel& m_;
-  plant::HardwareInterface& hw_;
-  std::stop_token stop_;
-  bool stopped_ = false;
-  plant::SensorReading reading_;
-  plant::MotorCommand command_;
-  plant::JointVector torque_;
-  plant::JointVector q_;
-  plant::JointVector qd_;
-  std::array<bool, plant::kMaxJoints> valid_{};
-  std::vector<JointStats> stats_;
-  std::array<double, plant::kMaxJoints> extra_cocontraction_a_{};
-};
-
-void prepare_segment(RecordedSegment& seg, int joints, const std::vector<int>& moving,
-                     std::size_t capacity) {
-  seg.moving = moving;
-  seg.position_v.resize(static_cast<std::size_t>(joints));
-  for (auto& v : seg.position_v) {
-    v.clear();
-    v.reserve(capacity);
-  }
-  seg.torque_n_m.resize(moving.size());
-  for (auto& v : seg.torque_n_m) {
-    v.clear();
-    v.reserve(capacity);
-  }
-  seg.valid.clear();
-  seg.valid.reserve(capacity);
-  seg.first = 0;
-}
-
-// Safety and fault checks shared by every moving phase; returns false to abort the phase.
-bool check_joint(const CalibrationModel& m, Io& io, int j, double error, double ref_velocity,
-                 double dt) {
-  JointStats& s = io.stats(j);
-  // Where the reference was when the reading entered its band: a stiction hold during a slow
-  // soft start also keeps the reading in its band, but the reference has hardly moved then.
-  const double reference = io.scaled(j) - error;
-  if (s.same_run <= 1) s.run_reference = reference;
-  if (std::abs(ref_velocity) > 0.05 && s.same_run >= static_cast<long>(m.options.stuck_samples) &&
-      std::abs(reference - s.run_reference) >= m.options.stuck_travel_scaled) {
-    s.stuck = true;
-    const double at = io.scaled(j);
-    char text[256];
-    s.abort_cause = std::abs(at) >= m.options.end_stop_scaled ? FailureCause::kEndStop
-                                                              : FailureCause::kSensorStuck;
-    if (std::abs(at) >= m.options.end_stop_scaled) {
-      // A joint pinned on its end stop reads its limit; a dead channel reads wherever it died.
-      std::snprintf(text, sizeof text,
-                    "the joint stayed at its %s end stop (%.3f V) for %ld samples while commanded "
-                    "to move away: a tendon does not pull or the motor does not drive",
-                    at > 0.0 ? "upper" : "lower", io.volts(j), s.same_run);
-    } else {
-      std::snprintf(text, sizeof text,
-                    "the position sensor is stuck: its reading stayed within %.3f V of %.3f V for "
-                    "%ld samples while the joint was commanded to move",
-                    m.options.stuck_band_v, io.volts(j), s.same_run);
-    }
-    s.abort_reason = text;
-    return false;
-  }
-  if (std::abs(error) > m.options.max_tracking_error) {
-    s.error_time_s += dt;
-  } else {
-    s.error_time_s = 0.0;
-  }
-  if (s.error_time_s > m.options.divergence_s) {
-    s.diverged = true;
-    s.abort_cause = FailureCause::kTrackingDiverged;
-    s.abort_reason = "the tracking error exceeded " + std::to_string(m.options.max_tracking_error) +
-                     " of the half range for " + std::to_string(m.options.divergence_s) + " s";
-    return false;
-  }
-  return true;
-}
-
-struct MaskGuard {
-  bool mask[plant::kMaxJoints] = {false, false, false, false, false, false};
-};
-
-// PD (plus optional feed-forward) tracking of per-joint references; used for friction
-// identification, moves and the default offset phase.
-template <typename Reference, typename FeedForward>
-bool run_pd(const CalibrationModel& m, Io& io, const std::vector<int>& moving, double duration_s,
-            Reference&& reference, FeedForward&& feed_forward, RecordedSegment* record) {
-  const double dt = m.description.period_s;
-  const auto steps = static_cast<long>(std::llround(duration_s / dt));
-  MaskGuard g;
-  for (int j : moving) g.mask[j] = true;
-  std::array<double, plant::kMaxJoints> previous_torque{};
-  bool first = true;
-  for (long k = 0; k < steps; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    io.read(g.mask);
-    bool all_valid = true;
-    for (std::size_t i = 0; i < moving.size(); ++i) {
-      const int j = moving[i];
-      const auto u = static_cast<std::size_t>(j);
-      const ReferenceSample r = reference(i, t);
-      const double kp = m.options.stiffness_fraction * m.max_torque_n_m[u];
-      const double kd = kp / m.options.sliding_bandwidth_rad_per_s;
-      const double e = io.scaled(j) - r.position;
-      const double ed = io.scaled_rate(j) - r.velocity;
-      io.torque()(j) = -kp * e - kd * ed + feed_forward(i, t, r);
-      all_valid = all_valid && io.valid(j);
-      if (!check_joint(m, io, j, e, r.velocity, dt)) return false;
-    }
-    if (!io.write(g.mask)) return false;
-    if (record != nullptr) {
-      for (int j = 0; j < m.description.joint_count(); ++j) {
-        record->position_v[static_cast<std::size_t>(j)].push_back(io.volts(j));
-      }
-      for (std::size_t i = 0; i < moving.size(); ++i) {
-        const auto u = static_cast<std::size_t>(moving[i]);
-        const double tq = io.torque()(moving[i]);
-        record->torque_n_m[i].push_back(first ? tq : 0.5 * (tq + previous_torque[u]));
-        previous_torque[u] = tq;
-      }
-      record->valid.push_back(all_valid ? 1 : 0);
-    }
-    first = false;
-    io.sim_time_s += dt;
-  }
-  return true;
-}
-
-JointSeries series_of(const RecordedSegment& seg, const CalibrationModel& m, std::size_t index,
-                      double block_s) {
-  JointSeries s;
-  s.dt_s = m.description.period_s;
-  const int j = seg.moving[index];
-  const auto& q = seg.position_v[static_cast<std::size_t>(j)];
-  s.s.resize(q.size());
-  for (std::size_t i = 0; i < q.size(); ++i) {
-    s.s[i] = m.scaling[static_cast<std::size_t>(j)].to_scaled(q[i]);
-  }
-  s.torque_n_m = seg.torque_n_m[index];
-  s.valid = seg.valid;
-  s.first = seg.first;
-  s.block_s = block_s;
-  return s;
-}
-
-// The gain phase: composite adaptive control of one joint on the gravity polynomial.
-struct GainPhaseOutcome {
-  bool completed = false;
-  Eigen::VectorXd final_estimate;  // period-averaged
-  double converged_at_s = kNan;    // online detection
-  double settled_after_s = kNan;   // retrospective band on the trace
-  double visited_min = 0.0, visited_max = 0.0;
-  double prediction_rms_n_m = kNan;
-};
-
-GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data, Io& io, int j,
-                                double coulomb_n_m, CalibrationResult& result) {
-  const CalibrationOptions& o = m.options;
-  const int d = o.polynomial_degree;
-  const int p = d + 3;
-  const double dt = m.description.period_s;
-  const auto u = static_cast<std::size_t>(j);
-  const double kp = o.stiffness_fraction * m.max_torque_n_m[u];
-  const double lambda = o.sliding_bandwidth_rad_per_s;
-  const double kd = kp / lambda;
-  const double eps = o.coulomb_velocity_scale;
-  TriangleExcitation ex;
-  ex.low = -o.range_fraction;
-  ex.high = o.range_fraction;
-  ex.period_s = o.gain_period_s;
-  ex.corner_blend_s = o.corner_blend_s;
-  ex.soft_start_s = o.soft_start_s;
-  ex.start = io.scaled(j);
-  validate(ex);
-
-  CompositeAdaptiveModel law_model = o.law;
-  law_model.tracking_weight = std::min(o.law.tracking_weight, o.tracking_weight_per_damping * kd);
-  CompositeAdaptiveData law;
-  initialise(law_model, law, p);
-  const LagFilterModel fm =
-      LagFilterModel::make(o.regressor_filter_omega_rad_per_s, o.regressor_filter_stages, dt);
-  LagFilterData fd;
-  Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxFilterChannels, 1> inputs(d + 2);
-  RegressorMatrix y(1, p), w(1, p);
-  RowVector sigma(1), tau_f(1);
-
-  const auto steps = static_cast<long>(std::llround(o.gain_phase_s / dt));
-  const auto period_steps = static_cast<long>(std::llround(o.gain_period_s / dt));
-  const auto soft_steps = static_cast<long>(std::llround(o.soft_start_s / dt));
-  RecordedSegment& seg = data.sweeps[u];
-  prepare_segment(seg, m.description.joint_count(), {j}, static_cast<std::size_t>(steps + 1));
-  seg.first =
-      static_cast<std::size_t>(std::llround(std::max(o.soft_start_s, o.gain_fit_from_s) / dt));
-  const auto trace_every =
-      std::max(1L, static_cast<long>(std::llround(1.0 / (o.trace_rate_hz * dt))));
-  const std::size_t trace_base = data.trace_time.size();
-
-  MaskGuard g;
-  g.mask[j] = true;
-  ParameterVector period_sum = ParameterVector::Zero(p);
-  ParameterVector previous_mean = ParameterVector::Zero(p);
-  ParameterVector last_mean = ParameterVector::Zero(p);
-  bool have_previous = false;
-  int settled_periods = 0;
-  double prediction_sq_sum = 0.0;
-  long prediction_count = 0;
-  double prev_tau = 0.0;
-  GainPhaseOutcome out;
-  out.visited_min = std::numeric_limits<double>::infinity();
-  out.visited_max = -std::numeric_limits<double>::infinity();
-  const double phase_start = io.sim_time_s;
-  long k = 0;
-  for (; k < steps; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    io.read(g.mask);
-    const double s = io.scaled(j);
-    const double sd = io.scaled_rate(j);
-    const ReferenceSample r = evaluate(ex, t);
-    const double e = s - r.position;
-    const double ed = sd - r.velocity;
-    sigma(0) = ed + lambda * e;
-    const double sdr = r.velocity - lambda * e;
-    const double sddr = r.acceleration - lambda * ed;
-    y(0, 0) = sddr;
-    y(0, 1) = sdr;
-    double power = 1.0;
-    for (int i = 0; i <= d; ++i) {
-      y(0, 2 + i) = power;
-      power *= s;
-    }
-    double tau = 0.0;
-    for (int i = 0; i < p; ++i) tau += y(0, i) * law.estimate(i);
-    tau += -kd * sigma(0) + coulomb_n_m * std::tanh(sdr / eps);
-    io.torque()(j) = tau;
-    if (!check_joint(m, io, j, e, r.velocity, dt)) break;
-    if (!io.write(g.mask)) break;
-    const double applied = io.torque()(j);
-    const double aligned = k == 0 ? applied : 0.5 * (applied + prev_tau);
-    prev_tau = applied;
-
-    // Filtered regressor and torque (Coulomb feed-forward removed from what the law sees).
-    inputs(0) = s;
-    power = s;
-    for (int i = 1; i <= d; ++i) {
-      inputs(i) = power;
-      power *= s;
-    }
-    inputs(d + 1) = aligned - coulomb_n_m * std::tanh(sd / eps);
-    step(fm, fd, inputs);
-    w(0, 0) = output_acceleration(fm, fd, 0, s);
-    w(0, 1) = output_rate(fm, fd, 0, s);
-    w(0, 2) = 1.0;
-    for (int i = 1; i <= d; ++i) w(0, 2 + i) = output(fm, fd, i);
-    tau_f(0) = output(fm, fd, d + 1);
-    if (io.valid(j) && k > 50) {
-      if (!update(law_model, law, y, sigma, w, tau_f) || law.estimate.norm() > 1e6) {
-        io.stats(j).diverged = true;
-        io.stats(j).abort_cause = FailureCause::kEstimateDiverged;
-        io.stats(j).abort_reason = "the adaptive estimates grew without bound";
-        break;
-      }
-      if (k >= soft_steps) {
-        prediction_sq_sum += law.prediction_error_sq;
-        ++prediction_count;
-      }
-    }
-    for (int jj = 0; jj < m.description.joint_count(); ++jj) {
-      seg.position_v[static_cast<std::size_t>(jj)].push_back(io.volts(jj));
-    }
-    seg.torque_n_m[0].push_back(aligned);
-    seg.valid.push_back(io.valid(j) ? 1 : 0);
-    if (k >= soft_steps) {
-      out.visited_min = std::min(out.visited_min, s);
-      out.visited_max = std::max(out.visited_max, s);
-    }
-    if (k % trace_every == 0 && data.trace_time.size() < data.trace_time.capacity()) {
-      data.trace_time.push_back(io.sim_time_s - phase_start);
-      auto& row = data.trace_values[data.trace_time.size() - 1];
-      row.assign(law.estimate.data(), law.estimate.data() + p);
-    }
-    // Online convergence: period means of the gravity function on a grid.
-    period_sum += law.estimate;
-    if (k >= soft_steps && (k - soft_steps + 1) % period_steps == 0) {
-      last_mean = period_sum / static_cast<double>(period_steps);
-      if (have_previous) {
-        double change = 0.0, scale = 0.0;
-        for (int gi = 0; gi <= 8; ++gi) {
-          const double sg = -o.range_fraction + 2.0 * o.range_fraction * gi / 8.0;
-          double now = 0.0, before = 0.0, pw = 1.0;
-          for (int i = 0; i <= d; ++i) {
-            now += last_mean(2 + i) * pw;
-            before += previous_mean(2 + i) * pw;
-            pw *= sg;
-          }
-          change = std::max(change, std::abs(now - before));
-          scale = std::max(scale, std::abs(now));
-        }
-        if (scale > 0.0 && change <= o.convergence_tolerance * scale) {
-          ++settled_periods;
-          if (settled_periods >= o.convergence_periods && std::isnan(out.converged_at_s)) {
-            out.converged_at_s = t - o.gain_period_s * o.convergence_periods;
-          }
-        } else {
-          settled_periods = 0;
-          out.converged_at_s = kNan;
-        }
-      }
-      previous_mean = last_mean;
-      have_previous = true;
-      period_sum.setZero();
-    } else if (k < soft_steps) {
-      period_sum.setZero();
-    }
-    io.sim_time_s += dt;
-  }
-  out.completed = k == steps;
-  out.final_estimate = Eigen::VectorXd(last_mean.head(p));
-  if (!have_previous) out.final_estimate = Eigen::VectorXd(law.estimate.head(p));
-  if (prediction_count > 0) {
-    out.prediction_rms_n_m = std::sqrt(prediction_sq_sum / static_cast<double>(prediction_count));
-  }
-  // Retrospective settling time of the polynomial coefficients (the paper's Figure 1 reading).
-  double band = 0.0;
-  for (int i = 2; i < p; ++i) band = std::max(band, std::abs(out.final_estimate(i)));
-  band *= o.settle_band;
-  double settled = kNan;
-  for (std::size_t ti = data.trace_time.size(); ti-- > trace_base;) {
-    bool inside = true;
-    for (int i = 2; i < p; ++i) {
-      if (std::abs(data.trace_values[ti][static_cast<std::size_t>(i)] - out.final_estimate(i)) >
-          band) {
-        inside = false;
-      }
-    }
-    if (!inside) break;
-    settled = data.trace_time[ti];
-  }
-  out.settled_after_s = settled;
-  for (std::size_t ti = trace_base; ti < data.trace_time.size(); ++ti) {
-    TracePoint tp;
-    tp.time_s = data.trace_time[ti];
-    tp.joint = j + 1;
-    tp.phase = "gain";
-    tp.parameters = data.trace_values[ti];
-    result.trace.push_back(std::move(tp));
-  }
-  data.trace_time.resize(trace_base);
-  return out;
-}
-
-// Quintic move of joint j to `target` (scaled) under PD with the gravity feed-forward `poly` (a
-// zero polynomial: none). False when a safety check aborted it. The joint's statistics are the
-// caller's to keep or restore.
-bool move_to(const CalibrationModel& m, Io& io, int j, double target, const Eigen::VectorXd& poly) {
-  const double from = io.scaled(j);
-  const double duration_s = m.options.move_s;
-  return run_pd(
-      m, io, {j}, duration_s,
-      [&](std::size_t, double t) { return quintic_move(from, target, duration_s, t); },
-      [&](std::size_t, double, const ReferenceSample& r) {
-        return evaluate_polynomial(poly, r.position);
-      },
-      nullptr);
-}
-
-// Antagonism test, with the joint held at mid-range (scaled 0) under PD with the gravity
-// feed-forward `poly`: the same extra current on both motors of a healthy pull-pull drive raises
-// both tendon tensions alike and leaves the net torque, and so the joint, where it was. A tendon
-// that cannot pull (broken) lets the other one's extra tension act alone; the PD holds against it
-// with a steady error, kp * error = the torque imbalance. Gravity-only excitation cannot show
-// this: on two-link the drive only ever pulls against gravity, so the +q tendon of joint 1 is
-// never needed during the gain phase. Returns the failure reason, empty when both tendons pull.
-std::string antagonism_test(const CalibrationModel& m, Io& io, int j, const Eigen::VectorXd& poly) {
-  const CalibrationOptions& o = m.options;
-  const auto u = static_cast<std::size_t>(j);
-  const auto& tr = m.description.joints[u].transmission;
-  const double kp = o.stiffness_fraction * m.max_torque_n_m[u];
-  const double expected_n_m = o.antagonism_current_a * tr.torque_constant_n_m_per_a /
-                              tr.motor_capstan_radius_m * tr.joint_drum_radius_m;
-  // 0.5 s settle, 0.2 s ramp up, 0.8 s hold, 0.2 s ramp down, 0.3 s settle.
-  constexpr double kRampUp = 0.5, kHold = 0.7, kRampDown = 1.5, kRampEnd = 1.7, kEnd = 2.0;
-  double before_sum = 0.0, during_sum = 0.0;
-  long before_n = 0, during_n = 0;
-  const bool completed = run_pd(
-      m, io, {j}, kEnd, [](std::size_t, double) { return ReferenceSample{}; },
-      [&](std::size_t, double t, const ReferenceSample& r) {
-        double level = 0.0;
-        if (t >= kRampUp && t < kHold) level = (t - kRampUp) / (kHold - kRampUp);
-        if (t >= kHold && t < kRampDown) level = 1.0;
-        if (t >= kRampDown && t < kRampEnd) level = 1.0 - (t - kRampDown) / (kRampEnd - kRampDown);
-        io.set_cocontraction(j, level * o.antagonism_current_a);
-        if (io.valid(j) && t >= 0.25 && t < kRampUp) {
-          before_sum += io.scaled(j);
-          ++before_n;
-        }
-        if (io.valid(j) && t >= kHold + 0.4 && t < kRampDown) {
-          during_sum += io.scaled(j);
-          ++during_n;
-        }
-        return evaluate_polynomial(poly, r.position);
-      },
-      nullptr);
-  io.set_cocontraction(j, 0.0);
-  if (!completed || before_n < 50 || during_n < 50 || !(expected_n_m > 0.0)) return {};
-  const double imbalance_n_m = kp * (during_sum / static_cast<double>(during_n) -
-                                     before_sum / static_cast<double>(before_n));
-  if (std::abs(imbalance_n_m) <= o.antagonism_max_fraction * expected_n_m) return {};
-  char text[256];
-  std::snprintf(text, sizeof text,
-                "antagonism test: %.2f A on both motors moved the joint with %.3f N m (%.0f %% of "
-                "one tendon's pull): the tendon pulling towards %s q does not hold tension "
-                "(broken)",
-                o.antagonism_current_a, imbalance_n_m,
-                100.0 * std::abs(imbalance_n_m) / expected_n_m, imbalance_n_m < 0.0 ? "+" : "-");
-  return text;
-}
-
-// Backlash probe (load-reversal dither). A cable that slips on its drum leaves free play between
-// motor and link; it shows only while the tendon load changes sign, and the gain phase never
-// reverses it on two-link (the drive always pulls against gravity). At the pose of least gravity
-// load inside the swept range, a sinusoidal torque of reversal_load_ratio times that load is
-// added to the PD hold, so the load reverses once a period. A tight transmission answers almost
-// linearly; free play adds a dead interval and an impact at each reversal, and with them
-// harmonics, rattle and wander. The result is the RMS of the velocity response left after its
-// mean and fundamental are removed, divided by the fundamental amplitude (dimensionless, NaN
-// when the probe could not run). It includes the sensor noise, so it has no absolute threshold:
-// the diagnostics watch it against the joint's own healthy baseline.
-double reversal_probe(const CalibrationModel& m, Io& io, int j, const Eigen::VectorXd& poly,
-                      double visited_min, double visited_max) {
-  const CalibrationOptions& o = m.options;
-  const auto u = static_cast<std::size_t>(j);
-  const double low = visited_min + o.reversal_margin_scaled;
-  const double high = visited_max - o.reversal_margin_scaled;
-  if (!(high > low)) return kNan;
-  constexpr int kGrid = 200;
-  double pose = low;
-  double load = std::abs(evaluate_polynomial(poly, low));
-  for (int i = 1; i <= kGrid; ++i) {
-    const double s = low + (high - low) * static_cast<double>(i) / kGrid;
-    const double g = std::abs(evaluate_polynomial(poly, s));
-    if (g < load) {
-      load = g;
-      pose = s;
-    }
-  }
-  const double max_torque = m.max_torque_n_m[u];
-  const double amplitude =
-      std::clamp(o.reversal_load_ratio * load, o.reversal_min_fraction * max_torque,
-                 o.reversal_max_fraction * max_torque);
-  if (!move_to(m, io, j, pose, poly)) return kNan;
-  const double omega = 2.0 * std::numbers::pi * o.reversal_frequency_hz;
-  const double period_s = 1.0 / o.reversal_frequency_hz;
-  const double ramp_s = 2.0 * period_s;
-  const double measure_from_s = ramp_s + 3.0 * period_s;
-  const double end_s = measure_from_s + o.reversal_periods * period_s;
-  // Sums of the least-squares fit of mean + sin + cos to the velocity, samples inside the window.
-  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d projection = Eigen::Vector3d::Zero();
-  double sum_sq = 0.0;
-  long count = 0;
-  const bool completed = run_pd(
-      m, io, {j}, end_s,
-      [&](std::size_t, double) {
-        return ReferenceSample{pose, 0.0, 0.0};
-      },
-      [&](std::size_t, double t, const ReferenceSample& r) {
-        if (t >= measure_from_s && io.valid(j)) {
-          const Eigen::Vector3d phi(1.0, std::sin(omega * t), std::cos(omega * t));
-          const double v = io.scaled_rate(j);
-          normal += phi * phi.transpose();
-          projection += phi * v;
-          sum_sq += v * v;
-          ++count;
-        }
-        const double level = std::min(1.0, t / ramp_s);
-        return evaluate_polynomial(poly, r.position) + level * amplitude * std::sin(omega * t);
-      },
-      nullptr);
-  (void)move_to(m, io, j, 0.0, poly);
-  const long wanted = std::lround(o.reversal_periods * period_s / m.description.period_s);
-  if (!completed || count < wanted / 2) return kNan;
-  const Eigen::Vector3d x = normal.ldlt().solve(projection);
-  const double fundamental = std::hypot(x(1), x(2));
-  const double residual_sq = std::max(0.0, sum_sq - x.dot(projection));
-  if (!(fundamental > 0.0)) return kNan;
-  return std::sqrt(residual_sq / static_cast<double>(count)) / fundamental;
-}
-
-std::vector<int> observable_joints(const CalibrationModel& m) {
-  std::vector<int> v;
-  for (int j = 0; j < m.description.joint_count(); ++j) {
-    if (m.unobservable_reason[static_cast<std::size_t>(j)].empty()) v.push_back(j);
-  }
-  return v;
-}
-
-void lock_all(plant::HardwareInterface& hw, int n) {
-  for (int j = 0; j < n; ++j) (void)hw.lock(j);
-}
-
-// Paper phase 2 on a planar two-link chain: both joints on triangle waves, the composite adaptive
-// law on the eq (11) expansion with the gains known, 9 parameters: a constant inertia matrix,
-// viscous terms and (P1, Q1, P2, Q2) with P cos(phi) - Q sin(phi) = X cos(phi + E). The offsets
-// follow from E1 = atan2(Q1, P1) and E12 = atan2(Q2, P2) and the known structure.
-OffsetFit run_paper_offset_phase(const CalibrationModel& m, CalibrationData& data, Io& io,
-                                 const std::vector<int>& moving, const std::vector<double>& gains,
-                                 const std::vector<double>& coulomb_in, CalibrationResult& result) {
-  OffsetFit fit;
-  const CalibrationOptions& o = m.options;
-  const int n = m.description.joint_count();
-  if (moving.size() != 2 || moving[0] != 0 || moving[1] != 1) {
-    fit.reason = "the paper's offset phase needs both joints of the two-link chain";
-    return fit;
-  }
-  const double dt = m.description.period_s;
-  const PlanarAngles& pa = m.planar;
-  double a[2], sign[2], qc[2];
-  for (int j = 0; j < 2; ++j) {
-    const auto u = static_cast<std::size_t>(j);
-    a[j] = gains[u] * kRadPerDeg * m.scaling[u].half_range_v;
-    sign[j] = gains[u] >= 0.0 ? 1.0 : -1.0;
-    qc[j] = m.scaling[u].center_v;
-    (void)io.hw().unlock(j);
-  }
-  const double lambda = o.sliding_bandwidth_rad_per_s;
-  const double eps = o.coulomb_velocity_scale;
-  TriangleExcitation ex[2];
-  for (int j = 0; j < 2; ++j) {
-    ex[j].low = -o.range_fraction;
-    ex[j].high = o.range_fraction;
-    ex[j].period_s = o.offset_period_s * (1.0 + 0.29 * j);
-    ex[j].corner_blend_s = o.offset_corner_blend_s;
-    ex[j].soft_start_s = o.offset_soft_start_s;
-    ex[j].start = io.scaled(j);
-  }
-  constexpr int p = 9;
-  CompositeAdaptiveModel law_model = o.law;
-  law_model.initial_gain = o.offset_initial_gain;
-  law_model.validate(p);
-  CompositeAdaptiveData law;
-  initialise(law_model, law, p);
-  const LagFilterModel fm =
-      LagFilterModel::make(o.regressor_filter_omega_rad_per_s, o.regressor_filter_stages, dt);
-  LagFilterData fd;
-  Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxFilterChannels, 1> inputs(8);
-  RegressorMatrix y = RegressorMatrix::Zero(2, p), w = RegressorMatrix::Zero(2, p);
-  RowVector sigma(2), tau_f(2);
-  MaskGuard g;
-  g.mask[0] = g.mask[1] = true;
-  const auto steps = static_cast<long>(std::llround(o.offset_phase_s / dt));
-  const auto average_from =
-      static_cast<long>(std::llround((o.offset_phase_s - 2.0 * o.offset_period_s) / dt));
-  const auto trace_every =
-      std::max(1L, static_cast<long>(std::llround(1.0 / (o.trace_rate_hz * dt))));
-  ParameterVector sum = ParameterVector::Zero(p);
-  long summed = 0;
-  double prev[2] = {0.0, 0.0};
-  const double phase_start = io.sim_time_s;
-  double coulomb[2];
-  for (int j = 0; j < 2; ++j) coulomb[j] = coulomb_in[static_cast<std::size_t>(j)];
-  long k = 0;
-  (void)data;
-  for (; k < steps; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    io.read(g.mask);
-    double s[2], sd[2], sdr[2], sddr[2];
-    bool ok = true;
-    for (int j = 0; j < 2; ++j) {
-      s[j] = io.scaled(j);
-      sd[j] = io.scaled_rate(j);
-      const ReferenceSample r = evaluate(ex[j], t);
-      const double e = s[j] - r.position;
-      const double ed = sd[j] - r.velocity;
-      sigma(j) = ed + lambda * e;
-      sdr[j] = r.velocity - lambda * e;
-      sddr[j] = r.acceleration - lambda * ed;
-      ok = ok && check_joint(m, io, j, e, r.velocity, dt);
-    }
-    if (!ok) break;
-    const double phi1 = a[0] * s[0];
-    const double phi12 = phi1 + a[1] * s[1];
-    const double c1 = std::cos(phi1), s1 = std::sin(phi1), c12 = std::cos(phi12),
-                 s12 = std::sin(phi12);
-    // Parameters: constant inertia matrix (m11, m12, m22) and viscous terms in scaled units,
-    // then the gravity coefficients (P1, Q1, P2, Q2).
-    y.setZero();
-    y(0, 0) = sddr[0];
-    y(0, 1) = sign[0] * a[1] * sddr[1];
-    y(1, 1) = sign[1] * a[0] * sddr[0];
-    y(1, 2) = sddr[1];
-    y(0, 3) = sdr[0];
-    y(1, 4) = sdr[1];
-    y(0, 5) = sign[0] * c1;
-    y(0, 6) = -sign[0] * s1;
-    y(0, 7) = sign[0] * c12;
-    y(0, 8) = -sign[0] * s12;
-    y(1, 7) = sign[1] * c12;
-    y(1, 8) = -sign[1] * s12;
-    for (int j = 0; j < 2; ++j) {
-      double tau = 0.0;
-      for (int i = 0; i < p; ++i) tau += y(j, i) * law.estimate(i);
-      const double kp = o.stiffness_fraction * m.max_torque_n_m[static_cast<std::size_t>(j)];
-      io.torque()(j) = tau - kp / lambda * sigma(j) + coulomb[j] * std::tanh(sdr[j] / eps);
-    }
-    if (!io.write(g.mask)) break;
-    double aligned[2];
-    for (int j = 0; j < 2; ++j) {
-      const double applied = io.torque()(j);
-      aligned[j] = k == 0 ? applied : 0.5 * (applied + prev[j]);
-      prev[j] = applied;
-    }
-    inputs << s[0], s[1], c1, s1, c12, s12, aligned[0] - coulomb[0] * std::tanh(sd[0] / eps),
-        aligned[1] - coulomb[1] * std::tanh(sd[1] / eps);
-    step(fm, fd, inputs);
-    w.setZero();
-    const double acc0 = output_acceleration(fm, fd, 0, s[0]);
-    const double acc1 = output_acceleration(fm, fd, 1, s[1]);
-    w(0, 0) = acc0;
-    w(0, 1) = sign[0] * a[1] * acc1;
-    w(1, 1) = sign[1] * a[0] * acc0;
-    w(1, 2) = acc1;
-    w(0, 3) = output_rate(fm, fd, 0, s[0]);
-    w(1, 4) = output_rate(fm, fd, 1, s[1]);
-    w(0, 5) = sign[0] * output(fm, fd, 2);
-    w(0, 6) = -sign[0] * output(fm, fd, 3);
-    w(0, 7) = sign[0] * output(fm, fd, 4);
-    w(0, 8) = -sign[0] * output(fm, fd, 5);
-    w(1, 7) = sign[1] * output(fm, fd, 4);
-    w(1, 8) = -sign[1] * output(fm, fd, 5);
-    tau_f << output(fm, fd, 6), output(fm, fd, 7);
-    if (io.valid(0) && io.valid(1) && k > 50) {
-      if (!update(law_model, law, y, sigma, w, tau_f) || law.estimate.norm() > 1e6) {
-        io.stats(0).diverged = io.stats(1).diverged = true;
-        io.stats(0).abort_cause = io.stats(1).abort_cause = FailureCause::kEstimateDiverged;
-        io.stats(0).abort_reason = io.stats(1).abort_reason =
-            "the adaptive offset estimates grew without bound";
-        break;
-      }
-    }
-    if (k >= average_from) {
-      sum += law.estimate;
-      ++summed;
-    }
-    if (k % trace_every == 0) {
-      TracePoint tp;
-      tp.time_s = io.sim_time_s - phase_start;
-      tp.joint = 0;
-      tp.phase = "offset";
-      tp.parameters.assign(law.estimate.data(), law.estimate.data() + p);
-      result.trace.push_back(std::move(tp));
-    }
-    io.sim_time_s += dt;
-  }
-  // Back to mid-range with the estimated gravity, then lock.
-  const ParameterVector est = summed > 0 ? ParameterVector(sum / static_cast<double>(summed))
-                                         : ParameterVector(law.estimate);
-  {
-    const double from0 = io.scaled(0), from1 = io.scaled(1);
-    std::vector<JointStats> saved{io.stats(0), io.stats(1)};
-    (void)run_pd(
-        m, io, moving, o.move_s,
-        [&](std::size_t i, double t) {
-          return quintic_move(i == 0 ? from0 : from1, 0.0, o.move_s, t);
-        },
-        [&](std::size_t i, double, const ReferenceSample&) {
-          const double f1 = a[0] * io.scaled(0);
-          const double f12 = f1 + a[1] * io.scaled(1);
-          const double g2 = est(7) * std::cos(f12) - est(8) * std::sin(f12);
-          if (i == 0) return sign[0] * (est(5) * std::cos(f1) - est(6) * std::sin(f1) + g2);
-          return sign[1] * g2;
-        },
-        nullptr);
-    io.stats(0) = saved[0];
-    io.stats(1) = saved[1];
-    lock_all(io.hw(), n);
-  }
-  if (k < steps) {
-    fit.reason = "the offset phase was aborted";
-    return fit;
-  }
-  const double e1 = std::atan2(est(6), est(5));
-  const double e12 = std::atan2(est(8), est(7));
-  const double b1 = e1 - pa.rho[0] - pa.com[0] + pa.gravity + std::numbers::pi / 2.0;
-  const double b2 =
-      e12 - b1 - pa.rho[0] - pa.rho[1] - pa.com[1] + pa.gravity + std::numbers::pi / 2.0;
-  fit.ok = true;
-  fit.offset_deg.assign(static_cast<std::size_t>(n), 0.0);
-  fit.offset_sd_deg.assign(static_cast<std::size_t>(n), kNan);
-  fit.offset_identifiable.assign(static_cast<std::size_t>(n), true);
-  const double beta1 = b1 - gains[0] * kRadPerDeg * qc[0];
-  const double beta2 = b2 - gains[1] * kRadPerDeg * qc[1];
-  fit.offset_deg[0] = std::remainder(beta1, 2.0 * std::numbers::pi) / kRadPerDeg;
-  fit.offset_deg[1] = std::remainder(beta2, 2.0 * std::numbers::pi) / kRadPerDeg;
-  fit.blocks = 0;
-  const double gn = m.description.gravity_m_per_s2.norm();
-  fit.first_moment_kg_m = {std::hypot(est(5), est(6)) / gn, std::hypot(est(7), est(8)) / gn};
-  return fit;
-}
-
-}  // namespace
+using namespace procedure;  // the phases of the procedure, one file each
 
 CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
                             plant::HardwareInterface& hw, const std::stop_token& stop) {
@@ -1004,10 +175,10 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
   data.trace_values.assign(trace_capacity,
                            std::vector<double>(static_cast<std::size_t>(kMaxParameters)));
   Io io(m, hw, stop);
-  lock_all(hw, n);
+  io.lock_all();
   // After a stop: brake every joint and hand back a result that claims nothing.
   const auto interrupted = [&] {
-    lock_all(hw, n);
+    io.lock_all();
     result.interrupted = true;
     result.status = "interrupted";
     result.sim_time_s = io.sim_time_s;
@@ -1017,6 +188,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       jr = JointResult{};
       jr.joint = j + 1;
       jr.reason = "interrupted by a stop request";
+      if (!io.refusal(j).empty()) jr.reason += "; " + io.refusal(j);
     }
     return result;
   };
@@ -1052,7 +224,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     if (io.stopped()) return interrupted();
     const auto u = static_cast<std::size_t>(j);
     PerJoint& J = pj[u];
-    (void)hw.unlock(j);
+    io.unlock(j);
     // Friction identification under PD control at two speeds.
     const double friction_s =
         2 * o.friction_soft_start_s +
@@ -1142,7 +314,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       }
       io.stats(j) = saved;
     }
-    (void)hw.lock(j);
+    io.lock(j);
     {
       MaskGuard g;
       io.read(g.mask);
@@ -1223,7 +395,11 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
         gravity_regressor(m.chain, cd, a);
         // Own-link term only (the first term of this joint).
         int term = 0;
-        while (m.chain.term_joint[static_cast<std::size_t>(term)] != j) ++term;
+        while (term < m.chain.terms && m.chain.term_joint[static_cast<std::size_t>(term)] != j) {
+          ++term;
+        }
+        // A joint gravity loads has its own link's term (observable_joints() holds no other).
+        GRAVITAS_DEMAND(term < m.chain.terms);
         tc[branch] = a(j, term);
       }
       const double chi = std::atan2(tc[1], tc[0]);
@@ -1320,74 +496,35 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       }
     }
 
-    // Verdict, most specific cause first.
-    const double samples = static_cast<double>(std::max(1L, st.samples));
-    const double bad_fraction = static_cast<double>(st.bad) / samples;
-    const double sat_fraction = static_cast<double>(st.current_saturated) / samples;
-    if (st.stuck) {
-      jr.status = JointStatus::kNotConverged;
-      jr.cause = st.abort_cause;
-      jr.reason = st.abort_reason;
-    } else if (!J.tendon_failure.empty()) {
-      jr.status = JointStatus::kNotConverged;
-      jr.cause = FailureCause::kTendonAntagonism;
-      jr.reason = J.tendon_failure;
-    } else if (bad_fraction > o.max_bad_sample_fraction) {
-      jr.status = JointStatus::kSaturated;
-      jr.cause = FailureCause::kInvalidSamples;
-      jr.reason = std::to_string(100.0 * bad_fraction) +
-                  " % of the sensor samples were invalid or saturated";
-    } else if (sat_fraction > o.max_current_saturation_fraction) {
-      jr.status = JointStatus::kSaturated;
-      jr.cause = FailureCause::kCurrentSaturated;
-      jr.reason = "the motors were at their current limit for " +
-                  std::to_string(100.0 * sat_fraction) + " % of the samples";
-    } else if (!J.phase1_ok) {
-      jr.status = J.failure_status;
-      jr.cause = J.failure_cause;
-      jr.reason = J.failure;
-    } else if (std::isfinite(jr.gravity_moment_n_m) &&
-               jr.gravity_moment_n_m < o.min_gravity_fraction * m.max_torque_n_m[u]) {
-      jr.status = JointStatus::kUnobservable;
-      jr.cause = FailureCause::kGravityTooSmall;
-      jr.reason = "the measured gravity torque amplitude is too small to excite the joint";
-    } else if (std::isnan(J.gain.converged_at_s)) {
-      jr.status = JointStatus::kNotConverged;
-      jr.cause = FailureCause::kNotSettled;
-      jr.reason = "the adaptive estimates were still changing at the end of the gain phase (" +
-                  std::to_string(J.gain_attempts) + " attempt" + (J.gain_attempts > 1 ? "s" : "") +
-                  ")";
-    } else if (!final_fit.ok) {
-      jr.status = JointStatus::kNotConverged;
-      jr.cause = FailureCause::kOffsetFitFailed;
-      jr.reason = "offset fit failed: " + final_fit.reason;
-    } else if (!final_fit.offset_identifiable[u]) {
-      jr.status = JointStatus::kUnobservable;
-      jr.cause = FailureCause::kOffsetNotIdentifiable;
-      jr.reason = "the offset cannot be separated from the centre of mass direction";
-    } else if (o.refine && std::abs(J.gain_sd * 2.0 / J.gain_deg_per_v) > o.max_relative_gain_ci) {
-      jr.status = JointStatus::kNotConverged;
-      jr.cause = FailureCause::kGainIntervalTooWide;
-      jr.reason = "the gain's 95 % interval is wider than " +
-                  std::to_string(100.0 * o.max_relative_gain_ci) + " %";
-    } else if (std::isfinite(jr.torque_residual_rms_n_m) && std::isfinite(jr.gravity_moment_n_m) &&
-               jr.torque_residual_rms_n_m > o.max_residual_fraction * jr.gravity_moment_n_m) {
-      jr.status = JointStatus::kNotConverged;
-      jr.cause = FailureCause::kResidualTooLarge;
-      jr.reason = "the torque residual is too large for the gravity model";
-    } else if (o.refine && J.recovery.ok &&
-               std::abs(std::abs(J.recovery.gain_deg_per_v) / std::abs(J.gain_deg_per_v) - 1.0) >
-                   0.05) {
-      jr.status = JointStatus::kNotConverged;
-      jr.cause = FailureCause::kGainsDisagree;
-      jr.reason = "the adaptive and batch gains disagree by more than 5 %";
-    } else {
-      jr.status = JointStatus::kConverged;
-      if (J.gain_attempts > 1) {
-        jr.reason = "converged on gain phase attempt " + std::to_string(J.gain_attempts) +
-                    " (the earlier run had not settled)";
-      }
-    }
+    VerdictEvidence e;
+    e.hardware_refusal = io.refusal(j);
+    e.stuck = st.stuck;
+    e.stuck_cause = st.abort_cause;
+    e.stuck_reason = st.abort_reason;
+    e.tendon_failure = J.tendon_failure;
+    e.samples = st.samples;
+    e.bad_samples = st.bad;
+    e.current_saturated_samples = st.current_saturated;
+    e.gain_phase_ok = J.phase1_ok;
+    e.gain_phase_failure_status = J.failure_status;
+    e.gain_phase_failure_cause = J.failure_cause;
+    e.gain_phase_failure = J.failure;
+    e.gravity_moment_n_m = jr.gravity_moment_n_m;
+    e.max_torque_n_m = m.max_torque_n_m[u];
+    e.gain_settled = !std::isnan(J.gain.converged_at_s);
+    e.gain_attempts = J.gain_attempts;
+    e.offset_fit_ok = final_fit.ok;
+    e.offset_fit_reason = final_fit.reason;
+    e.offset_identifiable = final_fit.ok && final_fit.offset_identifiable[u];
+    e.gain_deg_per_v = J.gain_deg_per_v;
+    e.gain_sd_deg_per_v = J.gain_sd;
+    e.torque_residual_rms_n_m = jr.torque_residual_rms_n_m;
+    e.adaptive_gain_available = J.recovery.ok;
+    e.adaptive_gain_deg_per_v = J.recovery.gain_deg_per_v;
+    Verdict verdict = decide_verdict(e, o);
+    jr.status = verdict.status;
+    jr.cause = verdict.cause;
+    jr.reason = std::move(verdict.reason);
     if (jr.status != JointStatus::kConverged && jr.status != JointStatus::kUnobservable) {
       all_ok = false;
     }
