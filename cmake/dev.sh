@@ -12,7 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libsqlite3-dev sqlite3 libsystemd-dev systemd
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
-  gnuplot-nox
+  gnuplot-nox openssl
 )
 
 missing=()
