@@ -114,6 +114,7 @@ diagnostic_msgs::msg::dds_::DiagnosticArray_ to_diagnostics(
     values.push_back(key_value("cycle", std::to_string(joint.cycle())));
     values.push_back(key_value("calibration_status", joint.calibration_status()));
     values.push_back(key_value("failure_cause", joint.failure_cause()));
+    values.push_back(key_value("store_state", joint.store_state()));
     for (const auto& estimate : joint.estimates()) {
       values.push_back(key_value(estimate.name(), format_number(estimate.value())));
       values.push_back(

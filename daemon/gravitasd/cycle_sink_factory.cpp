@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "daemon/gravitasd/estimator_cycle_runner.hpp"
@@ -15,10 +16,13 @@
 #include "daemon/store/history_store.hpp"
 #include "daemon/store/rebaseline_marks.hpp"
 #include "daemon/store/retention_worker.hpp"
+#include "daemon/store/retry_queue.hpp"
 
 namespace gravitas::daemon {
 
 namespace {
+
+using Clock = std::chrono::steady_clock;
 
 double unix_s(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
 
@@ -102,114 +106,128 @@ store::JointCondition condition_of(const gravitas::msg::JointHealth& joint,
   return condition;
 }
 
-// The SQLite history (issue 4): one daemon run, then one transaction per cycle holding the
-// cycle, its joint results, its trace, its per-joint verdicts and the fault events they open,
-// escalate or clear. Retention runs beside it on its own connection and thread.
+service::StoreState state_of(store::StoreFailure failure) {
+  switch (failure) {
+    case store::StoreFailure::kFull:
+      return service::StoreState::kFull;
+    case store::StoreFailure::kIo:
+      return service::StoreState::kIoError;
+    case store::StoreFailure::kBusy:
+      return service::StoreState::kBusy;
+    case store::StoreFailure::kOther:
+      break;
+  }
+  return service::StoreState::kFailing;
+}
+
+std::string what_to_do(store::StoreFailure failure, const std::string& path) {
+  switch (failure) {
+    case store::StoreFailure::kFull:
+      return "free space on the file system of " + path +
+             " (or set a shorter storage retention, or move storage.path and restart)";
+    case store::StoreFailure::kIo:
+      return "check the disk holding " + path + " (kernel log, SMART), its quota and size limits";
+    case store::StoreFailure::kBusy:
+      return "another process holds a write lock on " + path + " for long; stop it";
+    case store::StoreFailure::kOther:
+      break;
+  }
+  return "see the error above; move " + path + " aside and restore a backup if it is damaged";
+}
+
+// A completed cycle as the store writes it, owned, so it can wait in the queue.
+struct PendingCycle {
+  store::CycleRecord record;
+  std::vector<store::HealthVerdict> verdicts;  ///< their cycle is set when written
+  std::vector<store::JointCondition> conditions;
+  std::string device_id;
+  std::uint64_t daemon_cycle = 0;
+  double finished_unix_s = 0.0;
+};
+
+// The SQLite history: one daemon run, then one transaction per cycle holding the cycle, its
+// joint results, its trace, its per-joint verdicts and the fault events they open, escalate or
+// clear. Retention runs beside it on its own connection and thread. While the store fails
+// (full disk, I/O error; or it could not be opened at start) cycles wait in a bounded queue
+// and are retried with backoff; the episode is logged once at <3> and its end at <5>.
 class StoreCycleSink final : public service::CycleSink {
  public:
   explicit StoreCycleSink(const service::DaemonConfig& config)
-      : store_(open(config.storage_path)), runner_(config.runner), faults_(store_) {
-    store::RunInfo run;
-    run.started_unix_s = now_unix_s();
-    run.software_version = GRAVITAS_VERSION;
-    run.hostname = hostname();
-    run.pid = ::getpid();
-    run.config = config_json(config);
-    run_ = store_.begin_run(run);
-    service::log(service::Priority::kInfo,
-                 "history: " + store_.path().string() + " (run " + std::to_string(run_) + ", " +
-                     std::to_string(store_.cycle_count()) + " cycles stored before)");
-    std::size_t open_events = 0;
-    for (const auto& [key, events] : faults_.open()) {
-      open_events += events.size();
-    }
-    if (open_events > 0) {
-      service::log(service::Priority::kNotice,
-                   "history: continuing " + std::to_string(open_events) + " open fault event(s)");
-    }
-    if (config.retention.interval.count() > 0) {
-      store::RetentionPolicy policy;
-      policy.trace_max_age_days = keep_days(config.retention.trace_max_age_days);
-      policy.verdict_max_age_days = keep_days(config.retention.verdict_max_age_days);
-      policy.cycle_max_age_days = keep_days(config.retention.cycle_max_age_days);
-      retention_ = std::make_unique<store::RetentionWorker>(
-          store_.path(), policy, config.retention.interval, store::StoreOptions{}, log_pass);
-      service::log(service::Priority::kInfo, "retention: " + describe(config.retention));
-    } else {
-      service::log(service::Priority::kInfo, "retention: off (storage.retention_interval = 0)");
+      : path_(config.storage_path),
+        runner_(config.runner),
+        config_json_(config_json(config)),
+        retention_config_(config.retention) {
+    try {
+      queue_.attempt(Clock::now(), [&] { open_store(); });
+    } catch (const store::StoreError& e) {
+      if (!store::is_transient(e.failure())) {
+        throw;  // a foreign, newer, corrupt or unreadable file: gravitasd exits saying so
+      }
+      log_trouble();
     }
   }
 
   ~StoreCycleSink() override {
     retention_.reset();  // stops after its current batch
-    store_.end_run(run_, now_unix_s());
-    store_.optimize();
+    try {
+      flush(Clock::time_point::max());  // a last attempt for the cycles still waiting
+      if (!queue_.empty()) {
+        service::log(service::Priority::kError,
+                     "history: stopping with " + std::to_string(queue_.size()) +
+                         " completed cycle(s) not stored: " + queue_.trouble()->message);
+      }
+      if (store_) {
+        store_->end_run(run_, now_unix_s());
+        store_->optimize();
+      }
+    } catch (const std::exception& e) {
+      // A destructor must not throw; the run simply stays without an end time.
+      service::log(service::Priority::kError, std::string("history: at stop: ") + e.what());
+    }
   }
   StoreCycleSink(const StoreCycleSink&) = delete;
   StoreCycleSink& operator=(const StoreCycleSink&) = delete;
 
-  void store(const service::CompletedCycle& cycle) override {
-    store::CycleRecord record;
-    record.device_id = cycle.device->id;
-    record.started_unix_s = unix_s(cycle.started_ns);
-    record.ended_unix_s = unix_s(cycle.finished_ns);
-    record.run = run_;
-    record.settings = {{"method", cycle.device->method},
-                       {"runner", runner_},
-                       {"seed", cycle.device->seed},
-                       {"daemon_cycle", cycle.cycle}};
-    record.result = *cycle.result;
-    std::vector<store::JointCondition> conditions;
-    for (const auto& joint : *cycle.health) {
-      conditions.push_back(condition_of(joint, cycle.cycle));
+  bool store(const service::CompletedCycle& cycle) override {
+    if (queue_.push(pending(cycle)) && !drop_logged_) {
+      drop_logged_ = true;
+      service::log(service::Priority::kWarning,
+                   "history: " + std::to_string(queue_.policy().capacity) +
+                       " cycles wait already; dropping the oldest waiting cycle (drops are "
+                       "counted and reported when storing works again)");
     }
-    // The events are written in the cycle's transaction; if it rolls back, so does the tracker.
-    const store::FaultTracker before = faults_;
-    store::FaultChanges changes;
-    try {
-      store_.in_transaction([&] {
-        const store::CycleId id = store_.insert_cycle(record);
-        for (const auto& joint : *cycle.health) {
-          store::HealthVerdict verdict;
-          verdict.device_id = joint.device_id();
-          verdict.cycle = id;
-          verdict.time_unix_s = unix_s(joint.stamp_ns());
-          verdict.joint = joint.joint();
-          verdict.severity = severity_of(joint);
-          verdict.message = joint.message();
-          verdict.evidence = {{"calibration_status", joint.calibration_status()}};
-          for (const auto& h : joint.hypotheses()) {
-            verdict.hypotheses.push_back({h.kind(), h.confidence()});
-          }
-          store_.insert_verdict(verdict);
-        }
-        changes =
-            faults_.update(store_, cycle.device->id, id, unix_s(cycle.finished_ns), conditions);
-      });
-    } catch (...) {
-      faults_ = before;
-      throw;
+    flush(Clock::now());
+    return queue_.empty() && !queue_.trouble();
+  }
+
+  void retry() override { flush(Clock::now()); }
+
+  [[nodiscard]] std::optional<Clock::time_point> next_retry() const override {
+    return queue_.next_attempt();
+  }
+
+  [[nodiscard]] service::StoreStatus status() const override {
+    service::StoreStatus status;
+    status.queued = queue_.size();
+    status.dropped = queue_.dropped_total();
+    if (const auto& trouble = queue_.trouble()) {
+      status.state = state_of(trouble->failure);
+      status.message = trouble->message + "; " + what_to_do(trouble->failure, path_);
     }
-    if (changes.opened + changes.escalated + changes.cleared > 0) {
-      service::log(service::Priority::kInfo,
-                   cycle.device->id + " cycle " + std::to_string(cycle.cycle) +
-                       ": fault events opened " + std::to_string(changes.opened) + ", escalated " +
-                       std::to_string(changes.escalated) + ", cleared " +
-                       std::to_string(changes.cleared));
-    }
-    if (retention_) {
-      retention_->check();  // a failed retention pass is a store error: fatal
-    }
+    return status;
   }
 
   std::vector<service::StoredResult> recent_results(const std::string& device_id, int joint_count,
                                                     std::size_t max_cycles) const override {
+    std::vector<service::StoredResult> results;
+    if (!store_) {
+      return results;  // not open (yet): diagnostics start from this run's cycles
+    }
     store::HistoryFilter filter;
     filter.device_id = device_id;
     filter.limit = static_cast<std::int64_t>(max_cycles) * std::max(joint_count, 1);
-    std::vector<service::StoredResult> results;
     std::optional<store::CycleId> current;
-    store_.for_each_history_row(filter, [&](const store::HistoryRow& row) {
+    store_->for_each_history_row(filter, [&](const store::HistoryRow& row) {
       if (!current || *current != row.cycle) {
         current = row.cycle;
         results.emplace_back();
@@ -226,21 +244,40 @@ class StoreCycleSink final : public service::CycleSink {
   std::vector<service::RebaselinePoint> rebaseline_marks(
       const std::string& device_id) const override {
     std::vector<service::RebaselinePoint> points;
-    for (const auto& mark : store::rebaseline_marks(store_, device_id)) {
+    if (!store_) {
+      return points;
+    }
+    for (const auto& mark : store::rebaseline_marks(*store_, device_id)) {
       points.push_back({mark.device_id, mark.joint, mark.time_unix_s, mark.reason});
     }
     return points;
   }
 
   int rebaseline(const service::RebaselinePoint& point) override {
-    const int closed = store::record_rebaseline(
-        store_,
-        store::RebaselineMark{point.device_id, point.joint, point.time_unix_s, point.reason});
-    faults_.forget(point.device_id, point.joint);
+    // A mark written before the waiting cycles would close events they are yet to open.
+    if (!store_ || queue_.trouble() || !queue_.empty()) {
+      throw std::runtime_error("the history store is failing (" + status_name() +
+                               "), so the re-baseline cannot be recorded; retry when storing "
+                               "works again");
+    }
+    int closed = 0;
+    try {
+      queue_.attempt(Clock::now(), [&] {
+        closed = store::record_rebaseline(
+            *store_,
+            store::RebaselineMark{point.device_id, point.joint, point.time_unix_s, point.reason});
+      });
+    } catch (const store::StoreError&) {
+      log_trouble();
+      throw;
+    }
+    faults_->forget(point.device_id, point.joint);
     return closed;
   }
 
  private:
+  std::string status_name() const { return std::string(service::store_state_name(status().state)); }
+
   static store::HistoryStore open(const std::string& path) {
     const std::filesystem::path parent = std::filesystem::path(path).parent_path();
     if (!parent.empty() && !std::filesystem::exists(parent)) {
@@ -251,10 +288,170 @@ class StoreCycleSink final : public service::CycleSink {
     return store::HistoryStore::open_writer(path);
   }
 
-  store::HistoryStore store_;
+  // Opens, migrates, records the run and starts retention; the sink is open only when all of
+  // it succeeded.
+  void open_store() {
+    auto db = open(path_);
+    store::RunInfo run;
+    run.started_unix_s = now_unix_s();
+    run.software_version = GRAVITAS_VERSION;
+    run.hostname = hostname();
+    run.pid = ::getpid();
+    run.config = config_json_;
+    const store::RunId run_id = db.begin_run(run);
+    store::FaultTracker faults(db);
+    std::unique_ptr<store::RetentionWorker> retention;
+    if (retention_config_.interval.count() > 0) {
+      store::RetentionPolicy policy;
+      policy.trace_max_age_days = keep_days(retention_config_.trace_max_age_days);
+      policy.verdict_max_age_days = keep_days(retention_config_.verdict_max_age_days);
+      policy.cycle_max_age_days = keep_days(retention_config_.cycle_max_age_days);
+      retention = std::make_unique<store::RetentionWorker>(
+          db.path(), policy, retention_config_.interval, store::StoreOptions{}, log_pass);
+    }
+    service::log(service::Priority::kInfo,
+                 "history: " + db.path().string() + " (run " + std::to_string(run_id) + ", " +
+                     std::to_string(db.cycle_count()) + " cycles stored before)");
+    std::size_t open_events = 0;
+    for (const auto& [key, events] : faults.open()) {
+      open_events += events.size();
+    }
+    if (open_events > 0) {
+      service::log(service::Priority::kNotice,
+                   "history: continuing " + std::to_string(open_events) + " open fault event(s)");
+    }
+    service::log(service::Priority::kInfo,
+                 retention ? "retention: " + describe(retention_config_)
+                           : std::string("retention: off (storage.retention_interval = 0)"));
+    store_.emplace(std::move(db));
+    run_ = run_id;
+    faults_.emplace(std::move(faults));
+    retention_ = std::move(retention);
+  }
+
+  PendingCycle pending(const service::CompletedCycle& cycle) const {
+    PendingCycle p;
+    p.device_id = cycle.device->id;
+    p.daemon_cycle = cycle.cycle;
+    p.finished_unix_s = unix_s(cycle.finished_ns);
+    p.record.device_id = cycle.device->id;
+    p.record.started_unix_s = unix_s(cycle.started_ns);
+    p.record.ended_unix_s = p.finished_unix_s;
+    p.record.settings = {{"method", cycle.device->method},
+                         {"runner", runner_},
+                         {"seed", cycle.device->seed},
+                         {"daemon_cycle", cycle.cycle}};
+    p.record.result = *cycle.result;
+    for (const auto& joint : *cycle.health) {
+      p.conditions.push_back(condition_of(joint, cycle.cycle));
+      store::HealthVerdict verdict;
+      verdict.device_id = joint.device_id();
+      verdict.time_unix_s = unix_s(joint.stamp_ns());
+      verdict.joint = joint.joint();
+      verdict.severity = severity_of(joint);
+      verdict.message = joint.message();
+      verdict.evidence = {{"calibration_status", joint.calibration_status()}};
+      for (const auto& h : joint.hypotheses()) {
+        verdict.hypotheses.push_back({h.kind(), h.confidence()});
+      }
+      p.verdicts.push_back(std::move(verdict));
+    }
+    return p;
+  }
+
+  // One cycle in one transaction. The events are written in it; if it rolls back, so does the
+  // tracker.
+  void write(PendingCycle& p) {
+    p.record.run = run_;
+    const store::FaultTracker before = *faults_;
+    store::FaultChanges changes;
+    try {
+      store_->in_transaction([&] {
+        const store::CycleId id = store_->insert_cycle(p.record);
+        for (auto& verdict : p.verdicts) {
+          verdict.cycle = id;
+          store_->insert_verdict(verdict);
+        }
+        changes = faults_->update(*store_, p.device_id, id, p.finished_unix_s, p.conditions);
+      });
+    } catch (...) {
+      *faults_ = before;
+      throw;
+    }
+    if (changes.opened + changes.escalated + changes.cleared > 0) {
+      service::log(service::Priority::kInfo,
+                   p.device_id + " cycle " + std::to_string(p.daemon_cycle) +
+                       ": fault events opened " + std::to_string(changes.opened) + ", escalated " +
+                       std::to_string(changes.escalated) + ", cleared " +
+                       std::to_string(changes.cleared));
+    }
+  }
+
+  // Opens the store if it is not, then writes the waiting cycles, when the backoff allows.
+  void flush(Clock::time_point now) {
+    if (!queue_.due(now)) {
+      return;
+    }
+    store::DrainReport report;
+    try {
+      if (!store_) {
+        queue_.attempt(now, [&] { open_store(); });
+      }
+      report = queue_.drain(now, [&](PendingCycle& p) { write(p); });
+    } catch (const store::StoreError&) {
+      // Opening failed again; the queue has noted it.
+    }
+    if (queue_.trouble()) {
+      log_trouble();
+    }
+    if (report.ended) {
+      service::log(service::Priority::kNotice,
+                   "history: storing again after " + std::to_string(report.ended_trouble.attempts) +
+                       " failed attempt(s); " + std::to_string(report.written) +
+                       " waiting cycle(s) stored, " + std::to_string(report.ended_trouble.dropped) +
+                       " dropped while the store failed (queue full)");
+      trouble_logged_ = false;
+      drop_logged_ = false;
+    }
+    if (retention_) {
+      retention_->check();  // a retention pass that failed for good is a store error: fatal
+      if (const auto failed = retention_->take_transient_failure()) {
+        service::log(
+            service::Priority::kWarning,
+            "retention: a pass failed and is tried again at the next interval: " + *failed);
+      }
+    }
+  }
+
+  // The episode's first failure, once, with what gravitasd does and what the operator can do.
+  void log_trouble() {
+    if (trouble_logged_ || !queue_.trouble()) {
+      return;
+    }
+    trouble_logged_ = true;
+    const auto& trouble = *queue_.trouble();
+    const auto& policy = queue_.policy();
+    service::log(service::Priority::kError,
+                 "history: cannot store cycles (store_state " +
+                     std::string(service::store_state_name(state_of(trouble.failure))) +
+                     "): " + trouble.message + ". To fix: " + what_to_do(trouble.failure, path_) +
+                     ". gravitasd keeps running: completed cycles wait in memory (at most " +
+                     std::to_string(policy.capacity) +
+                     "; beyond that the oldest is dropped and counted), storing is retried after " +
+                     service::format_duration(policy.first_delay) + " doubling up to " +
+                     service::format_duration(policy.max_delay) + ", and it resumes by itself");
+  }
+
+  std::string path_;
   std::string runner_;
+  nlohmann::json config_json_;
+  service::RetentionConfig retention_config_;
+  store::RetryQueue<PendingCycle> queue_;
+  bool trouble_logged_ = false;
+  bool drop_logged_ = false;
+  std::optional<store::HistoryStore> store_;
   store::RunId run_ = 0;
-  store::FaultTracker faults_;
+  std::optional<store::FaultTracker> faults_;
   std::unique_ptr<store::RetentionWorker> retention_;
 };
 

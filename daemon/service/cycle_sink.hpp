@@ -1,13 +1,18 @@
 #pragma once
 // Where completed cycles go (the SQLite history). A cycle is handed over whole, once, from the
-// service's main thread; the sink stores it in one transaction or throws. The sink also hands
+// service's main thread; the sink stores it in one transaction, or, while the store fails
+// (a full disk, an I/O error), keeps it in a bounded queue and retries with backoff (see
+// docs/STORE.md); status() says which, as a type the health carries. The sink also hands
 // back a device's stored results and re-baseline marks, so that diagnostics continue from the
 // history after a restart, and records an operator's re-baseline (the store's one writer is the
 // main thread, for marks as for cycles).
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "daemon/service/config.hpp"
@@ -39,14 +44,46 @@ struct RebaselinePoint {
   std::string reason;
 };
 
+/// The history store's state, on the wire as JointHealth.store_state.
+enum class StoreState : std::uint8_t {
+  kOk,       ///< cycles are stored as they complete
+  kFull,     ///< the disk (file system) is full: cycles wait in the queue, retried
+  kIoError,  ///< an I/O error: cycles wait in the queue, retried
+  kBusy,     ///< the file stayed locked by another writer: cycles wait, retried
+  kFailing   ///< another store error (corrupt, permissions, ...): cycles wait, retried
+};
+
+/// "ok", "full", "io_error", "busy", "failing".
+[[nodiscard]] std::string_view store_state_name(StoreState state);
+
+struct StoreStatus {
+  StoreState state = StoreState::kOk;
+  std::string message;        ///< the store's error and what to do; empty when kOk
+  std::size_t queued = 0;     ///< cycles waiting to be stored
+  std::uint64_t dropped = 0;  ///< cycles dropped since the start because the queue was full
+
+  friend bool operator==(const StoreStatus&, const StoreStatus&) = default;
+};
+
 class CycleSink {
  public:
   virtual ~CycleSink() = default;
   CycleSink(const CycleSink&) = delete;
   CycleSink& operator=(const CycleSink&) = delete;
 
-  /// Stores the cycle atomically (whole or not at all). Throws on failure.
-  virtual void store(const CompletedCycle& cycle) = 0;
+  /// Stores the cycle atomically (whole or not at all): true once it is committed, false when
+  /// the store fails and the cycle waits in the queue (or the queue dropped its oldest).
+  /// Throws only for a malformed cycle.
+  virtual bool store(const CompletedCycle& cycle) = 0;
+
+  /// Retries the queued cycles (and a store that could not be opened) when the backoff allows;
+  /// called by the main loop on every wake-up.
+  virtual void retry() {}
+  /// When retry() next has work; nullopt while the store works.
+  [[nodiscard]] virtual std::optional<std::chrono::steady_clock::time_point> next_retry() const {
+    return std::nullopt;
+  }
+  [[nodiscard]] virtual StoreStatus status() const { return {}; }
 
   /// The device's newest stored results, at most `max_cycles`, oldest first; `joint_count` is
   /// the device's joints per cycle. Only the joint results are filled in (no trace).
@@ -60,7 +97,7 @@ class CycleSink {
 
   /// Records the mark and closes the device's (joint's) open fault events with its reason, in
   /// one transaction; returns how many it closed. Throws std::invalid_argument when the device
-  /// has no stored history yet, and the store's error on a database failure.
+  /// has no stored history yet, std::runtime_error while the store fails or cycles wait.
   virtual int rebaseline(const RebaselinePoint& mark) = 0;
 
  protected:

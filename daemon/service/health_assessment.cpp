@@ -1,5 +1,6 @@
 #include "daemon/service/health_assessment.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -159,6 +160,36 @@ std::vector<gravitas::msg::JointHealth> mark_stale(std::vector<gravitas::msg::Jo
     joint.level(kStale);
     joint.message(reason);
     joint.stamp_ns(stamp_ns);
+  }
+  return health;
+}
+
+std::string_view store_state_name(StoreState state) {
+  switch (state) {
+    case StoreState::kOk:
+      return "ok";
+    case StoreState::kFull:
+      return "full";
+    case StoreState::kIoError:
+      return "io_error";
+    case StoreState::kBusy:
+      return "busy";
+    case StoreState::kFailing:
+      break;
+  }
+  return "failing";
+}
+
+std::vector<gravitas::msg::JointHealth> mark_store(std::vector<gravitas::msg::JointHealth> health,
+                                                   const StoreStatus& store) {
+  const std::string name(store_state_name(store.state));
+  for (auto& joint : health) {
+    joint.store_state(name);
+    if (store.state != StoreState::kOk) {
+      joint.level(std::max(joint.level(), kError));
+      joint.message("history not stored (store " + name + ", " + std::to_string(store.queued) +
+                    " cycle(s) waiting): " + joint.message());
+    }
   }
   return health;
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "daemon/service/config.hpp"
+#include "daemon/service/cycle_sink.hpp"
 #include "diagnostics/health.hpp"
 #include "estimator/calibration_result.hpp"
 #include "idl/gravitas.h"
@@ -29,5 +30,11 @@ void apply_diagnostics(std::vector<gravitas::msg::JointHealth>& health,
 [[nodiscard]] std::vector<gravitas::msg::JointHealth> mark_stale(
     std::vector<gravitas::msg::JointHealth> health, const std::string& reason,
     std::int64_t stamp_ns);
+
+/// The health as published: store_state names the history store's state; while the store
+/// fails every joint is at least ERROR, its message saying the history is not being stored
+/// before the verdict's own. The cycle's own verdict (as stored) is the unmarked input.
+[[nodiscard]] std::vector<gravitas::msg::JointHealth> mark_store(
+    std::vector<gravitas::msg::JointHealth> health, const StoreStatus& store);
 
 }  // namespace gravitas::daemon::service

@@ -63,6 +63,8 @@ struct Service::Impl {
   std::unique_ptr<dds::CommandServer> commands;
   CommandAdmission admission;
   std::unique_ptr<CycleSink> sink;
+  StoreStatus store_status;                            // the sink's, as of its last call
+  StoreState published_store_state = StoreState::kOk;  // as every device's health last said
   std::vector<DeviceSlot> devices;
   dds::ProgressRelay progress;  // before the pool: its threads publish through it until joined
   std::optional<DaemonConfig> pending_config;
@@ -97,6 +99,32 @@ struct Service::Impl {
     }
   }
 
+  // Health goes out with the history store's state (see mark_store).
+  void publish_health(const std::string& what,
+                      const std::vector<gravitas::msg::JointHealth>& health) {
+    log_publish_error(what, publisher->publish_health(mark_store(health, store_status)));
+  }
+
+  // After the store failed or recovered, every device's health says so at once, not only at its
+  // next cycle.
+  void follow_store() {
+    sink->retry();
+    store_status = sink->status();
+    if (store_status.state == published_store_state) {
+      return;
+    }
+    published_store_state = store_status.state;
+    for (const auto& slot : devices) {
+      if (!slot.last_health.empty()) {
+        publish_health(slot.config.id, slot.last_health);
+      }
+    }
+    notifier.status(store_status.state == StoreState::kOk
+                        ? std::string("history: storing again")
+                        : "history not stored (store " +
+                              std::string(store_state_name(store_status.state)) + ")");
+  }
+
   // Writers are created with the fleet's resource limits and deadline; when a reload changes
   // them, they are created again and every kept device's latest health republished on them.
   void update_publisher() {
@@ -118,7 +146,7 @@ struct Service::Impl {
                              std::to_string(settings.fleet.joints) + " joint(s)");
     for (const auto& slot : devices) {
       if (!slot.last_health.empty()) {
-        log_publish_error(slot.config.id, publisher->publish_health(slot.last_health));
+        publish_health(slot.config.id, slot.last_health);
       }
     }
   }
@@ -153,6 +181,7 @@ struct Service::Impl {
     update_publisher();
     commands = std::make_unique<dds::CommandServer>(*participant);
     sink = hooks.make_sink(config);
+    store_status = sink->status();
     for (auto& slot : devices) {
       warm_up(slot, *sink);
     }
@@ -231,12 +260,15 @@ struct Service::Impl {
     completed.finished_ns = finished_ns;
     completed.result = &result;
     completed.health = &health;
-    sink->store(completed);  // stored first: what is published is in the history
+    // Stored first: what is published with store_state "ok" is in the history. While the
+    // store fails the cycle waits in the sink's queue and is published all the same.
+    const bool stored = sink->store(completed);
+    store_status = sink->status();
 
     const std::string what = slot.config.id + " cycle " + std::to_string(w.cycle);
     log_publish_error(what, publisher->publish_result(dds::to_msg(
                                 result, dds::CycleStamp{slot.config.id, w.cycle, finished_ns})));
-    log_publish_error(what, publisher->publish_health(health));
+    publish_health(what, health);
 
     log_changes(slot, health);
     slot.cycles_done = w.cycle;
@@ -249,10 +281,13 @@ struct Service::Impl {
     for (const auto& joint : health) {
       worst = std::max(worst, static_cast<int>(joint.level()));
     }
-    const std::string line = slot.config.id + " cycle " + std::to_string(w.cycle) + ": " +
-                             result.status + ", worst joint " +
-                             dds::level_name(static_cast<std::uint8_t>(worst)) + " (" +
-                             std::to_string(cycles_completed) + " cycles completed)";
+    const std::string line =
+        slot.config.id + " cycle " + std::to_string(w.cycle) + ": " + result.status +
+        ", worst joint " + dds::level_name(static_cast<std::uint8_t>(worst)) + " (" +
+        std::to_string(cycles_completed) + " cycles completed" +
+        (stored ? ")"
+                : "; not stored yet: store " + std::string(store_state_name(store_status.state)) +
+                      ", " + std::to_string(store_status.queued) + " cycle(s) waiting)");
     log(worst >= 2 ? Priority::kWarning : Priority::kInfo, line);
     notifier.status(line);
   }
@@ -361,7 +396,7 @@ struct Service::Impl {
     try {
       auto done = rebaseline_device(slot, *sink, arguments.joint, arguments.reason, wall_ns());
       if (!done.health.empty()) {
-        log_publish_error(slot.config.id, publisher->publish_health(done.health));
+        publish_health(slot.config.id, done.health);
         log_changes(slot, done.health);
         slot.last_health = std::move(done.health);
       }
@@ -370,6 +405,10 @@ struct Service::Impl {
     } catch (const std::invalid_argument& e) {
       reply.accepted(false);
       reply.reason(std::string("refused: ") + e.what());
+    } catch (const std::runtime_error& e) {  // the history store fails: the device goes on
+      reply.accepted(false);
+      reply.reason(std::string("refused: ") + e.what());
+      store_status = sink->status();
     }
   }
 
@@ -443,7 +482,7 @@ struct Service::Impl {
         slot.stale = true;
         slot.last_health = mark_stale(
             slot.last_health, "no completed cycle for " + format_duration(limit), wall_ns());
-        log_publish_error(slot.config.id, publisher->publish_health(slot.last_health));
+        publish_health(slot.config.id, slot.last_health);
         log(Priority::kWarning,
             slot.config.id + " is STALE: no completed cycle for " + format_duration(limit));
       }
@@ -464,7 +503,7 @@ struct Service::Impl {
       if (slot != nullptr && !slot->last_health.empty()) {
         slot->stale = true;
         slot->last_health = mark_stale(slot->last_health, why, wall_ns());
-        log_publish_error(slot->config.id, publisher->publish_health(slot->last_health));
+        publish_health(slot->config.id, slot->last_health);
       }
     }
   }
@@ -518,6 +557,7 @@ struct Service::Impl {
       }
       abandon_overdue(now);
       check_stale(now);
+      follow_store();
       if (now >= next_liveliness) {
         participant->assert_liveliness();
         next_liveliness = now + liveliness_period;
@@ -550,6 +590,9 @@ struct Service::Impl {
       }
       if (const auto timeout = pool.next_timeout(config.cycle_timeout)) {
         wake = std::min(wake, *timeout);
+      }
+      if (const auto retry = sink->next_retry()) {
+        wake = std::min(wake, *retry);
       }
       const auto timeout_ms = std::clamp<std::int64_t>(
           std::chrono::duration_cast<milliseconds>(wake - Clock::now()).count() + 1, 0, 1000);

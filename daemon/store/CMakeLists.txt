@@ -13,6 +13,7 @@ add_library(gravitas_store
   retention_worker.cpp
   schema.cpp
   severity.cpp
+  store_error.cpp
   transaction.cpp)
 target_include_directories(gravitas_store PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_store

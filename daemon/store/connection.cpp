@@ -29,7 +29,7 @@ std::string_view hint_for(int code) {
     case SQLITE_AUTH:
       return "permission denied; check file permissions or use --db / GRAVITAS_DB";
     case SQLITE_FULL:
-      return "the disk is full; free space, the cycle was not stored";
+      return "the disk is full; free space on its file system";
     case SQLITE_IOERR:
       return "an I/O error occurred; check the disk";
     case SQLITE_CONSTRAINT:

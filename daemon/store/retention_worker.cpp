@@ -52,6 +52,11 @@ void RetentionWorker::check() const {
   }
 }
 
+std::optional<std::string> RetentionWorker::take_transient_failure() {
+  std::lock_guard lock(mutex_);
+  return std::exchange(transient_failure_, std::nullopt);
+}
+
 void RetentionWorker::loop() {
   for (;;) {
     {
@@ -75,6 +80,15 @@ void RetentionWorker::loop() {
       std::lock_guard lock(mutex_);
       last_report_ = report;
       ++passes_;
+    } catch (const StoreError& e) {
+      std::lock_guard lock(mutex_);
+      if (is_transient(e.failure())) {
+        transient_failure_ = e.what();
+        continue;
+      }
+      failure_ = std::current_exception();
+      done_.notify_all();
+      return;
     } catch (...) {
       std::lock_guard lock(mutex_);
       failure_ = std::current_exception();

@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <functional>
 #include <mutex>
+#include <optional>
+#include <string>
 #include <thread>
 
 #include "daemon/store/history_store.hpp"
@@ -38,7 +40,11 @@ class RetentionWorker {
   /// the worker's failure if there was one and returns the report of the last pass.
   RetentionReport wait_for_passes(std::int64_t count);
   /// Rethrows the exception that stopped the worker, if any. The daemon calls this each cycle.
+  /// A transient store failure (full disk, I/O error, busy) does not stop the worker: the pass
+  /// is tried again at the next interval, and take_transient_failure() hands over its message.
   void check() const;
+  /// The message of the last transient failure since the previous call, if any.
+  [[nodiscard]] std::optional<std::string> take_transient_failure();
 
  private:
   void loop();
@@ -56,6 +62,7 @@ class RetentionWorker {
   std::int64_t passes_ = 0;
   RetentionReport last_report_;
   std::exception_ptr failure_;
+  std::optional<std::string> transient_failure_;
   std::thread thread_;
 };
 

@@ -20,7 +20,7 @@ add_executable(command_flooder command_flooder.cpp)
 target_link_libraries(command_flooder PRIVATE gravitas_dds gravitas_warnings)
 
 add_executable(gravitasd_tests gravitasd_process_test.cpp fleet_process_test.cpp
-  rebaseline_process_test.cpp)
+  rebaseline_process_test.cpp full_disk_process_test.cpp)
 target_link_libraries(gravitasd_tests
   PRIVATE gravitas_dds gravitas_store gravitas_test_process GTest::gtest_main gravitas_warnings)
 target_compile_definitions(gravitasd_tests PRIVATE
@@ -39,3 +39,15 @@ target_compile_definitions(gravitas_systemd_tests PRIVATE
   GRAVITAS_INSTALL_SBINDIR="${CMAKE_INSTALL_FULL_SBINDIR}")
 add_dependencies(gravitas_systemd_tests gravitasd)
 gtest_discover_tests(gravitas_systemd_tests)
+
+# The crash-safety soak of the real daemon (ctest runs the short variant; docs/STORE.md gives
+# the 1,000-kill command).
+find_package(SQLite3 REQUIRED)
+add_executable(gravitasd_soak_tests crash_soak_test.cpp)
+target_link_libraries(gravitasd_soak_tests
+  PRIVATE gravitas_dds gravitas_store gravitas_test_process SQLite::SQLite3 GTest::gtest_main
+  gravitas_warnings)
+target_compile_definitions(gravitasd_soak_tests PRIVATE GRAVITASD_PATH="$<TARGET_FILE:gravitasd>"
+  GRAVITAS_CLI_PATH="$<TARGET_FILE:gravitas>")
+add_dependencies(gravitasd_soak_tests gravitasd)
+gtest_discover_tests(gravitasd_soak_tests PROPERTIES TIMEOUT 600)

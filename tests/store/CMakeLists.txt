@@ -56,3 +56,8 @@ add_executable(record_json_test record_json_test.cpp)
 target_link_libraries(record_json_test PRIVATE
   gravitas_cli gravitas_store_test_support gravitas_warnings GTest::gtest_main)
 gtest_discover_tests(record_json_test)
+
+add_executable(store_full_disk_test full_disk_test.cpp)
+target_link_libraries(store_full_disk_test PRIVATE
+  gravitas_store gravitas_store_test_support gravitas_warnings GTest::gtest_main)
+gtest_discover_tests(store_full_disk_test)

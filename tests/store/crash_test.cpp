@@ -15,6 +15,7 @@
 #include "daemon/store/history_store.hpp"
 #include "tests/store/random_result.hpp"
 #include "tests/store/temp_dir.hpp"
+#include "tests/store/whole_cycles.hpp"
 
 namespace gravitas::daemon::store {
 namespace {
@@ -24,14 +25,7 @@ struct Committed {
   std::uint64_t seed;
 };
 
-CycleRecord record_for(std::uint64_t seed) {
-  CycleRecord record;
-  record.result = test::random_result(seed, 6, 400);
-  record.started_unix_s = 1.7e9 + static_cast<double>(seed);
-  record.ended_unix_s = record.started_unix_s + 60.0;
-  record.settings = {{"seed", seed}};
-  return record;
-}
+CycleRecord record_for(std::uint64_t seed) { return test::random_cycle_record(seed, 6, 400); }
 
 [[noreturn]] void writer_child(const std::filesystem::path& path, std::uint64_t first_seed,
                                int pipe_fd) {
@@ -106,13 +100,7 @@ TEST(CrashSafety, SigkillAtRandomPointsNeverLosesOrTearsACycle) {
     }
     EXPECT_EQ(check.query_text("PRAGMA integrity_check", "t"), "ok");
     EXPECT_EQ(check.query_int("SELECT count(*) FROM pragma_foreign_key_check", "t"), 0);
-    // No torn cycle: each stored cycle has all its joints and all its trace points.
-    EXPECT_EQ(check.query_int("SELECT count(*) FROM cycles c WHERE c.joint_count != (SELECT "
-                              "count(*) FROM joint_results r WHERE r.cycle_ref = c.id) OR "
-                              "c.trace_point_count != (SELECT count(*) FROM trace_points t "
-                              "WHERE t.cycle_ref = c.id) OR c.trace_point_count = 0",
-                              "t"),
-              0);
+    EXPECT_EQ(test::torn_cycle_count(check, /*with_verdicts=*/false), 0) << "a cycle is torn";
     const auto stored = check.query_int("SELECT count(*) FROM cycles", "t");
     // At most one cycle committed after the last report (killed between COMMIT and write()).
     EXPECT_LE(stored - stored_before - reported_now, 1);

@@ -103,4 +103,13 @@ estimator::CalibrationResult random_result(std::uint64_t seed, int joints, int t
   return result;
 }
 
+daemon::store::CycleRecord random_cycle_record(std::uint64_t seed, int joints, int trace_points) {
+  daemon::store::CycleRecord record;
+  record.result = random_result(seed, joints, trace_points);
+  record.started_unix_s = 1.7e9 + static_cast<double>(seed);
+  record.ended_unix_s = record.started_unix_s + 60.0;
+  record.settings = {{"seed", seed}};
+  return record;
+}
+
 }  // namespace gravitas::test
