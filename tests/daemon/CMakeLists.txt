@@ -5,7 +5,7 @@ target_include_directories(gravitas_test_process PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_test_process PRIVATE gravitas_warnings)
 
 add_executable(gravitas_daemon_unit_tests service_config_test.cpp dds_command_test.cpp
-  command_gate_test.cpp cycle_pool_test.cpp)
+  command_gate_test.cpp cycle_pool_test.cpp store_state_test.cpp)
 target_link_libraries(gravitas_daemon_unit_tests
   PRIVATE gravitas_service GTest::gtest_main gravitas_warnings)
 gtest_discover_tests(gravitas_daemon_unit_tests)

@@ -208,5 +208,17 @@ TEST_F(GravitasdFullDisk, ARestartOnAFullDiskRunsReportsTheStoreAndOpensItOnceSp
   EXPECT_GE(check_history(), 1);
 }
 
+// What waiting cannot fix ends the start with the reason and exit status 1, never a crash.
+TEST_F(GravitasdTest, AHistoryFileThatCannotBeUsedEndsTheStartWithItsReasonAndExitOne) {
+  std::ofstream(path("history.db"), std::ios::binary) << std::string(8192, '\x5a');
+  auto daemon = start({"--runner", "synthetic", "--domain", std::to_string(kDomain)});
+  EXPECT_EQ(daemon->wait(milliseconds(15000)), 1) << daemon->stderr_text();
+  EXPECT_EQ(daemon->killed_by(), 0);
+  EXPECT_NE(daemon->stderr_text().find("<3>gravitasd: history database"), std::string::npos)
+      << daemon->stderr_text();
+  EXPECT_NE(daemon->stderr_text().find("not a SQLite database"), std::string::npos)
+      << daemon->stderr_text();
+}
+
 }  // namespace
 }  // namespace gravitas::test
