@@ -47,7 +47,8 @@ TEST_F(GravitasdTest, RebaselineClosesTheFaultStartsANewBaselineAndSurvivesARest
   };
   const auto cycle = [&](const ChildProcess& daemon, int n) {
     command("self_test");
-    return wait_for_log(daemon, "hand-1 cycle " + std::to_string(n) + ": ");
+    // The cycle line, logged after the level changes; not the sink's earlier "fault events" line.
+    return wait_for_log(daemon, "hand-1 cycle " + std::to_string(n) + ": ok, worst joint");
   };
   const auto cli = [&](std::vector<std::string> args) {
     args.insert(args.begin(), GRAVITAS_CLI_PATH);
