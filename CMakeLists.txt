@@ -22,6 +22,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 
 # Dependencies point one way: plant -> estimator -> diagnostics -> daemon.
+add_subdirectory(common)
 add_subdirectory(plant)
 add_subdirectory(estimator)
 add_subdirectory(diagnostics)

@@ -23,4 +23,4 @@ target_include_directories(gravitas_plant
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(gravitas_plant
   PUBLIC Eigen3::Eigen
-  PRIVATE gravitas_warnings tomlplusplus::tomlplusplus)
+  PRIVATE gravitas_common gravitas_warnings tomlplusplus::tomlplusplus)

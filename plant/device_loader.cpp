@@ -4,12 +4,12 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <fstream>
 #include <initializer_list>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
 
+#include "common/bounded_file.hpp"
 #include "plant/embedded_devices.hpp"  // generated
 
 namespace gravitas::plant {
@@ -274,15 +274,9 @@ DeviceModel load_device(std::string_view name_or_path) {
     }
   }
   const std::string path(name_or_path);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw std::invalid_argument("device '" + path +
-                                "' is neither an embedded model (two-link, six-dof) nor a "
-                                "readable TOML file");
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_device(text.str(), path);
+  const std::string text = common::read_bounded_file(
+      path, "device file", "a device is an embedded model, two-link or six-dof, or a TOML file");
+  return parse_device(text, path);
 }
 
 }  // namespace gravitas::plant

@@ -8,6 +8,24 @@
 namespace gravitas::plant {
 namespace {
 
+// Ranges beyond "positive" and "finite" (docs/PLANT.md lists them all), each one where a value
+// outside made a cycle throw, run out of memory or take minutes.
+constexpr double kMinPeriodS = 1e-4;  // s: 10 kHz sampling
+constexpr double kMaxPeriodS = 2e-3;  // s: 500 Hz sampling
+constexpr int kMaxSubsteps = 100;
+constexpr double kMinComDistanceM = 1e-6;  // m: |link.com_m|
+constexpr double kMaxComDistanceM = 10.0;
+constexpr double kMinGravity = 1.0;  // m/s^2
+constexpr double kMaxGravity = 50.0;
+constexpr double kMinSensorGain = 0.01;  // |deg/V|
+constexpr double kMaxSensorGain = 1000.0;
+
+std::string number_text(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
 [[noreturn]] void fail(const DeviceModel& model, std::size_t joint, std::string_view key,
                        std::string_view what) {
   std::ostringstream msg;
@@ -60,9 +78,26 @@ void validate(const DeviceModel& model) {
                        std::to_string(kMaxJoints) + " are supported");
   }
   if (model.joints.size() != d.joints.size()) where("joint", "truth and description disagree");
-  if (!(d.period_s > 0.0 && d.period_s <= 0.1)) where("period_s", "must be in (0, 0.1] s");
-  if (model.substeps < 1 || model.substeps > 1000) where("substeps", "must be in [1, 1000]");
-  if (!d.gravity_m_per_s2.allFinite()) where("gravity_m_per_s2", "must be finite");
+  // A shorter period multiplies every buffer and loop of a cycle (1e-6 s: gigabytes); a longer
+  // one leaves the estimator's load-reversal probe (15 Hz) under 20 samples per period.
+  if (!(d.period_s >= kMinPeriodS && d.period_s <= kMaxPeriodS)) {
+    where("period_s", "is " + number_text(d.period_s) + " s; it must be in [" +
+                          number_text(kMinPeriodS) + ", " + number_text(kMaxPeriodS) +
+                          "] s (500 Hz to 10 kHz sampling)");
+  }
+  // Each substep costs a full integration step: 100 of them already make a cycle 100 times
+  // longer (two-link at 1000: a minute a cycle).
+  if (model.substeps < 1 || model.substeps > kMaxSubsteps) {
+    where("substeps", "is " + std::to_string(model.substeps) + "; it must be in [1, " +
+                          std::to_string(kMaxSubsteps) + "]");
+  }
+  if (!d.gravity_m_per_s2.allFinite() || !(d.gravity_m_per_s2.norm() >= kMinGravity) ||
+      !(d.gravity_m_per_s2.norm() <= kMaxGravity)) {
+    where("gravity_m_per_s2", "has magnitude " + number_text(d.gravity_m_per_s2.norm()) +
+                                  " m/s^2; it must be in [" + number_text(kMinGravity) + ", " +
+                                  number_text(kMaxGravity) +
+                                  "] m/s^2 (the calibration identifies the sensors by gravity)");
+  }
   for (std::size_t j = 0; j < d.joints.size(); ++j) {
     const JointDescription& jd = d.joints[j];
     const JointTruth& jt = model.joints[j];
@@ -82,8 +117,16 @@ void validate(const DeviceModel& model) {
     require_positive(model, j, "motor.torque_constant_n_m_per_a", t.torque_constant_n_m_per_a);
     require_positive(model, j, "motor.current_limit_a", t.current_limit_a);
     require_non_negative(model, j, "tendon.pretension_n", t.pretension_n);
-    require_non_negative(model, j, "link.mass_kg", jt.link.mass_kg);
-    if (!jt.link.com_m.allFinite()) fail(model, j, "link.com_m", "must be finite");
+    // Gravity acting on each link is what the calibration measures: a massless link, or one
+    // whose centre of mass lies on its axis, gives it nothing to measure.
+    require_positive(model, j, "link.mass_kg", jt.link.mass_kg);
+    const double com_distance = jt.link.com_m.allFinite() ? jt.link.com_m.stableNorm() : 0.0;
+    if (!(com_distance >= kMinComDistanceM && com_distance <= kMaxComDistanceM)) {
+      fail(model, j, "link.com_m",
+           "lies " + number_text(com_distance) + " m from the joint axis; it must lie " +
+               number_text(kMinComDistanceM) + " to " + number_text(kMaxComDistanceM) +
+               " m off it (not [0, 0, 0]: gravity must load the joint)");
+    }
     const Eigen::Matrix3d& inertia = jt.link.inertia_kg_m2;
     if (!inertia.allFinite() || !inertia.isApprox(inertia.transpose())) {
       fail(model, j, "link.inertia_kg_m2", "must be a finite symmetric tensor");
@@ -110,8 +153,11 @@ void validate(const DeviceModel& model) {
     require_positive(model, j, "friction.coulomb_velocity_scale_rad_per_s",
                      jt.friction.coulomb_velocity_scale_rad_per_s);
     const double gain = jt.sensor.gain_deg_per_v;
-    if (!std::isfinite(gain) || gain == 0.0) {
-      fail(model, j, "sensor.gain_deg_per_v", "must be a non-zero number");
+    if (!(std::abs(gain) >= kMinSensorGain && std::abs(gain) <= kMaxSensorGain)) {
+      fail(model, j, "sensor.gain_deg_per_v",
+           "is " + number_text(gain) + "; its magnitude must be in [" +
+               number_text(kMinSensorGain) + ", " + number_text(kMaxSensorGain) +
+               "] deg/V (either sign)");
     }
     if (!std::isfinite(jt.sensor.offset_deg)) fail(model, j, "sensor.offset_deg", "must be finite");
     require_non_negative(model, j, "sensor.position_noise_v", jt.sensor.position_noise_v);

@@ -14,6 +14,8 @@ namespace gravitas::daemon::cli {
 namespace {
 
 constexpr double kDay = 86400.0;
+constexpr double kEarliestUnixS = -62135596800.0;  // 0001-01-01T00:00:00Z
+constexpr double kLatestUnixS = 253402300799.0;    // 9999-12-31T23:59:59Z
 
 [[noreturn]] void reject(std::string_view text, const std::string& detail) {
   throw std::invalid_argument(
@@ -296,7 +298,9 @@ double now_unix_s() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-double parse_time(std::string_view input, double now) {
+namespace {
+
+double parse_time_unchecked(std::string_view input, double now) {
   const auto text = trim(input);
   if (text.empty()) {
     reject(input, "it is empty");
@@ -308,8 +312,9 @@ double parse_time(std::string_view input, double now) {
   if (text.front() == '@') {
     double seconds = 0.0;
     const auto parsed = std::from_chars(text.data() + 1, text.data() + text.size(), seconds);
-    if (parsed.ec != std::errc() || parsed.ptr != text.data() + text.size()) {
-      reject(input, "expected Unix seconds after '@'");
+    if (parsed.ec != std::errc() || parsed.ptr != text.data() + text.size() ||
+        !std::isfinite(seconds)) {
+      reject(input, "expected Unix seconds (a finite number) after '@'");
     }
     return seconds;
   }
@@ -343,6 +348,19 @@ double parse_time(std::string_view input, double now) {
                       std::string(text) + " ago'");
   }
   reject(input, "");
+}
+
+}  // namespace
+
+double parse_time(std::string_view input, double now) {
+  const double t = parse_time_unchecked(input, now);
+  // A time outside the years 1..9999 is a typo, not a bound to clamp to.
+  if (!std::isfinite(t) || t < kEarliestUnixS || t > kLatestUnixS) {
+    reject(input, "it lies outside the years 1 to 9999 (Unix seconds " +
+                      std::to_string(static_cast<long long>(kEarliestUnixS)) + " to " +
+                      std::to_string(static_cast<long long>(kLatestUnixS)) + ")");
+  }
+  return t;
 }
 
 }  // namespace gravitas::daemon::cli

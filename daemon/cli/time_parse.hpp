@@ -13,7 +13,8 @@
 namespace gravitas::daemon::cli {
 
 /// Seconds since the Unix epoch for `text`; relative forms count from `now_unix_s`. Throws
-/// std::invalid_argument with the accepted forms when `text` is none of them.
+/// std::invalid_argument with the accepted forms when `text` is none of them, and when the time
+/// is not finite (@nan, @inf) or lies outside the years 1 to 9999.
 [[nodiscard]] double parse_time(std::string_view text, double now_unix_s);
 
 /// Wall-clock now, in Unix seconds.

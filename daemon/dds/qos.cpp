@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 
@@ -24,8 +25,10 @@ namespace {
 // host and domain (each participant id needs its own port pair).
 constexpr std::uint32_t kMaxParticipantsPerHost = 32;
 
+// Saturates at the 32-bit seconds of a DDS duration (68 years) instead of wrapping negative.
 Duration_t to_duration(std::chrono::milliseconds ms) {
-  const auto count = ms.count();
+  const auto count = std::clamp<std::int64_t>(
+      ms.count(), 0, std::int64_t{std::numeric_limits<std::int32_t>::max()} * 1000);
   return Duration_t{static_cast<std::int32_t>(count / 1000),
                     static_cast<std::uint32_t>((count % 1000) * 1000000)};
 }

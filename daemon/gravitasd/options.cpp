@@ -29,7 +29,11 @@ service::DaemonConfig resolve_config(const DaemonOptions& options) {
     config.domain_id = dds::ros_domain_id().value_or(0);
   }
   if (options.interval) {
-    config.interval = service::parse_duration(*options.interval);
+    try {
+      config.interval = service::parse_duration(*options.interval);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--interval: ") + e.what());
+    }
   }
   if (options.cycles) {
     config.cycles = *options.cycles;

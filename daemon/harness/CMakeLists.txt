@@ -5,7 +5,7 @@ add_library(gravitas_harness
 target_include_directories(gravitas_harness PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_harness
   PUBLIC gravitas_cycle gravitas_diagnostics gravitas_dds nlohmann_json::nlohmann_json
-  PRIVATE gravitas_warnings tomlplusplus::tomlplusplus)
+  PRIVATE gravitas_common gravitas_warnings tomlplusplus::tomlplusplus)
 find_package(Threads REQUIRED)
 target_link_libraries(gravitas_harness PRIVATE Threads::Threads)
 

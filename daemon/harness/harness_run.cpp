@@ -44,7 +44,12 @@ std::vector<cycle::ActiveFault> faults_at(const Scenario& scenario, int c) {
 }
 
 plant::DeviceModel load_scenario_device(const Scenario& scenario) {
-  plant::DeviceModel device = plant::load_device(scenario.device);
+  plant::DeviceModel device;
+  try {
+    device = plant::load_device(scenario.device);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(scenario.file + ": key 'device': " + e.what());
+  }
   const int n = device.description.joint_count();
   for (const ScenarioFault& f : scenario.faults) {
     if (f.joint > n) {

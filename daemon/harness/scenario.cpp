@@ -4,9 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "common/bounded_file.hpp"
 
 namespace gravitas::daemon::harness {
 namespace {
@@ -40,6 +41,44 @@ std::int64_t integer(const toml::table& t, std::string_view source, std::string_
   return *v;
 }
 
+/// Reads the string t[key]; nullopt when absent, an error naming the key when not a string.
+std::optional<std::string> optional_text(const toml::table& t, std::string_view source,
+                                         const std::string& name, std::string_view key) {
+  const toml::node* n = t.get(key);
+  if (n == nullptr) return std::nullopt;
+  const auto v = n->value_exact<std::string>();
+  if (!v) fail(source, name, "must be a string");
+  return *v;
+}
+
+// The magnitude ranges that mean something for each kind (units in plant/fault.hpp): a fraction
+// lost is below 1 (all of it is a broken tendon or a dead motor), a noise multiple and a
+// backlash are not negative, a friction increase cannot remove more than all friction.
+void check_magnitude(plant::FaultKind kind, double m, std::string_view source,
+                     const std::string& name) {
+  const auto out_of = [&](const std::string& range) {
+    std::ostringstream msg;
+    msg << "must be in " << range << " for " << plant::to_string(kind) << ", not " << m;
+    fail(source, name, msg.str());
+  };
+  if (!std::isfinite(m)) fail(source, name, "must be a finite number");
+  switch (kind) {
+    case plant::FaultKind::kTendonStiffness:
+    case plant::FaultKind::kMotorTorque:
+      if (!(m >= 0.0 && m < 1.0)) out_of("[0, 1)");
+      break;
+    case plant::FaultKind::kSensorNoise:
+    case plant::FaultKind::kTendonSlack:
+      if (!(m >= 0.0)) out_of("[0, inf)");
+      break;
+    case plant::FaultKind::kTendonFriction:
+      if (!(m >= -1.0)) out_of("[-1, inf)");
+      break;
+    default:
+      break;
+  }
+}
+
 }  // namespace
 
 Scenario parse_scenario(std::string_view toml_text, std::string_view source) {
@@ -55,8 +94,9 @@ Scenario parse_scenario(std::string_view toml_text, std::string_view source) {
   allow_only(root, source, "", {"device", "seed", "cycles", "fault", "description"});
   Scenario s;
   s.file = std::string(source);
-  const auto device = root["device"].value<std::string>();
+  const auto device = optional_text(root, source, "device", "device");
   if (!device || device->empty()) fail(source, "device", "must name a device model or file");
+  (void)optional_text(root, source, "description", "description");
   s.device = *device;
   s.seed = static_cast<std::uint64_t>(integer(root, source, "", "seed", 0, INT64_MAX));
   s.cycles = static_cast<int>(integer(root, source, "", "cycles", 1, 1000000));
@@ -71,7 +111,7 @@ Scenario parse_scenario(std::string_view toml_text, std::string_view source) {
                  {"joint", "kind", "onset_cycle", "profile", "magnitude", "ramp_cycles"});
       const auto key = [&](const char* k) { return prefix + k; };
       ScenarioFault f;
-      const auto kind_name = (*t)["kind"].value<std::string>();
+      const auto kind_name = optional_text(*t, source, key("kind"), "kind");
       if (!kind_name) fail(source, key("kind"), "is missing");
       const auto kind = plant::fault_kind_from_string(*kind_name);
       if (!kind) {
@@ -83,14 +123,15 @@ Scenario parse_scenario(std::string_view toml_text, std::string_view source) {
       f.kind = *kind;
       f.joint = static_cast<int>(integer(*t, source, prefix, "joint", 1, 6));
       f.onset_cycle = static_cast<int>(integer(*t, source, prefix, "onset_cycle", 0, s.cycles - 1));
-      const std::string profile = (*t)["profile"].value_or(std::string("step"));
+      const std::string profile =
+          optional_text(*t, source, key("profile"), "profile").value_or("step");
       if (profile == "step") {
         f.profile = plant::FaultProfile::kStep;
       } else if (profile == "ramp") {
         f.profile = plant::FaultProfile::kRamp;
         f.ramp_cycles = static_cast<int>(integer(*t, source, prefix, "ramp_cycles", 1, 1000000));
       } else {
-        fail(source, key("profile"), "must be \"step\" or \"ramp\"");
+        fail(source, key("profile"), "must be \"step\" or \"ramp\", not \"" + profile + "\"");
       }
       if (f.profile == plant::FaultProfile::kStep && t->contains("ramp_cycles")) {
         fail(source, key("ramp_cycles"), "only applies to profile = \"ramp\"");
@@ -99,7 +140,8 @@ Scenario parse_scenario(std::string_view toml_text, std::string_view source) {
         const toml::node* m = t->get("magnitude");
         if (m == nullptr) fail(source, key("magnitude"), "is missing");
         const auto v = m->value<double>();
-        if (!v) fail(source, key("magnitude"), "must be a number");
+        if (!v || !m->is_number()) fail(source, key("magnitude"), "must be a number");
+        check_magnitude(f.kind, *v, source, key("magnitude"));
         f.magnitude = *v;
       } else if (t->contains("magnitude")) {
         fail(source, key("magnitude"), "is not taken by " + *kind_name);
@@ -111,11 +153,7 @@ Scenario parse_scenario(std::string_view toml_text, std::string_view source) {
 }
 
 Scenario load_scenario(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot read the scenario file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_scenario(text.str(), path);
+  return parse_scenario(common::read_bounded_file(path, "scenario file"), path);
 }
 
 std::optional<double> magnitude_at(const ScenarioFault& fault, int cycle) {

@@ -19,4 +19,4 @@ add_library(gravitas_service STATIC
 target_include_directories(gravitas_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_service
   PUBLIC gravitas_dds gravitas_estimator gravitas_plant gravitas_diagnostics tomlplusplus::tomlplusplus
-  PRIVATE gravitas_warnings PkgConfig::LIBSYSTEMD)
+  PRIVATE gravitas_common gravitas_warnings PkgConfig::LIBSYSTEMD)

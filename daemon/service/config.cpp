@@ -5,11 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
+#include "common/bounded_file.hpp"
 #include "daemon/service/duration.hpp"
 
 namespace gravitas::daemon::service {
@@ -96,6 +96,8 @@ token = ""
 [synthetic]
 cycle_time = "200ms"  # wall time a synthetic cycle takes (it can be interrupted)
 )toml";
+
+constexpr double kMaxAgeDays = 36525.0;
 
 [[noreturn]] void fail(std::string_view source, const std::string& key, const std::string& what) {
   throw std::invalid_argument(std::string(source) + ": " + key + ": " + what);
@@ -299,12 +301,25 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
     fail(source, "thresholds.stale_after_intervals", "must be 1..1000");
   }
   t.stale_after_intervals = static_cast<int>(stale);
-  for (const auto& [key, value] :
-       {std::pair<const char*, double>{"max_current_fraction_warn", t.max_current_fraction_warn},
-        {"gain_ci95_halfwidth_warn_percent", t.gain_ci95_halfwidth_warn_percent},
-        {"offset_ci95_halfwidth_warn_deg", t.offset_ci95_halfwidth_warn_deg}}) {
-    if (!(value > 0.0)) {
-      fail(source, std::string("thresholds.") + key, "must be a positive number");
+  // A threshold no cycle can reach (inf, 1e300) is no threshold: each has a range that means
+  // something for its quantity.
+  struct Range {
+    const char* key;
+    double value;
+    double max;
+    const char* unit;
+  };
+  for (const auto& [key, value, max, unit] :
+       {Range{"max_current_fraction_warn", t.max_current_fraction_warn, 1.0,
+              "a fraction of the current limit"},
+        Range{"gain_ci95_halfwidth_warn_percent", t.gain_ci95_halfwidth_warn_percent, 100.0,
+              "percent of the gain"},
+        Range{"offset_ci95_halfwidth_warn_deg", t.offset_ci95_halfwidth_warn_deg, 90.0,
+              "degrees"}}) {
+    if (!(value > 0.0 && value <= max)) {
+      std::ostringstream range;
+      range << "must be a number in (0, " << max << "] (" << unit << "), not " << value;
+      fail(source, std::string("thresholds.") + key, range.str());
     }
   }
 
@@ -323,8 +338,9 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
         {"verdict_max_age_days", &retention.verdict_max_age_days},
         {"cycle_max_age_days", &retention.cycle_max_age_days}}) {
     read_value(storage, source, "storage.", key, *days, "number");
-    if (!std::isfinite(*days) || *days < 0.0) {
-      fail(source, std::string("storage.") + key, "must be a number of days >= 0 (0: keep)");
+    if (!std::isfinite(*days) || *days < 0.0 || *days > kMaxAgeDays) {
+      fail(source, std::string("storage.") + key,
+           "must be a number of days in [0, 36525] (0: keep; at most 100 years)");
     }
   }
 
@@ -371,15 +387,10 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
 }
 
 DaemonConfig load_config_file(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) {
-    throw std::invalid_argument("cannot read config file '" + path +
-                                "' (check the path and permissions, or omit --config to use the "
-                                "embedded default)");
-  }
-  std::ostringstream text;
-  text << file.rdbuf();
-  return parse_config(text.str(), path);
+  const std::string text = common::read_bounded_file(
+      path, "config file",
+      "check the path and permissions, or omit --config to use the embedded default");
+  return parse_config(text, path);
 }
 
 DeviceConfig parse_device_flag(std::string_view text, std::size_t index) {

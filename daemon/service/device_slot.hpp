@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "daemon/service/config.hpp"
@@ -19,8 +20,11 @@ struct DeviceSlot {
   using Clock = std::chrono::steady_clock;
 
   DeviceConfig config;
-  std::shared_ptr<CycleRunner> runner;  ///< shared with its cycle's thread
-  bool running = false;                 ///< a cycle of it runs (or, abandoned, still unwinds)
+  std::shared_ptr<CycleRunner> runner;  ///< shared with its cycle's thread; null: load_error
+  /// Why the device could not be set up (its model failed to load or validate, a device added by
+  /// SIGHUP): it is ERROR with this reason and runs no cycle until a reload sets it up again.
+  std::string load_error;
+  bool running = false;  ///< a cycle of it runs (or, abandoned, still unwinds)
   int joints = 0;
   std::uint64_t cycles_done = 0;
   Clock::time_point next_due;

@@ -2,7 +2,6 @@
 
 #include <cctype>
 #include <cstdint>
-#include <limits>
 #include <stdexcept>
 
 namespace gravitas::daemon::service {
@@ -24,6 +23,9 @@ std::chrono::milliseconds parse_duration(std::string_view text) {
     bad(text, "it is empty");
   }
   std::int64_t total_ms = 0;
+  const auto too_long = [&] {
+    bad(text, "it is longer than the maximum of " + format_duration(kMaxDuration) + " (7 days)");
+  };
   std::size_t i = 0;
   while (i < text.size()) {
     if (std::isdigit(static_cast<unsigned char>(text[i])) == 0) {
@@ -32,8 +34,8 @@ std::chrono::milliseconds parse_duration(std::string_view text) {
     std::int64_t number = 0;
     while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])) != 0) {
       number = number * 10 + (text[i] - '0');
-      if (number > std::numeric_limits<std::int32_t>::max()) {
-        bad(text, "the number is too large");
+      if (number > kMaxDuration.count()) {
+        too_long();
       }
       ++i;
     }
@@ -57,7 +59,11 @@ std::chrono::milliseconds parse_duration(std::string_view text) {
     } else {
       bad(text, "unknown unit '" + std::string(unit) + "'");
     }
+    // Both factors are at most kMaxDuration in ms (< 2^30), so neither product nor sum overflows.
     total_ms += number * scale;
+    if (total_ms > kMaxDuration.count()) {
+      too_long();
+    }
     i = unit_end;
   }
   return std::chrono::milliseconds{total_ms};

@@ -1,5 +1,6 @@
 #include "daemon/service/health_assessment.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -161,6 +162,31 @@ std::vector<gravitas::msg::JointHealth> mark_stale(std::vector<gravitas::msg::Jo
     joint.stamp_ns(stamp_ns);
   }
   return health;
+}
+
+std::vector<gravitas::msg::JointHealth> mark_device_error(
+    const DeviceConfig& device, std::vector<gravitas::msg::JointHealth> last, int joints,
+    std::uint64_t cycle, const std::string& reason, std::int64_t stamp_ns) {
+  if (last.empty()) {
+    // No verdict yet: one record per joint, or the device as a whole (joint 0) when its model
+    // could not be loaded and its joints are not known.
+    for (int j = joints > 0 ? 1 : 0; j <= std::max(joints, 0); ++j) {
+      gravitas::msg::JointHealth joint;
+      joint.device_id(device.id);
+      joint.joint(static_cast<std::uint16_t>(j));
+      joint.model(device.model);
+      joint.calibration_status("error");
+      joint.failure_cause("none");
+      last.push_back(std::move(joint));
+    }
+  }
+  for (auto& joint : last) {
+    joint.level(kError);
+    joint.message(reason);
+    joint.cycle(cycle);
+    joint.stamp_ns(stamp_ns);
+  }
+  return last;
 }
 
 }  // namespace gravitas::daemon::service

@@ -30,4 +30,12 @@ void apply_diagnostics(std::vector<gravitas::msg::JointHealth>& health,
     std::vector<gravitas::msg::JointHealth> health, const std::string& reason,
     std::int64_t stamp_ns);
 
+/// The device's health when it cannot be calibrated (its model failed to load, or a cycle threw):
+/// ERROR with `reason` on every joint of `last` (keeping the last estimates), or, with no last
+/// health, on joints 1..`joints` fresh; `joints` 0 (model not loaded) gives one record for the
+/// device as a whole, joint 0.
+[[nodiscard]] std::vector<gravitas::msg::JointHealth> mark_device_error(
+    const DeviceConfig& device, std::vector<gravitas::msg::JointHealth> last, int joints,
+    std::uint64_t cycle, const std::string& reason, std::int64_t stamp_ns);
+
 }  // namespace gravitas::daemon::service

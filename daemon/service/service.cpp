@@ -84,7 +84,8 @@ struct Service::Impl {
     }
     std::size_t joints = 0;
     for (const auto& slot : devices) {
-      joints += static_cast<std::size_t>(slot.joints);
+      // A device whose model did not load publishes one record for itself (joint 0).
+      joints += static_cast<std::size_t>(std::max(slot.joints, 1));
     }
     settings.fleet = dds::fleet_capacity(devices.size(), joints);
     return settings;
@@ -123,6 +124,7 @@ struct Service::Impl {
     }
   }
 
+  // Throws when the device cannot be set up (its model does not load or validate).
   DeviceSlot make_slot(const DeviceConfig& device) {
     DeviceSlot slot;
     slot.config = device;
@@ -134,8 +136,32 @@ struct Service::Impl {
     return slot;
   }
 
+  // A device added while the daemon runs: one that cannot be set up becomes that device's ERROR
+  // (logged, in its health), never the daemon's exit.
+  DeviceSlot make_slot_or_error(const DeviceConfig& device) {
+    try {
+      return make_slot(device);
+    } catch (const std::exception& e) {
+      DeviceSlot slot;
+      slot.config = device;
+      slot.load_error = e.what();
+      slot.next_due = Clock::now();
+      slot.last_completed = Clock::now();
+      const std::string why = "cannot be supervised: " + slot.load_error;
+      log(Priority::kError,
+          device_name(device) + " " + why + "; it is ERROR, the other devices go on");
+      slot.last_health = mark_device_error(device, {}, 0, 0, why, wall_ns());
+      return slot;
+    }
+  }
+
+  // How the journal and the health name a device: its id and its model (file or embedded name).
+  static std::string device_name(const DeviceConfig& device) {
+    return "device " + device.id + " (model " + device.model + ")";
+  }
+
   [[nodiscard]] bool device_finished(const DeviceSlot& slot) const {
-    return config.cycles > 0 && slot.cycles_done >= config.cycles;
+    return !slot.runner || (config.cycles > 0 && slot.cycles_done >= config.cycles);
   }
 
   [[nodiscard]] bool all_finished() const {
@@ -209,7 +235,8 @@ struct Service::Impl {
   void finish_cycle(DeviceSlot& slot, FinishedCycle& w) {
     auto& outcome = w.outcome;
     if (outcome.error) {
-      std::rethrow_exception(outcome.error);
+      fail_cycle(slot, w.cycle, outcome.error);
+      return;
     }
     if (!outcome.result) {
       ++cycles_abandoned;
@@ -255,6 +282,30 @@ struct Service::Impl {
                              std::to_string(cycles_completed) + " cycles completed)";
     log(worst >= 2 ? Priority::kWarning : Priority::kInfo, line);
     notifier.status(line);
+  }
+
+  // A cycle that threw is that device's ERROR: logged, in its health (keeping the last
+  // estimates), nothing stored; it counts as the device's cycle, and the next one runs on
+  // schedule. The other devices go on.
+  void fail_cycle(DeviceSlot& slot, std::uint64_t cycle, const std::exception_ptr& error) {
+    std::string what = "unknown error";
+    try {
+      std::rethrow_exception(error);
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+    }
+    const std::string why = "cycle " + std::to_string(cycle) + " failed: " + what;
+    log(Priority::kError, device_name(slot.config) + ": " + why + "; nothing of it stored");
+    notifier.status(slot.config.id + ": " + why);
+    auto health =
+        mark_device_error(slot.config, slot.last_health, slot.joints, cycle, why, wall_ns());
+    log_publish_error(slot.config.id, publisher->publish_health(health));
+    log_changes(slot, health);
+    slot.last_health = std::move(health);
+    slot.cycles_done = cycle;
+    slot.last_completed = Clock::now();
+    slot.stale = false;
   }
 
   std::optional<std::size_t> next_device_due(Clock::time_point now) const {
@@ -307,6 +358,17 @@ struct Service::Impl {
         if (command.device_id.empty() || slot.config.id == command.device_id) {
           targets.push_back(&slot);
         }
+      }
+      const bool for_one = command.kind == dds::CommandKind::kInjectFault ||
+                           command.kind == dds::CommandKind::kClearFaults ||
+                           command.kind == dds::CommandKind::kRebaseline;
+      if (for_one && !targets.front()->runner) {
+        reply.accepted(false);
+        reply.reason(command.device_id + " is not supervised: " + targets.front()->load_error);
+        log(Priority::kNotice, "command '" + request.command() + "' from '" + request.client_id() +
+                                   "' refused: " + reply.reason());
+        log_publish_error("reply to '" + request.client_id() + "'", commands->reply(reply));
+        continue;
       }
       switch (command.kind) {
         case dds::CommandKind::kCalibrate:
@@ -377,9 +439,7 @@ struct Service::Impl {
     try {
       auto fresh = hooks.reload();
       validate(fresh);
-      // Load every device model now, where a bad one is refused, not when the config is applied
-      // (a model that failed to load there ended the daemon).
-      for (const auto& device : fresh.devices) (void)hooks.joint_count(device);
+      // A device whose model does not load is that device's ERROR when the config is applied.
       pending_config = std::move(fresh);
       log(Priority::kInfo, "SIGHUP: configuration re-read from " + pending_config->source +
                                (pool.none_running() ? "" : "; applied after the running cycles"));
@@ -413,14 +473,17 @@ struct Service::Impl {
     }
     std::vector<DeviceSlot> kept;
     for (const auto& device : fresh.devices) {
+      // A device that did not load is tried again: its file may have been fixed.
       auto it = std::find_if(devices.begin(), devices.end(), [&](const DeviceSlot& slot) {
-        return same_device(slot.config, device);
+        return slot.runner && same_device(slot.config, device);
       });
       if (it != devices.end()) {
         kept.push_back(std::move(*it));
-      } else {
-        config = fresh;  // the runner factory reads the new settings
-        kept.push_back(make_slot(device));
+        continue;
+      }
+      config = fresh;  // the runner factory reads the new settings
+      kept.push_back(make_slot_or_error(device));
+      if (kept.back().runner) {
         warm_up(kept.back(), *sink);
         log(Priority::kInfo, "SIGHUP: now supervising " + device.id + " (" + device.model + ")");
       }
@@ -428,6 +491,11 @@ struct Service::Impl {
     config = std::move(fresh);
     devices = std::move(kept);
     update_publisher();
+    for (const auto& slot : devices) {
+      if (!slot.runner) {
+        log_publish_error(slot.config.id, publisher->publish_health(slot.last_health));
+      }
+    }
     log(Priority::kInfo, "SIGHUP: configuration applied: " + std::to_string(devices.size()) +
                              " device(s), interval " + format_duration(config.interval));
     notifier.status("reloaded: " + std::to_string(devices.size()) + " device(s)");
@@ -439,7 +507,9 @@ struct Service::Impl {
     }
     const auto limit = config.interval * config.thresholds.stale_after_intervals;
     for (auto& slot : devices) {
-      if (!slot.stale && !slot.last_health.empty() && now - slot.last_completed > limit) {
+      // A device that did not load stays ERROR with its reason: it runs no cycle to wait for.
+      if (slot.runner && !slot.stale && !slot.last_health.empty() &&
+          now - slot.last_completed > limit) {
         slot.stale = true;
         slot.last_health = mark_stale(
             slot.last_health, "no completed cycle for " + format_duration(limit), wall_ns());

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <random>
 #include <stdexcept>
 
@@ -42,6 +43,27 @@ TEST(Duration, FormatReadsBackOverManySeededValues) {
     ASSERT_EQ(parse_duration(format_duration(value)), value)
         << "seed " << seed << " value " << value.count() << " text " << format_duration(value);
   }
+}
+
+// "200000h" made the health deadline a negative 32-bit number of seconds and the daemon
+// busy-looped; "2147483647h" x 1200 overflowed the sum. Both are refused, stating the maximum.
+TEST(Duration, RejectsDurationsAboveTheMaximumWithoutOverflow) {
+  EXPECT_EQ(parse_duration("168h"), kMaxDuration);
+  EXPECT_EQ(parse_duration("167h59m59s1000ms"), kMaxDuration);
+  std::string sum;
+  for (int i = 0; i < 1200; ++i) sum += "2147483647h";
+  for (const std::string& bad :
+       {std::string("200000h"), std::string("168h1ms"), std::string("10081m"),
+        std::string("604800001ms"), std::string("99999999999999999999ms"), sum}) {
+    try {
+      const auto parsed = parse_duration(bad);
+      ADD_FAILURE() << "accepted '" << bad.substr(0, 40) << "' as " << parsed.count() << " ms";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("maximum of 168h (7 days)"), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_EQ(format_duration(kMaxDuration), "168h");
 }
 
 TEST(Config, EmbeddedDefaultParsesAndValidates) {
@@ -179,6 +201,59 @@ TEST(Config, FleetKeysHaveDefaultsAndChecks) {
   expect_rejected("[dds]\ndiagnostics_period = 1\n" + device, "dds.diagnostics_period");
   expect_rejected("[dds]\ndiscovery_servers = \"127.0.0.1:11811\"\n" + device,
                   "dds.discovery_servers");
+}
+
+// inf and other thresholds no cycle can reach were accepted; so were ages of 1e300 days.
+TEST(Config, RejectsNonFiniteAndOutOfRangeNumbers) {
+  const std::string device = "[[device]]\nid = \"a\"\nmodel = \"two-link\"\n";
+  for (const char* key : {"max_current_fraction_warn", "gain_ci95_halfwidth_warn_percent",
+                          "offset_ci95_halfwidth_warn_deg"}) {
+    for (const char* value : {"inf", "-inf", "nan", "0", "-1", "1e300"}) {
+      expect_rejected(std::string("[thresholds]\n") + key + " = " + value + "\n" + device,
+                      std::string("thresholds.") + key + ": must be a number in (0, ");
+    }
+    expect_rejected(std::string("[thresholds]\n") + key + " = \"1\"\n" + device,
+                    std::string("thresholds.") + key + ": must be a number");
+  }
+  expect_rejected("[thresholds]\nmax_current_fraction_warn = 1.5\n" + device, "(0, 1]");
+  for (const char* value : {"inf", "nan", "1e300", "-0.5"}) {
+    expect_rejected(std::string("[storage]\nverdict_max_age_days = ") + value + "\n" + device,
+                    "storage.verdict_max_age_days: must be a number of days in [0, 36525]");
+  }
+  expect_rejected("[schedule]\njitter = nan\n" + device, "schedule.jitter");
+  expect_rejected("[schedule]\ninterval = \"200000h\"\n" + device, "maximum of 168h");
+  expect_rejected("[schedule]\ncycle_timeout = \"169h\"\n" + device, "schedule.cycle_timeout");
+  // The ends of the ranges are accepted.
+  const auto ok = parse_config(
+      "[thresholds]\nmax_current_fraction_warn = 1.0\ngain_ci95_halfwidth_warn_percent = 100\n"
+      "offset_ci95_halfwidth_warn_deg = 90\n[storage]\ntrace_max_age_days = 36525\n"
+      "[schedule]\ninterval = \"168h\"\n" +
+          device,
+      "ok.toml");
+  EXPECT_EQ(ok.interval, kMaxDuration);
+}
+
+// --config /dev/zero was read until memory ran out.
+TEST(Config, RefusesNonRegularAndOversizedFiles) {
+  const auto error_of = [](const std::string& path) {
+    try {
+      (void)load_config_file(path);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  std::string e = error_of("/dev/zero");
+  EXPECT_NE(e.find("config file '/dev/zero': is not a regular file"), std::string::npos) << e;
+  const std::string big = ::testing::TempDir() + "/big-config.toml";
+  std::ofstream(big) << std::string((1 << 20) + 1, '#');
+  e = error_of(big);
+  EXPECT_NE(e.find(big), std::string::npos) << e;
+  EXPECT_NE(e.find("larger than the limit of 1 MiB"), std::string::npos) << e;
+  const std::string fits = ::testing::TempDir() + "/fits-config.toml";
+  std::ofstream(fits) << "[[device]]\nid = \"a\"\nmodel = \"two-link\"\n"
+                      << std::string((1 << 20) - 100, '#');
+  EXPECT_EQ(load_config_file(fits).devices.size(), 1U);
 }
 
 TEST(Config, DeviceFlagForms) {

@@ -5,6 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <string>
+#include <vector>
+
+#include "daemon/harness/harness_run.hpp"
 
 namespace gravitas::daemon::harness {
 namespace {
@@ -102,6 +106,67 @@ TEST(Scenario, MistakesAreRefusedWithFileKeyAndReason) {
 
   e = error_of("device = \"two-link\"\nseed = 1\ncycles = [\n");
   EXPECT_NE(e.find("not valid TOML"), std::string::npos) << e;
+}
+
+// `profile = 5` became "step" and inf magnitudes were taken: a wrong type or an unknown value
+// is an error naming the key and the file.
+TEST(Scenario, WrongTypesAndNonFiniteOrMeaninglessNumbersAreRefused) {
+  const std::string base = "device = \"two-link\"\nseed = 1\ncycles = 4\n";
+  const std::string fault = "[[fault]]\njoint = 1\nonset_cycle = 0\n";
+  struct Case {
+    std::string text, needle;
+  };
+  const std::vector<Case> cases{
+      {base + fault + "kind = \"sensor_gain\"\nmagnitude = 0.1\nprofile = 5\n",
+       "s.toml: key 'fault[1].profile' must be a string"},
+      {base + fault + "kind = \"sensor_gain\"\nmagnitude = 0.1\nprofile = \"sine\"\n",
+       "s.toml: key 'fault[1].profile' must be \"step\" or \"ramp\", not \"sine\""},
+      {base + fault + "kind = 5\n", "s.toml: key 'fault[1].kind' must be a string"},
+      {"device = 5\nseed = 1\ncycles = 4\n", "s.toml: key 'device' must be a string"},
+      {base + "description = 5\n", "s.toml: key 'description' must be a string"},
+      {base + fault + "kind = \"sensor_gain\"\nmagnitude = inf\n",
+       "s.toml: key 'fault[1].magnitude' must be a finite number"},
+      {base + fault + "kind = \"sensor_offset\"\nmagnitude = nan\n",
+       "s.toml: key 'fault[1].magnitude' must be a finite number"},
+      {base + fault + "kind = \"sensor_gain\"\nmagnitude = \"0.1\"\n",
+       "s.toml: key 'fault[1].magnitude' must be a number"},
+      {base + fault + "kind = \"motor_torque\"\nmagnitude = 1.0\n",
+       "s.toml: key 'fault[1].magnitude' must be in [0, 1) for motor_torque, not 1"},
+      {base + fault + "kind = \"tendon_stiffness\"\nmagnitude = -0.5\n",
+       "s.toml: key 'fault[1].magnitude' must be in [0, 1) for tendon_stiffness"},
+      {base + fault + "kind = \"sensor_noise\"\nmagnitude = -2\n",
+       "must be in [0, inf) for sensor_noise"},
+      {base + fault + "kind = \"tendon_friction\"\nmagnitude = -3\n",
+       "must be in [-1, inf) for tendon_friction"},
+  };
+  for (const auto& c : cases) {
+    const std::string e = error_of(c.text);
+    EXPECT_NE(e.find(c.needle), std::string::npos) << c.text << "\n-> " << e;
+  }
+  EXPECT_NO_THROW((void)parse_scenario(
+      base + fault + "kind = \"motor_torque\"\nmagnitude = 0.9\nprofile = \"step\"\n", "s"));
+}
+
+// A scenario file, or its device file, of /dev/zero was read until memory ran out.
+TEST(Scenario, ScenarioAndDeviceFilesAreBoundedAndNamed) {
+  try {
+    (void)load_scenario("/dev/zero");
+    ADD_FAILURE() << "read /dev/zero as a scenario";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("scenario file '/dev/zero': is not a regular file"),
+              std::string::npos)
+        << e.what();
+  }
+  const Scenario s = parse_scenario("device = \"/dev/zero\"\nseed = 1\ncycles = 2\n", "z.toml");
+  try {
+    (void)load_scenario_device(s);
+    ADD_FAILURE() << "read /dev/zero as a device";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("z.toml: key 'device'"), std::string::npos) << what;
+    EXPECT_NE(what.find("device file '/dev/zero': is not a regular file"), std::string::npos)
+        << what;
+  }
 }
 
 TEST(Scenario, TheLibraryParses) {

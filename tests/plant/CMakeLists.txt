@@ -10,5 +10,5 @@ add_executable(plant_tests
   allocation_test.cpp
   unit_variation_test.cpp
 )
-target_link_libraries(plant_tests PRIVATE gravitas_plant GTest::gtest_main gravitas_warnings)
+target_link_libraries(plant_tests PRIVATE gravitas_plant gravitas_common GTest::gtest_main gravitas_warnings)
 gtest_discover_tests(plant_tests DISCOVERY_TIMEOUT 60)

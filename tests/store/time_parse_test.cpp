@@ -87,6 +87,30 @@ TEST_F(TimeParse, BadInputIsRefusedWithTheAcceptedForms) {
   }
 }
 
+// @nan and @inf gave empty results and huge spans went through as if they were bounds.
+TEST_F(TimeParse, NonFiniteAndOutOfRangeTimesAreRefused) {
+  for (const char* bad :
+       {"@nan", "@inf", "@-inf", "@NaN", "@1e400", "@1e300", "@-1e12", "@253402300800",
+        "99999999999999999999 years ago", "-300000000000s", "+99999999999999999999y"}) {
+    SCOPED_TRACE(bad);
+    try {
+      const double t = parse_time(bad, kNow);
+      FAIL() << "accepted '" << bad << "' as " << t;
+    } catch (const std::invalid_argument& error) {
+      EXPECT_NE(std::string(error.what()).find("ISO 8601"), std::string::npos) << error.what();
+    }
+  }
+  try {
+    (void)parse_time("@1e300", kNow);
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("outside the years 1 to 9999"), std::string::npos)
+        << error.what();
+  }
+  EXPECT_EQ(parse_time("@253402300799", kNow), 253402300799.0);
+  EXPECT_EQ(parse_time("@-62135596800", kNow), -62135596800.0);
+  EXPECT_EQ(parse_time("9999-12-31T23:59:59Z", kNow), 253402300799.0);
+}
+
 TEST_F(TimeParse, PrintedTimesReadBack) {
   const std::uint64_t seed = 20261213;
   std::mt19937_64 rng(seed);
