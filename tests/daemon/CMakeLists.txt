@@ -5,7 +5,7 @@ target_include_directories(gravitas_test_process PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_test_process PRIVATE gravitas_warnings)
 
 add_executable(gravitas_daemon_unit_tests service_config_test.cpp dds_command_test.cpp
-  command_gate_test.cpp cycle_pool_test.cpp)
+  command_gate_test.cpp cycle_pool_test.cpp service_cycle_failure_test.cpp)
 target_link_libraries(gravitas_daemon_unit_tests
   PRIVATE gravitas_service GTest::gtest_main gravitas_warnings)
 gtest_discover_tests(gravitas_daemon_unit_tests)
@@ -20,12 +20,12 @@ add_executable(command_flooder command_flooder.cpp)
 target_link_libraries(command_flooder PRIVATE gravitas_dds gravitas_warnings)
 
 add_executable(gravitasd_tests gravitasd_process_test.cpp fleet_process_test.cpp
-  rebaseline_process_test.cpp)
+  rebaseline_process_test.cpp bad_input_process_test.cpp)
 target_link_libraries(gravitasd_tests
   PRIVATE gravitas_dds gravitas_store gravitas_test_process GTest::gtest_main gravitas_warnings)
 target_compile_definitions(gravitasd_tests PRIVATE
   GRAVITASD_PATH="$<TARGET_FILE:gravitasd>" GRAVITAS_CLI_PATH="$<TARGET_FILE:gravitas>"
-  COMMAND_FLOODER_PATH="$<TARGET_FILE:command_flooder>")
+  COMMAND_FLOODER_PATH="$<TARGET_FILE:command_flooder>" GRAVITAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(gravitasd_tests gravitasd gravitas command_flooder)
 gtest_discover_tests(gravitasd_tests PROPERTIES TIMEOUT 120)
 
