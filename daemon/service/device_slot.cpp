@@ -5,10 +5,28 @@
 #include <string>
 
 #include "daemon/dds/conversions.hpp"
+#include "daemon/service/health_assessment.hpp"
 #include "daemon/service/log.hpp"
 #include "daemon/service/rebaseline.hpp"
 
 namespace gravitas::daemon::service {
+
+std::string device_name(const DeviceConfig& device) {
+  return "device " + device.id + " (model " + device.model + ")";
+}
+
+DeviceSlot unsupervised_slot(const DeviceConfig& device, const std::string& error,
+                             std::int64_t stamp_ns) {
+  DeviceSlot slot;
+  slot.config = device;
+  slot.load_error = error;
+  slot.next_due = DeviceSlot::Clock::now();
+  slot.last_completed = DeviceSlot::Clock::now();
+  const std::string why = "cannot be supervised: " + error;
+  log(Priority::kError, device_name(device) + " " + why + "; it is ERROR, the other devices go on");
+  slot.last_health = mark_device_error(device, {}, 0, 0, why, stamp_ns);
+  return slot;
+}
 
 void warm_up(DeviceSlot& slot, CycleSink& sink) {
   const auto& detector = slot.diagnostics_model.detector;

@@ -37,6 +37,14 @@ struct DeviceSlot {
   std::vector<int> rebaselined_while_running;
 };
 
+/// How the journal names a device: its id and its model (file or embedded name).
+[[nodiscard]] std::string device_name(const DeviceConfig& device);
+
+/// The slot of a device that could not be set up (`error`: why): no runner, ERROR health for
+/// the device as a whole (joint 0, stamped `stamp_ns`); logs the error.
+[[nodiscard]] DeviceSlot unsupervised_slot(const DeviceConfig& device, const std::string& error,
+                                           std::int64_t stamp_ns);
+
 /// Replays the device's stored results through diagnostics, publishing and storing nothing, so
 /// that after a restart (or a device added by SIGHUP) drift detection continues from the
 /// history's baseline instead of relearning it from scratch. Logs one line when it replayed any.

@@ -142,22 +142,8 @@ struct Service::Impl {
     try {
       return make_slot(device);
     } catch (const std::exception& e) {
-      DeviceSlot slot;
-      slot.config = device;
-      slot.load_error = e.what();
-      slot.next_due = Clock::now();
-      slot.last_completed = Clock::now();
-      const std::string why = "cannot be supervised: " + slot.load_error;
-      log(Priority::kError,
-          device_name(device) + " " + why + "; it is ERROR, the other devices go on");
-      slot.last_health = mark_device_error(device, {}, 0, 0, why, wall_ns());
-      return slot;
+      return unsupervised_slot(device, e.what(), wall_ns());
     }
-  }
-
-  // How the journal and the health name a device: its id and its model (file or embedded name).
-  static std::string device_name(const DeviceConfig& device) {
-    return "device " + device.id + " (model " + device.model + ")";
   }
 
   [[nodiscard]] bool device_finished(const DeviceSlot& slot) const {
