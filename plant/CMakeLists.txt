@@ -8,6 +8,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   devices/two-link.toml devices/six-dof.toml)
 
 add_library(gravitas_plant
+  bounded_file.cpp
   device_loader.cpp
   device_model.cpp
   fault.cpp

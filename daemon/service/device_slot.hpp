@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "daemon/service/config.hpp"
@@ -19,8 +20,11 @@ struct DeviceSlot {
   using Clock = std::chrono::steady_clock;
 
   DeviceConfig config;
-  std::shared_ptr<CycleRunner> runner;  ///< shared with its cycle's thread
-  bool running = false;                 ///< a cycle of it runs (or, abandoned, still unwinds)
+  std::shared_ptr<CycleRunner> runner;  ///< shared with its cycle's thread; null: load_error
+  /// Why the device could not be set up (its model failed to load or validate, a device added by
+  /// SIGHUP): it is ERROR with this reason and runs no cycle until a reload sets it up again.
+  std::string load_error;
+  bool running = false;  ///< a cycle of it runs (or, abandoned, still unwinds)
   int joints = 0;
   std::uint64_t cycles_done = 0;
   Clock::time_point next_due;
@@ -32,6 +36,14 @@ struct DeviceSlot {
   /// Joints (0: all) re-baselined while a cycle of the device ran: reset again when it ends.
   std::vector<int> rebaselined_while_running;
 };
+
+/// How the journal names a device: its id and its model (file or embedded name).
+[[nodiscard]] std::string device_name(const DeviceConfig& device);
+
+/// The slot of a device that could not be set up (`error`: why): no runner, ERROR health for
+/// the device as a whole (joint 0, stamped `stamp_ns`); logs the error.
+[[nodiscard]] DeviceSlot unsupervised_slot(const DeviceConfig& device, const std::string& error,
+                                           std::int64_t stamp_ns);
 
 /// Replays the device's stored results through diagnostics, publishing and storing nothing, so
 /// that after a restart (or a device added by SIGHUP) drift detection continues from the
