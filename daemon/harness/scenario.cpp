@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "plant/bounded_file.hpp"
+#include "plant/fault_range.hpp"
 
 namespace gravitas::daemon::harness {
 namespace {
@@ -51,31 +52,15 @@ std::optional<std::string> optional_text(const toml::table& t, std::string_view 
   return *v;
 }
 
-// The magnitude ranges that mean something for each kind (units in plant/fault.hpp): a fraction
-// lost is below 1 (all of it is a broken tendon or a dead motor), a noise multiple and a
-// backlash are not negative, a friction increase cannot remove more than all friction.
+// The plant's own range for each kind (plant/fault_range.hpp), checked at load so a scenario
+// that the plant would refuse mid-run is refused with its file and key instead.
 void check_magnitude(plant::FaultKind kind, double m, std::string_view source,
                      const std::string& name) {
-  const auto out_of = [&](const std::string& range) {
-    std::ostringstream msg;
-    msg << "must be in " << range << " for " << plant::to_string(kind) << ", not " << m;
-    fail(source, name, msg.str());
-  };
   if (!std::isfinite(m)) fail(source, name, "must be a finite number");
-  switch (kind) {
-    case plant::FaultKind::kTendonStiffness:
-    case plant::FaultKind::kMotorTorque:
-      if (!(m >= 0.0 && m < 1.0)) out_of("[0, 1)");
-      break;
-    case plant::FaultKind::kSensorNoise:
-    case plant::FaultKind::kTendonSlack:
-      if (!(m >= 0.0)) out_of("[0, inf)");
-      break;
-    case plant::FaultKind::kTendonFriction:
-      if (!(m >= -1.0)) out_of("[-1, inf)");
-      break;
-    default:
-      break;
+  if (const std::string error = plant::magnitude_error(kind, m); !error.empty()) {
+    std::ostringstream msg;
+    msg << error << " for " << plant::to_string(kind) << ", not " << m;
+    fail(source, name, msg.str());
   }
 }
 

@@ -10,8 +10,8 @@
 #include <stdexcept>
 
 #include "daemon/dds/security.hpp"
-#include "plant/bounded_file.hpp"
 #include "daemon/service/duration.hpp"
+#include "plant/bounded_file.hpp"
 
 namespace gravitas::daemon::service {
 

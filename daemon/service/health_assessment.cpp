@@ -192,6 +192,7 @@ std::vector<gravitas::msg::JointHealth> mark_store(std::vector<gravitas::msg::Jo
     }
   }
   return health;
+}
 
 std::vector<gravitas::msg::JointHealth> mark_device_error(
     const DeviceConfig& device, std::vector<gravitas::msg::JointHealth> last, int joints,
@@ -206,6 +207,7 @@ std::vector<gravitas::msg::JointHealth> mark_device_error(
       joint.model(device.model);
       joint.calibration_status("error");
       joint.failure_cause("none");
+      joint.store_state("ok");
       last.push_back(std::move(joint));
     }
   }

@@ -274,6 +274,7 @@ TEST(Config, DdsSecurityTableNamesMissingFilesAndSetsThePlugins) {
           "dds.security.identity_ca: 'identity_ca.pem' is not an absolute path");
   refused("[dds]\nsecurity = 1\n", "dds.security: must be a table");
   fs::remove_all(dir);
+}
 
 // inf and other thresholds no cycle can reach were accepted; so were ages of 1e300 days.
 TEST(Config, RejectsNonFiniteAndOutOfRangeNumbers) {

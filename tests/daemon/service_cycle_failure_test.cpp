@@ -39,7 +39,10 @@ class ThrowingRunner final : public CycleRunner {
 class CountingSink final : public CycleSink {
  public:
   explicit CountingSink(std::vector<std::string>& stored) : stored_(stored) {}
-  void store(const CompletedCycle& cycle) override { stored_.push_back(cycle.device->id); }
+  bool store(const CompletedCycle& cycle) override {
+    stored_.push_back(cycle.device->id);
+    return true;
+  }
   [[nodiscard]] std::vector<StoredResult> recent_results(
       const std::string& /*device_id*/, int /*joint_count*/,
       std::size_t /*max_cycles*/) const override {

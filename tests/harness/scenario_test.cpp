@@ -135,9 +135,9 @@ TEST(Scenario, WrongTypesAndNonFiniteOrMeaninglessNumbersAreRefused) {
       {base + fault + "kind = \"tendon_stiffness\"\nmagnitude = -0.5\n",
        "s.toml: key 'fault[1].magnitude' must be in [0, 1) for tendon_stiffness"},
       {base + fault + "kind = \"sensor_noise\"\nmagnitude = -2\n",
-       "must be in [0, inf) for sensor_noise"},
+       "must be >= 1 for sensor_noise, not -2"},
       {base + fault + "kind = \"tendon_friction\"\nmagnitude = -3\n",
-       "must be in [-1, inf) for tendon_friction"},
+       "must be >= 0 for tendon_friction, not -3"},
   };
   for (const auto& c : cases) {
     const std::string e = error_of(c.text);
