@@ -59,7 +59,7 @@ void check_magnitude(plant::FaultKind kind, double m, std::string_view source,
   if (!std::isfinite(m)) fail(source, name, "must be a finite number");
   if (const std::string error = plant::magnitude_error(kind, m); !error.empty()) {
     std::ostringstream msg;
-    msg << error << " for " << plant::to_string(kind) << ", not " << m;
+    msg << "is " << m << ": for " << plant::to_string(kind) << ", " << error;
     fail(source, name, msg.str());
   }
 }

@@ -131,13 +131,15 @@ TEST(Scenario, WrongTypesAndNonFiniteOrMeaninglessNumbersAreRefused) {
       {base + fault + "kind = \"sensor_gain\"\nmagnitude = \"0.1\"\n",
        "s.toml: key 'fault[1].magnitude' must be a number"},
       {base + fault + "kind = \"motor_torque\"\nmagnitude = 1.0\n",
-       "s.toml: key 'fault[1].magnitude' must be in [0, 1) for motor_torque, not 1"},
+       "s.toml: key 'fault[1].magnitude' is 1: for motor_torque, magnitude is the fraction lost "
+       "and "
+       "must be in [0, 1)"},
       {base + fault + "kind = \"tendon_stiffness\"\nmagnitude = -0.5\n",
-       "s.toml: key 'fault[1].magnitude' must be in [0, 1) for tendon_stiffness"},
+       "s.toml: key 'fault[1].magnitude' is -0.5: for tendon_stiffness, magnitude is the fraction"},
       {base + fault + "kind = \"sensor_noise\"\nmagnitude = -2\n",
-       "must be >= 1 for sensor_noise, not -2"},
+       "is -2: for sensor_noise, magnitude is a multiple of the nominal noise and must be >= 1"},
       {base + fault + "kind = \"tendon_friction\"\nmagnitude = -3\n",
-       "must be >= 0 for tendon_friction, not -3"},
+       "is -3: for tendon_friction, magnitude must be >= 0"},
   };
   for (const auto& c : cases) {
     const std::string e = error_of(c.text);
