@@ -160,16 +160,35 @@ std::vector<FaultHypothesis> isolate(const DiagnosticsModel& model, const Diagno
     weight[i] = std::exp(model.isolation_sharpness * (similarity[i] - top));
     total += weight[i];
   }
+  // A (kind, joint) may have several signatures (one per measured magnitude): its confidence is
+  // the sum of theirs (the magnitude is not what is being asked), and its evidence the best
+  // match. Ranked by that best match, so the isolated kind is the nearest signature's.
+  std::vector<double> best(similarity.size(), -1.0);
   for (std::size_t i = 0; i < similarity.size(); ++i) {
     const Signature& sig = model.signatures[i];
-    out.push_back(
-        {sig.kind, sig.joint, weight[i] / total, {{"signature_similarity", similarity[i], 0.0}}});
+    const auto same = std::find_if(out.begin(), out.end(), [&](const FaultHypothesis& h) {
+      return h.kind == sig.kind && h.joint == sig.joint;
+    });
+    if (same == out.end()) {
+      out.push_back(
+          {sig.kind, sig.joint, weight[i] / total, {{"signature_similarity", similarity[i], 0.0}}});
+      best[out.size() - 1] = similarity[i];
+      continue;
+    }
+    const auto k = static_cast<std::size_t>(same - out.begin());
+    same->confidence += weight[i] / total;
+    if (similarity[i] > best[k]) {
+      best[k] = similarity[i];
+      same->evidence.front().value = similarity[i];
+    }
   }
-  std::sort(out.begin(), out.end(), [](const FaultHypothesis& a, const FaultHypothesis& b) {
-    return a.confidence > b.confidence;
-  });
-  if (out.size() > 3) out.resize(3);
-  return out;
+  std::vector<std::size_t> order(out.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return best[a] > best[b]; });
+  std::vector<FaultHypothesis> ranked;
+  for (std::size_t i = 0; i < order.size() && i < 3; ++i) ranked.push_back(out[order[i]]);
+  return ranked;
 }
 
 }  // namespace

@@ -3,7 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
+#include <set>
+
+#include "diagnostics/measured_models.hpp"
 
 namespace gravitas::diagnostics {
 namespace {
@@ -153,6 +157,59 @@ TEST(Monitor, DriftIsDetectedAndIsolated) {
       EXPECT_EQ(h.joints[1].hypotheses.front().joint, 2);
       EXPECT_EQ(h.joints[0].level, Level::kOk);
     }
+  }
+}
+
+// The measured models carry one signature per (kind, joint, magnitude): a hypothesis is a
+// (kind, joint), once, with the confidence of all its magnitudes together.
+TEST(Monitor, HypothesesAreOnePerKindAndJointWithTheirMagnitudesConfidence) {
+  const DiagnosticsModel model = make_diagnostics_model("two-link", 2);
+  std::set<std::pair<std::string, int>> kinds;
+  for (const Signature& sig : model.signatures) kinds.insert({sig.kind, sig.joint});
+  ASSERT_LT(kinds.size(), model.signatures.size()) << "no kind has several magnitudes";
+  const MeasuredModel* measured = measured_model("two-link", 2);
+  ASSERT_NE(measured, nullptr);
+  // Healthy two-link cycles at the measured cycle-to-cycle spread of each feature.
+  const auto two_link_cycle = [&](std::mt19937_64& rng) {
+    CalibrationResult r = cycle(rng);
+    std::normal_distribution<double> n(0.0, 1.0);
+    for (std::size_t j = 0; j < 2; ++j) {
+      const auto sd = [&](Feature f) {
+        return measured->spread[j * kFeatureCount + static_cast<std::size_t>(f)];
+      };
+      JointResult& jr = r.joints[j];
+      jr.gain_deg_per_v = -7.6 + sd(Feature::kGain) * n(rng);
+      jr.offset_deg = 10.0 + sd(Feature::kOffset) * n(rng);
+      jr.gravity_moment_n_m = 0.6 + sd(Feature::kGravityMoment) * n(rng);
+      jr.inertia_kg_m2 = 0.015 + sd(Feature::kInertia) * n(rng);
+      jr.coulomb_friction_n_m = 0.05 + sd(Feature::kCoulomb) * n(rng);
+      jr.viscous_friction_n_m_s_per_rad = 0.004 + sd(Feature::kViscous) * n(rng);
+      jr.torque_residual_rms_n_m = 0.01 * std::exp(sd(Feature::kLogResidual) * n(rng));
+      jr.converged_after_s = 8.0 + sd(Feature::kConvergenceTime) * n(rng);
+      jr.reversal_distortion = 0.1 * std::exp(sd(Feature::kReversalDistortion) * n(rng));
+    }
+    return r;
+  };
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    DiagnosticsData data;
+    std::mt19937_64 rng(seed);
+    for (int k = 0; k < 20; ++k) (void)assess(model, data, "hc", two_link_cycle(rng));
+    CalibrationResult r = two_link_cycle(rng);
+    r.joints[1].gain_deg_per_v *= 1.01;
+    const DeviceHealth h = assess(model, data, "hc", r);
+    ASSERT_NE(h.joints[1].level, Level::kOk);
+    const auto& hyps = h.joints[1].hypotheses;
+    ASSERT_FALSE(hyps.empty());
+    std::set<std::pair<std::string, int>> seen;
+    double sum = 0.0;
+    for (const FaultHypothesis& hyp : hyps) {
+      EXPECT_TRUE(seen.insert({hyp.kind, hyp.joint}).second) << hyp.kind << " " << hyp.joint;
+      sum += hyp.confidence;
+    }
+    EXPECT_LE(sum, 1.0 + 1e-12);
+    EXPECT_EQ(hyps.front().kind, "sensor_gain");
+    EXPECT_EQ(hyps.front().joint, 2);
   }
 }
 
