@@ -6,5 +6,6 @@ target_compile_options(gravitas_warnings INTERFACE
   $<$<BOOL:${GRAVITAS_WERROR}>:-Werror>
   # GCC 12 at -O2/-O3 reports false maybe-uninitialized / restrict diagnostics inside libstdc++
   # (std::optional, std::string concatenation); they stay visible as warnings.
-  $<$<BOOL:${GRAVITAS_WERROR}>:-Wno-error=maybe-uninitialized>
-  $<$<BOOL:${GRAVITAS_WERROR}>:-Wno-error=restrict>)
+  # Clang (the `fuzz` preset) has neither option.
+  $<$<AND:$<BOOL:${GRAVITAS_WERROR}>,$<CXX_COMPILER_ID:GNU>>:-Wno-error=maybe-uninitialized>
+  $<$<AND:$<BOOL:${GRAVITAS_WERROR}>,$<CXX_COMPILER_ID:GNU>>:-Wno-error=restrict>)

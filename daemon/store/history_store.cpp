@@ -104,6 +104,36 @@ json parse_json_column(const std::string& text, const Connection& connection,
   return value;
 }
 
+/// A verdict's hypotheses column: an array of {"kind": string, "confidence": number} objects.
+std::vector<FaultHypothesis> read_hypotheses(const std::string& text, const Connection& connection,
+                                             const std::string& what) {
+  const json array = parse_json_column(text, connection, what);
+  const auto damaged = [&] {
+    return StoreError("history database " + connection.path().string() + ": " + what +
+                          " is not an array of {kind, confidence} objects (the file was edited "
+                          "or is corrupt)",
+                      SQLITE_CORRUPT);
+  };
+  if (!array.is_array()) {
+    throw damaged();
+  }
+  std::vector<FaultHypothesis> hypotheses;
+  for (const auto& hypothesis : array) {
+    if (!hypothesis.is_object()) {
+      throw damaged();
+    }
+    const auto kind = hypothesis.find("kind");
+    const auto confidence = hypothesis.find("confidence");
+    if ((kind != hypothesis.end() && !kind->is_string()) ||
+        (confidence != hypothesis.end() && !confidence->is_number())) {
+      throw damaged();
+    }
+    hypotheses.push_back({kind != hypothesis.end() ? kind->get<std::string>() : std::string(),
+                          confidence != hypothesis.end() ? confidence->get<double>() : 0.0});
+  }
+  return hypotheses;
+}
+
 JointStatus read_status(const std::string& text, const Connection& connection) {
   try {
     return report::parse_joint_status(text);
@@ -955,11 +985,7 @@ std::vector<HealthVerdict> HistoryStore::verdicts(const VerdictFilter& filter) c
     verdict.joint = select.column_int(4);
     verdict.severity = read_severity(select.column_text(5), connection_);
     const std::string what = "verdict " + std::to_string(verdict.id);
-    for (const auto& hypothesis :
-         parse_json_column(select.column_text(6), connection_, what + " hypotheses")) {
-      verdict.hypotheses.push_back(
-          {hypothesis.value("kind", std::string()), hypothesis.value("confidence", 0.0)});
-    }
+    verdict.hypotheses = read_hypotheses(select.column_text(6), connection_, what + " hypotheses");
     verdict.evidence = parse_json_column(select.column_text(7), connection_, what + " evidence");
     verdict.trend = parse_json_column(select.column_text(8), connection_, what + " trend");
     verdict.message = select.column_text(9);

@@ -143,6 +143,40 @@ TEST(HistoryStore, DamagedGravityModelIsAClearError) {
   }
 }
 
+// Found by tests/fuzz/store_json_fuzz.cpp (corpus/store_json/hypotheses-*): a hypotheses column
+// that is JSON but not an array of objects ended the reader with nlohmann's type_error.
+TEST(HistoryStore, DamagedVerdictHypothesesAreAClearError) {
+  test::TempDir dir;
+  auto store = HistoryStore::open_writer(dir.file("h.db"));
+  store.register_device({"two-link", "two-link", kT0});
+  const auto id = store.insert_verdict({.device_id = "two-link",
+                                        .time_unix_s = kT0,
+                                        .joint = 1,
+                                        .severity = Severity::kWarn,
+                                        .hypotheses = {{"sensor_gain", 0.7}}});
+  for (const char* damage : {R"([1, "x"])", R"({"kind": "x"})", R"([{"kind": 7}])",
+                             R"([{"kind": "x", "confidence": "high"}])"}) {
+    SCOPED_TRACE(damage);
+    Statement edit(store.connection(),
+                   "UPDATE health_verdicts SET hypotheses_json = ?1 WHERE id = ?2");
+    edit.bind(1, std::string(damage)).bind(2, id);
+    edit.run();
+    try {
+      (void)store.verdicts({});
+      FAIL() << "read damaged hypotheses";
+    } catch (const StoreError& error) {
+      EXPECT_NE(std::string(error.what()).find("hypotheses"), std::string::npos) << error.what();
+    }
+  }
+  Statement repair(store.connection(), "UPDATE health_verdicts SET hypotheses_json = ?1");
+  repair.bind(1, std::string(R"([{"kind": "tendon_slack"}])")).run();
+  const auto verdicts = store.verdicts({});
+  ASSERT_EQ(verdicts.size(), 1U);
+  ASSERT_EQ(verdicts[0].hypotheses.size(), 1U);
+  EXPECT_EQ(verdicts[0].hypotheses[0].kind, "tendon_slack");
+  EXPECT_EQ(verdicts[0].hypotheses[0].confidence, 0.0);
+}
+
 TEST(HistoryStore, MalformedRecordsAreRefusedAndStoreNothing) {
   test::TempDir dir;
   auto store = HistoryStore::open_writer(dir.file("h.db"));
