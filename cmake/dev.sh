@@ -13,6 +13,7 @@ packages=(
   libsqlite3-dev sqlite3 libsystemd-dev systemd
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   gnuplot-nox
+  clang-16 libclang-rt-16-dev
 )
 
 missing=()

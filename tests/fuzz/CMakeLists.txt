@@ -10,12 +10,16 @@ endif()
 find_package(tomlplusplus REQUIRED)
 
 set(gravitas_fuzz_targets)
+# The repo's own files are seeds too (tests/fuzz/fuzz.sh passes the same directories).
+set(gravitas_fuzz_extra_corpus_device ${PROJECT_SOURCE_DIR}/plant/devices)
+set(gravitas_fuzz_extra_corpus_scenario ${PROJECT_SOURCE_DIR}/tests/scenarios)
 function(gravitas_fuzz_target name)
   add_executable(fuzz_${name} ${name}_fuzz.cpp ${ARGN})
   target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   add_test(NAME fuzz_${name}_corpus
-           COMMAND fuzz_${name} -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+           COMMAND fuzz_${name} -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}
+                   ${gravitas_fuzz_extra_corpus_${name}})
   set(gravitas_fuzz_targets ${gravitas_fuzz_targets} fuzz_${name} PARENT_SCOPE)
 endfunction()
 
