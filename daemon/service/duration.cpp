@@ -23,6 +23,10 @@ std::chrono::milliseconds parse_duration(std::string_view text) {
   if (text.empty()) {
     bad(text, "it is empty");
   }
+  // The largest duration is the largest number of hours, so that every accepted duration has a
+  // form that reads back (format_duration) and a sum cannot overflow.
+  constexpr std::int64_t kMaxTotalMs =
+      std::int64_t{std::numeric_limits<std::int32_t>::max()} * 3600 * 1000;
   std::int64_t total_ms = 0;
   std::size_t i = 0;
   while (i < text.size()) {
@@ -56,6 +60,10 @@ std::chrono::milliseconds parse_duration(std::string_view text) {
       bad(text, "a unit is missing after " + std::to_string(number));
     } else {
       bad(text, "unknown unit '" + std::string(unit) + "'");
+    }
+    if (number * scale > kMaxTotalMs - total_ms) {
+      bad(text, "the total is too large (at most " +
+                    std::to_string(std::numeric_limits<std::int32_t>::max()) + "h)");
     }
     total_ms += number * scale;
     i = unit_end;

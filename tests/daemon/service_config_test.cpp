@@ -33,6 +33,26 @@ TEST(Duration, RejectsBadTextWithTheAcceptedForms) {
   }
 }
 
+// Found by tests/fuzz/duration_fuzz.cpp (corpus/duration/sum-over-limit): a sum past the largest
+// single number was accepted, its formatted form was refused, and long sums overflowed.
+TEST(Duration, RejectsASumPastTheLargestDuration) {
+  EXPECT_EQ(parse_duration("2147483647h"), std::chrono::hours(2147483647));
+  std::string sum_1200;
+  for (int i = 0; i < 1200; ++i) {
+    sum_1200 += "2147483647h";
+  }
+  for (const std::string& bad :
+       {std::string("2147483647h7483647h"), std::string("2147483647h1ms"), sum_1200}) {
+    try {
+      (void)parse_duration(bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("the total is too large"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 TEST(Duration, FormatReadsBackOverManySeededValues) {
   const std::uint64_t seed = 20240501;
   std::mt19937_64 random(seed);
