@@ -39,6 +39,30 @@ TEST(Duration, RejectsBadTextWithTheAcceptedForms) {
   }
 }
 
+// Found by tests/fuzz/duration_fuzz.cpp (corpus/duration/sum-over-limit): a sum past the largest
+// single number was accepted, its formatted form was refused, and long sums overflowed.
+// A duration of several parts is summed: the sum, not only each part, is bounded, and every
+// accepted duration reads back from format_duration.
+TEST(Duration, RejectsASumPastTheLargestDuration) {
+  EXPECT_EQ(parse_duration("100h68h"), kMaxDuration);
+  EXPECT_EQ(parse_duration(format_duration(parse_duration("167h59m59s999ms"))),
+            kMaxDuration - std::chrono::milliseconds(1));
+  std::string sum_1200;
+  for (int i = 0; i < 1200; ++i) {
+    sum_1200 += "2147483647h";
+  }
+  for (const std::string& bad : {std::string("2147483647h7483647h"), std::string("168h1ms"),
+                                 std::string("100h100h"), sum_1200}) {
+    try {
+      (void)parse_duration(bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("longer than the maximum of 168h"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 TEST(Duration, FormatReadsBackOverManySeededValues) {
   const std::uint64_t seed = 20240501;
   std::mt19937_64 random(seed);
