@@ -1,5 +1,5 @@
 #pragma once
-// The autonomous calibration procedure (paper sections 3-5, and issue 3's refinements):
+// The autonomous calibration procedure (paper sections 3-5, with the default method's refinements):
 //   1. for each gravity-observable joint, the others locked: Coulomb and viscous friction under PD
 //      control at two speeds, then the gain phase, the composite adaptive controller with the
 //      gravity polynomial in the scaled sensor value on a soft-started triangle wave;

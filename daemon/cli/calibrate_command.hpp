@@ -1,5 +1,5 @@
 #pragma once
-// `gravitas calibrate`: the one-shot calibration of a simulated device (issue 3), with the
+// `gravitas calibrate`: the one-shot calibration of a simulated device, with the
 // paper's Table 1 over seeded trials and the parameter trace of its Figure 1.
 
 #include <CLI/CLI.hpp>

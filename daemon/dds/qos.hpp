@@ -1,6 +1,6 @@
 #pragma once
 // Every QoS the daemon and its clients use, in one place, so that writers and readers always
-// match and the interoperability rules (issue 5) are applied once.
+// match and the interoperability rules are applied once.
 
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>

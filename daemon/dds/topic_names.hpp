@@ -1,5 +1,5 @@
 #pragma once
-// DDS topic names: contracts (issue 5) shared by the daemon, the CLI, the harness and any DDS
+// DDS topic names: contracts shared by the daemon, the CLI, the harness and any DDS
 // application that reads gravitas.
 
 namespace gravitas::daemon::dds {

@@ -1,4 +1,4 @@
-// gravitasd: the gravitas daemon (issue 5). Recalibrates the supervised devices on a schedule,
+// gravitasd: the gravitas daemon. Recalibrates the supervised devices on a schedule,
 // stores every cycle, publishes health over DDS and runs under systemd as a Type=notify service.
 
 #include <CLI/CLI.hpp>

@@ -19,7 +19,7 @@ double median(std::vector<int> v) {
 
 std::string kind_name(const ScenarioFault& f) { return std::string(plant::to_string(f.kind)); }
 
-/// Issue 6: at or above the minimum, a step is detected within 2 cycles of onset and a ramp
+/// Acceptance: at or above the minimum, a step is detected within 2 cycles of onset and a ramp
 /// within 3 cycles of crossing the minimum. Precondition: f.minimum_cycle is set.
 bool within_acceptance(const FaultOutcome& f) {
   const int allowed = f.fault.profile == plant::FaultProfile::kStep ? 2 : 3;

@@ -1,5 +1,5 @@
 #pragma once
-// The harness's outputs: the JSON contract of issue 6 and a table for people.
+// The harness's outputs: the JSON contract and a table for people.
 
 #include <nlohmann/json.hpp>
 #include <string>

@@ -47,7 +47,7 @@ struct Scenario {
 /// Magnitude of `fault` in effect during `cycle`, or nullopt when it is not (yet) present.
 [[nodiscard]] std::optional<double> magnitude_at(const ScenarioFault& fault, int cycle);
 
-/// The documented minimum detectable magnitude of a kind (docs/HARNESS.md, issue 6), in the
+/// The documented minimum detectable magnitude of a kind (docs/HARNESS.md), in the
 /// scenario's magnitude unit; nullopt for the kinds that take none (stuck sensor, broken tendon).
 [[nodiscard]] std::optional<double> documented_minimum(plant::FaultKind kind);
 

@@ -1,5 +1,5 @@
 #pragma once
-// The calibration JSON (issue 3, "One-shot command"): a stable contract shared by
+// The calibration JSON ("One-shot command"): a stable contract shared by
 // `gravitas calibrate --format json`, `gravitas show --format json`, the history store and DDS
 // consumers. Keys and units are spelled out in docs/STORE.md; never rename one, only add.
 //

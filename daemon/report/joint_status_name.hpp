@@ -1,6 +1,6 @@
 #pragma once
 // The string forms of a joint's self-test verdict. They are part of the calibration JSON contract
-// (issue 3) and of the history database, so they never change.
+// and of the history database, so they never change.
 
 #include <string_view>
 

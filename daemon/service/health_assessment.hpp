@@ -1,7 +1,7 @@
 #pragma once
 // Per-cycle health verdicts from the calibration's own self-test: the convergence status of
 // each joint, how hard the motors worked and how wide the intervals came out. The drift,
-// isolation and trend of issue 6 (diagnostics/) are folded in by apply_diagnostics().
+// isolation and trend (diagnostics/) are folded in by apply_diagnostics().
 
 #include <cstdint>
 #include <vector>
@@ -21,7 +21,7 @@ namespace gravitas::daemon::service {
     const DeviceConfig& device, const estimator::CalibrationResult& result, std::uint64_t cycle,
     std::int64_t stamp_ns, const Thresholds& thresholds);
 
-/// Folds the diagnostics verdict (drift, isolation, trend; issue 6) into the per-cycle health:
+/// Folds the diagnostics verdict (drift, isolation, trend) into the per-cycle health:
 /// the worse level wins (with its message); hypotheses and trend come from diagnostics.
 void apply_diagnostics(std::vector<gravitas::msg::JointHealth>& health,
                        const diagnostics::DeviceHealth& verdict);

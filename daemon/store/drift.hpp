@@ -2,7 +2,7 @@
 // Trend of one calibration parameter over the history of one joint: baseline, latest value,
 // change, slope per day, whether the change is beyond the parameter's noise, and when a drift
 // began. This answers the maintenance question "when did joint 2's gain start to drift?"; the
-// diagnostics library (issue 6) makes the actual health decisions.
+// diagnostics library makes the actual health decisions.
 //
 // Only converged results enter a trend: an unconverged estimate says nothing about drift.
 

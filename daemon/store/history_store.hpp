@@ -1,5 +1,5 @@
 #pragma once
-// The SQLite history of calibration cycles, health verdicts and fault events (issue 4). One
+// The SQLite history of calibration cycles, health verdicts and fault events. One
 // writer (gravitasd) and any number of readers (the `gravitas` CLI) share one file in WAL mode.
 //
 // Durability: journal_mode=WAL with synchronous=FULL, so every committed cycle is on stable

@@ -61,7 +61,7 @@ struct StoredCycle {
 
 /// A candidate explanation of a verdict.
 struct FaultHypothesis {
-  std::string kind{};       ///< issue 6 kinds: "sensor_gain", "tendon_slack", ...
+  std::string kind{};       ///< the plant's fault kinds: "sensor_gain", "tendon_slack", ...
   double confidence = 0.0;  ///< in [0, 1]
 };
 

@@ -88,7 +88,7 @@ CREATE TABLE trace_points (
 ) STRICT, WITHOUT ROWID;
 )sql";
 
-// Version 2: health verdicts and fault events (diagnostics, issue 6).
+// Version 2: health verdicts and fault events (diagnostics).
 constexpr const char* kMigration2 = R"sql(
 CREATE TABLE health_verdicts (
   id INTEGER PRIMARY KEY,
@@ -140,7 +140,7 @@ CREATE INDEX joint_results_trend ON joint_results(
   torque_residual_rms_n_m);
 )sql";
 
-// Version 4: the backlash probe's statistic (estimator reversal_probe, issue 6). Rows written
+// Version 4: the backlash probe's statistic (estimator reversal_probe). Rows written
 // before it read NULL: the probe did not run.
 constexpr const char* kMigration4 = R"sql(
 ALTER TABLE joint_results ADD COLUMN reversal_distortion REAL;

@@ -17,7 +17,7 @@ target_link_libraries(store_bench PRIVATE
   gravitas_store gravitas_store_test_support benchmark::benchmark gravitas_warnings)
 add_dependencies(store_bench gravitas)
 
-# Issue 5: DDS latency on loopback, gravitasd idle CPU and RSS.
+# DDS latency on loopback, gravitasd idle CPU and RSS.
 add_executable(dds_bench dds_bench.cpp)
 target_link_libraries(dds_bench
   PRIVATE gravitas_dds gravitas_test_process benchmark::benchmark gravitas_warnings)

@@ -1,4 +1,4 @@
-// Daemon and DDS benchmarks (issue 5), not run by ctest. Build with the release preset:
+// Daemon and DDS benchmarks, not run by ctest. Build with the release preset:
 //   cmake --build --preset release --target dds_bench && build/release/bin/dds_bench
 // - health publish-to-receive latency over UDP on 127.0.0.1 (median, p99), between two
 //   participants with Fast DDS's intraprocess shortcut switched off, so the figure is loopback;

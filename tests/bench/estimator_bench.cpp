@@ -33,7 +33,7 @@ void full_calibration(benchmark::State& state, const char* device, bool self_tes
 // The default cycle: calibration plus the two self-test probes (antagonism test, backlash probe).
 void BM_TwoLinkCalibration(benchmark::State& state) { full_calibration(state, "two-link", true); }
 void BM_SixDofCalibration(benchmark::State& state) { full_calibration(state, "six-dof", true); }
-// The calibration issue 3 benchmarks: friction identification, both gains, offsets.
+// The calibration benchmarks: friction identification, both gains, offsets.
 void BM_TwoLinkCalibrationWithoutProbes(benchmark::State& state) {
   full_calibration(state, "two-link", false);
 }

@@ -1,4 +1,4 @@
-// History store and CLI query speed (issue 4): with 1,000,000 stored joint results (166,667
+// History store and CLI query speed: with 1,000,000 stored joint results (166,667
 // hourly six-joint cycles, about 19 years), `gravitas history --joint 2 --since "1 year ago"
 // --format json` and `gravitas drift --joint 2` should each answer in <= 200 ms.
 //

@@ -1,4 +1,4 @@
-# Daemon tests (issue 5): unit tests of the service and DDS layers, and acceptance tests that
+# Daemon tests: unit tests of the service and DDS layers, and acceptance tests that
 # start the real gravitasd.
 add_library(gravitas_test_process STATIC child_process.cpp)
 target_include_directories(gravitas_test_process PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,6 +1,7 @@
-// Acceptance tests of issue 3 on the real simulator (plant::SimulatedHand), fixed seeds. Each full
-// calibration simulates about 80 s of device time; in an unoptimised build that takes minutes, so
-// these tests run in optimised builds (the release preset, which CI uses) and skip otherwise.
+// Acceptance tests of the calibration on the real simulator (plant::SimulatedHand), fixed seeds.
+// Each full calibration simulates about 80 s of device time; in an unoptimised build that takes
+// minutes, so these tests run in optimised builds (the release preset, which CI uses) and skip
+// otherwise.
 #include "estimator/calibration.hpp"
 
 #include <gtest/gtest.h>
@@ -82,10 +83,10 @@ TEST(CalibrationAcceptance, IntervalsCoverTheTruth) {
   }
 }
 
-// Issue 3 on six-dof: every gravity-observable joint converged within the two-link bounds, the
+// Six-dof: every gravity-observable joint converged within the two-link bounds, the
 // base yaw unobservable with its reason. It passes since the drums were sized to hold gravity with
-// margin and the gain phase's tracking weight scales with each joint's K_D (docs/ESTIMATOR.md,
-// session 5); measured on seeds 1-10, worst |gain error| 0.063 %, worst |offset error| 0.022 deg.
+// margin and the gain phase's tracking weight scales with each joint's K_D (docs/ESTIMATOR.md);
+// measured on seeds 1-10, worst |gain error| 0.063 %, worst |offset error| 0.022 deg.
 TEST(CalibrationAcceptance, SixDofObservableJointsWithinBounds) {
   REQUIRE_OPTIMISED_BUILD();
   const CalibrationResult r = run("six-dof", Method::kDefault, 1);
@@ -150,7 +151,7 @@ TEST(CalibrationAcceptance, FaultsGiveNonConvergedVerdict) {
   }
 }
 
-// The backlash probe (issue 6): 0.3 deg of free play in one joint's transmission must raise that
+// The backlash probe: 0.3 deg of free play in one joint's transmission must raise that
 // joint's reversal distortion well above its healthy value on the same seed (measured: about 2x
 // on joint 1 and 3x on joint 2, seeds 1-3) and leave the other joint's where it was. Seeds 11 and
 // 12 were not used to choose the probe's settings.

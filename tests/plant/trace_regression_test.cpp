@@ -63,7 +63,7 @@ DeviceModel as_recorded(const char* device, int substeps) {
 }
 
 /// six-dof as it was when the reference was recorded: the drums and pretensions were enlarged
-/// since (issue 3, docs/PLANT.md) so that the drives hold the arm against gravity.
+/// since (docs/PLANT.md) so that the drives hold the arm against gravity.
 DeviceModel six_dof_as_recorded() {
   DeviceModel m = as_recorded("six-dof", 8);
   auto& joints = m.description.joints;

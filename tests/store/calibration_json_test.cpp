@@ -1,4 +1,4 @@
-// Round trips and key spelling of the calibration JSON contract (issue 3).
+// Round trips and key spelling of the calibration JSON contract.
 #include "daemon/report/calibration_json.hpp"
 
 #include <gtest/gtest.h>
