@@ -24,8 +24,10 @@ function(gravitas_fuzz_target name)
 endfunction()
 
 gravitas_fuzz_target(config ${PROJECT_SOURCE_DIR}/daemon/service/config.cpp
-                     ${PROJECT_SOURCE_DIR}/daemon/service/duration.cpp)
-target_link_libraries(fuzz_config PRIVATE tomlplusplus::tomlplusplus gravitas_warnings)
+                     ${PROJECT_SOURCE_DIR}/daemon/service/duration.cpp
+                     ${PROJECT_SOURCE_DIR}/daemon/dds/security.cpp)
+target_link_libraries(fuzz_config PRIVATE gravitas_plant tomlplusplus::tomlplusplus
+                                          gravitas_warnings)
 
 gravitas_fuzz_target(device)
 target_link_libraries(fuzz_device PRIVATE gravitas_plant gravitas_warnings)
