@@ -1,6 +1,7 @@
 # gravitas_diagnostics: pure health verdicts from the calibration history (no I/O).
 add_library(gravitas_diagnostics
   change_detector.cpp
+  cycle_limits.cpp
   features.cpp
   health.cpp
   measured_models.cpp

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "diagnostics/measured_models.hpp"
+#include "estimator/joint_status.hpp"
 
 namespace gravitas::diagnostics {
 namespace {
@@ -25,21 +26,7 @@ Level level_of(ChangeState s) {
   }
 }
 
-std::string_view status_name(JointStatus s) {
-  switch (s) {
-    case JointStatus::kConverged:
-      return "converged";
-    case JointStatus::kNotConverged:
-      return "not_converged";
-    case JointStatus::kDiverged:
-      return "diverged";
-    case JointStatus::kSaturated:
-      return "saturated";
-    case JointStatus::kUnobservable:
-      return "unobservable";
-  }
-  return "unknown";
-}
+std::string_view status_name(JointStatus s) { return estimator::joint_status_name(s); }
 
 /// What a failed self-test most likely means, by its cause (estimator/failure_cause.hpp). The
 /// confidences are judgement from how each check fails on the simulated plant: an antagonism
@@ -225,6 +212,7 @@ DeviceHealth assess(const DiagnosticsModel& model, DiagnosticsData& data,
     JointHealth jh;
     jh.joint = static_cast<int>(j) + 1;
     if (jr.status == JointStatus::kUnobservable) {
+      jh.basis = Basis::kUnobservable;
       jh.message = "unobservable (" + jr.reason + "): gravity cannot self-test this joint";
       health.joints.push_back(std::move(jh));
       continue;
@@ -232,6 +220,7 @@ DeviceHealth assess(const DiagnosticsModel& model, DiagnosticsData& data,
     if (jr.status != JointStatus::kConverged) {
       ++jd.failed_cycles;
       jh.level = Level::kError;
+      jh.basis = Basis::kSelfTest;
       jh.message = "self-test failed: " + std::string(status_name(jr.status)) +
                    (jr.reason.empty() ? "" : " (" + jr.reason + ")");
       jh.evidence.push_back({"status(" + std::string(status_name(jr.status)) + ")", 1.0, 0.0});
@@ -264,7 +253,10 @@ DeviceHealth assess(const DiagnosticsModel& model, DiagnosticsData& data,
                              s.rule_value, s.rule_threshold});
     }
     jh.trend = trend_of(model, jd);
-    if (jh.level != Level::kOk) drift_alarm = true;
+    if (jh.level != Level::kOk) {
+      drift_alarm = true;
+      jh.basis = Basis::kDrift;
+    }
     jh.message = jh.level == Level::kOk ? (jh.baseline_ready ? "healthy" : "learning baseline")
                                         : "parameter drift";
     health.joints.push_back(std::move(jh));
@@ -273,8 +265,7 @@ DeviceHealth assess(const DiagnosticsModel& model, DiagnosticsData& data,
   // joints' estimates in the same cycle: their drift alarms then point at the failed joint.
   const JointHealth* failed = nullptr;
   for (const JointHealth& jh : health.joints) {
-    if (jh.level == Level::kError && !jh.hypotheses.empty() &&
-        jh.message.rfind("self-test", 0) == 0 &&
+    if (jh.basis == Basis::kSelfTest && !jh.hypotheses.empty() &&
         (failed == nullptr ||
          jh.hypotheses.front().confidence > failed->hypotheses.front().confidence)) {
       failed = &jh;
@@ -302,14 +293,21 @@ DeviceHealth assess(const DiagnosticsModel& model, DiagnosticsData& data,
       }
     }
   }
-  int bad = 0;
-  for (const JointHealth& jh : health.joints) {
-    health.level = std::max(health.level, jh.level);
-    if (jh.level != Level::kOk) ++bad;
+  // The cycle's own figures: a limit past which the result is doubtful speaks only when drift
+  // does not already say as much or worse (the drift verdict explains more).
+  for (std::size_t j = 0; j < result.joints.size(); ++j) {
+    if (result.joints[j].status != JointStatus::kConverged) continue;
+    JointHealth& jh = health.joints[j];
+    CycleFinding finding = check_cycle_limits(model.limits, result.joints[j]);
+    if (finding.level == Level::kOk) continue;
+    jh.evidence.insert(jh.evidence.end(), finding.evidence.begin(), finding.evidence.end());
+    if (finding.level > jh.level) {
+      jh.level = finding.level;
+      jh.basis = Basis::kCycleLimit;
+      jh.message = std::move(finding.message);
+    }
   }
-  health.message = bad == 0
-                       ? "all joints healthy"
-                       : std::to_string(bad) + " joint(s) " + std::string(to_string(health.level));
+  summarise(health);
   return health;
 }
 
@@ -321,9 +319,8 @@ void rebaseline(DiagnosticsData& data, int joint) {
 
 DeviceHealth with_age(const DiagnosticsModel& model, DeviceHealth health, double age_s) {
   if (model.stale_after_s > 0.0 && age_s > model.stale_after_s) {
-    health.level = Level::kStale;
-    health.message = "no calibration for " + std::to_string(static_cast<long>(age_s)) + " s";
-    for (JointHealth& j : health.joints) j.level = Level::kStale;
+    return mark_stale(std::move(health),
+                      "no calibration for " + std::to_string(static_cast<long>(age_s)) + " s");
   }
   return health;
 }

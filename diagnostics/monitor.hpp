@@ -2,10 +2,13 @@
 // The diagnostics monitor: calibration results in, health verdicts out. Pure: no I/O, no clock
 // (the caller passes ages), state held in DiagnosticsData (Pinocchio's model/data split).
 //
-// Per cycle and joint: the convergence monitor turns a failed self-test (not_converged, diverged,
-// saturated) into an immediate ERROR; the drift monitor feeds every watched feature of every
-// converged joint to its change detector; isolation compares the standardised deviations of all
-// joints with the fault signatures and ranks (kind, joint) hypotheses.
+// Per cycle and joint, the one verdict policy: the convergence monitor turns a failed self-test
+// (not_converged, diverged, saturated) into an immediate ERROR; an unobservable joint is OK with
+// its reason (gravity cannot test it, which is no fault of the device); the drift monitor feeds
+// every watched feature of every converged joint to its change detector; isolation compares the
+// standardised deviations of all joints with the fault signatures and ranks (kind, joint)
+// hypotheses; a converged joint past one of the cycle limits is WARN (or ERROR without finite
+// estimates) unless drift already says as much or worse.
 
 #include <array>
 #include <cstdint>
@@ -13,6 +16,7 @@
 #include <vector>
 
 #include "diagnostics/change_detector.hpp"
+#include "diagnostics/cycle_limits.hpp"
 #include "diagnostics/features.hpp"
 #include "diagnostics/health.hpp"
 #include "diagnostics/signatures.hpp"
@@ -32,6 +36,7 @@ struct DiagnosticsModel {
   double isolation_sharpness = 8.0;  ///< softmax temperature on signature similarity
   int trend_window = 10;             ///< cycles of the slope fit
   double stale_after_s = 0.0;        ///< a device silent for longer is STALE (0: never)
+  CycleLimits limits;                ///< on each converged cycle's own figures
 };
 
 /// A model for one device: default thresholds and that device model's measured spreads and

@@ -11,6 +11,7 @@ add_library(gravitas_estimator
   gravity_compensation.cpp
   gravity_model.cpp
   gravity_polynomial.cpp
+  joint_status.cpp
   joint_verdict.cpp
   lag_filter.cpp
   least_squares.cpp

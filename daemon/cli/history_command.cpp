@@ -12,9 +12,9 @@
 #include "daemon/cli/record_json.hpp"
 #include "daemon/cli/time_parse.hpp"
 #include "daemon/report/calibration_table.hpp"
-#include "daemon/report/joint_status_name.hpp"
 #include "daemon/report/text_table.hpp"
 #include "daemon/store/rebaseline_marks.hpp"
+#include "estimator/joint_status.hpp"
 
 namespace gravitas::daemon::cli {
 
@@ -73,7 +73,7 @@ std::vector<std::string> csv_fields(const store::HistoryRow& row) {
           csv_text(row.method),
           csv_text(row.cycle_status),
           std::to_string(r.joint),
-          std::string(report::joint_status_name(r.status)),
+          std::string(estimator::joint_status_name(r.status)),
           csv_number(r.gain_deg_per_v),
           csv_number(r.gain_ci95_deg_per_v[0]),
           csv_number(r.gain_ci95_deg_per_v[1]),
@@ -111,7 +111,7 @@ void print_table_row(std::ostream& out, const store::HistoryRow& row) {
   std::snprintf(line, sizeof line, kTableRow, std::to_string(row.cycle).c_str(),
                 iso_utc(row.started_unix_s).c_str(), row.device_id.c_str(),
                 std::to_string(r.joint).c_str(),
-                std::string(report::joint_status_name(r.status)).c_str(),
+                std::string(estimator::joint_status_name(r.status)).c_str(),
                 report::format_fixed(r.gain_deg_per_v, 4).c_str(),
                 report::format_fixed(report::half_width(r.gain_ci95_deg_per_v), 4).c_str(),
                 report::format_fixed(r.offset_deg, 4).c_str(),
@@ -165,7 +165,7 @@ void run_history(const HistoryOptions& options, std::ostream& out) {
   if (options.joint > 0) filter.joint = options.joint;
   filter.since_unix_s = optional_time(options.since, now);
   filter.until_unix_s = optional_time(options.until, now);
-  if (!options.status.empty()) filter.status = report::parse_joint_status(options.status);
+  if (!options.status.empty()) filter.status = estimator::parse_joint_status(options.status);
   if (options.limit > 0) filter.limit = options.limit;
   const auto format = parse_output_format(options.format);
 
@@ -210,6 +210,14 @@ void run_history(const HistoryOptions& options, std::ostream& out) {
   }
 }
 
+std::vector<std::string> joint_status_names() {
+  std::vector<std::string> names;
+  for (const auto& entry : estimator::kJointStatusNames) {
+    names.emplace_back(entry.second);
+  }
+  return names;
+}
+
 }  // namespace
 
 void add_history_command(CLI::App& app) {
@@ -224,8 +232,7 @@ void add_history_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   add_time_options(*command, options->since, options->until);
   command->add_option("--status", options->status, "Only results with this joint status")
-      ->check(
-          CLI::IsMember({"converged", "not_converged", "diverged", "saturated", "unobservable"}));
+      ->check(CLI::IsMember(joint_status_names()));
   command->add_option("--limit", options->limit, "Only the newest N results (printed oldest first)")
       ->check(CLI::PositiveNumber);
   add_format_option(*command, options->format, {"table", "csv", "json", "jsonl"});

@@ -6,7 +6,7 @@
 
 #include "daemon/cli/output_format.hpp"
 #include "daemon/report/calibration_json.hpp"
-#include "daemon/report/joint_status_name.hpp"
+#include "estimator/joint_status.hpp"
 
 namespace gravitas::daemon::cli {
 
@@ -162,7 +162,7 @@ void append_history_row_json(std::string& out, const store::HistoryRow& row) {
     out += "null";
   }
   number_field(out, "started_unix_s", row.started_unix_s);
-  string_field(out, "status", report::joint_status_name(r.status));
+  string_field(out, "status", estimator::joint_status_name(r.status));
   number_field(out, "torque_residual_rms_n_m", r.torque_residual_rms_n_m);
   number_field(out, "true_gain_deg_per_v", r.true_gain_deg_per_v);
   number_field(out, "true_offset_deg", r.true_offset_deg);

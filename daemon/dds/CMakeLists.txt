@@ -6,13 +6,15 @@ add_library(gravitas_dds STATIC
   command_server.cpp
   conversions.cpp
   daemon_publisher.cpp
+  health_msg.cpp
   health_view.cpp
   participant.cpp
   qos.cpp
   security.cpp)
 target_include_directories(gravitas_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_dds
-  PUBLIC gravitas_idl gravitas_estimator gravitas_plant gravitas_report nlohmann_json::nlohmann_json
+  PUBLIC gravitas_idl gravitas_diagnostics gravitas_estimator gravitas_plant gravitas_report
+    nlohmann_json::nlohmann_json
   PRIVATE gravitas_warnings)
 
 # `gravitas health`: the subcommand file lives with the CLI (daemon/cli/), its target here so the

@@ -4,7 +4,7 @@
 #include <charconv>
 #include <cmath>
 
-#include "daemon/report/joint_status_name.hpp"
+#include "estimator/joint_status.hpp"
 
 namespace gravitas::daemon::dds {
 
@@ -31,21 +31,6 @@ std::string format_number(double value) {
   return {buffer.data(), end};
 }
 
-const char* level_name(std::uint8_t level) {
-  switch (level) {
-    case 0:
-      return "OK";
-    case 1:
-      return "WARN";
-    case 2:
-      return "ERROR";
-    case 3:
-      return "STALE";
-    default:
-      return "UNKNOWN";
-  }
-}
-
 gravitas::msg::CalibrationResult to_msg(const estimator::CalibrationResult& result,
                                         const CycleStamp& stamp) {
   gravitas::msg::CalibrationResult out;
@@ -61,7 +46,7 @@ gravitas::msg::CalibrationResult to_msg(const estimator::CalibrationResult& resu
   for (const auto& joint : result.joints) {
     gravitas::msg::JointCalibration j;
     j.joint(static_cast<std::uint16_t>(joint.joint));
-    j.status(std::string(report::joint_status_name(joint.status)));
+    j.status(std::string(estimator::joint_status_name(joint.status)));
     j.cause(std::string(estimator::to_string(joint.cause)));
     j.reason(joint.reason);
     j.gain_deg_per_v(joint.gain_deg_per_v);

@@ -31,9 +31,6 @@ struct CycleStamp {
 [[nodiscard]] diagnostic_msgs::msg::dds_::DiagnosticArray_ to_diagnostics(
     const std::vector<gravitas::msg::JointHealth>& health, std::int64_t stamp_ns);
 
-/// "OK", "WARN", "ERROR", "STALE" for the ROS diagnostics levels 0..3, "UNKNOWN" otherwise.
-[[nodiscard]] const char* level_name(std::uint8_t level);
-
 /// Shortest text that reads back to the same double ("nan" for NaN).
 [[nodiscard]] std::string format_number(double value);
 

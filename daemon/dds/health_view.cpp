@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "daemon/dds/conversions.hpp"
+#include "daemon/dds/health_msg.hpp"
 #include "daemon/dds/sample_reader.hpp"
 
 namespace gravitas::daemon::dds {
@@ -48,7 +49,7 @@ nlohmann::json to_json(const gravitas::msg::JointHealth& joint) {
   }
   return {{"device_id", joint.device_id()},
           {"joint", joint.joint()},
-          {"level", level_name(joint.level())},
+          {"level", std::string(level_name(joint.level()))},
           {"message", joint.message()},
           {"model", joint.model()},
           {"cycle", joint.cycle()},
@@ -122,10 +123,8 @@ std::uint8_t parse_level(const std::string& name) {
   for (const char c : name) {
     upper += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   }
-  for (std::uint8_t level = 0; level <= 3; ++level) {
-    if (upper == level_name(level)) {
-      return level;
-    }
+  if (const auto level = diagnostics::level_from_string(upper)) {
+    return static_cast<std::uint8_t>(*level);
   }
   throw std::invalid_argument("level '" + name + "' is none of OK, WARN, ERROR, STALE");
 }
@@ -160,12 +159,12 @@ std::string health_table(const std::vector<gravitas::msg::JointHealth>& health) 
                 "MESSAGE");
   out << line;
   for (const auto& joint : health) {
-    std::snprintf(line, sizeof line, "%-16s %5u %-5s %6llu %-14s %-32s %-32s %s\n",
-                  joint.device_id().c_str(), static_cast<unsigned>(joint.joint()),
-                  level_name(joint.level()), static_cast<unsigned long long>(joint.cycle()),
-                  joint.calibration_status().c_str(),
-                  estimate_text(joint, "gain_deg_per_v").c_str(),
-                  estimate_text(joint, "offset_deg").c_str(), joint.message().c_str());
+    std::snprintf(
+        line, sizeof line, "%-16s %5u %-5s %6llu %-14s %-32s %-32s %s\n", joint.device_id().c_str(),
+        static_cast<unsigned>(joint.joint()), std::string(level_name(joint.level())).c_str(),
+        static_cast<unsigned long long>(joint.cycle()), joint.calibration_status().c_str(),
+        estimate_text(joint, "gain_deg_per_v").c_str(), estimate_text(joint, "offset_deg").c_str(),
+        joint.message().c_str());
     out << line;
   }
   return out.str();

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <string_view>
 
 #include "daemon/gravitasd/estimator_cycle_runner.hpp"
 #include "daemon/service/duration.hpp"
@@ -17,6 +18,8 @@
 #include "daemon/store/rebaseline_marks.hpp"
 #include "daemon/store/retention_worker.hpp"
 #include "daemon/store/retry_queue.hpp"
+#include "diagnostics/health.hpp"
+#include "estimator/joint_status.hpp"
 
 namespace gravitas::daemon {
 
@@ -75,35 +78,40 @@ void log_pass(const store::RetentionReport& report) {
                    std::to_string(report.verdicts_deleted) + " verdict(s)");
 }
 
-store::Severity severity_of(const gravitas::msg::JointHealth& joint) {
-  return static_cast<store::Severity>(std::min<int>(joint.level(), 3));
-}
-
 // The event a joint's verdict opens is named after the most likely explanation; without one it
-// is a failed (or doubtful) self-test, or drift diagnostics could not isolate.
-store::JointCondition condition_of(const gravitas::msg::JointHealth& joint,
+// is drift diagnostics could not isolate, or a failed (or doubtful) self-test.
+store::JointCondition condition_of(const diagnostics::JointHealth& joint,
+                                   std::string_view calibration_status,
                                    std::uint64_t daemon_cycle) {
   store::JointCondition condition;
-  condition.joint = joint.joint();
-  condition.severity = severity_of(joint);
+  condition.joint = joint.joint;
+  condition.severity = joint.level;
   nlohmann::json hypotheses = nlohmann::json::array();
-  for (const auto& h : joint.hypotheses()) {
-    hypotheses.push_back({{"kind", h.kind()},
-                          {"joint", h.joint()},
-                          {"confidence", h.confidence()},
-                          {"evidence", h.evidence()}});
+  for (const auto& h : joint.hypotheses) {
+    hypotheses.push_back({{"kind", h.kind},
+                          {"joint", h.joint},
+                          {"confidence", h.confidence},
+                          {"evidence", diagnostics::describe(h.evidence)}});
   }
-  if (!joint.hypotheses().empty()) {
-    condition.kind = joint.hypotheses().front().kind();
-    condition.confidence = std::clamp(joint.hypotheses().front().confidence(), 0.0, 1.0);
+  if (!joint.hypotheses.empty()) {
+    condition.kind = joint.hypotheses.front().kind;
+    condition.confidence = std::clamp(joint.hypotheses.front().confidence, 0.0, 1.0);
   } else {
-    condition.kind = joint.message().rfind("parameter drift", 0) == 0 ? "drift" : "self_test";
+    condition.kind = joint.basis == diagnostics::Basis::kDrift ? "drift" : "self_test";
   }
-  condition.evidence = {{"message", joint.message()},
-                        {"calibration_status", joint.calibration_status()},
+  condition.evidence = {{"message", joint.message},
+                        {"calibration_status", calibration_status},
                         {"daemon_cycle", daemon_cycle},
                         {"hypotheses", hypotheses}};
   return condition;
+}
+
+// The joint's calibration status in the cycle's result ("error" for a joint it lacks).
+std::string_view calibration_status_of(const estimator::CalibrationResult& result, int joint) {
+  for (const auto& r : result.joints) {
+    if (r.joint == joint) return estimator::joint_status_name(r.status);
+  }
+  return "error";
 }
 
 service::StoreState state_of(store::StoreFailure failure) {
@@ -342,17 +350,18 @@ class StoreCycleSink final : public service::CycleSink {
                          {"seed", cycle.device->seed},
                          {"daemon_cycle", cycle.cycle}};
     p.record.result = *cycle.result;
-    for (const auto& joint : *cycle.health) {
-      p.conditions.push_back(condition_of(joint, cycle.cycle));
+    for (const auto& joint : cycle.health->joints) {
+      const std::string_view status = calibration_status_of(*cycle.result, joint.joint);
+      p.conditions.push_back(condition_of(joint, status, cycle.cycle));
       store::HealthVerdict verdict;
-      verdict.device_id = joint.device_id();
-      verdict.time_unix_s = unix_s(joint.stamp_ns());
-      verdict.joint = joint.joint();
-      verdict.severity = severity_of(joint);
-      verdict.message = joint.message();
-      verdict.evidence = {{"calibration_status", joint.calibration_status()}};
-      for (const auto& h : joint.hypotheses()) {
-        verdict.hypotheses.push_back({h.kind(), h.confidence()});
+      verdict.device_id = cycle.device->id;
+      verdict.time_unix_s = p.finished_unix_s;
+      verdict.joint = joint.joint;
+      verdict.severity = joint.level;
+      verdict.message = joint.message;
+      verdict.evidence = {{"calibration_status", status}};
+      for (const auto& h : joint.hypotheses) {
+        verdict.hypotheses.push_back({h.kind, h.confidence});
       }
       p.verdicts.push_back(std::move(verdict));
     }

@@ -2,7 +2,6 @@
 add_library(gravitas_report
   calibration_json.cpp
   calibration_table.cpp
-  joint_status_name.cpp
   text_table.cpp
   trial_table.cpp)
 target_include_directories(gravitas_report PUBLIC ${PROJECT_SOURCE_DIR})

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "daemon/report/joint_status_name.hpp"
+#include "estimator/joint_status.hpp"
 
 namespace gravitas::daemon::report {
 
@@ -117,7 +117,7 @@ json number_or_null(double value) { return std::isfinite(value) ? json(value) : 
 json joint_to_json(const JointResult& joint) {
   return json{
       {"joint", joint.joint},
-      {"status", joint_status_name(joint.status)},
+      {"status", estimator::joint_status_name(joint.status)},
       {"cause", estimator::to_string(joint.cause)},
       {"reason", joint.reason},
       {"gain_deg_per_v", number_or_null(joint.gain_deg_per_v)},
@@ -209,7 +209,8 @@ JointResult joint_from_json(const json& object) {
   joint.joint = read_int(member(object, "joint", where), where + ".joint");
   const std::string at = "joints[joint " + std::to_string(joint.joint) + "]";
   try {
-    joint.status = parse_joint_status(read_string(member(object, "status", at), at + ".status"));
+    joint.status =
+        estimator::parse_joint_status(read_string(member(object, "status", at), at + ".status"));
   } catch (const std::invalid_argument& error) {
     fail(at + ".status", error.what());
   }

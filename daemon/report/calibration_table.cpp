@@ -3,8 +3,8 @@
 #include <cmath>
 #include <string>
 
-#include "daemon/report/joint_status_name.hpp"
 #include "daemon/report/text_table.hpp"
+#include "estimator/joint_status.hpp"
 
 namespace gravitas::daemon::report {
 
@@ -34,7 +34,7 @@ std::string render_calibration_table(const estimator::CalibrationResult& result)
   table.add_column("true_offset", Align::kRight);
   for (const auto& joint : result.joints) {
     table.add_row(
-        {std::to_string(joint.joint), std::string(joint_status_name(joint.status)),
+        {std::to_string(joint.joint), std::string(estimator::joint_status_name(joint.status)),
          format_fixed(joint.gain_deg_per_v, 4),
          format_fixed(half_width(joint.gain_ci95_deg_per_v), 4), format_fixed(joint.offset_deg, 4),
          format_fixed(half_width(joint.offset_ci95_deg), 4),

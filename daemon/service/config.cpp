@@ -58,7 +58,7 @@ method = "default"  # calibration method: "default" or "paper"
 # the estimator's own self-test already fails a joint whose motors saturate for long.
 max_current_fraction_warn = 1.0
 gain_ci95_halfwidth_warn_percent = 0.5  # 95 % interval half-width of the gain, % of the gain
-offset_ci95_halfwidth_warn_deg = 0.2    # 95 % interval half-width of the offset, degrees
+offset_ci95_halfwidth_warn_deg = 0.75   # 95 % interval half-width of the offset, degrees
 # A device whose last completed cycle is older than this many intervals is STALE.
 stale_after_intervals = 3
 

@@ -22,7 +22,7 @@ struct DeviceConfig {
 struct Thresholds {
   double max_current_fraction_warn = 1.0;  ///< WARN above this peak |current| / limit
   double gain_ci95_halfwidth_warn_percent = 0.5;
-  double offset_ci95_halfwidth_warn_deg = 0.2;
+  double offset_ci95_halfwidth_warn_deg = 0.75;
   int stale_after_intervals = 3;  ///< STALE when no cycle completed for this many intervals
 };
 

@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "daemon/service/config.hpp"
+#include "diagnostics/health.hpp"
 #include "estimator/calibration_result.hpp"
-#include "idl/gravitas.h"
 
 namespace gravitas::daemon::service {
 
@@ -27,7 +27,7 @@ struct CompletedCycle {
   std::int64_t started_ns = 0;  ///< wall time, ns since the Unix epoch
   std::int64_t finished_ns = 0;
   const estimator::CalibrationResult* result = nullptr;
-  const std::vector<gravitas::msg::JointHealth>* health = nullptr;
+  const diagnostics::DeviceHealth* health = nullptr;  ///< the verdict on `result`
 };
 
 /// A stored cycle's joint results with the cycle's start (wall time, s since the Unix epoch).

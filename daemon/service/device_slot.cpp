@@ -4,7 +4,6 @@
 #include <optional>
 #include <string>
 
-#include "daemon/dds/conversions.hpp"
 #include "daemon/service/health_assessment.hpp"
 #include "daemon/service/log.hpp"
 #include "daemon/service/rebaseline.hpp"
@@ -24,7 +23,7 @@ DeviceSlot unsupervised_slot(const DeviceConfig& device, const std::string& erro
   slot.last_completed = DeviceSlot::Clock::now();
   const std::string why = "cannot be supervised: " + error;
   log(Priority::kError, device_name(device) + " " + why + "; it is ERROR, the other devices go on");
-  slot.last_health = mark_device_error(device, {}, 0, 0, why, stamp_ns);
+  slot.last_health = device_error_record(device, {}, 0, 0, why, stamp_ns);
   return slot;
 }
 
@@ -51,21 +50,21 @@ void warm_up(DeviceSlot& slot, CycleSink& sink) {
           std::to_string(last.joints.size()) + " joint(s)");
 }
 
-void log_changes(const DeviceSlot& slot, const std::vector<gravitas::msg::JointHealth>& health) {
-  for (const auto& joint : health) {
-    std::optional<std::uint8_t> before;
-    for (const auto& old : slot.last_health) {
-      if (old.joint() == joint.joint()) {
-        before = old.level();
+void log_changes(const DeviceSlot& slot, const diagnostics::DeviceHealth& health) {
+  for (const auto& joint : health.joints) {
+    std::optional<diagnostics::Level> before;
+    for (const auto& old : slot.last_health.verdict.joints) {
+      if (old.joint == joint.joint) {
+        before = old.level;
       }
     }
-    if (before && *before == joint.level()) {
+    if (before && *before == joint.level) {
       continue;
     }
-    log(joint.level() >= 2 ? Priority::kWarning : Priority::kNotice,
-        slot.config.id + " joint " + std::to_string(joint.joint()) + ": " +
-            (before ? std::string(dds::level_name(*before)) + " -> " : std::string()) +
-            dds::level_name(joint.level()) + ": " + joint.message());
+    log(joint.level >= diagnostics::Level::kError ? Priority::kWarning : Priority::kNotice,
+        slot.config.id + " joint " + std::to_string(joint.joint) + ": " +
+            (before ? std::string(diagnostics::to_string(*before)) + " -> " : std::string()) +
+            std::string(diagnostics::to_string(joint.level)) + ": " + joint.message);
   }
 }
 

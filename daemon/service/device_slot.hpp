@@ -11,8 +11,8 @@
 #include "daemon/service/config.hpp"
 #include "daemon/service/cycle_runner.hpp"
 #include "daemon/service/cycle_sink.hpp"
+#include "daemon/service/health_assessment.hpp"
 #include "diagnostics/monitor.hpp"
-#include "idl/gravitas.h"
 
 namespace gravitas::daemon::service {
 
@@ -30,7 +30,7 @@ struct DeviceSlot {
   Clock::time_point next_due;
   Clock::time_point last_completed;
   bool stale = false;
-  std::vector<gravitas::msg::JointHealth> last_health;
+  HealthRecord last_health;  ///< the latest verdict, as published (before the store mark)
   diagnostics::DiagnosticsModel diagnostics_model;
   diagnostics::DiagnosticsData diagnostics_data;  ///< this run's history of the device
   /// Joints (0: all) re-baselined while a cycle of the device ran: reset again when it ends.
@@ -52,6 +52,6 @@ void warm_up(DeviceSlot& slot, CycleSink& sink);
 
 /// The journal shows health as it changes: one record per joint whose level moved from the
 /// slot's last health.
-void log_changes(const DeviceSlot& slot, const std::vector<gravitas::msg::JointHealth>& health);
+void log_changes(const DeviceSlot& slot, const diagnostics::DeviceHealth& health);
 
 }  // namespace gravitas::daemon::service

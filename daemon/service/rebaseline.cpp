@@ -8,9 +8,6 @@ namespace gravitas::daemon::service {
 
 namespace {
 
-constexpr std::uint8_t kOk = 0;
-constexpr std::uint8_t kError = 2;
-
 bool covers(int mark_joint, int joint) { return mark_joint == 0 || mark_joint == joint; }
 
 std::string joints_text(int joint) {
@@ -35,15 +32,21 @@ RebaselineDone rebaseline_device(DeviceSlot& slot, CycleSink& sink, int joint,
   }
 
   const std::string shown = reason.empty() ? std::string("no reason given") : reason;
-  for (auto health : slot.last_health) {
-    if (covers(joint, health.joint()) && health.level() >= 1 && health.level() <= kError) {
-      health.level(kOk);
-      health.message("re-baselined (" + shown + "); a new baseline starts with the next cycle");
-      health.hypotheses().clear();
-      health.trend().clear();
-      health.stamp_ns(now_ns);
+  done.health = slot.last_health;
+  if (!done.health.empty()) {
+    for (auto& health : done.health.verdict.joints) {
+      if (covers(joint, health.joint) && health.level >= diagnostics::Level::kWarn &&
+          health.level <= diagnostics::Level::kError) {
+        health.level = diagnostics::Level::kOk;
+        health.basis = diagnostics::Basis::kNominal;
+        health.message = "re-baselined (" + shown + "); a new baseline starts with the next cycle";
+        health.hypotheses.clear();
+        health.evidence.clear();
+        health.trend.reset();
+      }
     }
-    done.health.push_back(std::move(health));
+    diagnostics::summarise(done.health.verdict);
+    done.health.stamp_ns = now_ns;
   }
   done.summary = slot.config.id + " " + joints_text(joint) + " re-baselined (" + shown +
                  "): " + std::to_string(done.events_closed) + " open fault event(s) closed; " +

@@ -11,7 +11,6 @@
 
 #include "daemon/service/cycle_sink.hpp"
 #include "daemon/service/device_slot.hpp"
-#include "idl/gravitas.h"
 
 namespace gravitas::daemon::service {
 
@@ -19,7 +18,7 @@ struct RebaselineDone {
   int events_closed = 0;
   /// The slot's last health with the covered WARN/ERROR joints shown OK ("re-baselined ...");
   /// empty when the device has no health yet in this run.
-  std::vector<gravitas::msg::JointHealth> health;
+  HealthRecord health;
   std::string summary;  ///< for the reply and the journal
 };
 

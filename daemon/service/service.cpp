@@ -101,9 +101,13 @@ struct Service::Impl {
   }
 
   // Health goes out with the history store's state (see mark_store).
-  void publish_health(const std::string& what,
-                      const std::vector<gravitas::msg::JointHealth>& health) {
-    log_publish_error(what, publisher->publish_health(mark_store(health, store_status)));
+  void publish_health(const std::string& what, const HealthRecord& health) {
+    log_publish_error(what, publisher->publish_health(to_samples(health, store_status)));
+  }
+
+  void mark_record_stale(HealthRecord& record, const std::string& reason) const {
+    record.verdict = diagnostics::mark_stale(std::move(record.verdict), reason);
+    record.stamp_ns = wall_ns();
   }
 
   // After the store failed or recovered, every device's health says so at once, not only at its
@@ -268,9 +272,14 @@ struct Service::Impl {
     auto& result = *outcome.result;
     result.wall_time_s = std::chrono::duration<double>(Clock::now() - w.started).count();
     const std::int64_t finished_ns = wall_ns();
-    auto health = assess_cycle(slot.config, result, w.cycle, finished_ns, config.thresholds);
-    apply_diagnostics(health, diagnostics::assess(slot.diagnostics_model, slot.diagnostics_data,
-                                                  slot.config.id, result));
+    slot.diagnostics_model.limits = cycle_limits(config.thresholds);
+    HealthRecord health;
+    health.verdict =
+        diagnostics::assess(slot.diagnostics_model, slot.diagnostics_data, slot.config.id, result);
+    health.model = result.device;
+    health.cycle = w.cycle;
+    health.stamp_ns = finished_ns;
+    health.results = result.joints;
 
     CompletedCycle completed;
     completed.device = &slot.config;
@@ -278,7 +287,7 @@ struct Service::Impl {
     completed.started_ns = w.started_ns;
     completed.finished_ns = finished_ns;
     completed.result = &result;
-    completed.health = &health;
+    completed.health = &health.verdict;
     // Stored first: what is published with store_state "ok" is in the history. While the
     // store fails the cycle waits in the sink's queue and is published all the same.
     const bool stored = sink->store(completed);
@@ -289,25 +298,22 @@ struct Service::Impl {
                                 result, dds::CycleStamp{slot.config.id, w.cycle, finished_ns})));
     publish_health(what, health);
 
-    log_changes(slot, health);
+    log_changes(slot, health.verdict);
     slot.cycles_done = w.cycle;
     slot.last_completed = Clock::now();
     slot.stale = false;
-    slot.last_health = health;
+    const diagnostics::Level worst = health.verdict.level;
+    slot.last_health = std::move(health);
     ++cycles_completed;
 
-    int worst = 0;
-    for (const auto& joint : health) {
-      worst = std::max(worst, static_cast<int>(joint.level()));
-    }
     const std::string line =
         slot.config.id + " cycle " + std::to_string(w.cycle) + ": " + result.status +
-        ", worst joint " + dds::level_name(static_cast<std::uint8_t>(worst)) + " (" +
+        ", worst joint " + std::string(diagnostics::to_string(worst)) + " (" +
         std::to_string(cycles_completed) + " cycles completed" +
         (stored ? ")"
                 : "; not stored yet: store " + std::string(store_state_name(store_status.state)) +
                       ", " + std::to_string(store_status.queued) + " cycle(s) waiting)");
-    log(worst >= 2 ? Priority::kWarning : Priority::kInfo, line);
+    log(worst >= diagnostics::Level::kError ? Priority::kWarning : Priority::kInfo, line);
     notifier.status(line);
   }
 
@@ -326,9 +332,9 @@ struct Service::Impl {
     log(Priority::kError, device_name(slot.config) + ": " + why + "; nothing of it stored");
     notifier.status(slot.config.id + ": " + why);
     auto health =
-        mark_device_error(slot.config, slot.last_health, slot.joints, cycle, why, wall_ns());
-    log_publish_error(slot.config.id, publisher->publish_health(health));
-    log_changes(slot, health);
+        device_error_record(slot.config, slot.last_health, slot.joints, cycle, why, wall_ns());
+    publish_health(slot.config.id, health);
+    log_changes(slot, health.verdict);
     slot.last_health = std::move(health);
     slot.cycles_done = cycle;
     slot.last_completed = Clock::now();
@@ -464,7 +470,7 @@ struct Service::Impl {
       auto done = rebaseline_device(slot, *sink, arguments.joint, arguments.reason, wall_ns());
       if (!done.health.empty()) {
         publish_health(slot.config.id, done.health);
-        log_changes(slot, done.health);
+        log_changes(slot, done.health.verdict);
         slot.last_health = std::move(done.health);
       }
       reply.reason(done.summary);
@@ -537,7 +543,7 @@ struct Service::Impl {
     update_publisher();
     for (const auto& slot : devices) {
       if (!slot.runner) {
-        log_publish_error(slot.config.id, publisher->publish_health(slot.last_health));
+        publish_health(slot.config.id, slot.last_health);
       }
     }
     log(Priority::kInfo, "SIGHUP: configuration applied: " + std::to_string(devices.size()) +
@@ -555,8 +561,7 @@ struct Service::Impl {
       if (slot.runner && !slot.stale && !slot.last_health.empty() &&
           now - slot.last_completed > limit) {
         slot.stale = true;
-        slot.last_health = mark_stale(
-            slot.last_health, "no completed cycle for " + format_duration(limit), wall_ns());
+        mark_record_stale(slot.last_health, "no completed cycle for " + format_duration(limit));
         publish_health(slot.config.id, slot.last_health);
         log(Priority::kWarning,
             slot.config.id + " is STALE: no completed cycle for " + format_duration(limit));
@@ -577,7 +582,7 @@ struct Service::Impl {
       DeviceSlot* slot = find_slot(overdue.device_id);
       if (slot != nullptr && !slot->last_health.empty()) {
         slot->stale = true;
-        slot->last_health = mark_stale(slot->last_health, why, wall_ns());
+        mark_record_stale(slot->last_health, why);
         publish_health(slot->config.id, slot->last_health);
       }
     }

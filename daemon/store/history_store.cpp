@@ -15,8 +15,8 @@
 #include <tuple>
 
 #include "daemon/report/calibration_json.hpp"
-#include "daemon/report/joint_status_name.hpp"
 #include "daemon/store/schema.hpp"
+#include "estimator/joint_status.hpp"
 
 namespace gravitas::daemon::store {
 
@@ -136,7 +136,7 @@ std::vector<FaultHypothesis> read_hypotheses(const std::string& text, const Conn
 
 JointStatus read_status(const std::string& text, const Connection& connection) {
   try {
-    return report::parse_joint_status(text);
+    return estimator::parse_joint_status(text);
   } catch (const std::invalid_argument& error) {
     throw StoreError("history database " + connection.path().string() + ": " + error.what(),
                      SQLITE_CORRUPT);
@@ -155,7 +155,7 @@ Severity read_severity(const std::string& text, const Connection& connection) {
 /// Binds the kJointColumns of `joint` starting at parameter `first`.
 void bind_joint(Statement& statement, int first, const JointResult& joint) {
   int i = first;
-  statement.bind(i++, report::joint_status_name(joint.status));
+  statement.bind(i++, estimator::joint_status_name(joint.status));
   statement.bind(i++, joint.reason);
   statement.bind(i++, joint.gain_deg_per_v);
   statement.bind(i++, joint.offset_deg);
@@ -810,7 +810,7 @@ void HistoryStore::for_each_history_row(const HistoryFilter& filter,
   if (const int i = select.parameter_index(":since")) select.bind(i, *filter.since_unix_s);
   if (const int i = select.parameter_index(":until")) select.bind(i, *filter.until_unix_s);
   if (const int i = select.parameter_index(":status")) {
-    select.bind(i, report::joint_status_name(*filter.status));
+    select.bind(i, estimator::joint_status_name(*filter.status));
   }
   if (const int i = select.parameter_index(":limit")) select.bind(i, *filter.limit);
   HistoryRow row;

@@ -1,19 +1,16 @@
 #pragma once
-// Health levels of a verdict or fault event, as in ROS diagnostic_msgs/DiagnosticStatus. Their
-// upper-case names are stored in the database and printed by the CLI.
+// The level of a stored verdict or fault event: diagnostics' Level (the one health vocabulary),
+// stored and printed by its upper-case name (diagnostics::to_string).
 
-#include <cstdint>
 #include <string_view>
+
+#include "diagnostics/health.hpp"
 
 namespace gravitas::daemon::store {
 
-enum class Severity : std::uint8_t {
-  kOk,     ///< "OK"
-  kWarn,   ///< "WARN"
-  kError,  ///< "ERROR"
-  kStale,  ///< "STALE": no fresh evidence (e.g. no cycle for too long)
-};
+using Severity = diagnostics::Level;
 
+/// "OK", "WARN", "ERROR", "STALE" (diagnostics::to_string).
 [[nodiscard]] std::string_view severity_name(Severity severity);
 /// Inverse of severity_name; throws std::invalid_argument naming the accepted values.
 [[nodiscard]] Severity parse_severity(std::string_view name);

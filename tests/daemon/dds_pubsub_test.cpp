@@ -20,6 +20,7 @@
 #include "daemon/dds/sample_reader.hpp"
 #include "daemon/service/health_assessment.hpp"
 #include "diagnostics/health.hpp"
+#include "diagnostics/monitor.hpp"
 #include "idl/ros2_diagnosticsPubSubTypes.h"
 
 namespace gravitas::daemon::dds {
@@ -49,14 +50,24 @@ estimator::CalibrationResult two_link_result(
   return result;
 }
 
+service::HealthRecord record_for(const std::string& device, std::uint64_t cycle,
+                                 const estimator::CalibrationResult& result) {
+  const auto model = diagnostics::make_diagnostics_model("two-link", 2);
+  diagnostics::DiagnosticsData data;
+  service::HealthRecord record;
+  record.verdict = diagnostics::assess(model, data, device, result);
+  record.model = result.device;
+  record.cycle = cycle;
+  record.stamp_ns = 1700000000123456789;
+  record.results = result.joints;
+  return record;
+}
+
 std::vector<gravitas::msg::JointHealth> health_for(
     const std::string& device, std::uint64_t cycle,
     estimator::JointStatus joint2 = estimator::JointStatus::kConverged) {
-  service::DeviceConfig config;
-  config.id = device;
-  config.model = "two-link";
-  return service::assess_cycle(config, two_link_result(joint2), cycle, 1700000000123456789,
-                               service::Thresholds{});
+  return service::to_samples(record_for(device, cycle, two_link_result(joint2)),
+                             service::StoreStatus{});
 }
 
 template <typename Sample, typename Done>
@@ -72,59 +83,74 @@ std::vector<Sample> collect(SampleReader<Sample>& reader, Done done,
   return all;
 }
 
-TEST(HealthAssessment, VerdictPerJointStatus) {
+TEST(HealthSamples, OnePerJointWithTheVerdictAndTheEstimates) {
   auto health = health_for("hand-1", 1);
   ASSERT_EQ(health.size(), 2U);
   EXPECT_EQ(health[0].level(), 0);
   EXPECT_EQ(health[0].device_id(), "hand-1");
   EXPECT_EQ(health[0].joint(), 1);
+  EXPECT_EQ(health[0].model(), "two-link");
+  EXPECT_EQ(health[0].cycle(), 1U);
+  EXPECT_EQ(health[0].stamp_ns(), 1700000000123456789);
+  EXPECT_EQ(health[0].calibration_status(), "converged");
+  EXPECT_EQ(health[0].store_state(), "ok");
   EXPECT_EQ(health[0].estimates()[0].name(), "gain_deg_per_v");
   EXPECT_DOUBLE_EQ(health[0].estimates()[0].value(), -7.638);
+  EXPECT_DOUBLE_EQ(health[0].estimates()[0].ci95_low(), -7.643);
   health = health_for("hand-1", 1, estimator::JointStatus::kDiverged);
   EXPECT_EQ(health[1].level(), 2);
+  EXPECT_EQ(health[1].calibration_status(), "diverged");
   EXPECT_NE(health[1].message().find("diverged"), std::string::npos);
+  // Gravity cannot test an unobservable joint: no fault of the device, so OK with its reason.
   health = health_for("hand-1", 1, estimator::JointStatus::kUnobservable);
-  EXPECT_EQ(health[1].level(), 1);
+  EXPECT_EQ(health[1].level(), 0);
+  EXPECT_NE(health[1].message().find("unobservable"), std::string::npos);
 
   auto wide = two_link_result();
   wide.joints[0].offset_ci95_deg = {-18.5, -16.5};
-  service::DeviceConfig config{"d", "two-link", 1, "default"};
-  health = service::assess_cycle(config, wide, 1, 0, service::Thresholds{});
+  health = service::to_samples(record_for("d", 1, wide), service::StoreStatus{});
   EXPECT_EQ(health[0].level(), 1);
   EXPECT_NE(health[0].message().find("offset uncertain"), std::string::npos);
-
-  auto stale = service::mark_stale(health, "gone", 5);
-  EXPECT_EQ(stale[0].level(), 3);
-  EXPECT_EQ(stale[0].message(), "gone");
 }
 
-TEST(HealthAssessment, DiagnosticsVerdictIsFoldedIn) {
-  auto health = health_for("hand-1", 7);
-  diagnostics::DeviceHealth verdict;
-  verdict.device_id = "hand-1";
-  diagnostics::JointHealth j2;
-  j2.joint = 2;
+TEST(HealthSamples, CarryTheHypothesesAndTrendOfTheVerdict) {
+  service::HealthRecord record = record_for("hand-1", 7, two_link_result());
+  diagnostics::JointHealth& j2 = record.verdict.joints[1];
   j2.level = diagnostics::Level::kWarn;
   j2.message = "gain drifting";
   j2.hypotheses.push_back({"sensor_gain", 2, 0.8, {{"cusum_up(gain_deg_per_v)", 9.5, 5.0}}});
   j2.trend = diagnostics::Trend{"gain_deg_per_v", 0.01, 0.5, 12.0};
-  verdict.joints.push_back(j2);
-  service::apply_diagnostics(health, verdict);
+  const auto health = service::to_samples(record, service::StoreStatus{});
   EXPECT_EQ(health[0].level(), 0);  // joint 1 untouched
   EXPECT_TRUE(health[0].hypotheses().empty());
+  EXPECT_TRUE(health[0].trend().empty());
   EXPECT_EQ(health[1].level(), 1);
   EXPECT_EQ(health[1].message(), "gain drifting");
   ASSERT_EQ(health[1].hypotheses().size(), 1U);
   EXPECT_EQ(health[1].hypotheses()[0].kind(), "sensor_gain");
-  EXPECT_NE(health[1].hypotheses()[0].evidence().find("cusum_up(gain_deg_per_v) = 9.5"),
-            std::string::npos);
+  EXPECT_EQ(health[1].hypotheses()[0].evidence(), "cusum_up(gain_deg_per_v) = 9.5 (threshold 5)");
   ASSERT_EQ(health[1].trend().size(), 1U);
   EXPECT_DOUBLE_EQ(health[1].trend()[0].cycles_to_limit(), 12.0);
+}
 
-  // A self-test ERROR is not lowered by a milder diagnostics verdict.
-  health = health_for("hand-1", 8, estimator::JointStatus::kDiverged);
-  service::apply_diagnostics(health, verdict);
+TEST(HealthSamples, ADeviceThatCannotBeCalibratedIsOneErrorRecordUntilItsJointsAreKnown) {
+  service::DeviceConfig config{"d", "two-link", 1, "default"};
+  const auto fresh = service::device_error_record(config, {}, 0, 0, "model did not load", 5);
+  auto health = service::to_samples(fresh, service::StoreStatus{});
+  ASSERT_EQ(health.size(), 1U);
+  EXPECT_EQ(health[0].joint(), 0);
+  EXPECT_EQ(health[0].level(), 2);
+  EXPECT_EQ(health[0].calibration_status(), "error");
+  EXPECT_EQ(health[0].message(), "model did not load");
+  // After a cycle, a failure keeps the last estimates.
+  const auto after = service::device_error_record(config, record_for("d", 3, two_link_result()), 2,
+                                                  4, "cycle 4 failed: boom", 9);
+  health = service::to_samples(after, service::StoreStatus{});
+  ASSERT_EQ(health.size(), 2U);
   EXPECT_EQ(health[1].level(), 2);
+  EXPECT_EQ(health[1].cycle(), 4U);
+  EXPECT_EQ(health[1].calibration_status(), "converged");
+  EXPECT_DOUBLE_EQ(health[1].estimates()[0].value(), -9.052);
 }
 
 TEST(Conversions, DiagnosticsFollowTheRosMessage) {

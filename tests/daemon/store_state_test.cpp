@@ -6,23 +6,24 @@
 namespace gravitas::daemon::service {
 namespace {
 
-std::vector<gravitas::msg::JointHealth> two_joints() {
-  std::vector<gravitas::msg::JointHealth> health(2);
-  health[0].joint(1);
-  health[0].level(0);
-  health[0].message("converged");
-  health[1].joint(2);
-  health[1].level(3);
-  health[1].message("no completed cycle for 3h");
-  return health;
+HealthRecord two_joints() {
+  HealthRecord record;
+  record.verdict.device_id = "d";
+  record.verdict.joints.resize(2);
+  record.verdict.joints[0].joint = 1;
+  record.verdict.joints[0].message = "healthy";
+  record.verdict.joints[1].joint = 2;
+  record.verdict.joints[1].level = diagnostics::Level::kStale;
+  record.verdict.joints[1].message = "no completed cycle for 3h";
+  return record;
 }
 
 TEST(StoreStateInHealth, AWorkingStoreLeavesTheVerdictAsItIs) {
-  const auto marked = mark_store(two_joints(), StoreStatus{});
+  const auto marked = to_samples(two_joints(), StoreStatus{});
   ASSERT_EQ(marked.size(), 2U);
   EXPECT_EQ(marked[0].store_state(), "ok");
   EXPECT_EQ(marked[0].level(), 0);
-  EXPECT_EQ(marked[0].message(), "converged");
+  EXPECT_EQ(marked[0].message(), "healthy");
   EXPECT_EQ(marked[1].level(), 3);
 }
 
@@ -30,10 +31,10 @@ TEST(StoreStateInHealth, AFailingStoreIsAtLeastErrorWithItsStateAndTheVerdictKep
   StoreStatus status;
   status.state = StoreState::kFull;
   status.queued = 3;
-  const auto marked = mark_store(two_joints(), status);
+  const auto marked = to_samples(two_joints(), status);
   EXPECT_EQ(marked[0].store_state(), "full");
   EXPECT_EQ(marked[0].level(), 2);
-  EXPECT_EQ(marked[0].message(), "history not stored (store full, 3 cycle(s) waiting): converged");
+  EXPECT_EQ(marked[0].message(), "history not stored (store full, 3 cycle(s) waiting): healthy");
   EXPECT_EQ(marked[1].level(), 3) << "STALE stays STALE";
   EXPECT_EQ(marked[1].store_state(), "full");
 }

@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "daemon/report/calibration_table.hpp"
-#include "daemon/report/joint_status_name.hpp"
 #include "daemon/report/trial_table.hpp"
+#include "estimator/joint_status.hpp"
 #include "tests/store/random_result.hpp"
 
 namespace gravitas::daemon::report {
@@ -85,10 +85,10 @@ TEST(CalibrationJson, StatusNamesRoundTrip) {
   for (const auto status :
        {JointStatus::kConverged, JointStatus::kNotConverged, JointStatus::kDiverged,
         JointStatus::kSaturated, JointStatus::kUnobservable}) {
-    EXPECT_EQ(parse_joint_status(joint_status_name(status)), status);
+    EXPECT_EQ(estimator::parse_joint_status(estimator::joint_status_name(status)), status);
   }
-  EXPECT_EQ(joint_status_name(JointStatus::kNotConverged), "not_converged");
-  EXPECT_THROW((void)parse_joint_status("Converged"), std::invalid_argument);
+  EXPECT_EQ(estimator::joint_status_name(JointStatus::kNotConverged), "not_converged");
+  EXPECT_THROW((void)estimator::parse_joint_status("Converged"), std::invalid_argument);
 }
 
 // Every cause has one name, parsed back to itself; a result written before causes were

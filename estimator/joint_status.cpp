@@ -1,28 +1,14 @@
-#include "daemon/report/joint_status_name.hpp"
+#include "estimator/joint_status.hpp"
 
 #include <array>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
-namespace gravitas::daemon::report {
-
-namespace {
-
-using estimator::JointStatus;
-
-constexpr std::array<std::pair<JointStatus, std::string_view>, 5> kNames{{
-    {JointStatus::kConverged, "converged"},
-    {JointStatus::kNotConverged, "not_converged"},
-    {JointStatus::kDiverged, "diverged"},
-    {JointStatus::kSaturated, "saturated"},
-    {JointStatus::kUnobservable, "unobservable"},
-}};
-
-}  // namespace
+namespace gravitas::estimator {
 
 std::string_view joint_status_name(JointStatus status) {
-  for (const auto& [value, name] : kNames) {
+  for (const auto& [value, name] : kJointStatusNames) {
     if (value == status) {
       return name;
     }
@@ -32,7 +18,7 @@ std::string_view joint_status_name(JointStatus status) {
 }
 
 JointStatus parse_joint_status(std::string_view name) {
-  for (const auto& [value, known] : kNames) {
+  for (const auto& [value, known] : kJointStatusNames) {
     if (known == name) {
       return value;
     }
@@ -42,4 +28,4 @@ JointStatus parse_joint_status(std::string_view name) {
                               "unobservable)");
 }
 
-}  // namespace gravitas::daemon::report
+}  // namespace gravitas::estimator
