@@ -18,11 +18,17 @@ std::string antagonism_test(const CalibrationModel& m, Io& io, int j, const Eige
   const CalibrationOptions& o = m.options;
   const auto u = static_cast<std::size_t>(j);
   const auto& tr = m.description.joints[u].transmission;
-  const double kp = o.stiffness_fraction * m.max_torque_n_m[u];
-  const double expected_n_m = o.antagonism_current_a * tr.torque_constant_n_m_per_a /
+  const double kp = o.control.stiffness_fraction * m.max_torque_n_m[u];
+  const double expected_n_m = o.antagonism.current_a * tr.torque_constant_n_m_per_a /
                               tr.motor_capstan_radius_m * tr.joint_drum_radius_m;
   // 0.5 s settle, 0.2 s ramp up, 0.8 s hold, 0.2 s ramp down, 0.3 s settle.
   constexpr double kRampUp = 0.5, kHold = 0.7, kRampDown = 1.5, kRampEnd = 1.7, kEnd = 2.0;
+  // The baseline mean starts once the hold at mid-range has settled from the move.
+  constexpr double kBaselineFrom = 0.25;
+  // The loaded mean starts once the joint has settled from the ramp up.
+  constexpr double kLoadedSettle = 0.4;
+  // Fewer valid samples in either window: no verdict (a mean of noise, not a tendon test).
+  constexpr long kMinWindowSamples = 50;
   double before_sum = 0.0, during_sum = 0.0;
   long before_n = 0, during_n = 0;
   const bool completed = run_pd(
@@ -32,12 +38,12 @@ std::string antagonism_test(const CalibrationModel& m, Io& io, int j, const Eige
         if (t >= kRampUp && t < kHold) level = (t - kRampUp) / (kHold - kRampUp);
         if (t >= kHold && t < kRampDown) level = 1.0;
         if (t >= kRampDown && t < kRampEnd) level = 1.0 - (t - kRampDown) / (kRampEnd - kRampDown);
-        io.set_cocontraction(j, level * o.antagonism_current_a);
-        if (io.valid(j) && t >= 0.25 && t < kRampUp) {
+        io.set_cocontraction(j, level * o.antagonism.current_a);
+        if (io.valid(j) && t >= kBaselineFrom && t < kRampUp) {
           before_sum += io.scaled(j);
           ++before_n;
         }
-        if (io.valid(j) && t >= kHold + 0.4 && t < kRampDown) {
+        if (io.valid(j) && t >= kHold + kLoadedSettle && t < kRampDown) {
           during_sum += io.scaled(j);
           ++during_n;
         }
@@ -45,16 +51,18 @@ std::string antagonism_test(const CalibrationModel& m, Io& io, int j, const Eige
       },
       nullptr);
   io.set_cocontraction(j, 0.0);
-  if (!completed || before_n < 50 || during_n < 50 || !(expected_n_m > 0.0)) return {};
+  if (!completed || before_n < kMinWindowSamples || during_n < kMinWindowSamples ||
+      !(expected_n_m > 0.0))
+    return {};
   const double imbalance_n_m = kp * (during_sum / static_cast<double>(during_n) -
                                      before_sum / static_cast<double>(before_n));
-  if (std::abs(imbalance_n_m) <= o.antagonism_max_fraction * expected_n_m) return {};
+  if (std::abs(imbalance_n_m) <= o.antagonism.max_fraction * expected_n_m) return {};
   char text[256];
   std::snprintf(text, sizeof text,
                 "antagonism test: %.2f A on both motors moved the joint with %.3f N m (%.0f %% of "
                 "one tendon's pull): the tendon pulling towards %s q does not hold tension "
                 "(broken)",
-                o.antagonism_current_a, imbalance_n_m,
+                o.antagonism.current_a, imbalance_n_m,
                 100.0 * std::abs(imbalance_n_m) / expected_n_m, imbalance_n_m < 0.0 ? "+" : "-");
   return text;
 }

@@ -22,10 +22,10 @@ double reversal_probe(const CalibrationModel& m, Io& io, int j, const Eigen::Vec
                       double visited_min, double visited_max) {
   const CalibrationOptions& o = m.options;
   const auto u = static_cast<std::size_t>(j);
-  const double low = visited_min + o.reversal_margin_scaled;
-  const double high = visited_max - o.reversal_margin_scaled;
+  const double low = visited_min + o.backlash.margin_scaled;
+  const double high = visited_max - o.backlash.margin_scaled;
   if (!(high > low)) return kNan;
-  constexpr int kGrid = 200;
+  constexpr int kGrid = 200;  // candidate poses: 0.5 % steps of the swept range
   double pose = low;
   double load = std::abs(evaluate_polynomial(poly, low));
   for (int i = 1; i <= kGrid; ++i) {
@@ -38,14 +38,17 @@ double reversal_probe(const CalibrationModel& m, Io& io, int j, const Eigen::Vec
   }
   const double max_torque = m.max_torque_n_m[u];
   const double amplitude =
-      std::clamp(o.reversal_load_ratio * load, o.reversal_min_fraction * max_torque,
-                 o.reversal_max_fraction * max_torque);
+      std::clamp(o.backlash.load_ratio * load, o.backlash.min_fraction * max_torque,
+                 o.backlash.max_fraction * max_torque);
   if (!move_to(m, io, j, pose, poly)) return kNan;
-  const double omega = 2.0 * std::numbers::pi * o.reversal_frequency_hz;
-  const double period_s = 1.0 / o.reversal_frequency_hz;
-  const double ramp_s = 2.0 * period_s;
-  const double measure_from_s = ramp_s + 3.0 * period_s;
-  const double end_s = measure_from_s + o.reversal_periods * period_s;
+  const double omega = 2.0 * std::numbers::pi * o.backlash.frequency_hz;
+  const double period_s = 1.0 / o.backlash.frequency_hz;
+  // The sine ramps in over two periods, and three more let the transient of the ramp decay.
+  constexpr double kRampPeriods = 2.0;
+  constexpr double kSettlePeriods = 3.0;
+  const double ramp_s = kRampPeriods * period_s;
+  const double measure_from_s = ramp_s + kSettlePeriods * period_s;
+  const double end_s = measure_from_s + o.backlash.periods * period_s;
   // Sums of the least-squares fit of mean + sin + cos to the velocity, samples inside the window.
   Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
   Eigen::Vector3d projection = Eigen::Vector3d::Zero();
@@ -70,7 +73,7 @@ double reversal_probe(const CalibrationModel& m, Io& io, int j, const Eigen::Vec
       },
       nullptr);
   (void)move_to(m, io, j, 0.0, poly);
-  const long wanted = std::lround(o.reversal_periods * period_s / m.description.period_s);
+  const long wanted = std::lround(o.backlash.periods * period_s / m.description.period_s);
   if (!completed || count < wanted / 2) return kNan;
   const Eigen::Vector3d x = normal.ldlt().solve(projection);
   const double fundamental = std::hypot(x(1), x(2));

@@ -15,6 +15,10 @@ namespace gravitas::estimator {
 void smooth_zero_phase(const std::vector<double>& x, double omega_rad_per_s, int stages,
                        double dt_s, std::vector<double>& out);
 
+/// How far a sample reaches through smooth_zero_phase(), in time constants per stage: after
+/// four a lag has forgotten all but e^-4 (under 2 %) of it.
+inline constexpr double kSmoothingReachTimeConstants = 4.0;
+
 struct Derivatives {
   double rate = 0.0;
   double acceleration = 0.0;

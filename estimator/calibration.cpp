@@ -25,6 +25,13 @@ namespace gravitas::estimator {
 
 namespace {
 
+// A planar chain's axes and centres of mass lie in the plane to rounding of the device file.
+constexpr double kPlanarTolerance = 1e-9;
+// The cosine refinement searches the rate within this factor of the adaptive polynomial's
+// (whose gain is within a few percent), or of 1 when the polynomial gave none.
+constexpr double kCosineSearchRatio = 1.3;
+constexpr double kCosineBlindSearchRatio = 3.0;
+
 // The in-plane angles of a planar two-link chain (axes along the base z, gravity in the plane),
 // which the paper's expanded offset model needs; throws otherwise.
 PlanarAngles planar_two_link_angles(const plant::DeviceDescription& d, const ChainModel& chain) {
@@ -38,14 +45,14 @@ PlanarAngles planar_two_link_angles(const plant::DeviceDescription& d, const Cha
   for (int j = 0; j < 2; ++j) {
     const auto& jd = d.joints[static_cast<std::size_t>(j)];
     const Eigen::Matrix3d& r = jd.placement.rotation;
-    if (std::abs(r(2, 2) - 1.0) > 1e-9) throw std::invalid_argument(why);
+    if (std::abs(r(2, 2) - 1.0) > kPlanarTolerance) throw std::invalid_argument(why);
     pa.rho[j] = std::atan2(r(1, 0), r(0, 0));
     pa.com[j] = std::atan2(jd.com_direction.y(), jd.com_direction.x());
-    if (std::abs(jd.com_direction.z()) > 1e-9 * jd.com_direction.norm()) {
+    if (std::abs(jd.com_direction.z()) > kPlanarTolerance * jd.com_direction.norm()) {
       throw std::invalid_argument(why);
     }
   }
-  if (std::abs(d.gravity_m_per_s2.z()) > 1e-9 * d.gravity_m_per_s2.norm()) {
+  if (std::abs(d.gravity_m_per_s2.z()) > kPlanarTolerance * d.gravity_m_per_s2.norm()) {
     throw std::invalid_argument(why);
   }
   pa.gravity = std::atan2(d.gravity_m_per_s2.y(), d.gravity_m_per_s2.x());
@@ -67,11 +74,11 @@ CalibrationOptions options_for(Method method) {
   o.method = method;
   if (method == Method::kPaper) {
     o.polynomial_degree = 2;
-    o.refine = false;
-    o.gain_phase_attempts = 1;  // the paper ran each gain phase once
-    o.gain_warmup_runs = 0;
-    o.antagonism_current_a = 0.0;
-    o.reversal_load_ratio = 0.0;
+    o.batch.refine = false;
+    o.gain.attempts = 1;  // the paper ran each gain phase once
+    o.gain.warmup_runs = 0;
+    o.antagonism.current_a = 0.0;
+    o.backlash.load_ratio = 0.0;
   }
   return o;
 }
@@ -84,59 +91,61 @@ CalibrationModel make_calibration_model(const plant::DeviceDescription& descript
     throw std::invalid_argument("calibration: polynomial_degree must be between 2 and " +
                                 std::to_string(kMaxPolynomialDegree));
   }
-  if (!(o.range_fraction > 0.1 && o.range_fraction < 1.0)) {
-    throw std::invalid_argument("calibration: range_fraction must lie in (0.1, 1)");
+  if (!(o.excitation.range_fraction > 0.1 && o.excitation.range_fraction < 1.0)) {
+    throw std::invalid_argument("calibration: excitation.range_fraction must lie in (0.1, 1)");
   }
-  if (!(o.gain_phase_s > o.soft_start_s + 2.0 * o.gain_period_s) ||
-      !(o.offset_phase_s > o.offset_soft_start_s + o.offset_period_s) || !(o.move_s > 0.0) ||
-      !(o.stiffness_fraction > 0.0) || !(o.sliding_bandwidth_rad_per_s > 0.0) ||
-      !(o.block_s > 0.0) || !(o.trace_rate_hz > 0.0) || !(o.tracking_weight_per_damping > 0.0)) {
+  if (!(o.gain.phase_s > o.gain.soft_start_s + 2.0 * o.gain.period_s) ||
+      !(o.offset.phase_s > o.offset.soft_start_s + o.offset.period_s) ||
+      !(o.control.move_s > 0.0) || !(o.control.stiffness_fraction > 0.0) ||
+      !(o.control.sliding_bandwidth_rad_per_s > 0.0) || !(o.batch.block_s > 0.0) ||
+      !(o.trace_rate_hz > 0.0) || !(o.control.tracking_weight_per_damping > 0.0)) {
     throw std::invalid_argument(
         "calibration: phase durations must cover the soft start and two periods; gains, block "
-        "length, trace rate and tracking_weight_per_damping must be positive");
+        "length, trace rate and control.tracking_weight_per_damping must be positive");
   }
-  if (!(o.antagonism_current_a >= 0.0) || !(o.antagonism_max_fraction > 0.0)) {
+  if (!(o.antagonism.current_a >= 0.0) || !(o.antagonism.max_fraction > 0.0)) {
     throw std::invalid_argument(
-        "calibration: antagonism_current_a must be >= 0 and antagonism_max_fraction > 0");
+        "calibration: antagonism.current_a must be >= 0 and antagonism.max_fraction > 0");
   }
-  if (!(o.reversal_load_ratio >= 0.0) || !(o.reversal_min_fraction >= 0.0) ||
-      !(o.reversal_max_fraction >= o.reversal_min_fraction) || !(o.reversal_max_fraction <= 1.0) ||
-      !(o.reversal_frequency_hz > 0.0) ||
-      !(o.reversal_frequency_hz * 2.0 * description.period_s < 0.1) || o.reversal_periods < 4 ||
-      !(o.reversal_margin_scaled >= 0.0)) {
+  if (!(o.backlash.load_ratio >= 0.0) || !(o.backlash.min_fraction >= 0.0) ||
+      !(o.backlash.max_fraction >= o.backlash.min_fraction) || !(o.backlash.max_fraction <= 1.0) ||
+      !(o.backlash.frequency_hz > 0.0) ||
+      !(o.backlash.frequency_hz * 2.0 * description.period_s < 0.1) || o.backlash.periods < 4 ||
+      !(o.backlash.margin_scaled >= 0.0)) {
     throw std::invalid_argument(
-        "calibration: reversal probe: load ratio >= 0, 0 <= min fraction <= max fraction <= 1, "
+        "calibration: backlash probe: load ratio >= 0, 0 <= min fraction <= max fraction <= 1, "
         "a frequency below a twentieth of the sampling rate, at least 4 periods, margin >= 0");
   }
-  if (!std::isfinite(o.gain_fit_from_s) ||
-      !(o.gain_fit_from_s + o.gain_period_s <= o.gain_phase_s)) {
+  if (!std::isfinite(o.gain.fit_from_s) ||
+      !(o.gain.fit_from_s + o.gain.period_s <= o.gain.phase_s)) {
     throw std::invalid_argument(
-        "calibration: gain_fit_from_s must leave at least one gain period of the gain phase to "
+        "calibration: gain.fit_from_s must leave at least one gain period of the gain phase to "
         "fit");
   }
-  if (o.friction_periods < 1 || o.friction_periods > 10 || !(o.friction_slow_period_s > 0.0) ||
-      !(o.friction_fast_period_s > 0.0) || !(o.friction_soft_start_s >= 0.0)) {
+  if (o.friction.periods < 1 || o.friction.periods > 10 || !(o.friction.slow_period_s > 0.0) ||
+      !(o.friction.fast_period_s > 0.0) || !(o.friction.soft_start_s >= 0.0)) {
     throw std::invalid_argument(
-        "calibration: friction_periods must be between 1 and 10, its periods positive and its "
+        "calibration: friction.periods must be between 1 and 10, its periods positive and its "
         "soft start >= 0");
   }
-  if (o.gain_warmup_runs < 0 || o.gain_warmup_runs > 3) {
-    throw std::invalid_argument("calibration: gain_warmup_runs must be between 0 and 3");
+  if (o.gain.warmup_runs < 0 || o.gain.warmup_runs > 3) {
+    throw std::invalid_argument("calibration: gain.warmup_runs must be between 0 and 3");
   }
-  if (o.gain_phase_attempts < 1 || o.gain_phase_attempts > 5) {
-    throw std::invalid_argument("calibration: gain_phase_attempts must be between 1 and 5");
+  if (o.gain.attempts < 1 || o.gain.attempts > 5) {
+    throw std::invalid_argument("calibration: gain.attempts must be between 1 and 5");
   }
-  if (!(o.stuck_samples >= 10.0) || !(o.stuck_band_v > 0.0)) {
+  if (!(o.self_test.stuck_samples >= 10.0) || !(o.self_test.stuck_band_v > 0.0)) {
     throw std::invalid_argument(
-        "calibration: stuck_samples must be at least 10 and stuck_band_v positive");
+        "calibration: self_test.stuck_samples must be at least 10 and self_test.stuck_band_v "
+        "positive");
   }
-  o.law.validate(o.polynomial_degree + 3);
-  (void)LagFilterModel::make(o.regressor_filter_omega_rad_per_s, o.regressor_filter_stages,
-                             description.period_s);
+  o.control.law.validate(o.polynomial_degree + 3);
+  (void)LagFilterModel::make(o.control.regressor_filter_omega_rad_per_s,
+                             o.control.regressor_filter_stages, description.period_s);
   CalibrationModel m;
   m.description = description;
   m.options = options;
-  m.options.law.dt_s = description.period_s;
+  m.options.control.law.dt_s = description.period_s;
   m.chain = make_chain_model(description);
   for (int j = 0; j < description.joint_count(); ++j) {
     const auto& jd = description.joints[static_cast<std::size_t>(j)];
@@ -169,7 +178,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
   result.method = std::string(to_string(o.method));
   result.joints.resize(static_cast<std::size_t>(n));
   data.sweeps.resize(static_cast<std::size_t>(n));
-  const auto trace_capacity = static_cast<std::size_t>(o.gain_phase_s * o.trace_rate_hz) + 8;
+  const auto trace_capacity = static_cast<std::size_t>(o.gain.phase_s * o.trace_rate_hz) + 8;
   data.trace_time.clear();
   data.trace_time.reserve(trace_capacity);
   data.trace_values.assign(trace_capacity,
@@ -227,26 +236,26 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     io.unlock(j);
     // Friction identification under PD control at two speeds.
     const double friction_s =
-        2 * o.friction_soft_start_s +
-        o.friction_periods * (o.friction_slow_period_s + o.friction_fast_period_s);
+        2 * o.friction.soft_start_s +
+        o.friction.periods * (o.friction.slow_period_s + o.friction.fast_period_s);
     prepare_segment(data.friction, n, {j}, static_cast<std::size_t>(friction_s / dt) + 4);
-    data.friction.first = static_cast<std::size_t>(o.friction_soft_start_s / dt);
+    data.friction.first = static_cast<std::size_t>(o.friction.soft_start_s / dt);
     bool ok = true;
     for (int speed = 0; speed < 2 && ok; ++speed) {
       TriangleExcitation ex;
-      ex.low = -o.range_fraction;
-      ex.high = o.range_fraction;
-      ex.period_s = speed == 0 ? o.friction_slow_period_s : o.friction_fast_period_s;
-      ex.corner_blend_s = o.corner_blend_s;
-      ex.soft_start_s = o.friction_soft_start_s;
+      ex.low = -o.excitation.range_fraction;
+      ex.high = o.excitation.range_fraction;
+      ex.period_s = speed == 0 ? o.friction.slow_period_s : o.friction.fast_period_s;
+      ex.corner_blend_s = o.excitation.corner_blend_s;
+      ex.soft_start_s = o.friction.soft_start_s;
       ex.start = io.scaled(j);
       ok = run_pd(
-          m, io, {j}, o.friction_soft_start_s + o.friction_periods * ex.period_s,
+          m, io, {j}, o.friction.soft_start_s + o.friction.periods * ex.period_s,
           [&](std::size_t, double t) { return evaluate(ex, t); },
           [](std::size_t, double, const ReferenceSample&) { return 0.0; }, &data.friction);
     }
     if (ok) {
-      J.friction = fit_friction(series_of(data.friction, m, 0, o.block_s), o.batch);
+      J.friction = fit_friction(series_of(data.friction, m, 0, o.batch.block_s), o.batch.fit);
     }
     const double coulomb = J.friction.ok ? std::max(0.0, J.friction.coulomb_n_m) : 0.0;
     const auto relabel_trace = [&](const char* to) {
@@ -264,8 +273,8 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     };
     // The friction phase ends at mid-range at full speed; every gain run (the first and a
     // repeat alike) starts at rest there, so the runs of successive cycles start alike.
-    if (ok && o.gain_start_from_rest) ok = rest_at_mid_range(Eigen::VectorXd::Zero(1));
-    for (int w = 0; ok && w < o.gain_warmup_runs; ++w) {
+    if (ok && o.gain.start_from_rest) ok = rest_at_mid_range(Eigen::VectorXd::Zero(1));
+    for (int w = 0; ok && w < o.gain.warmup_runs; ++w) {
       J.gain = run_gain_phase(m, data, io, j, coulomb, result);  // reported if it fails
       ok = J.gain.completed;
       relabel_trace("gain_warmup");
@@ -273,8 +282,8 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     if (ok) {
       J.gain = run_gain_phase(m, data, io, j, coulomb, result);
       ok = J.gain.completed;
-      for (int attempt = 2;
-           ok && std::isnan(J.gain.converged_at_s) && attempt <= o.gain_phase_attempts; ++attempt) {
+      for (int attempt = 2; ok && std::isnan(J.gain.converged_at_s) && attempt <= o.gain.attempts;
+           ++attempt) {
         relabel_trace("gain_unsettled");  // kept in the result, marked: nothing is lost
         // The repeat starts from mid-range like the first run: started where the first run
         // ended, its sweeps covered another phase of the triangle and the fitted gain and offset
@@ -288,12 +297,12 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     if (ok) {
       const Eigen::VectorXd poly = J.gain.final_estimate.tail(o.polynomial_degree + 1);
       J.recovery = recover_gain_offset(poly, m.scaling[u], J.gain.visited_min, J.gain.visited_max);
-      if (o.refine) {
+      if (o.batch.refine) {
         const double h = m.scaling[u].half_range_v;
         const double k0 =
             J.recovery.ok ? std::abs(J.recovery.gain_deg_per_v) * kRadPerDeg * h : 1.0;
-        J.cosine = fit_cosine(series_of(data.sweeps[u], m, 0, o.block_s), o.batch, k0,
-                              J.recovery.ok ? 1.3 : 3.0);
+        J.cosine = fit_cosine(series_of(data.sweeps[u], m, 0, o.batch.block_s), o.batch.fit, k0,
+                              J.recovery.ok ? kCosineSearchRatio : kCosineBlindSearchRatio);
       }
     }
     // Return to mid-range under PD with the polynomial's gravity feed-forward, then lock.
@@ -305,10 +314,10 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
               : Eigen::VectorXd::Zero(1);
       const JointStats saved = io.stats(j);
       (void)move_to(m, io, j, 0.0, poly);
-      if (ok && o.antagonism_current_a > 0.0) {
+      if (ok && o.antagonism.current_a > 0.0) {
         J.tendon_failure = antagonism_test(m, io, j, poly);
       }
-      if (ok && J.tendon_failure.empty() && o.reversal_load_ratio > 0.0) {
+      if (ok && J.tendon_failure.empty() && o.backlash.load_ratio > 0.0) {
         J.reversal_distortion =
             reversal_probe(m, io, j, poly, J.gain.visited_min, J.gain.visited_max);
       }
@@ -328,7 +337,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       J.failure_status = st.diverged ? JointStatus::kDiverged : JointStatus::kNotConverged;
       continue;
     }
-    if (o.refine) {
+    if (o.batch.refine) {
       if (!J.cosine.ok) {
         J.failure = "the cosine refinement found no gain inside the search interval";
         J.failure_cause = FailureCause::kGainNotFound;
@@ -423,12 +432,12 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
   fin.initial_offset_deg = init_offsets;
   fin.estimate_offset = free;
   fin.dt_s = dt;
-  fin.block_s = o.block_s;
+  fin.block_s = o.batch.block_s;
   std::vector<const RecordedSegment*> segs;
   for (int j : moving) segs.push_back(&data.sweeps[static_cast<std::size_t>(j)]);
   OffsetFit final_fit;
   if (!moving.empty() && o.method == Method::kDefault) {
-    final_fit = fit_offsets(fin, segs, o.batch);
+    final_fit = fit_offsets(fin, segs, o.batch.fit);
   } else if (!moving.empty()) {
     std::vector<double> coulomb(static_cast<std::size_t>(n), 0.0);
     for (int j : moving) {
@@ -438,6 +447,12 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     final_fit = run_paper_offset_phase(m, data, io, moving, gains, coulomb, result);
   }
   if (io.stopped()) return interrupted();
+  // Both offset fits size their per-joint tables to the chain when they succeed; the verdicts
+  // below index them by joint.
+  GRAVITAS_DEMAND(!final_fit.ok ||
+                  (final_fit.offset_deg.size() == static_cast<std::size_t>(n) &&
+                   final_fit.offset_sd_deg.size() == static_cast<std::size_t>(n) &&
+                   final_fit.offset_identifiable.size() == static_cast<std::size_t>(n)));
   // Assemble the per-joint results and verdicts.
   bool all_ok = true;
   for (int j = 0; j < n; ++j) {
@@ -485,7 +500,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       jr.offset_deg = final_fit.offset_deg[u];
       if (u < final_fit.offset_split_deg.size())
         jr.offset_split_deg = final_fit.offset_split_deg[u];
-      if (o.refine && final_fit.blocks > 1) {
+      if (o.batch.refine && final_fit.blocks > 1) {
         const double t = student_t_975(std::max(1, final_fit.blocks - 1));
         // The up/down half-difference is a standard uncertainty of the model error (GUM type B),
         // combined with the statistical one: without it beta1's interval covered the truth in

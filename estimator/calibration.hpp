@@ -35,12 +35,8 @@ enum class Method : std::uint8_t { kPaper, kDefault };
 [[nodiscard]] std::string_view to_string(Method method);
 [[nodiscard]] std::optional<Method> method_from_string(std::string_view name);
 
-struct CalibrationOptions {
-  Method method = Method::kDefault;
-  int polynomial_degree = 4;  ///< of the adaptive gravity model, 2..kMaxPolynomialDegree
-  bool refine = true;         ///< batch refinements and intervals (default method)
-
-  // Control, in scaled sensor units (s = +/-1 at the joint limits).
+/// Control, in scaled sensor units (s = +/-1 at the joint limits).
+struct ControlOptions {
   double stiffness_fraction = 1.0;  ///< K_D * Lambda = this * max joint torque, per unit s
   double sliding_bandwidth_rad_per_s = 10.0;  ///< Lambda (3 and 25 limit-cycled on two-link)
   CompositeAdaptiveModel law{};
@@ -56,75 +52,101 @@ struct CalibrationOptions {
   int regressor_filter_stages = 2;
   double coulomb_velocity_scale = 0.02;  ///< smooth sign: tanh(v / scale), units of s per second
   bool keep_tendons_taut = true;  ///< common-mode current so neither tendon drops below pretension
+  double move_s = 1.0;            ///< return to mid-range before locking
+};
 
-  // Excitation (paper section 4.1).
+/// The triangle wave of the friction and gain phases (paper section 4.1).
+struct ExcitationOptions {
   double range_fraction = 0.85;  ///< triangle turning points at +/- this
   double corner_blend_s = 0.2;   ///< 0.04 excited the drive (alpha2 -0.32 %), 0.3 slowed settling
+};
+
+/// Friction identification under PD control at two speeds (paper section 4.2).
+struct FrictionOptions {
+  double slow_period_s = 8.0;
+  double fast_period_s = 3.0;
+  double soft_start_s = 1.5;
+  /// Triangle periods at each friction speed after its soft start. Seeds 1-20, 1 period (14 s
+  /// per joint) against 2 (25 s): mean gain errors +0.011 / -0.004 % (sd 0.006 / 0.003) against
+  /// +0.010 / -0.004 % (sd 0.005 / 0.004), offsets +0.009 / +0.004 deg against +0.009 / +0.005.
+  int periods = 1;
+};
+
+/// The gain phase of each joint: the composite adaptive law on a soft-started triangle wave.
+struct GainOptions {
   double soft_start_s = 3.0;
-  double gain_period_s = 4.0;
+  double period_s = 4.0;
   // Soft start plus four whole periods, so the recorded sweeps cover the range evenly. 24 s let
   // a broken tendon on joint 1 (seed 5) converge to a gain 20 % off before the antagonism test
   // existed; the online convergence test needs two settled periods after the first.
-  double gain_phase_s = 19.0;
+  double phase_s = 19.0;
   // The batch refinement skips the first period after the soft start: while the zero-start
   // estimates settle (up to 6.5 s) the tracking transient excites drive dynamics the model
   // lacks, and with it in the fit the gains depended on how the run began (seeds 1-20, mean
   // gain error: from rest +0.033 / +0.032 %, moving on +0.042 / +0.050 %, after a warm-up run
   // +0.017 / +0.021 %); from 7 s on: from rest +0.011 / -0.004 %, moving +0.015 / -0.008 %.
-  double gain_fit_from_s = 7.0;
-  double friction_slow_period_s = 8.0;
-  double friction_fast_period_s = 3.0;
-  double friction_soft_start_s = 1.5;
-  /// Triangle periods at each friction speed after its soft start. Seeds 1-20, 1 period (14 s
-  /// per joint) against 2 (25 s): mean gain errors +0.011 / -0.004 % (sd 0.006 / 0.003) against
-  /// +0.010 / -0.004 % (sd 0.005 / 0.004), offsets +0.009 / +0.004 deg against +0.009 / +0.005.
-  int friction_periods = 1;
+  double fit_from_s = 7.0;
   /// Quintic move to rest at mid-range before the first gain run, as before a repeat: every
   /// measured run starts alike whether or not it is a repeat.
-  bool gain_start_from_rest = true;
-  double offset_period_s = 8.0;  ///< paper offset phase: joint j uses this * (1 + 0.29 j)
-  double offset_phase_s = 30.0;
-  double offset_soft_start_s = 3.0;    ///< paper offset phase: soft start of both joints
-  double offset_corner_blend_s = 0.2;  ///< paper offset phase: triangle corner blend
-  // Paper offset phase P(0) = this * I: 1e3 saturated 4 of seeds 1-10; 30, 100, 300 none of 1-30.
-  double offset_initial_gain = 1e2;
-  double move_s = 1.0;  ///< return to mid-range before locking
-  /// Antagonism test after each gain phase (2 s): this current is added to both motors of the
-  /// joint held at mid-range; a net torque above antagonism_max_fraction of one tendon's pull
-  /// means a tendon that cannot pull. 0 switches the test off.
-  double antagonism_current_a = 0.5;
-  double antagonism_max_fraction = 0.4;
-  /// Backlash probe after the antagonism test (see reversal_probe in calibration.cpp): at the
-  /// pose of least gravity load inside the swept range (keeping reversal_margin_scaled from its
-  /// ends), a sine of reversal_load_ratio times that load, clamped to [min, max] fraction of the
-  /// joint's torque limit, at reversal_frequency_hz, measured over reversal_periods periods.
-  /// 0 for the ratio switches the probe off. Measured on two-link (seeds 1-3, tendon_slack on
-  /// each joint): at ratio 1.5 joint 2's load never reversed (0.3 deg changed nothing); ratio 4
-  /// at 15 Hz raised the statistic from 0.028 / 0.029 (spread about 2 %) to 0.049 / 0.068 at
-  /// 0.15 deg and 0.060 / 0.089 at 0.3 deg (joint 1 / joint 2); 10 Hz gave about half the rise.
-  double reversal_load_ratio = 4.0;
-  double reversal_min_fraction = 0.05;
-  double reversal_max_fraction = 0.6;
-  double reversal_frequency_hz = 15.0;
-  int reversal_periods = 30;
-  double reversal_margin_scaled = 0.1;
-
-  BatchOptions batch{};
-  double block_s = 2.0;  ///< covariance block length (a half period of the gain wave)
-
-  // Convergence and verdicts.
+  bool start_from_rest = true;
   double convergence_tolerance = 0.02;  ///< period-to-period change of the gravity function
   int convergence_periods = 2;          ///< consecutive settled periods required
   // A gain phase whose estimates had not settled is run once more from zero estimates before
   // the joint is declared not converged: a healthy joint 1 missed the settling test in about
   // 3 % of cycles (the dominant false alarm), a faulty joint fails the repeat as well.
-  int gain_phase_attempts = 2;
+  int attempts = 2;
   // Gain phases run and discarded before the measured one. One warm-up run (20 s per joint) was
   // the default while the fit used the run's first period: the first run after the friction
   // phase then read differently from a repeat (a false drift). Starting every run from rest and
-  // fitting from gain_fit_from_s removed the difference without it.
-  int gain_warmup_runs = 0;
-  double settle_band = 0.05;              ///< of the largest coefficient, for converged_after_s
+  // fitting from fit_from_s removed the difference without it.
+  int warmup_runs = 0;
+  double settle_band = 0.05;  ///< of the largest coefficient, for converged_after_s
+};
+
+/// The paper's offset phase (method paper): both joints of the planar two-link chain together.
+struct PaperOffsetOptions {
+  double period_s = 8.0;  ///< joint j uses this * (1 + 0.29 j)
+  double phase_s = 30.0;
+  double soft_start_s = 3.0;    ///< soft start of both joints
+  double corner_blend_s = 0.2;  ///< triangle corner blend
+  // P(0) = this * I: 1e3 saturated 4 of seeds 1-10; 30, 100, 300 none of 1-30.
+  double initial_gain = 1e2;
+};
+
+/// Antagonism test after each gain phase (2 s): this current is added to both motors of the
+/// joint held at mid-range; a net torque above max_fraction of one tendon's pull means a tendon
+/// that cannot pull. 0 switches the test off.
+struct AntagonismOptions {
+  double current_a = 0.5;
+  double max_fraction = 0.4;
+};
+
+/// Backlash probe after the antagonism test (see reversal_probe in backlash_probe.cpp): at the
+/// pose of least gravity load inside the swept range (keeping margin_scaled from its ends), a
+/// sine of load_ratio times that load, clamped to [min, max] fraction of the joint's torque
+/// limit, at frequency_hz, measured over `periods` periods. 0 for the ratio switches the probe
+/// off. Measured on two-link (seeds 1-3, tendon_slack on each joint): at ratio 1.5 joint 2's load
+/// never reversed (0.3 deg changed nothing); ratio 4 at 15 Hz raised the statistic from 0.028 /
+/// 0.029 (spread about 2 %) to 0.049 / 0.068 at 0.15 deg and 0.060 / 0.089 at 0.3 deg (joint 1 /
+/// joint 2); 10 Hz gave about half the rise.
+struct BacklashOptions {
+  double load_ratio = 4.0;
+  double min_fraction = 0.05;
+  double max_fraction = 0.6;
+  double frequency_hz = 15.0;
+  int periods = 30;
+  double margin_scaled = 0.1;
+};
+
+/// Batch fits on the recorded samples: friction, the cosine refinement, the chain's offsets.
+struct BatchFitOptions {
+  bool refine = true;  ///< batch refinements and intervals (default method)
+  BatchOptions fit{};
+  double block_s = 2.0;  ///< covariance block length (a half period of the gain wave)
+};
+
+/// The self-test's verdict thresholds and the online checks of every run.
+struct SelfTestOptions {
   double max_bad_sample_fraction = 0.01;  ///< invalid or saturated sensor samples
   double max_current_saturation_fraction = 0.02;
   // A dead channel still carries electrical noise and ADC quantisation, so "stuck" means the
@@ -141,7 +163,22 @@ struct CalibrationOptions {
   double max_residual_fraction = 0.15;  ///< torque residual RMS over gravity amplitude
   /// |batch gain / adaptive gain - 1| above this: the two estimates of one gain disagree.
   double max_gain_disagreement = 0.05;
+};
+
+struct CalibrationOptions {
+  Method method = Method::kDefault;
+  int polynomial_degree = 4;  ///< of the adaptive gravity model, 2..kMaxPolynomialDegree
   double trace_rate_hz = 10.0;
+
+  ControlOptions control{};
+  ExcitationOptions excitation{};
+  FrictionOptions friction{};
+  GainOptions gain{};
+  PaperOffsetOptions offset{};
+  AntagonismOptions antagonism{};
+  BacklashOptions backlash{};
+  BatchFitOptions batch{};
+  SelfTestOptions self_test{};
 };
 
 /// The options of a method (paper: degree 2, no refinement; default: measured defaults).

@@ -32,14 +32,18 @@ bool check_joint(const CalibrationModel& m, Io& io, int j, double error, double 
   // soft start also keeps the reading in its band, but the reference has hardly moved then.
   const double reference = io.scaled(j) - error;
   if (s.same_run <= 1) s.run_reference = reference;
-  if (std::abs(ref_velocity) > 0.05 && s.same_run >= static_cast<long>(m.options.stuck_samples) &&
-      std::abs(reference - s.run_reference) >= m.options.stuck_travel_scaled) {
+  // Slower references (the soft start, the turning points) may rightly hold the reading still.
+  constexpr double kStuckMinReferenceSpeed = 0.05;  // scaled units per second
+  if (std::abs(ref_velocity) > kStuckMinReferenceSpeed &&
+      s.same_run >= static_cast<long>(m.options.self_test.stuck_samples) &&
+      std::abs(reference - s.run_reference) >= m.options.self_test.stuck_travel_scaled) {
     s.stuck = true;
     const double at = io.scaled(j);
     char text[256];
-    s.abort_cause = std::abs(at) >= m.options.end_stop_scaled ? FailureCause::kEndStop
-                                                              : FailureCause::kSensorStuck;
-    if (std::abs(at) >= m.options.end_stop_scaled) {
+    s.abort_cause = std::abs(at) >= m.options.self_test.end_stop_scaled
+                        ? FailureCause::kEndStop
+                        : FailureCause::kSensorStuck;
+    if (std::abs(at) >= m.options.self_test.end_stop_scaled) {
       // A joint pinned on its end stop reads its limit; a dead channel reads wherever it died.
       std::snprintf(text, sizeof text,
                     "the joint stayed at its %s end stop (%.3f V) for %ld samples while commanded "
@@ -49,21 +53,22 @@ bool check_joint(const CalibrationModel& m, Io& io, int j, double error, double 
       std::snprintf(text, sizeof text,
                     "the position sensor is stuck: its reading stayed within %.3f V of %.3f V for "
                     "%ld samples while the joint was commanded to move",
-                    m.options.stuck_band_v, io.volts(j), s.same_run);
+                    m.options.self_test.stuck_band_v, io.volts(j), s.same_run);
     }
     s.abort_reason = text;
     return false;
   }
-  if (std::abs(error) > m.options.max_tracking_error) {
+  if (std::abs(error) > m.options.self_test.max_tracking_error) {
     s.error_time_s += dt;
   } else {
     s.error_time_s = 0.0;
   }
-  if (s.error_time_s > m.options.divergence_s) {
+  if (s.error_time_s > m.options.self_test.divergence_s) {
     s.diverged = true;
     s.abort_cause = FailureCause::kTrackingDiverged;
-    s.abort_reason = "the tracking error exceeded " + std::to_string(m.options.max_tracking_error) +
-                     " of the half range for " + std::to_string(m.options.divergence_s) + " s";
+    s.abort_reason =
+        "the tracking error exceeded " + std::to_string(m.options.self_test.max_tracking_error) +
+        " of the half range for " + std::to_string(m.options.self_test.divergence_s) + " s";
     return false;
   }
   return true;
@@ -88,7 +93,7 @@ JointSeries series_of(const RecordedSegment& seg, const CalibrationModel& m, std
 
 bool move_to(const CalibrationModel& m, Io& io, int j, double target, const Eigen::VectorXd& poly) {
   const double from = io.scaled(j);
-  const double duration_s = m.options.move_s;
+  const double duration_s = m.options.control.move_s;
   return run_pd(
       m, io, {j}, duration_s,
       [&](std::size_t, double t) { return quintic_move(from, target, duration_s, t); },

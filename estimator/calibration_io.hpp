@@ -22,6 +22,15 @@
 namespace gravitas::estimator::procedure {
 
 inline constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+/// Samples at the start of an adaptive phase the law does not learn from: the filtered
+/// regressor is still the lag filter's start-up transient (50 ms is 1.5 time constants at the
+/// default 30 rad/s).
+inline constexpr long kAdaptiveStartSamples = 50;
+/// An adaptive estimate vector longer than this has diverged (healthy estimates are O(1-100)).
+inline constexpr double kDivergedEstimateNorm = 1e6;
+/// Commanded torques are clipped to this fraction of the datasheet maximum: a margin below the
+/// drive's current limits, so the clip (counted as saturation) acts before they do.
+inline constexpr double kTorqueHeadroom = 0.95;
 
 struct JointStats {
   long samples = 0;
@@ -73,7 +82,7 @@ class Io {
         JointStats& s = stats_[u];
         ++s.samples;
         if (!valid_[u]) ++s.bad;
-        if (v && std::abs(q - s.run_anchor_v) <= m_.options.stuck_band_v) {
+        if (v && std::abs(q - s.run_anchor_v) <= m_.options.self_test.stuck_band_v) {
           ++s.same_run;
         } else if (v) {
           s.run_anchor_v = q;
@@ -98,7 +107,7 @@ class Io {
         torque_(j) = 0.0;
         continue;
       }
-      const double limit = 0.95 * m_.max_torque_n_m[u];
+      const double limit = kTorqueHeadroom * m_.max_torque_n_m[u];
       const double t = std::isfinite(torque_(j)) ? torque_(j) : 0.0;
       if (std::abs(t) > limit) ++stats_[u].current_saturated;
       torque_(j) = std::clamp(t, -limit, limit);
@@ -111,7 +120,7 @@ class Io {
       const double lim = tr.current_limit_a;
       // Co-contraction: lift both currents together so the unloaded tendon keeps its nominal
       // pretension; a slack tendon would make the transmission switch sides (lost motion).
-      if (m_.options.keep_tendons_taut && tr.torque_constant_n_m_per_a > 0.0) {
+      if (m_.options.control.keep_tendons_taut && tr.torque_constant_n_m_per_a > 0.0) {
         const double floor_a =
             tr.pretension_n * tr.motor_capstan_radius_m / tr.torque_constant_n_m_per_a;
         const double low = std::min(command_.current_a_amp(j), command_.current_b_amp(j));
@@ -214,7 +223,7 @@ JointSeries series_of(const RecordedSegment& seg, const CalibrationModel& m, std
                       double block_s);
 
 struct MaskGuard {
-  bool mask[plant::kMaxJoints] = {false, false, false, false, false, false};
+  bool mask[plant::kMaxJoints] = {};  // every joint still
 };
 
 // PD (plus optional feed-forward) tracking of per-joint references; used for friction
@@ -236,8 +245,8 @@ bool run_pd(const CalibrationModel& m, Io& io, const std::vector<int>& moving, d
       const int j = moving[i];
       const auto u = static_cast<std::size_t>(j);
       const ReferenceSample r = reference(i, t);
-      const double kp = m.options.stiffness_fraction * m.max_torque_n_m[u];
-      const double kd = kp / m.options.sliding_bandwidth_rad_per_s;
+      const double kp = m.options.control.stiffness_fraction * m.max_torque_n_m[u];
+      const double kd = kp / m.options.control.sliding_bandwidth_rad_per_s;
       const double e = io.scaled(j) - r.position;
       const double ed = io.scaled_rate(j) - r.velocity;
       io.torque()(j) = -kp * e - kd * ed + feed_forward(i, t, r);

@@ -11,6 +11,12 @@
 
 namespace gravitas::estimator::procedure {
 
+namespace {
+// The online convergence test compares the gravity function at this many intervals of the
+// excited range (nine points resolve a degree 4 polynomial's shape).
+constexpr int kConvergenceGrid = 8;
+}  // namespace
+
 GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data, Io& io, int j,
                                 double coulomb_n_m, CalibrationResult& result) {
   const CalibrationOptions& o = m.options;
@@ -18,37 +24,38 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
   const int p = d + 3;
   const double dt = m.description.period_s;
   const auto u = static_cast<std::size_t>(j);
-  const double kp = o.stiffness_fraction * m.max_torque_n_m[u];
-  const double lambda = o.sliding_bandwidth_rad_per_s;
+  const double kp = o.control.stiffness_fraction * m.max_torque_n_m[u];
+  const double lambda = o.control.sliding_bandwidth_rad_per_s;
   const double kd = kp / lambda;
-  const double eps = o.coulomb_velocity_scale;
+  const double eps = o.control.coulomb_velocity_scale;
   TriangleExcitation ex;
-  ex.low = -o.range_fraction;
-  ex.high = o.range_fraction;
-  ex.period_s = o.gain_period_s;
-  ex.corner_blend_s = o.corner_blend_s;
-  ex.soft_start_s = o.soft_start_s;
+  ex.low = -o.excitation.range_fraction;
+  ex.high = o.excitation.range_fraction;
+  ex.period_s = o.gain.period_s;
+  ex.corner_blend_s = o.excitation.corner_blend_s;
+  ex.soft_start_s = o.gain.soft_start_s;
   ex.start = io.scaled(j);
   validate(ex);
 
-  CompositeAdaptiveModel law_model = o.law;
-  law_model.tracking_weight = std::min(o.law.tracking_weight, o.tracking_weight_per_damping * kd);
+  CompositeAdaptiveModel law_model = o.control.law;
+  law_model.tracking_weight =
+      std::min(o.control.law.tracking_weight, o.control.tracking_weight_per_damping * kd);
   CompositeAdaptiveData law;
   initialise(law_model, law, p);
-  const LagFilterModel fm =
-      LagFilterModel::make(o.regressor_filter_omega_rad_per_s, o.regressor_filter_stages, dt);
+  const LagFilterModel fm = LagFilterModel::make(o.control.regressor_filter_omega_rad_per_s,
+                                                 o.control.regressor_filter_stages, dt);
   LagFilterData fd;
   Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxFilterChannels, 1> inputs(d + 2);
   RegressorMatrix y(1, p), w(1, p);
   RowVector sigma(1), tau_f(1);
 
-  const auto steps = static_cast<long>(std::llround(o.gain_phase_s / dt));
-  const auto period_steps = static_cast<long>(std::llround(o.gain_period_s / dt));
-  const auto soft_steps = static_cast<long>(std::llround(o.soft_start_s / dt));
+  const auto steps = static_cast<long>(std::llround(o.gain.phase_s / dt));
+  const auto period_steps = static_cast<long>(std::llround(o.gain.period_s / dt));
+  const auto soft_steps = static_cast<long>(std::llround(o.gain.soft_start_s / dt));
   RecordedSegment& seg = data.sweeps[u];
   prepare_segment(seg, m.description.joint_count(), {j}, static_cast<std::size_t>(steps + 1));
   seg.first =
-      static_cast<std::size_t>(std::llround(std::max(o.soft_start_s, o.gain_fit_from_s) / dt));
+      static_cast<std::size_t>(std::llround(std::max(o.gain.soft_start_s, o.gain.fit_from_s) / dt));
   const auto trace_every =
       std::max(1L, static_cast<long>(std::llround(1.0 / (o.trace_rate_hz * dt))));
   const std::size_t trace_base = data.trace_time.size();
@@ -110,8 +117,9 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
     w(0, 2) = 1.0;
     for (int i = 1; i <= d; ++i) w(0, 2 + i) = output(fm, fd, i);
     tau_f(0) = output(fm, fd, d + 1);
-    if (io.valid(j) && k > 50) {
-      if (!update(law_model, law, y, sigma, w, tau_f) || law.estimate.norm() > 1e6) {
+    if (io.valid(j) && k > kAdaptiveStartSamples) {
+      if (!update(law_model, law, y, sigma, w, tau_f) ||
+          law.estimate.norm() > kDivergedEstimateNorm) {
         io.stats(j).diverged = true;
         io.stats(j).abort_cause = FailureCause::kEstimateDiverged;
         io.stats(j).abort_reason = "the adaptive estimates grew without bound";
@@ -142,8 +150,9 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
       last_mean = period_sum / static_cast<double>(period_steps);
       if (have_previous) {
         double change = 0.0, scale = 0.0;
-        for (int gi = 0; gi <= 8; ++gi) {
-          const double sg = -o.range_fraction + 2.0 * o.range_fraction * gi / 8.0;
+        for (int gi = 0; gi <= kConvergenceGrid; ++gi) {
+          const double sg = -o.excitation.range_fraction +
+                            2.0 * o.excitation.range_fraction * gi / kConvergenceGrid;
           double now = 0.0, before = 0.0, pw = 1.0;
           for (int i = 0; i <= d; ++i) {
             now += last_mean(2 + i) * pw;
@@ -153,10 +162,10 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
           change = std::max(change, std::abs(now - before));
           scale = std::max(scale, std::abs(now));
         }
-        if (scale > 0.0 && change <= o.convergence_tolerance * scale) {
+        if (scale > 0.0 && change <= o.gain.convergence_tolerance * scale) {
           ++settled_periods;
-          if (settled_periods >= o.convergence_periods && std::isnan(out.converged_at_s)) {
-            out.converged_at_s = t - o.gain_period_s * o.convergence_periods;
+          if (settled_periods >= o.gain.convergence_periods && std::isnan(out.converged_at_s)) {
+            out.converged_at_s = t - o.gain.period_s * o.gain.convergence_periods;
           }
         } else {
           settled_periods = 0;
@@ -180,7 +189,7 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
   // Retrospective settling time of the polynomial coefficients (the paper's Figure 1 reading).
   double band = 0.0;
   for (int i = 2; i < p; ++i) band = std::max(band, std::abs(out.final_estimate(i)));
-  band *= o.settle_band;
+  band *= o.gain.settle_band;
   double settled = kNan;
   for (std::size_t ti = data.trace_time.size(); ti-- > trace_base;) {
     bool inside = true;

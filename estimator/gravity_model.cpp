@@ -11,6 +11,11 @@ Eigen::Matrix3d rot_z(double angle) {
   return Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix();
 }
 
+// Poses probed for structural unobservability: enough that a joint gravity loads in any pose
+// shows it in some of them.
+constexpr int kProbePoses = 97;
+// A torque (per unit first moment) below this fraction of g counts as zero: rounding only.
+constexpr double kZeroTorqueFraction = 1e-6;
 }  // namespace
 
 ChainModel make_chain_model(const plant::DeviceDescription& description) {
@@ -101,17 +106,17 @@ std::string structural_unobservability(const ChainModel& model, int joint) {
   bool axis_ever_tilted = false;
   const double g = model.gravity_m_per_s2.norm();
   // A deterministic spread of poses: every joint at angles that are not multiples of each other.
-  for (int sample = 0; sample < 97; ++sample) {
+  for (int sample = 0; sample < kProbePoses; ++sample) {
     for (int i = 0; i < model.joints; ++i) {
       theta(i) = std::fmod(0.37 + 2.399963 * sample * (i + 1) + 0.713 * i, 2.0 * 3.141592653589793);
     }
     forward_kinematics(model, data, theta);
     if (data.axis[static_cast<std::size_t>(joint)].cross(model.gravity_m_per_s2).norm() >
-        1e-6 * g) {
+        kZeroTorqueFraction * g) {
       axis_ever_tilted = true;
     }
     gravity_regressor(model, data, a);
-    if (a.row(joint).cwiseAbs().maxCoeff() > 1e-6 * g) return {};
+    if (a.row(joint).cwiseAbs().maxCoeff() > kZeroTorqueFraction * g) return {};
   }
   if (!axis_ever_tilted) {
     return "its axis is parallel to gravity in every pose, so gravity exerts no torque on it";

@@ -6,6 +6,13 @@
 
 namespace gravitas::estimator {
 
+namespace {
+// Bisection halvings of a grid interval: 2^-60 of it is below double rounding.
+constexpr int kBisectionSteps = 60;
+// The weighted line fit is singular when its determinant is this small relative to its terms.
+constexpr double kSingularLineFit = 1e-12;
+}  // namespace
+
 void polynomial_basis(int degree, double s, Eigen::Ref<Eigen::VectorXd> basis) {
   double power = 1.0;
   for (int i = 0; i <= degree; ++i) {
@@ -59,7 +66,7 @@ PolynomialRecovery recover_gain_offset(const Eigen::Ref<const Eigen::VectorXd>& 
       double lo = s - step;
       double hi = s;
       double f_lo = previous;
-      for (int it = 0; it < 60; ++it) {
+      for (int it = 0; it < kBisectionSteps; ++it) {
         const double mid = 0.5 * (lo + hi);
         const double f_mid = evaluate_polynomial_derivative(coefficients, mid);
         if ((f_mid <= 0.0) == (f_lo <= 0.0)) {
@@ -105,7 +112,7 @@ PolynomialRecovery recover_gain_offset(const Eigen::Ref<const Eigen::VectorXd>& 
     sxy += w * q * psi_deg;
   }
   const double det = sw * sxx - sx * sx;
-  if (!(sw > 0.0) || !(std::abs(det) > 1e-12 * sw * sxx)) {
+  if (!(sw > 0.0) || !(std::abs(det) > kSingularLineFit * sw * sxx)) {
     out.reason = "the visited range is too narrow to fit the gain";
     return out;
   }

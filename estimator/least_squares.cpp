@@ -7,6 +7,12 @@
 
 namespace gravitas::estimator {
 
+namespace {
+// A parameter whose share of a dropped eigenvector exceeds this is reported unidentifiable
+// (0.05 squared: it carries more than a quarter of a percent of that direction).
+constexpr double kWeakComponent = 0.05;
+}  // namespace
+
 NormalEquations::NormalEquations(int columns, int blocks)
     : columns_(columns),
       block_xtx_(static_cast<std::size_t>(std::max(blocks, 1)),
@@ -67,7 +73,8 @@ LinearFit NormalEquations::solve(double relative_tolerance) const {
     } else {
       const auto v = eig.eigenvectors().col(i);
       for (int c = 0; c < n; ++c) {
-        if (std::abs(v(c)) > 0.05 || scale(c) == 0.0) weak[static_cast<std::size_t>(c)] = true;
+        if (std::abs(v(c)) > kWeakComponent || scale(c) == 0.0)
+          weak[static_cast<std::size_t>(c)] = true;
       }
     }
   }

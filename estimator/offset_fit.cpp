@@ -11,6 +11,14 @@
 namespace gravitas::estimator {
 namespace {
 
+// Fewer usable rows than this per parameter leave the block covariance without support.
+constexpr int kMinRowsPerParameter = 10;
+// A Gauss-Newton step in an offset is clamped to this (17 deg): the linearisation of the
+// cosines is poor beyond it and the next iteration continues from there.
+constexpr double kMaxStepRad = 0.3;
+// See the convergence test in fit_offsets().
+constexpr double kStepToleranceRad = 1e-5;
+
 struct Row {
   int segment = 0;
   int moving_index = 0;
@@ -59,8 +67,8 @@ Prepared prepare(const OffsetFitInput& in, const std::vector<const RecordedSegme
     const std::size_t len = seg.position_v.empty() ? 0 : seg.position_v[0].size();
     const std::size_t begin = std::max(seg.first, edge);
     const std::size_t end = len > edge ? len - edge : 0;
-    const auto reach =
-        static_cast<std::size_t>(4.0 * o.smoothing_stages / o.smoothing_omega_rad_per_s / in.dt_s);
+    const auto reach = static_cast<std::size_t>(kSmoothingReachTimeConstants * o.smoothing_stages /
+                                                o.smoothing_omega_rad_per_s / in.dt_s);
     std::size_t last_bad = static_cast<std::size_t>(-1);
     std::vector<std::size_t> next_bad(len, static_cast<std::size_t>(-1));
     std::size_t nb = static_cast<std::size_t>(-1);
@@ -117,7 +125,8 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
   const int nf = static_cast<int>(free.size());
   const int ng = chain.terms;
   const int nn = p.nuisance_columns;
-  if (p.rows.size() < static_cast<std::size_t>(10 * (ng + nn + nf)) || p.blocks < 2) {
+  if (p.rows.size() < static_cast<std::size_t>(kMinRowsPerParameter * (ng + nn + nf)) ||
+      p.blocks < 2) {
     fit.reason = "too few usable samples for the offset fit";
     return fit;
   }
@@ -226,7 +235,7 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
     if (!with_beta) continue;
     double max_step = 0.0;
     for (int f = 0; f < nf; ++f) {
-      const double step = std::clamp(last.parameters(ng + nn + f), -0.3, 0.3);
+      const double step = std::clamp(last.parameters(ng + nn + f), -kMaxStepRad, kMaxStepRad);
       beta_rad[static_cast<std::size_t>(free[static_cast<std::size_t>(f)])] += step;
       max_step = std::max(max_step, std::abs(step));
     }
@@ -234,7 +243,7 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
     // Gauss-Newton converges quadratically here (steps of 0.085, 1e-3, 4e-6 rad from the cosine
     // phases on two-link): after a step below 1e-5 rad (0.0006 deg, a tenth of the offsets' own
     // spread) what is left is of the order of its square.
-    if (max_step < 1e-5) break;
+    if (max_step < kStepToleranceRad) break;
   }
   // The last solve holds the covariance of the final step, i.e. of the offsets.
   fit.ok = true;

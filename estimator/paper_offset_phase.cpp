@@ -35,34 +35,36 @@ OffsetFit run_paper_offset_phase(const CalibrationModel& m, CalibrationData& dat
     qc[j] = m.scaling[u].center_v;
     io.unlock(j);
   }
-  const double lambda = o.sliding_bandwidth_rad_per_s;
-  const double eps = o.coulomb_velocity_scale;
+  const double lambda = o.control.sliding_bandwidth_rad_per_s;
+  const double eps = o.control.coulomb_velocity_scale;
   TriangleExcitation ex[2];
   for (int j = 0; j < 2; ++j) {
-    ex[j].low = -o.range_fraction;
-    ex[j].high = o.range_fraction;
-    ex[j].period_s = o.offset_period_s * (1.0 + 0.29 * j);
-    ex[j].corner_blend_s = o.offset_corner_blend_s;
-    ex[j].soft_start_s = o.offset_soft_start_s;
+    ex[j].low = -o.excitation.range_fraction;
+    ex[j].high = o.excitation.range_fraction;
+    // Incommensurate periods, so the two joints' relative phase sweeps the whole cycle.
+    constexpr double kPeriodStep = 0.29;
+    ex[j].period_s = o.offset.period_s * (1.0 + kPeriodStep * j);
+    ex[j].corner_blend_s = o.offset.corner_blend_s;
+    ex[j].soft_start_s = o.offset.soft_start_s;
     ex[j].start = io.scaled(j);
   }
   constexpr int p = 9;
-  CompositeAdaptiveModel law_model = o.law;
-  law_model.initial_gain = o.offset_initial_gain;
+  CompositeAdaptiveModel law_model = o.control.law;
+  law_model.initial_gain = o.offset.initial_gain;
   law_model.validate(p);
   CompositeAdaptiveData law;
   initialise(law_model, law, p);
-  const LagFilterModel fm =
-      LagFilterModel::make(o.regressor_filter_omega_rad_per_s, o.regressor_filter_stages, dt);
+  const LagFilterModel fm = LagFilterModel::make(o.control.regressor_filter_omega_rad_per_s,
+                                                 o.control.regressor_filter_stages, dt);
   LagFilterData fd;
   Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxFilterChannels, 1> inputs(8);
   RegressorMatrix y = RegressorMatrix::Zero(2, p), w = RegressorMatrix::Zero(2, p);
   RowVector sigma(2), tau_f(2);
   MaskGuard g;
   g.mask[0] = g.mask[1] = true;
-  const auto steps = static_cast<long>(std::llround(o.offset_phase_s / dt));
+  const auto steps = static_cast<long>(std::llround(o.offset.phase_s / dt));
   const auto average_from =
-      static_cast<long>(std::llround((o.offset_phase_s - 2.0 * o.offset_period_s) / dt));
+      static_cast<long>(std::llround((o.offset.phase_s - 2.0 * o.offset.period_s) / dt));
   const auto trace_every =
       std::max(1L, static_cast<long>(std::llround(1.0 / (o.trace_rate_hz * dt))));
   ParameterVector sum = ParameterVector::Zero(p);
@@ -112,7 +114,8 @@ OffsetFit run_paper_offset_phase(const CalibrationModel& m, CalibrationData& dat
     for (int j = 0; j < 2; ++j) {
       double tau = 0.0;
       for (int i = 0; i < p; ++i) tau += y(j, i) * law.estimate(i);
-      const double kp = o.stiffness_fraction * m.max_torque_n_m[static_cast<std::size_t>(j)];
+      const double kp =
+          o.control.stiffness_fraction * m.max_torque_n_m[static_cast<std::size_t>(j)];
       io.torque()(j) = tau - kp / lambda * sigma(j) + coulomb[j] * std::tanh(sdr[j] / eps);
     }
     if (!io.write(g.mask)) break;
@@ -141,8 +144,9 @@ OffsetFit run_paper_offset_phase(const CalibrationModel& m, CalibrationData& dat
     w(1, 7) = sign[1] * output(fm, fd, 4);
     w(1, 8) = -sign[1] * output(fm, fd, 5);
     tau_f << output(fm, fd, 6), output(fm, fd, 7);
-    if (io.valid(0) && io.valid(1) && k > 50) {
-      if (!update(law_model, law, y, sigma, w, tau_f) || law.estimate.norm() > 1e6) {
+    if (io.valid(0) && io.valid(1) && k > kAdaptiveStartSamples) {
+      if (!update(law_model, law, y, sigma, w, tau_f) ||
+          law.estimate.norm() > kDivergedEstimateNorm) {
         io.stats(0).diverged = io.stats(1).diverged = true;
         io.stats(0).abort_cause = io.stats(1).abort_cause = FailureCause::kEstimateDiverged;
         io.stats(0).abort_reason = io.stats(1).abort_reason =
@@ -171,9 +175,9 @@ OffsetFit run_paper_offset_phase(const CalibrationModel& m, CalibrationData& dat
     const double from0 = io.scaled(0), from1 = io.scaled(1);
     std::vector<JointStats> saved{io.stats(0), io.stats(1)};
     (void)run_pd(
-        m, io, moving, o.move_s,
+        m, io, moving, o.control.move_s,
         [&](std::size_t i, double t) {
-          return quintic_move(i == 0 ? from0 : from1, 0.0, o.move_s, t);
+          return quintic_move(i == 0 ? from0 : from1, 0.0, o.control.move_s, t);
         },
         [&](std::size_t i, double, const ReferenceSample&) {
           const double f1 = a[0] * io.scaled(0);

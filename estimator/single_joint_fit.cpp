@@ -11,6 +11,15 @@
 namespace gravitas::estimator {
 namespace {
 
+// The sweep speed is the 90th percentile of |ds/dt|: the turning points and the rare fast
+// transients both stay out of it.
+constexpr double kSweepSpeedQuantile = 0.9;
+// The full cosine fit has six parameters: fewer than ten rows each leave it to noise.
+constexpr std::size_t kMinCosineRows = 60;
+// A rate found within this fraction of the log search interval of its ends sits on the
+// boundary: the true optimum is probably outside.
+constexpr double kEdgeMarginFraction = 0.02;
+
 // The usable samples of a series, every `decimation`-th one, smoothed: one entry per row.
 struct Smoothed {
   std::vector<double> y, yd, ydd, tau;
@@ -30,7 +39,7 @@ Smoothed prepare(const JointSeries& series, const BatchOptions& o, double min_sp
   const std::size_t end = n > edge ? n - edge : 0;
   const auto step = static_cast<std::size_t>(std::max(1, o.decimation));
   // A sample is usable only if no invalid sample lies within the smoothing reach.
-  const auto reach = static_cast<std::size_t>(4.0 * o.smoothing_stages /
+  const auto reach = static_cast<std::size_t>(kSmoothingReachTimeConstants * o.smoothing_stages /
                                               o.smoothing_omega_rad_per_s / series.dt_s);
   std::vector<std::size_t> bad;
   for (std::size_t i = 0; i < series.valid.size() && i < n; ++i) {
@@ -81,7 +90,8 @@ std::vector<std::size_t> fast_rows(const std::vector<std::size_t>& rows,
   std::vector<double> speed(rows.size());
   for (std::size_t r = 0; r < rows.size(); ++r) speed[r] = std::abs(rate[rows[r]]);
   std::vector<double> sorted = speed;
-  const auto at = static_cast<std::ptrdiff_t>(0.9 * static_cast<double>(sorted.size() - 1));
+  const auto at =
+      static_cast<std::ptrdiff_t>(kSweepSpeedQuantile * static_cast<double>(sorted.size() - 1));
   std::nth_element(sorted.begin(), sorted.begin() + at, sorted.end());
   const double threshold = fraction * sorted[static_cast<std::size_t>(at)];
   std::vector<std::size_t> out;
@@ -280,7 +290,7 @@ CosineFit fit_cosine(const JointSeries& series, const BatchOptions& options, dou
   CosineFit fit;
   if (!(initial_rate > 0.0) || !std::isfinite(initial_rate)) return fit;
   const Smoothed d = prepare(series, options, options.min_speed_fraction);
-  if (d.y.size() < 60) return fit;
+  if (d.y.size() < kMinCosineRows) return fit;
   const CosineSearch search(d, options);
   auto rss = [&](double k) {
     const double fast = search.rss(k);
@@ -291,7 +301,7 @@ CosineFit fit_cosine(const JointSeries& series, const BatchOptions& options, dou
   const double k = std::exp(minimise_brent([&](double log_k) { return rss(std::exp(log_k)); },
                                            std::log(initial_rate / search_ratio),
                                            std::log(initial_rate * search_ratio), 2.5e-8));
-  const double margin = std::log(search_ratio) * 0.02;
+  const double margin = std::log(search_ratio) * kEdgeMarginFraction;
   if (std::log(k) < std::log(initial_rate / search_ratio) + margin ||
       std::log(k) > std::log(initial_rate * search_ratio) - margin) {
     return fit;  // the optimum is not inside the search interval: no trustworthy rate

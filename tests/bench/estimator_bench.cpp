@@ -17,8 +17,8 @@ void full_calibration(benchmark::State& state, const char* device, bool self_tes
   const plant::DeviceModel model = plant::load_device(device);
   estimator::CalibrationOptions options = estimator::options_for(estimator::Method::kDefault);
   if (!self_test_probes) {
-    options.antagonism_current_a = 0.0;
-    options.reversal_load_ratio = 0.0;
+    options.antagonism.current_a = 0.0;
+    options.backlash.load_ratio = 0.0;
   }
   const estimator::CalibrationModel cm =
       estimator::make_calibration_model(model.description, options);

@@ -36,7 +36,7 @@ TEST(CalibrationOptions, RejectsNonPositiveTrackingWeightPerDamping) {
   testing::IdealTwoLink hw(truth, 7);
   CalibrationOptions o = options_for(Method::kDefault);
   for (const double bad : {0.0, -0.2, std::numeric_limits<double>::quiet_NaN()}) {
-    o.tracking_weight_per_damping = bad;
+    o.control.tracking_weight_per_damping = bad;
     EXPECT_THROW((void)make_calibration_model(hw.description(), o), std::invalid_argument) << bad;
   }
 }
@@ -54,14 +54,14 @@ TEST(CalibrationOptions, RejectsAProcedureThatLeavesNothingToFit) {
   };
   CalibrationOptions o = options_for(Method::kDefault);
   EXPECT_EQ(rejected(o), "");
-  o.gain_fit_from_s = o.gain_phase_s - 0.5 * o.gain_period_s;
-  EXPECT_NE(rejected(o).find("gain_fit_from_s"), std::string::npos) << rejected(o);
-  o.gain_fit_from_s = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_NE(rejected(o).find("gain_fit_from_s"), std::string::npos) << rejected(o);
+  o.gain.fit_from_s = o.gain.phase_s - 0.5 * o.gain.period_s;
+  EXPECT_NE(rejected(o).find("gain.fit_from_s"), std::string::npos) << rejected(o);
+  o.gain.fit_from_s = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(rejected(o).find("gain.fit_from_s"), std::string::npos) << rejected(o);
   o = options_for(Method::kDefault);
   for (const int bad : {0, -1, 11}) {
-    o.friction_periods = bad;
-    EXPECT_NE(rejected(o).find("friction_periods"), std::string::npos) << bad;
+    o.friction.periods = bad;
+    EXPECT_NE(rejected(o).find("friction.periods"), std::string::npos) << bad;
   }
 }
 

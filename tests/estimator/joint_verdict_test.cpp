@@ -66,13 +66,13 @@ TEST(JointVerdict, EachFailedCheckGivesItsStatusAndCause) {
        JointStatus::kNotConverged, FailureCause::kTendonAntagonism},
       {"invalid samples just over the limit",
        [&](VerdictEvidence& e) {
-         e.bad_samples = static_cast<long>(o.max_bad_sample_fraction * 20000) + 1;
+         e.bad_samples = static_cast<long>(o.self_test.max_bad_sample_fraction * 20000) + 1;
        },
        JointStatus::kSaturated, FailureCause::kInvalidSamples},
       {"current saturated just over the limit",
        [&](VerdictEvidence& e) {
          e.current_saturated_samples =
-             static_cast<long>(o.max_current_saturation_fraction * 20000) + 1;
+             static_cast<long>(o.self_test.max_current_saturation_fraction * 20000) + 1;
        },
        JointStatus::kSaturated, FailureCause::kCurrentSaturated},
       {"gain phase diverged",
@@ -84,7 +84,9 @@ TEST(JointVerdict, EachFailedCheckGivesItsStatusAndCause) {
        },
        JointStatus::kDiverged, FailureCause::kTrackingDiverged},
       {"gravity too small",
-       [&](VerdictEvidence& e) { e.gravity_moment_n_m = 0.99 * o.min_gravity_fraction * 2.0; },
+       [&](VerdictEvidence& e) {
+         e.gravity_moment_n_m = 0.99 * o.self_test.min_gravity_fraction * 2.0;
+       },
        JointStatus::kUnobservable, FailureCause::kGravityTooSmall},
       {"not settled", [](VerdictEvidence& e) { e.gain_settled = false; },
        JointStatus::kNotConverged, FailureCause::kNotSettled},
@@ -94,17 +96,19 @@ TEST(JointVerdict, EachFailedCheckGivesItsStatusAndCause) {
        JointStatus::kUnobservable, FailureCause::kOffsetNotIdentifiable},
       {"gain interval too wide",
        [&](VerdictEvidence& e) {
-         e.gain_sd_deg_per_v = 1.01 * o.max_relative_gain_ci * e.gain_deg_per_v / 2.0;
+         e.gain_sd_deg_per_v = 1.01 * o.self_test.max_relative_gain_ci * e.gain_deg_per_v / 2.0;
        },
        JointStatus::kNotConverged, FailureCause::kGainIntervalTooWide},
       {"residual too large",
        [&](VerdictEvidence& e) {
-         e.torque_residual_rms_n_m = 1.01 * o.max_residual_fraction * e.gravity_moment_n_m;
+         e.torque_residual_rms_n_m =
+             1.01 * o.self_test.max_residual_fraction * e.gravity_moment_n_m;
        },
        JointStatus::kNotConverged, FailureCause::kResidualTooLarge},
       {"gains disagree",
        [&](VerdictEvidence& e) {
-         e.adaptive_gain_deg_per_v = e.gain_deg_per_v * (1.0 + 1.01 * o.max_gain_disagreement);
+         e.adaptive_gain_deg_per_v =
+             e.gain_deg_per_v * (1.0 + 1.01 * o.self_test.max_gain_disagreement);
        },
        JointStatus::kNotConverged, FailureCause::kGainsDisagree},
   };
@@ -121,11 +125,12 @@ TEST(JointVerdict, EachFailedCheckGivesItsStatusAndCause) {
 TEST(JointVerdict, ChecksJustInsideTheirLimitsStillConverge) {
   const CalibrationOptions o = options_for(Method::kDefault);
   VerdictEvidence e = converged_joint();
-  e.bad_samples = static_cast<long>(o.max_bad_sample_fraction * 20000);
-  e.current_saturated_samples = static_cast<long>(o.max_current_saturation_fraction * 20000);
-  e.gain_sd_deg_per_v = 0.99 * o.max_relative_gain_ci * e.gain_deg_per_v / 2.0;
-  e.torque_residual_rms_n_m = 0.99 * o.max_residual_fraction * e.gravity_moment_n_m;
-  e.adaptive_gain_deg_per_v = e.gain_deg_per_v * (1.0 - 0.99 * o.max_gain_disagreement);
+  e.bad_samples = static_cast<long>(o.self_test.max_bad_sample_fraction * 20000);
+  e.current_saturated_samples =
+      static_cast<long>(o.self_test.max_current_saturation_fraction * 20000);
+  e.gain_sd_deg_per_v = 0.99 * o.self_test.max_relative_gain_ci * e.gain_deg_per_v / 2.0;
+  e.torque_residual_rms_n_m = 0.99 * o.self_test.max_residual_fraction * e.gravity_moment_n_m;
+  e.adaptive_gain_deg_per_v = e.gain_deg_per_v * (1.0 - 0.99 * o.self_test.max_gain_disagreement);
   EXPECT_EQ(decide_verdict(e, o).status, JointStatus::kConverged) << decide_verdict(e, o).reason;
 }
 
@@ -154,7 +159,7 @@ TEST(JointVerdict, TheMostSpecificCauseWins) {
 
 TEST(JointVerdict, ThePaperMethodSkipsTheBatchChecks) {
   const CalibrationOptions o = options_for(Method::kPaper);
-  ASSERT_FALSE(o.refine);
+  ASSERT_FALSE(o.batch.refine);
   VerdictEvidence e = converged_joint();
   e.gain_sd_deg_per_v = e.gain_deg_per_v;              // a useless interval
   e.adaptive_gain_deg_per_v = 2.0 * e.gain_deg_per_v;  // and disagreeing gains
