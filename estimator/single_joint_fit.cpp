@@ -122,7 +122,8 @@ FrictionFit fit_friction(const JointSeries& series, const BatchOptions& options,
     ne.add(x, d.tau[i], d.block[i]);
   }
   const LinearFit lf = ne.solve();
-  if (!lf.ok) return fit;
+  // A series that does not separate the parameters (a joint that never moved) has no answer.
+  if (!lf.ok || !lf.unidentifiable.empty()) return fit;
   fit.ok = true;
   fit.viscous_n_m_s = lf.parameters(gravity_degree + 2);
   fit.coulomb_n_m = lf.parameters(gravity_degree + 3);
@@ -307,12 +308,13 @@ CosineFit fit_cosine(const JointSeries& series, const BatchOptions& options, dou
     return fit;  // the optimum is not inside the search interval: no trustworthy rate
   }
   const LinearFit inner = cosine_inner(d, options, k, false, 0.0, 0.0);
-  if (!inner.ok) return fit;
+  // Columns in the null space (a joint that never moved): the minimum-norm answer is no answer.
+  if (!inner.ok || !inner.unidentifiable.empty()) return fit;
   const double p = inner.parameters(3);
   const double q = inner.parameters(4);
   // Linearised problem at the optimum, for the joint covariance including the rate.
   const LinearFit full = cosine_inner(d, options, k, true, p, q);
-  if (!full.ok) return fit;
+  if (!full.ok || !full.unidentifiable.empty()) return fit;
   fit.ok = true;
   fit.rate_rad_per_unit = k;
   fit.rate_sd = std::sqrt(std::max(0.0, full.covariance(5, 5)));

@@ -50,6 +50,8 @@ struct FrictionFit {
   double residual_rms_n_m = 0.0;
 };
 
+/// ok = false when the usable samples are too few or do not separate the parameters (some
+/// column in the numerical null space, as for a joint that never moved).
 [[nodiscard]] FrictionFit fit_friction(const JointSeries& series, const BatchOptions& options,
                                        int gravity_degree = 6);
 
@@ -68,7 +70,9 @@ struct CosineFit {
 };
 
 /// Fits around the initial rate estimate k0 > 0 (from the adaptive polynomial), searching
-/// [k0 / search_ratio, k0 * search_ratio].
+/// [k0 / search_ratio, k0 * search_ratio]. ok = false when k0 is not finite and positive, the
+/// usable samples are too few, the optimum lies on the edge of the search interval, or the
+/// samples do not separate the parameters (as for a joint that never moved).
 [[nodiscard]] CosineFit fit_cosine(const JointSeries& series, const BatchOptions& options,
                                    double initial_rate, double search_ratio = 1.3);
 
