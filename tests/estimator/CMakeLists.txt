@@ -12,7 +12,11 @@ add_executable(estimator_tests
   gravity_polynomial_test.cpp
   lag_filter_test.cpp
   triangle_excitation_test.cpp
+  gravity_regressor_identity_test.cpp
+  least_squares_test.cpp
   single_joint_fit_test.cpp
+  sensor_scaling_test.cpp
+  offset_fit_test.cpp
 )
 target_link_libraries(estimator_tests PRIVATE gravitas_estimator gravitas_warnings GTest::gtest_main)
 gtest_discover_tests(estimator_tests DISCOVERY_TIMEOUT 60)

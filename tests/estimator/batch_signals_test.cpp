@@ -66,5 +66,30 @@ TEST(BatchSignals, DifferentiateIsDerivativesAtEverySample) {
   EXPECT_EQ(derivatives_at(short_signal, 0, 0.01).rate, 0.0);
 }
 
+TEST(BatchSignals, SmoothingPassesStraightStretchesAndConstants) {
+  // The zero-phase cascade has unit DC gain and, being symmetric, no lag: a line is unchanged
+  // away from the edges (each edge starts the lags at rest, a transient of a few time constants),
+  // a constant everywhere; no stages pass the samples through bit for bit.
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-2.0, 2.0);
+    const double a = u(rng), b = u(rng);
+    std::vector<double> line(3000), constant(3000, a);
+    for (std::size_t i = 0; i < line.size(); ++i) line[i] = a + b * 1e-3 * static_cast<double>(i);
+    std::vector<double> smoothed;
+    smooth_zero_phase(line, 60.0, 2, 1e-3, smoothed);
+    // 60 rad/s, 2 stages: e^-(60 * 0.5) of the edge transient is left 0.5 s in.
+    for (std::size_t i = 500; i + 500 < line.size(); ++i) {
+      ASSERT_NEAR(smoothed[i], line[i], 1e-9) << "seed " << seed << " sample " << i;
+    }
+    smooth_zero_phase(constant, 60.0, 3, 1e-3, smoothed);
+    for (std::size_t i = 0; i < constant.size(); ++i) {
+      ASSERT_NEAR(smoothed[i], a, 1e-15) << "seed " << seed << " sample " << i;
+    }
+    smooth_zero_phase(line, 60.0, 0, 1e-3, smoothed);
+    EXPECT_EQ(smoothed, line) << "seed " << seed;
+  }
+}
+
 }  // namespace
 }  // namespace gravitas::estimator
