@@ -139,7 +139,9 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
       out.visited_min = std::min(out.visited_min, s);
       out.visited_max = std::max(out.visited_max, s);
     }
-    if (k % trace_every == 0 && data.trace_time.size() < data.trace_time.capacity()) {
+    // Rows allocated before the phase only: no heap use in the loop, no row past the table.
+    if (k % trace_every == 0 && data.trace_time.size() < data.trace_time.capacity() &&
+        data.trace_time.size() < data.trace_values.size()) {
       data.trace_time.push_back(io.sim_time_s - phase_start);
       auto& row = data.trace_values[data.trace_time.size() - 1];
       row.assign(law.estimate.data(), law.estimate.data() + p);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "plant/demand.hpp"
+
 namespace gravitas::estimator {
 
 namespace {
@@ -26,8 +28,9 @@ NormalEquations::NormalEquations(int columns, int blocks)
 
 void NormalEquations::add(const Eigen::Ref<const Eigen::VectorXd>& x, double y, int block,
                           double weight) {
-  const auto b =
-      static_cast<std::size_t>(std::clamp(block, 0, static_cast<int>(block_rows_.size()) - 1));
+  // Callers number the blocks from the rows they built the equations for.
+  GRAVITAS_DEMAND(block >= 0 && block < static_cast<int>(block_rows_.size()));
+  const auto b = static_cast<std::size_t>(block);
   // Only the block's lower triangle, with no temporary: this runs once per recorded sample (a
   // heap vector and two generic rank updates per row were a tenth of a calibration's wall time).
   // The totals are the sums of the blocks, formed in solve(). Zero entries are skipped: the

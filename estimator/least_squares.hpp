@@ -25,6 +25,8 @@ struct LinearFit {
 class NormalEquations {
  public:
   NormalEquations(int columns, int blocks);
+  /// Adds row x (size columns()) with observation y to `block`, 0 <= block < the constructor's
+  /// `blocks` (checked: a bug otherwise).
   void add(const Eigen::Ref<const Eigen::VectorXd>& x, double y, int block, double weight = 1.0);
   [[nodiscard]] int columns() const { return columns_; }
   [[nodiscard]] long rows() const { return rows_; }

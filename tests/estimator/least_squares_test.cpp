@@ -130,6 +130,15 @@ TEST(LeastSquares, DegenerateInputsAreRefused) {
   EXPECT_FALSE(ne.solve().ok);
 }
 
+// A row for a block the equations were not built with is a bug in the caller: it aborts with
+// the invariant named instead of landing, clamped, in another block's covariance.
+TEST(LeastSquaresDeathTest, ARowOutsideTheBlocksIsABug) {
+  Eigen::VectorXd x(2);
+  x << 1.0, 2.0;
+  EXPECT_DEATH(NormalEquations(2, 3).add(x, 1.0, 3), "internal invariant");
+  EXPECT_DEATH(NormalEquations(2, 3).add(x, 1.0, -1), "internal invariant");
+}
+
 TEST(LeastSquares, StudentQuantilesMatchTheTable) {
   // Exact two-sided 95 % quantiles (to the table's three decimals, and beyond 30 within 0.2 %).
   EXPECT_DOUBLE_EQ(student_t_975(1), 12.706);
