@@ -16,6 +16,10 @@ Eigen::Matrix3d rot_z(double angle) {
 constexpr int kProbePoses = 97;
 // A torque (per unit first moment) below this fraction of g counts as zero: rounding only.
 constexpr double kZeroTorqueFraction = 1e-6;
+// A child origin closer than this (1 nm) to the joint is at the joint: no term of its own.
+constexpr double kZeroOriginM = 1e-9;
+// An origin direction within this (sine of the angle) of the centre of mass direction is along it.
+constexpr double kParallelTolerance = 1e-6;
 }  // namespace
 
 ChainModel make_chain_model(const plant::DeviceDescription& description) {
@@ -45,7 +49,7 @@ ChainModel make_chain_model(const plant::DeviceDescription& description) {
           description.joints[static_cast<std::size_t>(i + 1)].placement.origin_m;
       const double on = o.norm();
       // A child origin along the centre of mass direction is absorbed by the same scalar.
-      if (on > 1e-9 && (o / on).cross(d).norm() > 1e-6) {
+      if (on > kZeroOriginM && (o / on).cross(d).norm() > kParallelTolerance) {
         m.term_joint[static_cast<std::size_t>(m.terms)] = i;
         m.term_direction[static_cast<std::size_t>(m.terms)] = o / on;
         ++m.terms;
@@ -108,6 +112,8 @@ std::string structural_unobservability(const ChainModel& model, int joint) {
   // A deterministic spread of poses: every joint at angles that are not multiples of each other.
   for (int sample = 0; sample < kProbePoses; ++sample) {
     for (int i = 0; i < model.joints; ++i) {
+      // Steps of the golden angle (2.399963 rad) never repeat a pose; the other two constants
+      // only keep joints and the first pose off zero.
       theta(i) = std::fmod(0.37 + 2.399963 * sample * (i + 1) + 0.713 * i, 2.0 * 3.141592653589793);
     }
     forward_kinematics(model, data, theta);

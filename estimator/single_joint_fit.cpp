@@ -19,6 +19,9 @@ constexpr std::size_t kMinCosineRows = 60;
 // A rate found within this fraction of the log search interval of its ends sits on the
 // boundary: the true optimum is probably outside.
 constexpr double kEdgeMarginFraction = 0.02;
+// Bracket of the rate search in log k: far below the gains' cycle-to-cycle spread (3e-5 to 6e-5
+// relative on two-link).
+constexpr double kLogRateTolerance = 2.5e-8;
 
 // The usable samples of a series, every `decimation`-th one, smoothed: one entry per row.
 struct Smoothed {
@@ -234,7 +237,8 @@ double minimise_brent(F&& f, double lo, double hi, double tol) {
   double x = a + kGolden * (b - a), w = x, v = x;
   double fx = f(x), fw = fx, fv = fx;
   double d = 0.0, e = 0.0;
-  for (int it = 0; it < 100; ++it) {
+  constexpr int kMaxSteps = 100;  // a safeguard: the rate search converges in about 35
+  for (int it = 0; it < kMaxSteps; ++it) {
     const double m = 0.5 * (a + b);
     if (std::abs(x - m) <= 2.0 * tol - 0.5 * (b - a)) break;
     bool golden = true;
@@ -299,9 +303,9 @@ CosineFit fit_cosine(const JointSeries& series, const BatchOptions& options, dou
     const LinearFit f = cosine_inner(d, options, k, false, 0.0, 0.0);
     return f.ok ? f.rss : std::numeric_limits<double>::infinity();
   };
-  const double k = std::exp(minimise_brent([&](double log_k) { return rss(std::exp(log_k)); },
-                                           std::log(initial_rate / search_ratio),
-                                           std::log(initial_rate * search_ratio), 2.5e-8));
+  const double k = std::exp(minimise_brent(
+      [&](double log_k) { return rss(std::exp(log_k)); }, std::log(initial_rate / search_ratio),
+      std::log(initial_rate * search_ratio), kLogRateTolerance));
   const double margin = std::log(search_ratio) * kEdgeMarginFraction;
   if (std::log(k) < std::log(initial_rate / search_ratio) + margin ||
       std::log(k) > std::log(initial_rate * search_ratio) - margin) {
