@@ -5,7 +5,15 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "plant/demand.hpp"
+
 namespace gravitas::estimator {
+
+namespace {
+// A parameter whose share of a dropped eigenvector exceeds this is reported unidentifiable
+// (0.05 squared: it carries more than a quarter of a percent of that direction).
+constexpr double kWeakComponent = 0.05;
+}  // namespace
 
 NormalEquations::NormalEquations(int columns, int blocks)
     : columns_(columns),
@@ -20,8 +28,9 @@ NormalEquations::NormalEquations(int columns, int blocks)
 
 void NormalEquations::add(const Eigen::Ref<const Eigen::VectorXd>& x, double y, int block,
                           double weight) {
-  const auto b =
-      static_cast<std::size_t>(std::clamp(block, 0, static_cast<int>(block_rows_.size()) - 1));
+  // Callers number the blocks from the rows they built the equations for.
+  GRAVITAS_DEMAND(block >= 0 && block < static_cast<int>(block_rows_.size()));
+  const auto b = static_cast<std::size_t>(block);
   // Only the block's lower triangle, with no temporary: this runs once per recorded sample (a
   // heap vector and two generic rank updates per row were a tenth of a calibration's wall time).
   // The totals are the sums of the blocks, formed in solve(). Zero entries are skipped: the
@@ -67,7 +76,8 @@ LinearFit NormalEquations::solve(double relative_tolerance) const {
     } else {
       const auto v = eig.eigenvectors().col(i);
       for (int c = 0; c < n; ++c) {
-        if (std::abs(v(c)) > 0.05 || scale(c) == 0.0) weak[static_cast<std::size_t>(c)] = true;
+        if (std::abs(v(c)) > kWeakComponent || scale(c) == 0.0)
+          weak[static_cast<std::size_t>(c)] = true;
       }
     }
   }
