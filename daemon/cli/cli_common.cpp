@@ -15,8 +15,8 @@ void add_database_option(CLI::App& command, std::string& target) {
                      "else /var/lib/gravitas/history.db)");
 }
 
-store::HistoryStore open_history(const std::string& db_option) {
-  return store::HistoryStore::open_reader(store::resolve_database_path(optional_text(db_option)));
+store::HistoryReader open_history(const std::string& db_option) {
+  return store::HistoryReader::open_reader(store::resolve_database_path(optional_text(db_option)));
 }
 
 void add_time_options(CLI::App& command, std::string& since, std::string& until) {
@@ -40,7 +40,7 @@ std::optional<std::string> optional_text(const std::string& text) {
   return text;
 }
 
-void require_known_device(const store::HistoryStore& store,
+void require_known_device(const store::HistoryReader& store,
                           const std::optional<std::string>& device_id) {
   if (!device_id) {
     return;

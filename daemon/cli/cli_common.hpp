@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "daemon/store/history_store.hpp"
+#include "daemon/store/history_reader.hpp"
 
 namespace gravitas::daemon::cli {
 
@@ -14,7 +14,7 @@ namespace gravitas::daemon::cli {
 /// /var/lib/gravitas/history.db).
 void add_database_option(CLI::App& command, std::string& target);
 /// Opens the resolved database read-only; a StoreError explains a missing or bad file.
-[[nodiscard]] store::HistoryStore open_history(const std::string& db_option);
+[[nodiscard]] store::HistoryReader open_history(const std::string& db_option);
 
 /// Registers `--since T` / `--until T` (ISO 8601 or journalctl-style relative times).
 void add_time_options(CLI::App& command, std::string& since, std::string& until);
@@ -22,7 +22,7 @@ void add_time_options(CLI::App& command, std::string& since, std::string& until)
 [[nodiscard]] std::optional<double> optional_time(const std::string& text, double now_unix_s);
 
 /// Throws std::invalid_argument listing the known devices when `device_id` is set but unknown.
-void require_known_device(const store::HistoryStore& store,
+void require_known_device(const store::HistoryReader& store,
                           const std::optional<std::string>& device_id);
 /// Empty text means "every device".
 [[nodiscard]] std::optional<std::string> optional_text(const std::string& text);

@@ -125,7 +125,7 @@ void print_table_row(std::ostream& out, const store::HistoryRow& row) {
 // rows, in time order: before the first cycle that started after it.
 class MarkLines {
  public:
-  MarkLines(const store::HistoryStore& store, const store::HistoryFilter& filter) {
+  MarkLines(const store::HistoryReader& store, const store::HistoryFilter& filter) {
     for (auto& mark : store::rebaseline_marks(store, filter.device_id.value_or(""))) {
       const bool joint_shown = !filter.joint || mark.joint == 0 || mark.joint == *filter.joint;
       const bool in_window = (!filter.since_unix_s || mark.time_unix_s >= *filter.since_unix_s) &&

@@ -45,7 +45,7 @@ std::string number(double value) {
 }
 
 /// The single device to plot: the one asked for, or the only one stored.
-std::string pick_device(const store::HistoryStore& store, const std::string& requested) {
+std::string pick_device(const store::HistoryReader& store, const std::string& requested) {
   if (!requested.empty()) {
     require_known_device(store, requested);
     return requested;

@@ -13,7 +13,7 @@
 #include "daemon/service/log.hpp"
 #include "daemon/service/synthetic_cycle_runner.hpp"
 #include "daemon/store/fault_tracker.hpp"
-#include "daemon/store/history_store.hpp"
+#include "daemon/store/history_writer.hpp"
 #include "daemon/store/rebaseline_marks.hpp"
 #include "daemon/store/retention_worker.hpp"
 #include "daemon/store/retry_queue.hpp"
@@ -278,14 +278,14 @@ class StoreCycleSink final : public service::CycleSink {
  private:
   std::string status_name() const { return std::string(service::store_state_name(status().state)); }
 
-  static store::HistoryStore open(const std::string& path) {
+  static store::HistoryWriter open(const std::string& path) {
     const std::filesystem::path parent = std::filesystem::path(path).parent_path();
     if (!parent.empty() && !std::filesystem::exists(parent)) {
       // As systemd's StateDirectory= would; outside systemd the default is /var/lib/gravitas.
       std::filesystem::create_directories(parent);
       service::log(service::Priority::kNotice, "history: created directory " + parent.string());
     }
-    return store::HistoryStore::open_writer(path);
+    return store::HistoryWriter::open_writer(path);
   }
 
   // Opens, migrates, records the run and starts retention; the sink is open only when all of
@@ -449,7 +449,7 @@ class StoreCycleSink final : public service::CycleSink {
   store::RetryQueue<PendingCycle> queue_;
   bool trouble_logged_ = false;
   bool drop_logged_ = false;
-  std::optional<store::HistoryStore> store_;
+  std::optional<store::HistoryWriter> store_;
   store::RunId run_ = 0;
   std::optional<store::FaultTracker> faults_;
   std::unique_ptr<store::RetentionWorker> retention_;

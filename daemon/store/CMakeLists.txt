@@ -7,14 +7,19 @@ add_library(gravitas_store
   database_path.cpp
   drift.cpp
   fault_tracker.cpp
-  history_store.cpp
+  history_file.cpp
+  history_reader.cpp
+  history_writer.cpp
+  joint_columns.cpp
+  json_columns.cpp
   rebaseline_marks.cpp
   retention.cpp
   retention_worker.cpp
   schema.cpp
   severity.cpp
   store_error.cpp
-  transaction.cpp)
+  transaction.cpp
+  where_clause.cpp)
 target_include_directories(gravitas_store PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_store
   PUBLIC gravitas_estimator gravitas_report nlohmann_json::nlohmann_json

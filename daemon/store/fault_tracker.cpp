@@ -2,7 +2,7 @@
 
 namespace gravitas::daemon::store {
 
-FaultTracker::FaultTracker(const HistoryStore& store) {
+FaultTracker::FaultTracker(const HistoryReader& store) {
   FaultFilter filter;
   filter.open_only = true;
   // faults() is ordered by opening time, so the newest event of a joint ends up last.
@@ -11,7 +11,7 @@ FaultTracker::FaultTracker(const HistoryStore& store) {
   }
 }
 
-FaultChanges FaultTracker::update(HistoryStore& store, const std::string& device_id,
+FaultChanges FaultTracker::update(HistoryWriter& store, const std::string& device_id,
                                   std::optional<CycleId> cycle, double time_unix_s,
                                   const std::vector<JointCondition>& conditions) {
   FaultChanges changes;

@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "daemon/store/history_store.hpp"
+#include "daemon/store/history_writer.hpp"
 
 namespace gravitas::daemon::store {
 
@@ -33,13 +33,13 @@ struct FaultChanges {
 class FaultTracker {
  public:
   /// Continues every event `store` holds open.
-  explicit FaultTracker(const HistoryStore& store);
+  explicit FaultTracker(const HistoryReader& store);
 
   /// Writes the events that `conditions` (one cycle of `device_id`, stored as `cycle`) open,
   /// escalate or clear. Call it inside the cycle's transaction; if that transaction is rolled
   /// back, restore a copy of the tracker taken before it. STALE counts as no evidence: it
   /// changes nothing.
-  FaultChanges update(HistoryStore& store, const std::string& device_id,
+  FaultChanges update(HistoryWriter& store, const std::string& device_id,
                       std::optional<CycleId> cycle, double time_unix_s,
                       const std::vector<JointCondition>& conditions);
 

@@ -7,7 +7,7 @@
 
 namespace gravitas::daemon::store {
 
-int record_rebaseline(HistoryStore& store, const RebaselineMark& mark) {
+int record_rebaseline(HistoryWriter& store, const RebaselineMark& mark) {
   if (mark.joint < 0) {
     throw std::invalid_argument("re-baseline: joint " + std::to_string(mark.joint) +
                                 " (1-based, or 0 for every joint)");
@@ -40,7 +40,7 @@ int record_rebaseline(HistoryStore& store, const RebaselineMark& mark) {
   });
 }
 
-std::vector<RebaselineMark> rebaseline_marks(const HistoryStore& store,
+std::vector<RebaselineMark> rebaseline_marks(const HistoryReader& store,
                                              const std::string& device_id) {
   if (store.schema_version() < kRebaselineVersion) return {};
   Statement select(store.connection(),
@@ -56,7 +56,7 @@ std::vector<RebaselineMark> rebaseline_marks(const HistoryStore& store,
   return out;
 }
 
-std::optional<std::string> cleared_reason(const HistoryStore& store, FaultId fault) {
+std::optional<std::string> cleared_reason(const HistoryReader& store, FaultId fault) {
   if (store.schema_version() < kRebaselineVersion) return std::nullopt;
   Statement select(
       store.connection(),

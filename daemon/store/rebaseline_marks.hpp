@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "daemon/store/history_store.hpp"
+#include "daemon/store/history_writer.hpp"
 
 namespace gravitas::daemon::store {
 
@@ -26,13 +26,13 @@ inline constexpr int kRebaselineVersion = 6;
 /// still open, with the reason; one transaction. Returns the number of events cleared. Throws
 /// std::invalid_argument for an unknown device, a negative joint or a non-finite time, and
 /// StoreError on a read-only store or a database failure.
-int record_rebaseline(HistoryStore& store, const RebaselineMark& mark);
+int record_rebaseline(HistoryWriter& store, const RebaselineMark& mark);
 
 /// Every mark of `device_id`, oldest first (all devices when empty).
-[[nodiscard]] std::vector<RebaselineMark> rebaseline_marks(const HistoryStore& store,
+[[nodiscard]] std::vector<RebaselineMark> rebaseline_marks(const HistoryReader& store,
                                                            const std::string& device_id = {});
 
 /// The reason a fault event was cleared by a re-baseline, if it was.
-[[nodiscard]] std::optional<std::string> cleared_reason(const HistoryStore& store, FaultId fault);
+[[nodiscard]] std::optional<std::string> cleared_reason(const HistoryReader& store, FaultId fault);
 
 }  // namespace gravitas::daemon::store

@@ -7,7 +7,7 @@ namespace gravitas::daemon::store {
 RetentionWorker::RetentionWorker(const std::filesystem::path& database, RetentionPolicy policy,
                                  std::chrono::milliseconds interval, StoreOptions options,
                                  PassFn on_pass)
-    : store_(HistoryStore::open_writer(database, options)),
+    : store_(HistoryWriter::open_writer(database, options)),
       policy_(std::move(policy)),
       interval_(interval),
       on_pass_(std::move(on_pass)) {

@@ -14,7 +14,7 @@
 #include <string>
 #include <thread>
 
-#include "daemon/store/history_store.hpp"
+#include "daemon/store/history_writer.hpp"
 #include "daemon/store/retention.hpp"
 
 namespace gravitas::daemon::store {
@@ -49,7 +49,7 @@ class RetentionWorker {
  private:
   void loop();
 
-  HistoryStore store_;
+  HistoryWriter store_;
   RetentionPolicy policy_;
   std::chrono::milliseconds interval_;
   PassFn on_pass_;

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "daemon/store/history_store.hpp"
+#include "daemon/store/history_writer.hpp"
 #include "daemon/store/schema.hpp"
 #include "tests/store/history_fill.hpp"
 #include "tests/store/random_result.hpp"
@@ -47,13 +47,13 @@ const std::string& database() {
     if (std::filesystem::exists(file)) {
       bool current = false;
       {
-        auto reader = store::HistoryStore::open_reader(file);
+        auto reader = store::HistoryReader::open_reader(file);
         ready = reader.cycle_count() == kCycles;
         current = reader.schema_version() == store::kSchemaVersion;
       }
       if (ready && !current) {
         std::cerr << "store_bench: migrating " << file << " to the current schema...\n";
-        (void)store::HistoryStore::open_writer(file);
+        (void)store::HistoryWriter::open_writer(file);
       }
     }
     if (!ready) {
@@ -62,7 +62,7 @@ const std::string& database() {
       std::filesystem::remove(file + "-shm");
       std::cerr << "store_bench: building " << file << " (" << kCycles * kJoints
                 << " joint results)...\n";
-      auto writer = store::HistoryStore::open_writer(file);
+      auto writer = store::HistoryWriter::open_writer(file);
       const double now = static_cast<double>(std::time(nullptr));
       (void)gravitas::test::fill_history(
           writer, {.cycles = kCycles,
@@ -138,7 +138,7 @@ void BM_CliFaultsOpen(benchmark::State& state) {
 BENCHMARK(BM_CliFaultsOpen)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_QueryHistoryJoint2LastYear(benchmark::State& state) {
-  auto reader = store::HistoryStore::open_reader(database());
+  auto reader = store::HistoryReader::open_reader(database());
   const double since = static_cast<double>(std::time(nullptr)) - 365.25 * 86400.0;
   std::size_t rows = 0;
   for (auto _ : state) {
@@ -154,7 +154,7 @@ void BM_QueryHistoryJoint2LastYear(benchmark::State& state) {
 BENCHMARK(BM_QueryHistoryJoint2LastYear)->Unit(benchmark::kMillisecond);
 
 void BM_DriftJoint2AllParameters(benchmark::State& state) {
-  auto reader = store::HistoryStore::open_reader(database());
+  auto reader = store::HistoryReader::open_reader(database());
   for (auto _ : state) {
     const auto trends = reader.drift({.joint = 2});
     benchmark::DoNotOptimize(trends.data());
@@ -165,7 +165,7 @@ BENCHMARK(BM_DriftJoint2AllParameters)->Unit(benchmark::kMillisecond);
 
 void BM_InsertSixDofCycleWithTrace(benchmark::State& state) {
   gravitas::test::TempDir scratch;
-  auto writer = store::HistoryStore::open_writer(scratch.file("insert.db"));
+  auto writer = store::HistoryWriter::open_writer(scratch.file("insert.db"));
   std::uint64_t seed = 1;
   double start = 1.7e9;
   for (auto _ : state) {

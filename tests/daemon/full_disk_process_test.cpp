@@ -8,7 +8,7 @@
 #include <fstream>
 #include <regex>
 
-#include "daemon/store/history_store.hpp"
+#include "daemon/store/history_writer.hpp"
 #include "tests/daemon/gravitasd_fixture.hpp"
 #include "tests/store/whole_cycles.hpp"
 
@@ -84,7 +84,7 @@ class GravitasdFullDisk : public GravitasdTest {
   // The stored cycles of hand-1 in the newest run, in the copy made after gravitasd exited:
   // whole, their daemon cycle numbers 1..n with no gap. Returns n.
   std::int64_t check_history() const {
-    auto history = store::HistoryStore::open_reader(dir_ / "out" / "history.db");
+    auto history = store::HistoryReader::open_reader(dir_ / "out" / "history.db");
     EXPECT_EQ(history.integrity_check(), "ok");
     EXPECT_EQ(torn_cycle_count(history.connection(), /*with_verdicts=*/true), 0);
     const auto& c = history.connection();

@@ -22,7 +22,7 @@
 #include "daemon/dds/command_client.hpp"
 #include "daemon/dds/health_view.hpp"
 #include "daemon/dds/sample_reader.hpp"
-#include "daemon/store/history_store.hpp"
+#include "daemon/store/history_writer.hpp"
 #include "tests/daemon/child_process.hpp"
 #include "tests/daemon/gravitasd_fixture.hpp"
 
@@ -114,7 +114,7 @@ TEST_F(GravitasdTest, CyclesFlagRunsNCyclesStoresThemAndExitsZero) {
   EXPECT_EQ(log.find("hand-1 cycle 5"), std::string::npos) << log;
 
   // The database holds exactly the 4 cycles, with a verdict per joint.
-  auto history = daemon::store::HistoryStore::open_reader(path("history.db"));
+  auto history = daemon::store::HistoryReader::open_reader(path("history.db"));
   EXPECT_EQ(history.cycle_count(), 4);
   EXPECT_EQ(history.integrity_check(), "ok");
   daemon::store::VerdictFilter verdicts;
@@ -239,7 +239,7 @@ cycle_time = "10s"
   EXPECT_NE(log.find("abandoned at stop; nothing of it stored"), std::string::npos) << log;
   EXPECT_EQ(log.find("slow cycle 1:"), std::string::npos) << log;
   // The database is intact and holds no half cycle.
-  auto history = daemon::store::HistoryStore::open_reader(path("history.db"));
+  auto history = daemon::store::HistoryReader::open_reader(path("history.db"));
   EXPECT_EQ(history.integrity_check(), "ok");
   EXPECT_EQ(history.cycle_count(), 0);
   EXPECT_TRUE(history.verdicts({}).empty());
@@ -255,7 +255,7 @@ TEST_F(GravitasdTest, SigtermDuringAnEstimatorCalibrationExitsZeroWithinOneSecon
       << daemon->stderr_text();
   std::this_thread::sleep_for(milliseconds(30));  // the first cycle starts right after READY
   expect_sigterm_exits_zero_within_one_second(*daemon);
-  auto history = daemon::store::HistoryStore::open_reader(path("history.db"));
+  auto history = daemon::store::HistoryReader::open_reader(path("history.db"));
   EXPECT_EQ(history.integrity_check(), "ok");
   const std::string log = daemon->stderr_text();
   // Either the calibration finished before the signal (and was stored whole) or it was dropped.
@@ -278,7 +278,7 @@ TEST_F(GravitasdTest, SigtermDuringASixDofCalibrationStopsTheEstimatorAndExitsCl
   const std::string log = daemon->stderr_text();
   EXPECT_EQ(log.find("did not stop within"), std::string::npos) << log;
   EXPECT_NE(log.find("abandoned at stop; nothing of it stored"), std::string::npos) << log;
-  auto history = daemon::store::HistoryStore::open_reader(path("history.db"));
+  auto history = daemon::store::HistoryReader::open_reader(path("history.db"));
   EXPECT_EQ(history.integrity_check(), "ok");
   EXPECT_EQ(history.cycle_count(), 0) << log;
 }
@@ -315,7 +315,7 @@ cycle_time = "120ms"
       ++completed;
     }
     // Every cycle the log reports as completed is in the database, nothing else is.
-    auto history = daemon::store::HistoryStore::open_reader(path("history.db"));
+    auto history = daemon::store::HistoryReader::open_reader(path("history.db"));
     EXPECT_EQ(history.integrity_check(), "ok");
     EXPECT_EQ(history.cycle_count() - stored_before, static_cast<std::int64_t>(completed))
         << "seed " << seed << " run " << run << " delay " << delay << "\n"
@@ -631,7 +631,7 @@ TEST_F(GravitasdTest, RetentionPrunesOldTracesInTheBackground) {
   daemon::store::CycleId ancient = 0;
   daemon::store::CycleId recent = 0;
   {
-    auto writer = daemon::store::HistoryStore::open_writer(path("history.db"));
+    auto writer = daemon::store::HistoryWriter::open_writer(path("history.db"));
     ancient = writer.insert_cycle(old_cycle(100.0));
     recent = writer.insert_cycle(old_cycle(10.0));
   }
@@ -643,7 +643,7 @@ TEST_F(GravitasdTest, RetentionPrunesOldTracesInTheBackground) {
       << daemon->stderr_text();
   ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 1: ok")) << daemon->stderr_text();
   {
-    auto reader = daemon::store::HistoryStore::open_reader(path("history.db"));
+    auto reader = daemon::store::HistoryReader::open_reader(path("history.db"));
     const auto pruned = reader.cycle(ancient);
     ASSERT_TRUE(pruned);
     EXPECT_TRUE(pruned->trace_dropped);

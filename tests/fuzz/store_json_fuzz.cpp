@@ -2,7 +2,7 @@
 // polynomial, trace parameters, fault evidence, verdict hypotheses, evidence and trend) and the
 // CLI's JSON forms of what was read (daemon/cli/record_json). A real database file holds one
 // cycle, one verdict and one fault; each input writes one column (its first byte chooses which,
-// modulo kColumns; the rest is the column's text), reads everything back through HistoryStore
+// modulo kColumns; the rest is the column's text), reads everything back through HistoryReader
 // and prints it as the CLI does, then restores the column so every input sees the same file.
 // A corrupt column must end in StoreError; anything else is a finding.
 #include <unistd.h>
@@ -15,7 +15,7 @@
 #include <string_view>
 
 #include "daemon/cli/record_json.hpp"
-#include "daemon/store/history_store.hpp"
+#include "daemon/store/history_writer.hpp"
 #include "daemon/store/store_error.hpp"
 #include "tests/store/random_result.hpp"
 
@@ -40,7 +40,7 @@ constexpr std::size_t kColumnCount = sizeof(kColumns) / sizeof(kColumns[0]);
 
 struct Fixture {
   std::filesystem::path directory;
-  std::unique_ptr<store::HistoryStore> history;
+  std::unique_ptr<store::HistoryWriter> history;
   store::CycleId cycle = 0;
   std::string original[kColumnCount];
 
@@ -54,8 +54,8 @@ struct Fixture {
       std::abort();
     }
     directory = pattern;
-    history = std::make_unique<store::HistoryStore>(
-        store::HistoryStore::open_writer(directory / "history.db"));
+    history = std::make_unique<store::HistoryWriter>(
+        store::HistoryWriter::open_writer(directory / "history.db"));
     // The file is scratch: durability costs time and proves nothing here.
     history->connection().execute("PRAGMA synchronous = OFF", "fuzz fixture");
     history->register_device({"left", "two-link", 1.0e9});

@@ -16,7 +16,7 @@
 #include <random>
 #include <sstream>
 
-#include "daemon/store/history_store.hpp"
+#include "daemon/store/history_writer.hpp"
 #include "tests/store/history_fill.hpp"
 #include "tests/store/process.hpp"
 #include "tests/store/random_result.hpp"
@@ -85,7 +85,7 @@ class HistoryCli : public ::testing::Test {
     dir_ = new TempDir();
     db_ = dir_->file("history.db");
     now_ = static_cast<double>(std::time(nullptr));
-    auto history = store::HistoryStore::open_writer(db_);
+    auto history = store::HistoryWriter::open_writer(db_);
     // 300 hourly cycles ending now; joint 2's gain drifts from cycle 200 on.
     (void)fill_history(history, {.cycles = 300,
                                  .first_start_unix_s = now_ - 3600.0 * 299,
@@ -399,7 +399,7 @@ TEST_F(HistoryCli, MissingCorruptForeignAndNewerDatabasesFailClearly) {
   }
   check(bad.file("foreign.db"), "not a gravitas history");
   {
-    (void)daemon::store::HistoryStore::open_writer(bad.file("newer.db"));
+    (void)daemon::store::HistoryWriter::open_writer(bad.file("newer.db"));
     daemon::store::Connection raw(bad.file("newer.db"), SQLITE_OPEN_READWRITE);
     raw.execute("PRAGMA user_version = 42", "t");
   }
@@ -430,7 +430,7 @@ TEST_F(HistoryCli, AnOperatorWithoutWriteAccessCanRead) {
   std::filesystem::permissions(shared.path(), std::filesystem::perms(0755));
   const auto path = shared.file("history.db");
   {
-    auto history = store::HistoryStore::open_writer(path);
+    auto history = store::HistoryWriter::open_writer(path);
     (void)fill_history(history, {.cycles = 20});
   }
   const std::vector<std::string> as_nobody{"--reuid=65534", "--regid=65534", "--clear-groups",
@@ -473,7 +473,7 @@ TEST_F(HistoryCli, ReadersNeverFailWhileAWriterCommits) {
   TempDir busy;
   const auto path = busy.file("busy.db");
   {
-    auto history = store::HistoryStore::open_writer(path);
+    auto history = store::HistoryWriter::open_writer(path);
     (void)fill_history(history, {.cycles = 50, .trace_points = 40});
   }
   const pid_t writer = fork();
@@ -481,7 +481,7 @@ TEST_F(HistoryCli, ReadersNeverFailWhileAWriterCommits) {
   if (writer == 0) {
     int code = 0;
     try {
-      auto history = store::HistoryStore::open_writer(path);
+      auto history = store::HistoryWriter::open_writer(path);
       for (int i = 0; i < 400; ++i) {
         (void)fill_history(history, {.cycles = 1,
                                      .first_start_unix_s = 1.8e9 + i,
@@ -494,7 +494,7 @@ TEST_F(HistoryCli, ReadersNeverFailWhileAWriterCommits) {
     _exit(code);
   }
   // Two kinds of reader: an in-process connection looping over queries, and the CLI binary.
-  auto reader = store::HistoryStore::open_reader(path);
+  auto reader = store::HistoryReader::open_reader(path);
   std::int64_t last_count = 0;
   int loops = 0;
   int cli_runs = 0;

@@ -12,7 +12,7 @@
 #include <random>
 #include <thread>
 
-#include "daemon/store/history_store.hpp"
+#include "daemon/store/history_writer.hpp"
 #include "tests/store/random_result.hpp"
 #include "tests/store/temp_dir.hpp"
 #include "tests/store/whole_cycles.hpp"
@@ -30,7 +30,7 @@ CycleRecord record_for(std::uint64_t seed) { return test::random_cycle_record(se
 [[noreturn]] void writer_child(const std::filesystem::path& path, std::uint64_t first_seed,
                                int pipe_fd) {
   try {
-    auto store = HistoryStore::open_writer(path, {.max_trace_points_per_series = 0});
+    auto store = HistoryWriter::open_writer(path, {.max_trace_points_per_series = 0});
     for (std::uint64_t seed = first_seed;; ++seed) {
       const Committed done{store.insert_cycle(record_for(seed)), seed};
       // Reported only after insert_cycle returned, i.e. after COMMIT.
@@ -107,7 +107,7 @@ TEST(CrashSafety, SigkillAtRandomPointsNeverLosesOrTearsACycle) {
     EXPECT_GE(stored - stored_before, reported_now);
     stored_before = stored;
   }
-  auto store = HistoryStore::open_reader(path);
+  auto store = HistoryReader::open_reader(path);
   for (const auto& [cycle, seed] : reported) {
     const auto back = store.cycle(cycle);
     ASSERT_TRUE(back.has_value()) << "committed cycle " << cycle << " (seed " << seed

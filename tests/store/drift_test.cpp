@@ -6,7 +6,7 @@
 
 #include <random>
 
-#include "daemon/store/history_store.hpp"
+#include "daemon/store/history_writer.hpp"
 #include "tests/store/history_fill.hpp"
 #include "tests/store/temp_dir.hpp"
 
@@ -99,7 +99,7 @@ TEST(StoreDrift, StepIsFlaggedWithItsOnset) {
 
 TEST(StoreDrift, StoreFindsTheDriftingJointOnly) {
   test::TempDir dir;
-  auto store = HistoryStore::open_writer(dir.file("h.db"));
+  auto store = HistoryWriter::open_writer(dir.file("h.db"));
   (void)test::fill_history(
       store, {.cycles = 400, .joints = 6, .seed = 5, .drift = test::GainDrift{2, 250, 0.002}});
   const auto trends = store.drift({});

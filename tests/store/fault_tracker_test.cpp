@@ -20,11 +20,11 @@ JointCondition condition(int joint, Severity severity, const std::string& kind =
           .evidence = {{"message", "joint " + std::to_string(joint)}}};
 }
 
-std::vector<FaultEvent> all_faults(const HistoryStore& store) { return store.faults({}); }
+std::vector<FaultEvent> all_faults(const HistoryReader& store) { return store.faults({}); }
 
 TEST(FaultTracker, VerdictsOpenEscalateLowerAndClearOneEventPerJoint) {
   test::TempDir dir;
-  auto store = HistoryStore::open_writer(dir.file("h.db"));
+  auto store = HistoryWriter::open_writer(dir.file("h.db"));
   store.register_device({.device_id = "hand-1", .model = "two-link", .first_seen_unix_s = kT0});
   FaultTracker tracker(store);
 
@@ -66,14 +66,14 @@ TEST(FaultTracker, VerdictsOpenEscalateLowerAndClearOneEventPerJoint) {
 TEST(FaultTracker, ARestartedTrackerContinuesTheOpenEventsWithoutDuplicates) {
   test::TempDir dir;
   {
-    auto store = HistoryStore::open_writer(dir.file("h.db"));
+    auto store = HistoryWriter::open_writer(dir.file("h.db"));
     store.register_device({.device_id = "a", .model = "two-link", .first_seen_unix_s = kT0});
     store.register_device({.device_id = "b", .model = "two-link", .first_seen_unix_s = kT0});
     FaultTracker tracker(store);
     (void)tracker.update(store, "a", std::nullopt, kT0, {condition(2, Severity::kError)});
     (void)tracker.update(store, "b", std::nullopt, kT0, {condition(1, Severity::kWarn)});
   }
-  auto store = HistoryStore::open_writer(dir.file("h.db"));
+  auto store = HistoryWriter::open_writer(dir.file("h.db"));
   FaultTracker tracker(store);
   ASSERT_EQ(tracker.open().size(), 2U);
   // The same level again: nothing new; a change: the continued event is escalated.

@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
     spec.drift = gravitas::test::GainDrift{drift_joint, drift_from, drift_per_cycle};
   }
   try {
-    auto store = gravitas::daemon::store::HistoryStore::open_writer(db);
+    auto store = gravitas::daemon::store::HistoryWriter::open_writer(db);
     const auto last = gravitas::test::fill_history(store, spec);
     std::cout << last << '\n';
   } catch (const std::exception& error) {

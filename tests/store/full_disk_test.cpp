@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "daemon/store/history_store.hpp"
+#include "daemon/store/history_writer.hpp"
 #include "daemon/store/retry_queue.hpp"
 #include "tests/store/random_result.hpp"
 #include "tests/store/temp_dir.hpp"
@@ -22,21 +22,21 @@ using std::chrono::milliseconds;
 CycleRecord record_for(std::uint64_t seed) { return test::random_cycle_record(seed, 4, 300); }
 
 // Lets the file grow by `pages` pages of 4 KiB beyond what it holds now.
-void limit_growth(const HistoryStore& store, std::int64_t pages) {
+void limit_growth(const HistoryReader& store, std::int64_t pages) {
   const auto now = store.connection().query_int("PRAGMA page_count", "page count");
   EXPECT_EQ(store.connection().query_int("PRAGMA max_page_count = " + std::to_string(now + pages),
                                          "limit"),
             now + pages);
 }
 
-void unlimit(const HistoryStore& store) {
+void unlimit(const HistoryReader& store) {
   EXPECT_GT(store.connection().query_int("PRAGMA max_page_count = 4294967294", "unlimit"), 1000000);
 }
 
 TEST(StoreFullDisk, AFullFileIsATransientFullFailureAndLeavesEveryCycleWhole) {
   test::TempDir dir;
   auto store =
-      HistoryStore::open_writer(dir.file("history.db"), {.max_trace_points_per_series = 0});
+      HistoryWriter::open_writer(dir.file("history.db"), {.max_trace_points_per_series = 0});
   store.insert_cycle(record_for(1));
   limit_growth(store, 8);
   std::uint64_t seed = 2;
@@ -76,7 +76,7 @@ TEST(StoreFullDisk, OtherFailuresAreNotTransient) {
 TEST(StoreRetryQueue, WaitingCyclesAreStoredInOrderOnceSpaceReturns) {
   test::TempDir dir;
   auto store =
-      HistoryStore::open_writer(dir.file("history.db"), {.max_trace_points_per_series = 0});
+      HistoryWriter::open_writer(dir.file("history.db"), {.max_trace_points_per_series = 0});
   limit_growth(store, 0);
   RetryQueue<CycleRecord> queue(
       {.capacity = 8, .first_delay = milliseconds(1000), .max_delay = milliseconds(8000)});

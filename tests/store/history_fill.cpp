@@ -6,7 +6,7 @@ namespace gravitas::test {
 
 namespace store = daemon::store;
 
-store::CycleId fill_history(store::HistoryStore& history, const FillSpec& spec) {
+store::CycleId fill_history(store::HistoryWriter& history, const FillSpec& spec) {
   store::CycleId last = 0;
   for (int first = 0; first < spec.cycles; first += spec.cycles_per_transaction) {
     history.in_transaction([&] {

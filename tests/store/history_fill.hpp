@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "daemon/store/history_store.hpp"
+#include "daemon/store/history_writer.hpp"
 
 namespace gravitas::test {
 
@@ -31,6 +31,6 @@ struct FillSpec {
 };
 
 /// Appends the cycles; returns the id of the last one.
-daemon::store::CycleId fill_history(daemon::store::HistoryStore& history, const FillSpec& spec);
+daemon::store::CycleId fill_history(daemon::store::HistoryWriter& history, const FillSpec& spec);
 
 }  // namespace gravitas::test

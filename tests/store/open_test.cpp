@@ -7,7 +7,8 @@
 #include <random>
 
 #include "daemon/store/database_path.hpp"
-#include "daemon/store/history_store.hpp"
+#include "daemon/store/history_writer.hpp"
+#include "daemon/store/joint_columns.hpp"
 #include "daemon/store/schema.hpp"
 #include "tests/store/history_fill.hpp"
 #include "tests/store/temp_dir.hpp"
@@ -42,7 +43,7 @@ TEST(StoreOpen, CreatesAndMigratesAMissingFile) {
   test::TempDir dir;
   const auto path = dir.file("new.db");
   {
-    auto store = HistoryStore::open_writer(path);
+    auto store = HistoryWriter::open_writer(path);
     EXPECT_EQ(store.schema_version(), kSchemaVersion);
     EXPECT_EQ(store.connection().query_int(
                   "SELECT count(*) FROM sqlite_schema WHERE name = 'joint_results_trend'", "t"),
@@ -52,7 +53,7 @@ TEST(StoreOpen, CreatesAndMigratesAMissingFile) {
                                         "health_verdicts", "joint_results", "rebaseline_marks",
                                         "trace_points"}));
   }
-  auto again = HistoryStore::open_writer(path);
+  auto again = HistoryWriter::open_writer(path);
   EXPECT_EQ(again.schema_version(), kSchemaVersion);
   EXPECT_EQ(again.integrity_check(), "ok");
 }
@@ -62,7 +63,7 @@ TEST(StoreOpen, MigratesAnEmptyFile) {
   const auto path = dir.file("empty.db");
   std::ofstream(path).close();
   ASSERT_EQ(std::filesystem::file_size(path), 0U);
-  auto store = HistoryStore::open_writer(path);
+  auto store = HistoryWriter::open_writer(path);
   EXPECT_EQ(store.connection().query_int("PRAGMA user_version", "t"), kSchemaVersion);
   EXPECT_EQ(store.connection().query_int("PRAGMA application_id", "t"), kApplicationId);
 }
@@ -102,19 +103,41 @@ std::string drift_query_plan(const Connection& connection) {
 
 class StoreMigration : public ::testing::TestWithParam<int> {};
 
+// kJointColumns (what is bound and read) against joint_results as each version's migrations
+// create it: the same columns in the same order, each one present from its since_version on.
+TEST(StoreSchema, JointColumnTableMatchesTheSchemaOfEveryVersion) {
+  for (int version = 1; version <= kSchemaVersion; ++version) {
+    test::TempDir dir;
+    Connection connection(dir.file("h.db"), SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    migrate(connection, version);
+    Statement info(connection, "SELECT name FROM pragma_table_info('joint_results') ORDER BY cid");
+    std::vector<std::string> actual;
+    while (info.step()) {
+      actual.push_back(info.column_text(0));
+    }
+    std::vector<std::string> expected(kJointKeyColumns.begin(), kJointKeyColumns.end());
+    for (const auto& column : kJointColumns) {
+      if (column.since_version <= version) {
+        expected.emplace_back(column.name);
+      }
+    }
+    EXPECT_EQ(actual, expected) << "schema version " << version;
+  }
+}
+
 TEST_P(StoreMigration, FromAnOlderVersionKeepsItsData) {
   const int old_version = GetParam();
   test::TempDir dir;
   const auto path = dir.file("old.db");
   make_old_version(path, old_version);
   {
-    auto reader = HistoryStore::open_reader(path);
+    auto reader = HistoryReader::open_reader(path);
     EXPECT_EQ(reader.schema_version(), old_version);
     EXPECT_EQ(reader.history({}).size(), 1U);
     EXPECT_EQ(reader.drift({}).size(), std::size(kAllDriftParameters));
     EXPECT_TRUE(reader.faults({}).empty());
   }
-  auto store = HistoryStore::open_writer(path);
+  auto store = HistoryWriter::open_writer(path);
   EXPECT_EQ(store.schema_version(), kSchemaVersion);
   EXPECT_EQ(store.connection().query_int("PRAGMA user_version", "t"), kSchemaVersion);
   const auto rows = store.history({});
@@ -152,15 +175,15 @@ TEST(StoreOpen, RefusesANewerDatabaseWithoutTouchingIt) {
   test::TempDir dir;
   const auto path = dir.file("newer.db");
   {
-    (void)HistoryStore::open_writer(path);
+    (void)HistoryWriter::open_writer(path);
     Connection raw(path, SQLITE_OPEN_READWRITE);
     raw.execute("PRAGMA user_version = 99", "t");
   }
   const auto before = contents(path);
-  const auto writer = error_of([&] { (void)HistoryStore::open_writer(path); });
+  const auto writer = error_of([&] { (void)HistoryWriter::open_writer(path); });
   EXPECT_NE(writer.find("schema version 99, newer"), std::string::npos) << writer;
   EXPECT_NE(writer.find("upgrade gravitas"), std::string::npos) << writer;
-  const auto reader = error_of([&] { (void)HistoryStore::open_reader(path); });
+  const auto reader = error_of([&] { (void)HistoryReader::open_reader(path); });
   EXPECT_NE(reader.find("newer"), std::string::npos) << reader;
   EXPECT_EQ(contents(path), before);
 }
@@ -173,9 +196,9 @@ TEST(StoreOpen, RefusesAForeignSqliteDatabaseWithoutTouchingIt) {
     raw.execute("CREATE TABLE customers(id INTEGER PRIMARY KEY, name TEXT)", "t");
   }
   const auto before = contents(path);
-  const auto writer = error_of([&] { (void)HistoryStore::open_writer(path); });
+  const auto writer = error_of([&] { (void)HistoryWriter::open_writer(path); });
   EXPECT_NE(writer.find("not a gravitas history"), std::string::npos) << writer;
-  const auto reader = error_of([&] { (void)HistoryStore::open_reader(path); });
+  const auto reader = error_of([&] { (void)HistoryReader::open_reader(path); });
   EXPECT_NE(reader.find("not a gravitas history"), std::string::npos) << reader;
   EXPECT_EQ(contents(path), before);
 
@@ -184,7 +207,7 @@ TEST(StoreOpen, RefusesAForeignSqliteDatabaseWithoutTouchingIt) {
     Connection raw(other, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
     raw.execute("PRAGMA application_id = 1234", "t");
   }
-  EXPECT_NE(error_of([&] { (void)HistoryStore::open_writer(other); }).find("application_id"),
+  EXPECT_NE(error_of([&] { (void)HistoryWriter::open_writer(other); }).find("application_id"),
             std::string::npos);
 }
 
@@ -199,9 +222,9 @@ TEST(StoreOpen, RefusesAFileThatIsNotADatabase) {
     }
   }
   const auto before = contents(path);
-  const auto writer = error_of([&] { (void)HistoryStore::open_writer(path); });
+  const auto writer = error_of([&] { (void)HistoryWriter::open_writer(path); });
   EXPECT_NE(writer.find("not a SQLite database"), std::string::npos) << writer;
-  const auto reader = error_of([&] { (void)HistoryStore::open_reader(path); });
+  const auto reader = error_of([&] { (void)HistoryReader::open_reader(path); });
   EXPECT_NE(reader.find("not a SQLite database"), std::string::npos) << reader;
   EXPECT_EQ(contents(path), before);
 }
@@ -210,7 +233,7 @@ TEST(StoreOpen, ReportsCorruptionClearly) {
   test::TempDir dir;
   const auto path = dir.file("corrupt.db");
   {
-    auto store = HistoryStore::open_writer(path);
+    auto store = HistoryWriter::open_writer(path);
     (void)test::fill_history(store, {.cycles = 400, .joints = 6, .trace_points = 50});
   }
   // Closed cleanly: everything is in the main file (the kept WAL is empty).
@@ -228,7 +251,7 @@ TEST(StoreOpen, ReportsCorruptionClearly) {
     }
   }
   const auto message = error_of([&] {
-    auto store = HistoryStore::open_reader(path);
+    auto store = HistoryReader::open_reader(path);
     (void)store.history({});
     (void)store.drift({});
     for (store::CycleId id = 1; id <= 400; ++id) {
@@ -236,48 +259,53 @@ TEST(StoreOpen, ReportsCorruptionClearly) {
     }
   });
   EXPECT_NE(message.find("corrupt"), std::string::npos) << message;
-  auto store = HistoryStore::open_reader(path);
+  auto store = HistoryReader::open_reader(path);
   EXPECT_NE(store.integrity_check(), "ok");
 }
 
 TEST(StoreOpen, ReaderRefusesMissingAndEmptyFilesAndCreatesNothing) {
   test::TempDir dir;
   const auto missing = dir.file("missing.db");
-  const auto message = error_of([&] { (void)HistoryStore::open_reader(missing); });
+  const auto message = error_of([&] { (void)HistoryReader::open_reader(missing); });
   EXPECT_NE(message.find("does not exist"), std::string::npos) << message;
   EXPECT_NE(message.find("--db"), std::string::npos) << message;
   EXPECT_FALSE(std::filesystem::exists(missing));
   const auto empty = dir.file("empty.db");
   std::ofstream(empty).close();
-  EXPECT_NE(error_of([&] { (void)HistoryStore::open_reader(empty); }).find("is empty"),
+  EXPECT_NE(error_of([&] { (void)HistoryReader::open_reader(empty); }).find("is empty"),
             std::string::npos);
   EXPECT_EQ(std::filesystem::file_size(empty), 0U);
-  EXPECT_NE(error_of([&] { (void)HistoryStore::open_reader(dir.path()); }).find("directory"),
+  EXPECT_NE(error_of([&] { (void)HistoryReader::open_reader(dir.path()); }).find("directory"),
             std::string::npos);
   EXPECT_NE(error_of([&] {
-              (void)HistoryStore::open_writer(dir.file("no/such/dir/h.db"));
+              (void)HistoryWriter::open_writer(dir.file("no/such/dir/h.db"));
             }).find("does not exist"),
             std::string::npos);
 }
+
+// A reader has no writing calls at all: the type, not a run-time check, keeps it read-only.
+template <class Store>
+concept CanInsertCycles = requires(Store store) { store.insert_cycle(CycleRecord{}); };
+static_assert(!CanInsertCycles<HistoryReader>);
+static_assert(CanInsertCycles<HistoryWriter>);
 
 TEST(StoreOpen, ReaderNeverChangesTheFile) {
   test::TempDir dir;
   const auto path = dir.file("h.db");
   {
-    auto store = HistoryStore::open_writer(path);
+    auto store = HistoryWriter::open_writer(path);
     (void)test::fill_history(
         store,
         {.cycles = 50, .trace_points = 30, .drift = test::GainDrift{2, 20, 0.01}, .faults = true});
   }
   const auto before = contents(path);
   {
-    auto reader = HistoryStore::open_reader(path);
+    auto reader = HistoryReader::open_reader(path);
     EXPECT_TRUE(reader.read_only());
     EXPECT_EQ(reader.history({}).size(), 100U);
     (void)reader.drift({});
     (void)reader.faults({});
     (void)reader.cycle(3);
-    EXPECT_THROW((void)reader.insert_cycle({}), StoreError);
     EXPECT_THROW(reader.connection().execute("DELETE FROM cycles", "t"), StoreError);
     EXPECT_THROW(reader.connection().execute("PRAGMA user_version = 5", "t"), StoreError);
   }
@@ -287,9 +315,9 @@ TEST(StoreOpen, ReaderNeverChangesTheFile) {
 TEST(StoreOpen, ReadersSeeCommittedDataWhileTheWriterHoldsItsLock) {
   test::TempDir dir;
   const auto path = dir.file("h.db");
-  auto writer = HistoryStore::open_writer(path);
+  auto writer = HistoryWriter::open_writer(path);
   (void)test::fill_history(writer, {.cycles = 3});
-  auto reader = HistoryStore::open_reader(path, {.busy_timeout = std::chrono::milliseconds(0)});
+  auto reader = HistoryReader::open_reader(path, {.busy_timeout = std::chrono::milliseconds(0)});
   writer.in_transaction([&] {
     (void)test::fill_history(writer, {.cycles = 5, .first_start_unix_s = 1.8e9});
     // Even with no busy timeout at all, WAL lets the reader through, at the last commit.

@@ -29,7 +29,7 @@ JointCondition bad(int joint) {
 
 TEST(RebaselineMarks, AMarkClosesTheJointsOpenEventsWithTheReason) {
   test::TempDir dir;
-  auto store = HistoryStore::open_writer(dir.file("h.db"));
+  auto store = HistoryWriter::open_writer(dir.file("h.db"));
   store.register_device({.device_id = "hand-1", .model = "two-link", .first_seen_unix_s = kT0});
   FaultTracker tracker(store);
   (void)tracker.update(store, "hand-1", std::nullopt, kT0, {bad(1), bad(2)});
@@ -67,13 +67,13 @@ TEST(RebaselineMarks, AMarkClosesTheJointsOpenEventsWithTheReason) {
 
 TEST(RebaselineMarks, BadMarksAreRefused) {
   test::TempDir dir;
-  auto store = HistoryStore::open_writer(dir.file("h.db"));
+  auto store = HistoryWriter::open_writer(dir.file("h.db"));
   store.register_device({.device_id = "hand-1", .model = "two-link", .first_seen_unix_s = kT0});
   EXPECT_THROW(record_rebaseline(store, {"nobody", 0, kT0, ""}), std::invalid_argument);
   EXPECT_THROW(record_rebaseline(store, {"hand-1", -1, kT0, ""}), std::invalid_argument);
   EXPECT_THROW(record_rebaseline(store, {"hand-1", 1, NAN, ""}), std::invalid_argument);
   EXPECT_TRUE(rebaseline_marks(store).empty());
-  const auto reader = HistoryStore::open_reader(dir.file("h.db"));
+  const auto reader = HistoryReader::open_reader(dir.file("h.db"));
   EXPECT_TRUE(rebaseline_marks(reader).empty());
 }
 

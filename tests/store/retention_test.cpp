@@ -7,7 +7,7 @@
 #include <ctime>
 #include <thread>
 
-#include "daemon/store/history_store.hpp"
+#include "daemon/store/history_writer.hpp"
 #include "daemon/store/retention_worker.hpp"
 #include "tests/store/history_fill.hpp"
 #include "tests/store/temp_dir.hpp"
@@ -20,7 +20,7 @@ constexpr double kNow = 1.8e9;
 
 TEST(StoreRetention, DropsOldTracesAndKeepsResults) {
   test::TempDir dir;
-  auto store = HistoryStore::open_writer(dir.file("h.db"));
+  auto store = HistoryWriter::open_writer(dir.file("h.db"));
   // 100 days of cycles, 4 a day, 60 trace points each.
   (void)test::fill_history(store, {.cycles = 400,
                                    .first_start_unix_s = kNow - 100 * kDay,
@@ -44,7 +44,7 @@ TEST(StoreRetention, DropsOldTracesAndKeepsResults) {
 
 TEST(StoreRetention, OptionalCycleAndVerdictLimitsKeepFaultEvents) {
   test::TempDir dir;
-  auto store = HistoryStore::open_writer(dir.file("h.db"));
+  auto store = HistoryWriter::open_writer(dir.file("h.db"));
   const auto first = test::fill_history(
       store, {.cycles = 40, .first_start_unix_s = kNow - 40 * kDay, .step_s = kDay});
   (void)store.insert_verdict(
@@ -82,7 +82,7 @@ TEST(StoreRetention, BackgroundWorkerNeverFailsAConcurrentWriter) {
   // The worker uses the real clock.
   const double now = static_cast<double>(std::time(nullptr));
   {
-    auto store = HistoryStore::open_writer(path);
+    auto store = HistoryWriter::open_writer(path);
     (void)test::fill_history(store, {.cycles = 800,
                                      .first_start_unix_s = now - 200 * kDay,
                                      .step_s = 3600.0 * 3,
@@ -95,7 +95,7 @@ TEST(StoreRetention, BackgroundWorkerNeverFailsAConcurrentWriter) {
   if (child == 0) {
     int code = 0;
     try {
-      auto writer = HistoryStore::open_writer(path, {.busy_timeout = std::chrono::seconds(5)});
+      auto writer = HistoryWriter::open_writer(path, {.busy_timeout = std::chrono::seconds(5)});
       for (int i = 0; i < 150; ++i) {
         (void)test::fill_history(writer, {.cycles = 1,
                                           .first_start_unix_s = now + i,
@@ -116,7 +116,7 @@ TEST(StoreRetention, BackgroundWorkerNeverFailsAConcurrentWriter) {
   EXPECT_EQ(WEXITSTATUS(status), 0) << "the writer failed while retention ran";
   worker.check();
   EXPECT_EQ(report.traces_dropped, 800);
-  auto store = HistoryStore::open_reader(path);
+  auto store = HistoryReader::open_reader(path);
   EXPECT_EQ(store.cycle_count(), 950);
   EXPECT_EQ(store.integrity_check(), "ok");
 }

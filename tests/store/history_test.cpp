@@ -1,12 +1,11 @@
 // The history store on real SQLite files: pragmas, round trips, filters, faults, verdicts.
-#include "daemon/store/history_store.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 #include <set>
 
+#include "daemon/store/history_writer.hpp"
 #include "daemon/store/schema.hpp"
 #include "tests/store/random_result.hpp"
 #include "tests/store/temp_dir.hpp"
@@ -29,9 +28,9 @@ CycleRecord make_record(std::uint64_t seed, int joints, int trace, double starte
 
 bool same(double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; }
 
-TEST(HistoryStore, WriterSetsTheDocumentedPragmas) {
+TEST(History, WriterSetsTheDocumentedPragmas) {
   test::TempDir dir;
-  auto store = HistoryStore::open_writer(dir.file("h.db"));
+  auto store = HistoryWriter::open_writer(dir.file("h.db"));
   const auto& c = store.connection();
   EXPECT_EQ(c.query_text("PRAGMA journal_mode", "t"), "wal");
   EXPECT_EQ(c.query_int("PRAGMA synchronous", "t"), 2);  // FULL
@@ -43,9 +42,9 @@ TEST(HistoryStore, WriterSetsTheDocumentedPragmas) {
   EXPECT_FALSE(store.read_only());
 }
 
-TEST(HistoryStore, CyclesRoundTripExactly) {
+TEST(History, CyclesRoundTripExactly) {
   test::TempDir dir;
-  auto store = HistoryStore::open_writer(dir.file("h.db"));
+  auto store = HistoryWriter::open_writer(dir.file("h.db"));
   std::set<std::string> device_ids;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
@@ -94,18 +93,18 @@ TEST(HistoryStore, CyclesRoundTripExactly) {
   EXPECT_EQ(store.integrity_check(), "ok");
 }
 
-TEST(HistoryStore, HugeSeedSurvives) {
+TEST(History, HugeSeedSurvives) {
   test::TempDir dir;
-  auto store = HistoryStore::open_writer(dir.file("h.db"));
+  auto store = HistoryWriter::open_writer(dir.file("h.db"));
   auto record = make_record(3, 2, 0, kT0);
   record.result.seed = 0xFFFFFFFFFFFFFFF0ULL;
   EXPECT_EQ(store.cycle(store.insert_cycle(record))->result.seed, record.result.seed);
 }
 
-TEST(HistoryStore, TracesAreDownsampledPerSeriesKeepingTheEnds) {
+TEST(History, TracesAreDownsampledPerSeriesKeepingTheEnds) {
   test::TempDir dir;
   auto store =
-      HistoryStore::open_writer(dir.file("h.db"), StoreOptions{.max_trace_points_per_series = 50});
+      HistoryWriter::open_writer(dir.file("h.db"), StoreOptions{.max_trace_points_per_series = 50});
   auto record = make_record(5, 2, 0, kT0);
   for (int i = 0; i < 3000; ++i) {
     record.result.trace.push_back(
@@ -122,9 +121,9 @@ TEST(HistoryStore, TracesAreDownsampledPerSeriesKeepingTheEnds) {
   }
 }
 
-TEST(HistoryStore, DamagedGravityModelIsAClearError) {
+TEST(History, DamagedGravityModelIsAClearError) {
   test::TempDir dir;
-  auto store = HistoryStore::open_writer(dir.file("h.db"));
+  auto store = HistoryWriter::open_writer(dir.file("h.db"));
   auto record = make_record(2, 2, 0, kT0);
   ASSERT_FALSE(record.result.gravity_model.empty());
   const auto id = store.insert_cycle(record);
@@ -145,9 +144,9 @@ TEST(HistoryStore, DamagedGravityModelIsAClearError) {
 
 // Found by tests/fuzz/store_json_fuzz.cpp (corpus/store_json/hypotheses-*): a hypotheses column
 // that is JSON but not an array of objects ended the reader with nlohmann's type_error.
-TEST(HistoryStore, DamagedVerdictHypothesesAreAClearError) {
+TEST(History, DamagedVerdictHypothesesAreAClearError) {
   test::TempDir dir;
-  auto store = HistoryStore::open_writer(dir.file("h.db"));
+  auto store = HistoryWriter::open_writer(dir.file("h.db"));
   store.register_device({"two-link", "two-link", kT0});
   const auto id = store.insert_verdict({.device_id = "two-link",
                                         .time_unix_s = kT0,
@@ -177,9 +176,9 @@ TEST(HistoryStore, DamagedVerdictHypothesesAreAClearError) {
   EXPECT_EQ(verdicts[0].hypotheses[0].confidence, 0.0);
 }
 
-TEST(HistoryStore, MalformedRecordsAreRefusedAndStoreNothing) {
+TEST(History, MalformedRecordsAreRefusedAndStoreNothing) {
   test::TempDir dir;
-  auto store = HistoryStore::open_writer(dir.file("h.db"));
+  auto store = HistoryWriter::open_writer(dir.file("h.db"));
   auto record = make_record(1, 2, 3, kT0);
   record.result.joints[1].joint = 1;
   EXPECT_THROW((void)store.insert_cycle(record), std::invalid_argument);
@@ -194,9 +193,9 @@ TEST(HistoryStore, MalformedRecordsAreRefusedAndStoreNothing) {
   EXPECT_EQ(store.cycle_count(), 0);
 }
 
-TEST(HistoryStore, DeviceModelConflictRollsTheCycleBack) {
+TEST(History, DeviceModelConflictRollsTheCycleBack) {
   test::TempDir dir;
-  auto store = HistoryStore::open_writer(dir.file("h.db"));
+  auto store = HistoryWriter::open_writer(dir.file("h.db"));
   auto record = make_record(2, 2, 3, kT0);
   record.device_id = "serial-1";
   (void)store.insert_cycle(record);
@@ -206,9 +205,9 @@ TEST(HistoryStore, DeviceModelConflictRollsTheCycleBack) {
   EXPECT_EQ(store.cycle_count(), 1);
 }
 
-TEST(HistoryStore, GroupedWritesAreAllOrNothing) {
+TEST(History, GroupedWritesAreAllOrNothing) {
   test::TempDir dir;
-  auto store = HistoryStore::open_writer(dir.file("h.db"));
+  auto store = HistoryWriter::open_writer(dir.file("h.db"));
   EXPECT_THROW(store.in_transaction([&] {
     (void)store.insert_cycle(make_record(1, 2, 3, kT0));
     (void)store.insert_cycle(make_record(2, 2, 3, kT0 + 1));
@@ -228,7 +227,7 @@ TEST(HistoryStore, GroupedWritesAreAllOrNothing) {
 class HistoryFilters : public ::testing::Test {
  protected:
   void SetUp() override {
-    store_.emplace(HistoryStore::open_writer(dir_.file("h.db")));
+    store_.emplace(HistoryWriter::open_writer(dir_.file("h.db")));
     for (int i = 0; i < 100; ++i) {
       auto record =
           make_record(static_cast<std::uint64_t>(i) + 1, i % 2 == 0 ? 2 : 6, 0, kT0 + 3600.0 * i);
@@ -237,7 +236,7 @@ class HistoryFilters : public ::testing::Test {
     }
   }
   test::TempDir dir_;
-  std::optional<HistoryStore> store_;
+  std::optional<HistoryWriter> store_;
 };
 
 TEST_F(HistoryFilters, JointTimeDeviceStatusAndLimit) {
@@ -275,9 +274,9 @@ TEST_F(HistoryFilters, JointTimeDeviceStatusAndLimit) {
   EXPECT_TRUE(store_->history({.device_id = "nobody"}).empty());
 }
 
-TEST(HistoryStore, FaultEventsOpenEscalateClear) {
+TEST(History, FaultEventsOpenEscalateClear) {
   test::TempDir dir;
-  auto store = HistoryStore::open_writer(dir.file("h.db"));
+  auto store = HistoryWriter::open_writer(dir.file("h.db"));
   const auto cycle = store.insert_cycle(make_record(1, 2, 0, kT0));
   FaultEvent event{.device_id = "two-link",
                    .joint = 2,
@@ -316,9 +315,9 @@ TEST(HistoryStore, FaultEventsOpenEscalateClear) {
   EXPECT_THROW((void)store.open_fault(event), std::invalid_argument);
 }
 
-TEST(HistoryStore, VerdictsKeepHypothesesEvidenceAndTrend) {
+TEST(History, VerdictsKeepHypothesesEvidenceAndTrend) {
   test::TempDir dir;
-  auto store = HistoryStore::open_writer(dir.file("h.db"));
+  auto store = HistoryWriter::open_writer(dir.file("h.db"));
   const auto cycle = store.insert_cycle(make_record(1, 2, 0, kT0));
   for (int i = 0; i < 5; ++i) {
     (void)store.insert_verdict({.device_id = "two-link",
@@ -343,9 +342,9 @@ TEST(HistoryStore, VerdictsKeepHypothesesEvidenceAndTrend) {
   EXPECT_EQ(newest[1].message, "m4");
 }
 
-TEST(HistoryStore, RunsAreRecorded) {
+TEST(History, RunsAreRecorded) {
   test::TempDir dir;
-  auto store = HistoryStore::open_writer(dir.file("h.db"));
+  auto store = HistoryWriter::open_writer(dir.file("h.db"));
   const auto run = store.begin_run(
       {.started_unix_s = kT0, .software_version = "0.1.0", .hostname = "h", .pid = 42});
   auto record = make_record(1, 2, 0, kT0 + 1);
