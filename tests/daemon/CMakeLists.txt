@@ -19,7 +19,7 @@ gtest_discover_tests(gravitas_dds_tests PROPERTIES TIMEOUT 120)
 add_executable(command_flooder command_flooder.cpp)
 target_link_libraries(command_flooder PRIVATE gravitas_dds gravitas_warnings)
 
-add_executable(gravitasd_tests gravitasd_process_test.cpp fleet_process_test.cpp
+add_executable(gravitasd_tests gravitasd_process_test.cpp lifecycle_process_test.cpp fleet_process_test.cpp
   command_process_test.cpp rebaseline_process_test.cpp secure_process_test.cpp
   full_disk_process_test.cpp bad_input_process_test.cpp)
 target_link_libraries(gravitasd_tests
