@@ -14,7 +14,7 @@ add_library(gravitas_cli
   time_parse.cpp)
 target_include_directories(gravitas_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_cli
-  PUBLIC gravitas_store gravitas_report gravitas_estimator gravitas_plant CLI11::CLI11 nlohmann_json::nlohmann_json
+  PUBLIC gravitas_store gravitas_time gravitas_report gravitas_estimator gravitas_plant CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE gravitas_warnings)
 
 add_executable(gravitas main.cpp)

@@ -9,11 +9,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "daemon/time/duration.hpp"
+
 namespace gravitas::daemon::cli {
 
 namespace {
 
-constexpr double kDay = 86400.0;
 constexpr double kEarliestUnixS = -62135596800.0;  // 0001-01-01T00:00:00Z
 constexpr double kLatestUnixS = 253402300799.0;    // 9999-12-31T23:59:59Z
 
@@ -47,100 +48,22 @@ bool ends_with_word(std::string_view text, std::string_view word, std::string_vi
   return true;
 }
 
-std::optional<double> unit_seconds(std::string_view unit) {
-  struct Unit {
-    std::string_view name;
-    double seconds;
-  };
-  // Single letters are case-sensitive (m = minute, M = month), as in systemd.time(7).
-  static constexpr Unit kUnits[] = {{"us", 1e-6},
-                                    {"usec", 1e-6},
-                                    {"ms", 1e-3},
-                                    {"msec", 1e-3},
-                                    {"s", 1.0},
-                                    {"sec", 1.0},
-                                    {"secs", 1.0},
-                                    {"second", 1.0},
-                                    {"seconds", 1.0},
-                                    {"m", 60.0},
-                                    {"min", 60.0},
-                                    {"mins", 60.0},
-                                    {"minute", 60.0},
-                                    {"minutes", 60.0},
-                                    {"h", 3600.0},
-                                    {"hr", 3600.0},
-                                    {"hrs", 3600.0},
-                                    {"hour", 3600.0},
-                                    {"hours", 3600.0},
-                                    {"d", kDay},
-                                    {"day", kDay},
-                                    {"days", kDay},
-                                    {"w", 7 * kDay},
-                                    {"week", 7 * kDay},
-                                    {"weeks", 7 * kDay},
-                                    {"M", 30.44 * kDay},
-                                    {"month", 30.44 * kDay},
-                                    {"months", 30.44 * kDay},
-                                    {"y", 365.25 * kDay},
-                                    {"year", 365.25 * kDay},
-                                    {"years", 365.25 * kDay}};
-  for (const auto& candidate : kUnits) {
-    if (candidate.name == unit) {
-      return candidate.seconds;
-    }
-  }
-  if (unit.size() > 1) {
-    std::string lower(unit);
-    for (auto& c : lower) {
-      c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    }
-    if (lower != unit) {
-      return unit_seconds(lower);
-    }
-  }
-  return std::nullopt;
+// The CLI's spans may reach back across the whole range of years 1 to 9999.
+constexpr time::SpanLimit kSpanLimit{
+    .max = std::chrono::microseconds{10000LL * 31557600 * 1000 * 1000}, .spelled = "10000 years"};
+
+/// "1h 30min", "2 days": the daemon's duration grammar (daemon/time), in seconds.
+double span_seconds(std::string_view text) {
+  return static_cast<double>(time::parse_span(text, kSpanLimit).count()) / 1e6;
 }
 
-/// "1h 30min", "2 days", "90": a sum of number-unit pairs, in seconds.
-std::optional<double> parse_span(std::string_view text) {
-  text = trim(text);
-  if (text.empty()) {
-    return std::nullopt;
+/// span_seconds, or a refusal of `input` that says why the span is wrong.
+double span_or_reject(std::string_view input, std::string_view text) {
+  try {
+    return span_seconds(text);
+  } catch (const std::invalid_argument& error) {
+    reject(input, "bad time span: " + std::string(error.what()));
   }
-  double total = 0.0;
-  while (!text.empty()) {
-    std::size_t digits = 0;
-    while (digits < text.size() &&
-           (std::isdigit(static_cast<unsigned char>(text[digits])) || text[digits] == '.')) {
-      ++digits;
-    }
-    if (digits == 0) {
-      return std::nullopt;
-    }
-    double number = 0.0;
-    const auto parsed = std::from_chars(text.data(), text.data() + digits, number);
-    if (parsed.ec != std::errc() || parsed.ptr != text.data() + digits) {
-      return std::nullopt;
-    }
-    text.remove_prefix(digits);
-    text = trim(text);
-    std::size_t letters = 0;
-    while (letters < text.size() && std::isalpha(static_cast<unsigned char>(text[letters]))) {
-      ++letters;
-    }
-    double seconds = 1.0;
-    if (letters > 0) {
-      const auto unit = unit_seconds(text.substr(0, letters));
-      if (!unit) {
-        return std::nullopt;
-      }
-      seconds = *unit;
-      text.remove_prefix(letters);
-      text = trim(text);
-    }
-    total += number * seconds;
-  }
-  return total;
 }
 
 double local_midnight(double now, int day_offset) {
@@ -319,31 +242,26 @@ double parse_time_unchecked(std::string_view input, double now) {
     return seconds;
   }
   if (text.front() == '-' || text.front() == '+') {
-    const auto span = parse_span(text.substr(1));
-    if (!span) {
-      reject(input, "unknown time span");
-    }
-    return text.front() == '-' ? now - *span : now + *span;
+    const double span = span_or_reject(input, text.substr(1));
+    return text.front() == '-' ? now - span : now + span;
   }
   std::string_view rest;
   if (ends_with_word(text, "ago", rest)) {
-    const auto span = parse_span(rest);
-    if (!span) {
-      reject(input, "unknown time span");
-    }
-    return now - *span;
+    return now - span_or_reject(input, rest);
   }
   if (ends_with_word(text, "left", rest)) {
-    const auto span = parse_span(rest);
-    if (!span) {
-      reject(input, "unknown time span");
-    }
-    return now + *span;
+    return now + span_or_reject(input, rest);
   }
   if (const auto absolute = parse_absolute(text, now)) {
     return *absolute;
   }
-  if (parse_span(text)) {
+  bool is_span = true;
+  try {
+    (void)span_seconds(text);
+  } catch (const std::invalid_argument&) {
+    is_span = false;
+  }
+  if (is_span) {
     reject(input, "a bare time span is ambiguous; write '-" + std::string(text) + "' or '" +
                       std::string(text) + " ago'");
   }

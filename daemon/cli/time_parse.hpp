@@ -4,9 +4,10 @@
 //             zone (Z, +02:00, +0200, +02, " UTC"); no zone means local time. HH:MM[:SS] alone
 //             is today at that local time. @1714564800 is Unix seconds.
 //   keywords  now, today, yesterday, tomorrow (midnights in local time)
-//   relative  -1h, +30min, "2 days ago", "1h 30min ago", "3 weeks left"; units us, ms, s, sec,
-//             second(s), m, min, minute(s), h, hr, hour(s), d, day(s), w, week(s), M, month(s)
-//             (30.44 d), y, year(s) (365.25 d); a bare number is seconds.
+//   relative  -1h, +30min, "2 days ago", "1h 30min ago", "3 weeks left": a sign or "ago"/"left"
+//             around a span of daemon/time/duration.hpp (the daemon's grammar: every number
+//             needs a unit, e.g. -90s; units us, ms, s, sec, second(s), m, min, minute(s), h, hr,
+//             hour(s), d, day(s), w, week(s), M, month(s) (30.44 d), y, year(s) (365.25 d)).
 
 #include <string_view>
 

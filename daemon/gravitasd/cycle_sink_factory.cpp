@@ -9,7 +9,6 @@
 #include <stdexcept>
 
 #include "daemon/gravitasd/estimator_cycle_runner.hpp"
-#include "daemon/service/duration.hpp"
 #include "daemon/service/log.hpp"
 #include "daemon/service/synthetic_cycle_runner.hpp"
 #include "daemon/store/fault_tracker.hpp"
@@ -17,6 +16,7 @@
 #include "daemon/store/rebaseline_marks.hpp"
 #include "daemon/store/retention_worker.hpp"
 #include "daemon/store/retry_queue.hpp"
+#include "daemon/time/duration.hpp"
 
 namespace gravitas::daemon {
 
@@ -61,7 +61,7 @@ std::string describe(const service::RetentionConfig& retention) {
   return "traces " + age(keep_days(retention.trace_max_age_days)) + ", verdicts " +
          age(keep_days(retention.verdict_max_age_days)) + ", cycles " +
          age(keep_days(retention.cycle_max_age_days)) + ", a pass every " +
-         service::format_duration(retention.interval);
+         time::format_duration(retention.interval);
 }
 
 void log_pass(const store::RetentionReport& report) {
@@ -438,8 +438,8 @@ class StoreCycleSink final : public service::CycleSink {
                      ". gravitasd keeps running: completed cycles wait in memory (at most " +
                      std::to_string(policy.capacity) +
                      "; beyond that the oldest is dropped and counted), storing is retried after " +
-                     service::format_duration(policy.first_delay) + " doubling up to " +
-                     service::format_duration(policy.max_delay) + ", and it resumes by itself");
+                     time::format_duration(policy.first_delay) + " doubling up to " +
+                     time::format_duration(policy.max_delay) + ", and it resumes by itself");
   }
 
   std::string path_;

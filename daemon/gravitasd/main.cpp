@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   app.add_option("--db", options.db, "SQLite history database (overrides storage.path)");
   app.add_option("--domain", options.domain, "DDS domain id 0..232 (overrides dds.domain)");
   app.add_option("--interval", options.interval,
-                 "time between cycles of a device: 0, 500ms, 30s, 5m, 1h (schedule.interval)");
+                 "time between cycles of a device: 0, 500ms, 30s, 10min, 1h (schedule.interval)");
   app.add_option("--cycles", options.cycles,
                  "run this many cycles per device, then exit 0 (0: until stopped)")
       ->check(CLI::Validator(

@@ -4,8 +4,8 @@
 #include <string>
 
 #include "daemon/dds/participant.hpp"
-#include "daemon/service/duration.hpp"
 #include "daemon/store/database_path.hpp"
+#include "daemon/time/duration.hpp"
 
 namespace gravitas::daemon {
 
@@ -30,7 +30,7 @@ service::DaemonConfig resolve_config(const DaemonOptions& options) {
   }
   if (options.interval) {
     try {
-      config.interval = service::parse_duration(*options.interval);
+      config.interval = time::parse_duration(*options.interval);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(std::string("--interval: ") + e.what());
     }

@@ -10,7 +10,7 @@
 #include <stdexcept>
 
 #include "daemon/dds/security.hpp"
-#include "daemon/service/duration.hpp"
+#include "daemon/time/duration.hpp"
 #include "plant/bounded_file.hpp"
 
 namespace gravitas::daemon::service {
@@ -36,7 +36,7 @@ workers = 0
 
 [schedule]
 # Time between the starts of two cycles of a device: "0" (back to back), "500ms", "30s", "5m",
-# "1h", "1h30m". --interval.
+# "10min", "1h 30min" (a number needs a unit). --interval.
 interval = "10s"
 # Each next start is moved by up to this fraction of the interval, seeded per device and
 # cycle, so that a fleet does not calibrate in lock-step. 0..0.5.
@@ -183,7 +183,7 @@ std::chrono::milliseconds read_duration(const toml::table* table, std::string_vi
     return fallback;
   }
   try {
-    return parse_duration(text);
+    return time::parse_duration(text);
   } catch (const std::invalid_argument& e) {
     fail(source, prefix + key, e.what());
   }

@@ -22,11 +22,11 @@
 #include "daemon/service/command_admission.hpp"
 #include "daemon/service/cycle_pool.hpp"
 #include "daemon/service/device_slot.hpp"
-#include "daemon/service/duration.hpp"
 #include "daemon/service/health_assessment.hpp"
 #include "daemon/service/log.hpp"
 #include "daemon/service/notifier.hpp"
 #include "daemon/service/rebaseline.hpp"
+#include "daemon/time/duration.hpp"
 #include "diagnostics/monitor.hpp"
 
 namespace gravitas::daemon::service {
@@ -35,6 +35,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
+using time::format_duration;
 
 // A cycle told to stop gets this long before the daemon exits without it; with the rest of the
 // shutdown it keeps SIGTERM-to-exit under 1 s.

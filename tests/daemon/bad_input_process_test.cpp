@@ -47,6 +47,7 @@ TEST_F(GravitasdTest, UnboundedFilesAndOutOfRangeValuesEndTheStartWithTheirName)
   std::string sum;
   for (int i = 0; i < 1200; ++i) sum += "2147483647h";
   expect_exit_2({"--interval", sum}, {"--interval", "maximum of 168h"});
+  expect_exit_2({"--interval", "10"}, {"--interval", "a unit is missing after 10", "e.g. 10s"});
   const std::string slow = path("slow.toml");
   std::ofstream(slow) << two_link_with("period_s = 0.001", "period_s = 0.1");
   expect_exit_2({"--device", "left=" + slow},

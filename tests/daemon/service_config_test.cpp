@@ -12,12 +12,15 @@
 
 #include "daemon/dds/qos.hpp"
 #include "daemon/service/config.hpp"
-#include "daemon/service/duration.hpp"
+#include "daemon/time/duration.hpp"
 
 namespace gravitas::daemon::service {
 namespace {
 
 using std::chrono::milliseconds;
+using time::format_duration;
+using time::kMaxDuration;
+using time::parse_duration;
 
 TEST(Duration, ParsesTheDocumentedForms) {
   EXPECT_EQ(parse_duration("0"), milliseconds(0));
@@ -28,8 +31,41 @@ TEST(Duration, ParsesTheDocumentedForms) {
   EXPECT_EQ(parse_duration("1h30m"), milliseconds(5400000));
 }
 
+// The CLI's spellings, spaces and decimals: the one grammar of daemon/time.
+TEST(Duration, ParsesTheSpellingsTheCliReads) {
+  EXPECT_EQ(parse_duration("10min"), milliseconds(600000));
+  EXPECT_EQ(parse_duration("1.5s"), milliseconds(1500));
+  EXPECT_EQ(parse_duration("1 s"), milliseconds(1000));
+  EXPECT_EQ(parse_duration(" 1h 30min "), milliseconds(5400000));
+  EXPECT_EQ(parse_duration("2 Days"), milliseconds(2LL * 86400 * 1000));
+  EXPECT_EQ(parse_duration("1w"), kMaxDuration);
+  EXPECT_EQ(parse_duration("1000us"), milliseconds(1));
+}
+
+void expect_duration_refused(const std::string& text, const std::string& needle) {
+  try {
+    (void)parse_duration(text);
+    ADD_FAILURE() << "accepted '" << text << "'";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(Duration, RefusesABareNumberSayingToAddAUnit) {
+  expect_duration_refused("10", "a unit is missing after 10: add one, e.g. 10s");
+  expect_duration_refused("5", "a unit is missing after 5: add one, e.g. 5s");
+  expect_duration_refused("1h30", "a unit is missing after 30: add one, e.g. 30s");
+}
+
+TEST(Duration, RefusesWhatIsFinerThanAMillisecond) {
+  for (const char* fine : {"1500us", "0.5ms", "1.0001s"}) {
+    expect_duration_refused(fine, "finer than a millisecond");
+  }
+}
+
 TEST(Duration, RejectsBadTextWithTheAcceptedForms) {
-  for (const char* bad : {"", "5", "-1s", "1.5s", "10x", "s", "1 s", "99999999999h"}) {
+  for (const char* bad :
+       {"", "5", "-1s", "1.5us", "1.s", "10x", "s", "1 fortnight", "99999999999h"}) {
     try {
       (void)parse_duration(bad);
       ADD_FAILURE() << "accepted '" << bad << "'";
@@ -195,7 +231,9 @@ TEST(Config, BadFilesNameTheKeyAndTheProblem) {
   expect_rejected("[storage]\ntrace_max_age_days = -1\n" + device, "storage.trace_max_age_days");
   expect_rejected("[storage]\ncycle_max_age_days = \"1d\"\n" + device,
                   "storage.cycle_max_age_days");
-  expect_rejected("[storage]\nretention_interval = \"1d\"\n" + device,
+  expect_rejected("[storage]\nretention_interval = \"1 fortnight\"\n" + device,
+                  "storage.retention_interval");
+  expect_rejected("[storage]\nretention_interval = \"8d\"\n" + device,
                   "storage.retention_interval");
   expect_rejected("this is = = not toml", "TOML syntax error");
   expect_rejected("[daemon]\ncycles = 1\n", "no device configured");

@@ -24,7 +24,7 @@ function(gravitas_fuzz_target name)
 endfunction()
 
 gravitas_fuzz_target(config ${PROJECT_SOURCE_DIR}/daemon/service/config.cpp
-                     ${PROJECT_SOURCE_DIR}/daemon/service/duration.cpp
+                     ${PROJECT_SOURCE_DIR}/daemon/time/duration.cpp
                      ${PROJECT_SOURCE_DIR}/daemon/dds/security.cpp)
 target_link_libraries(fuzz_config PRIVATE gravitas_plant tomlplusplus::tomlplusplus
                                           gravitas_warnings)
@@ -36,10 +36,11 @@ gravitas_fuzz_target(scenario ${PROJECT_SOURCE_DIR}/daemon/harness/scenario.cpp)
 target_link_libraries(fuzz_scenario PRIVATE gravitas_plant tomlplusplus::tomlplusplus
                                             gravitas_warnings)
 
-gravitas_fuzz_target(time ${PROJECT_SOURCE_DIR}/daemon/cli/time_parse.cpp)
+gravitas_fuzz_target(time ${PROJECT_SOURCE_DIR}/daemon/cli/time_parse.cpp
+                     ${PROJECT_SOURCE_DIR}/daemon/time/duration.cpp)
 target_link_libraries(fuzz_time PRIVATE gravitas_warnings)
 
-gravitas_fuzz_target(duration ${PROJECT_SOURCE_DIR}/daemon/service/duration.cpp)
+gravitas_fuzz_target(duration ${PROJECT_SOURCE_DIR}/daemon/time/duration.cpp)
 target_link_libraries(fuzz_duration PRIVATE gravitas_warnings)
 
 gravitas_fuzz_target(command ${PROJECT_SOURCE_DIR}/daemon/dds/command.cpp)

@@ -18,7 +18,7 @@ target_link_libraries(store_test PRIVATE
   gravitas_store gravitas_store_test_support gravitas_warnings GTest::gtest_main)
 gtest_discover_tests(store_test)
 
-add_executable(time_parse_test time_parse_test.cpp)
+add_executable(time_parse_test time_parse_test.cpp duration_grammar_test.cpp)
 target_link_libraries(time_parse_test PRIVATE gravitas_cli gravitas_warnings GTest::gtest_main)
 gtest_discover_tests(time_parse_test)
 

@@ -38,7 +38,7 @@ TEST_F(TimeParse, RelativeForms) {
   EXPECT_EQ(parse_time("-1h", kNow), kNow - 3600);
   EXPECT_EQ(parse_time("+30min", kNow), kNow + 1800);
   EXPECT_EQ(parse_time("-5m", kNow), kNow - 300);
-  EXPECT_EQ(parse_time("-90", kNow), kNow - 90);
+  EXPECT_EQ(parse_time("-90s", kNow), kNow - 90);
   EXPECT_EQ(parse_time("2 days ago", kNow), kNow - 2 * kDay);
   EXPECT_EQ(parse_time("1h 30min ago", kNow), kNow - 5400);
   EXPECT_EQ(parse_time("1.5h ago", kNow), kNow - 5400);
@@ -84,6 +84,22 @@ TEST_F(TimeParse, BadInputIsRefusedWithTheAcceptedForms) {
     (void)parse_time("2 days", kNow);
   } catch (const std::invalid_argument& error) {
     EXPECT_NE(std::string(error.what()).find("2 days ago"), std::string::npos) << error.what();
+  }
+}
+
+// A bare number is refused as in the daemon's durations: "-90" could be seconds or minutes.
+TEST_F(TimeParse, ABareNumberIsRefusedSayingToAddAUnit) {
+  for (const char* bare : {"-90", "+5", "90 ago", "1h 30 ago"}) {
+    SCOPED_TRACE(bare);
+    try {
+      (void)parse_time(bare, kNow);
+      FAIL() << "accepted '" << bare << "'";
+    } catch (const std::invalid_argument& error) {
+      EXPECT_NE(std::string(error.what()).find("a unit is missing after "), std::string::npos)
+          << error.what();
+      EXPECT_NE(std::string(error.what()).find("add one, e.g. "), std::string::npos)
+          << error.what();
+    }
   }
 }
 
