@@ -16,17 +16,13 @@ std::uint64_t cycle_seed(std::uint64_t device_seed, std::int64_t cycle) {
 
 estimator::CalibrationResult run_simulated_cycle(const plant::DeviceModel& device,
                                                  std::uint64_t seed,
-                                                 const std::vector<ActiveFault>& faults,
+                                                 const std::vector<plant::FaultSpec>& faults,
                                                  const estimator::CalibrationOptions& options,
                                                  const std::stop_token& stop) {
   const auto start = std::chrono::steady_clock::now();
   plant::SimulatedHand hand(device, seed);
-  for (const ActiveFault& f : faults) {
-    plant::FaultSpec spec;
-    spec.kind = f.kind;
-    spec.joint = f.joint;
-    spec.magnitude = f.magnitude;
-    hand.inject(spec);
+  for (const plant::FaultSpec& fault : faults) {
+    hand.inject(fault);
   }
   estimator::CalibrationResult result = estimator::calibrate(hand, options, stop);
   result.seed = seed;

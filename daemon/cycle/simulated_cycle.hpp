@@ -14,22 +14,28 @@
 
 namespace gravitas::daemon::cycle {
 
-/// A fault in effect for a whole cycle (the plant's step profile from t = 0).
-struct ActiveFault {
-  plant::FaultKind kind = plant::FaultKind::kSensorGain;
-  int joint = 0;  ///< 0-based
-  double magnitude = 0.0;
-};
+/// A fault in effect for a whole cycle: the plant's step profile from t = 0, `joint` 0-based.
+[[nodiscard]] inline plant::FaultSpec whole_cycle_fault(plant::FaultKind kind, int joint,
+                                                        double magnitude) {
+  plant::FaultSpec fault;
+  fault.kind = kind;
+  fault.joint = joint;
+  fault.magnitude = magnitude;
+  return fault;
+}
 
 /// Plant noise seed of cycle `cycle` of a device seeded `device_seed`: distinct per cycle and
 /// per device, reproducible.
 [[nodiscard]] std::uint64_t cycle_seed(std::uint64_t device_seed, std::int64_t cycle);
 
-/// Runs one cycle. Throws std::invalid_argument only for a fault that does not fit the device;
-/// everything that goes wrong physically ends up in the result's verdicts. A requested `stop`
-/// ends the calibration within a sample; the result is then `interrupted`.
+/// Runs one cycle with `faults` injected into the plant before it starts (joints 0-based; the
+/// daemon and the harness pass steps from t = 0, in effect for the whole cycle). Throws
+/// std::invalid_argument only for a fault that does not fit the device; everything that goes wrong
+/// physically ends up in the result's verdicts. A requested `stop` ends the calibration within a
+/// sample; the result is then `interrupted`.
 [[nodiscard]] estimator::CalibrationResult run_simulated_cycle(
-    const plant::DeviceModel& device, std::uint64_t seed, const std::vector<ActiveFault>& faults,
-    const estimator::CalibrationOptions& options, const std::stop_token& stop = {});
+    const plant::DeviceModel& device, std::uint64_t seed,
+    const std::vector<plant::FaultSpec>& faults, const estimator::CalibrationOptions& options,
+    const std::stop_token& stop = {});
 
 }  // namespace gravitas::daemon::cycle

@@ -225,7 +225,7 @@ CommandCheck check_command(const gravitas::msg::CommandRequest& request,
     return CommandCheck{command, ""};
   }
 
-  FaultArguments fault;
+  plant::FaultSpec fault;
   static const std::vector<std::string> allowed{"kind",    "joint",   "magnitude",
                                                 "profile", "onset_s", "ramp_s"};
   for (const auto& [key, value] : arguments) {
@@ -253,7 +253,7 @@ CommandCheck check_command(const gravitas::msg::CommandRequest& request,
       return refuse("malformed request: joint '" + excerpt(*joint_text) + "' is not a joint of " +
                     command.device_id + " (1.." + std::to_string(joint_count) + ")");
     }
-    fault.joint = *joint;
+    fault.joint = *joint - 1;
   } else {
     return refuse("malformed request: inject_fault needs a 'joint' argument (1-based)");
   }

@@ -25,17 +25,6 @@ enum class CommandKind {
   kRebaseline,   ///< "rebaseline": a device (or joint) was repaired; arguments joint, reason
 };
 
-/// A fault to inject, as the command carries it (the plant's FaultSpec vocabulary; times are
-/// device time relative to the start of the next cycle).
-struct FaultArguments {
-  plant::FaultKind kind = plant::FaultKind::kSensorGain;
-  int joint = 1;           ///< 1-based
-  double magnitude = 0.0;  ///< within the plant's range for the kind (plant::magnitude_error)
-  plant::FaultProfile profile = plant::FaultProfile::kStep;
-  double onset_s = 0.0;
-  double ramp_s = 0.0;
-};
-
 /// Longest re-baseline reason accepted, in bytes.
 inline constexpr std::size_t kMaxRebaselineReason = 200;
 
@@ -48,7 +37,10 @@ struct RebaselineArguments {
 struct Command {
   CommandKind kind = CommandKind::kGetState;
   std::string device_id;  ///< empty: every device
-  std::optional<FaultArguments> fault;
+  /// inject_fault: the fault as the plant takes it, checked here: kind parsed, joint 0-based
+  /// (the request's 1-based joint - 1) and within the device, magnitude within the plant's range
+  /// for the kind (plant::magnitude_error), times device time from the start of the next cycle.
+  std::optional<plant::FaultSpec> fault;
   std::optional<RebaselineArguments> rebaseline;
 };
 

@@ -42,12 +42,13 @@ nlohmann::json config_json(const service::DaemonConfig& config) {
     devices.push_back({{"id", device.id},
                        {"model", device.model},
                        {"seed", device.seed},
-                       {"method", device.method}});
+                       {"method", std::string(estimator::to_string(device.method))}});
   }
-  return {{"source", config.source},        {"runner", config.runner},
-          {"test_mode", config.test_mode},  {"interval_ms", config.interval.count()},
-          {"cycles", config.cycles},        {"devices", devices},
-          {"dds_domain", config.domain_id}, {"localhost_only", config.network.localhost_only}};
+  return {
+      {"source", config.source},        {"runner", std::string(service::to_string(config.runner))},
+      {"test_mode", config.test_mode},  {"interval_ms", config.interval.count()},
+      {"cycles", config.cycles},        {"devices", devices},
+      {"dds_domain", config.domain_id}, {"localhost_only", config.network.localhost_only}};
 }
 
 std::optional<double> keep_days(double days) {
@@ -154,7 +155,7 @@ class StoreCycleSink final : public service::CycleSink {
  public:
   explicit StoreCycleSink(const service::DaemonConfig& config)
       : path_(config.storage_path),
-        runner_(config.runner),
+        runner_(service::to_string(config.runner)),
         config_json_(config_json(config)),
         retention_config_(config.retention) {
     try {
@@ -463,7 +464,7 @@ std::unique_ptr<service::CycleSink> make_cycle_sink(const service::DaemonConfig&
 
 std::unique_ptr<service::CycleRunner> make_cycle_runner(const service::DaemonConfig& config,
                                                         const service::DeviceConfig& device) {
-  if (config.runner == "synthetic") {
+  if (config.runner == service::RunnerKind::kSynthetic) {
     return service::make_synthetic_runner(config, device);
   }
   return make_estimator_runner(config, device);

@@ -18,11 +18,11 @@ class EstimatorCycleRunner final : public service::CycleRunner {
       : device_(device),
         // The device's seed is its unit (manufacturing variation) and seeds its cycles' noise.
         model_(plant::manufacture_unit(plant::load_device(device.model), device.seed)),
-        options_(options(device)) {}
+        options_(estimator::options_for(device.method)) {}
 
   std::optional<estimator::CalibrationResult> run(std::uint64_t cycle, const std::stop_token& stop,
                                                   const service::ProgressFn& progress) override {
-    std::vector<cycle::ActiveFault> faults;
+    std::vector<plant::FaultSpec> faults;
     {
       std::lock_guard lock(mutex_);
       faults = faults_;
@@ -46,19 +46,19 @@ class EstimatorCycleRunner final : public service::CycleRunner {
     return result;
   }
 
-  std::string inject_fault(const dds::FaultArguments& fault) override {
+  std::string inject_fault(const plant::FaultSpec& fault) override {
     if (fault.profile != plant::FaultProfile::kStep || fault.onset_s != 0.0) {
       return "gravitasd applies a fault to whole cycles (step from the start of each cycle); "
              "for a ramp, inject increasing magnitudes cycle by cycle";
     }
-    if (fault.joint < 1 || fault.joint > model_.description.joint_count()) {
-      return "joint " + std::to_string(fault.joint) + " is not a joint of " + device_.id;
+    if (fault.joint < 0 || fault.joint >= model_.description.joint_count()) {
+      return "joint " + std::to_string(fault.joint + 1) + " is not a joint of " + device_.id;
     }
     std::lock_guard lock(mutex_);
-    std::erase_if(faults_, [&](const cycle::ActiveFault& f) {
-      return f.kind == fault.kind && f.joint == fault.joint - 1;
+    std::erase_if(faults_, [&](const plant::FaultSpec& f) {
+      return f.kind == fault.kind && f.joint == fault.joint;
     });
-    faults_.push_back(cycle::ActiveFault{fault.kind, fault.joint - 1, fault.magnitude});
+    faults_.push_back(fault);
     return {};
   }
 
@@ -68,20 +68,11 @@ class EstimatorCycleRunner final : public service::CycleRunner {
   }
 
  private:
-  static estimator::CalibrationOptions options(const service::DeviceConfig& device) {
-    const auto method = estimator::method_from_string(device.method);
-    if (!method) {
-      throw std::invalid_argument("device " + device.id + ": unknown method '" + device.method +
-                                  "' (default or paper)");
-    }
-    return estimator::options_for(*method);
-  }
-
   service::DeviceConfig device_;
   plant::DeviceModel model_;
   estimator::CalibrationOptions options_;
   std::mutex mutex_;
-  std::vector<cycle::ActiveFault> faults_;
+  std::vector<plant::FaultSpec> faults_;
 };
 
 }  // namespace

@@ -48,7 +48,7 @@ service::DaemonConfig resolve_config(const DaemonOptions& options) {
     config.test_mode = true;
   }
   if (options.runner) {
-    config.runner = *options.runner;
+    config.runner = service::parse_runner(*options.runner, config.source);
   }
   // --db, else storage.path, else $GRAVITAS_DB, $STATE_DIRECTORY/history.db, /var/lib/gravitas.
   config.storage_path =

@@ -32,14 +32,14 @@ void top_hypothesis(const diagnostics::DeviceHealth& h, FaultOutcome& out) {
 
 }  // namespace
 
-std::vector<cycle::ActiveFault> faults_at(const Scenario& scenario, int c) {
-  std::vector<cycle::ActiveFault> active;
+std::vector<plant::FaultSpec> faults_at(const Scenario& scenario, int c) {
+  std::vector<plant::FaultSpec> active;
   for (const ScenarioFault& f : scenario.faults) {
     const auto m = magnitude_at(f, c);
     if (!m) continue;
     const bool healthy_value = plant::fault_takes_magnitude(f.kind) &&
                                *m == (f.kind == plant::FaultKind::kSensorNoise ? 1.0 : 0.0);
-    if (!healthy_value) active.push_back({f.kind, f.joint - 1, *m});
+    if (!healthy_value) active.push_back(cycle::whole_cycle_fault(f.kind, f.joint - 1, *m));
   }
   return active;
 }

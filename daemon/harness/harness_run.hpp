@@ -53,7 +53,7 @@ struct HarnessOptions {
 
 /// The faults in effect during cycle `c` (0-based) of `scenario`, 0-based joints; a ramp still
 /// at its healthy value is left out.
-[[nodiscard]] std::vector<cycle::ActiveFault> faults_at(const Scenario& scenario, int c);
+[[nodiscard]] std::vector<plant::FaultSpec> faults_at(const Scenario& scenario, int c);
 
 /// The outcomes of a scenario's faults before any cycle ran.
 [[nodiscard]] std::vector<FaultOutcome> fault_outcomes(const Scenario& scenario);

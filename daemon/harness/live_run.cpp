@@ -122,7 +122,7 @@ ScenarioOutcome run_live(const Scenario& scenario, const LiveOptions& options, s
   std::vector<diagnostics::Level> previous(static_cast<std::size_t>(n), diagnostics::Level::kOk);
   for (int c = 0; c < scenario.cycles && !stop; ++c) {
     (void)daemon.call("clear_faults", device_id, {});
-    for (const cycle::ActiveFault& f : faults_at(scenario, c)) {
+    for (const plant::FaultSpec& f : faults_at(scenario, c)) {
       std::map<std::string, std::string> arguments{{"kind", std::string(plant::to_string(f.kind))},
                                                    {"joint", std::to_string(f.joint + 1)}};
       if (plant::fault_takes_magnitude(f.kind)) {

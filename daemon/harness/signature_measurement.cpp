@@ -80,11 +80,12 @@ MeasuredTables measure_signatures(const SignatureMeasurement& s) {
     for (std::size_t k = next++; k < jobs.size(); k = next++) {
       try {
         const Job& job = jobs[k];
-        std::vector<cycle::ActiveFault> faults;
+        std::vector<plant::FaultSpec> faults;
         if (job.probe >= 0) {
           const plant::FaultKind kind = kProbes[static_cast<std::size_t>(job.probe / multiples)];
           const double multiple = s.multiples[static_cast<std::size_t>(job.probe % multiples)];
-          faults.push_back({kind, job.joint, probe_magnitude(kind, multiple)});
+          faults.push_back(
+              cycle::whole_cycle_fault(kind, job.joint, probe_magnitude(kind, multiple)));
         }
         // A fault run reuses its unit's healthy cycle 0 seed: the difference is the fault's.
         const auto unit = static_cast<std::size_t>(job.unit);

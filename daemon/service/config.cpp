@@ -240,7 +240,9 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
   if (daemon != nullptr) {
     check_keys(*daemon, source, "daemon", {"runner", "test_mode", "cycles", "workers"});
   }
-  read_value(daemon, source, "daemon.", "runner", config.runner, "string");
+  std::string runner(to_string(config.runner));
+  read_value(daemon, source, "daemon.", "runner", runner, "string");
+  config.runner = parse_runner(runner, source);
   read_value(daemon, source, "daemon.", "test_mode", config.test_mode, "boolean");
   std::int64_t cycles = 0;
   read_value(daemon, source, "daemon.", "cycles", cycles, "integer");
@@ -284,13 +286,20 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
       std::int64_t seed = 1;
       read_value(table, source, prefix, "seed", seed, "integer");
       device.seed = to_unsigned(seed, source, prefix + "seed");
-      read_value(table, source, prefix, "method", device.method, "string");
+      std::string method(estimator::to_string(device.method));
+      read_value(table, source, prefix, "method", method, "string");
       if (device.id.empty()) {
         fail(source, prefix + "id", "is missing or empty (give each device a unique id)");
       }
       if (device.model.empty()) {
         fail(source, prefix + "model", "is missing or empty (e.g. \"two-link\")");
       }
+      const auto parsed_method = estimator::method_from_string(method);
+      if (!parsed_method) {
+        fail(source, "device " + device.id + ".method",
+             "must be \"default\" or \"paper\", not \"" + method + "\"");
+      }
+      device.method = *parsed_method;
       config.devices.push_back(device);
       ++index;
     }
@@ -458,12 +467,22 @@ DeviceConfig parse_device_flag(std::string_view text, std::size_t index) {
   return device;
 }
 
+std::string_view to_string(RunnerKind runner) {
+  return runner == RunnerKind::kSynthetic ? "synthetic" : "estimator";
+}
+
+RunnerKind parse_runner(std::string_view text, std::string_view source) {
+  for (const RunnerKind runner : {RunnerKind::kEstimator, RunnerKind::kSynthetic}) {
+    if (text == to_string(runner)) {
+      return runner;
+    }
+  }
+  fail(source, "daemon.runner",
+       "must be \"estimator\" or \"synthetic\", not \"" + std::string(text) + "\"");
+}
+
 void validate(const DaemonConfig& config) {
   const std::string& source = config.source;
-  if (config.runner != "estimator" && config.runner != "synthetic") {
-    fail(source, "daemon.runner",
-         "must be \"estimator\" or \"synthetic\", not \"" + config.runner + "\"");
-  }
   if (config.devices.empty()) {
     fail(source, "device", "no device configured (add a [[device]] table or --device)");
   }
@@ -471,10 +490,6 @@ void validate(const DaemonConfig& config) {
   for (const auto& device : config.devices) {
     if (!ids.insert(device.id).second) {
       fail(source, "device", "id '" + device.id + "' is used twice (ids must be unique)");
-    }
-    if (device.method != "default" && device.method != "paper") {
-      fail(source, "device " + device.id + ".method",
-           "must be \"default\" or \"paper\", not \"" + device.method + "\"");
     }
   }
 }

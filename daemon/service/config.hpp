@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "daemon/dds/network_settings.hpp"
+#include "estimator/calibration.hpp"
 
 namespace gravitas::daemon::service {
 
@@ -16,8 +17,21 @@ struct DeviceConfig {
   std::string id;     ///< unique per daemon: DDS key and store id
   std::string model;  ///< embedded model name ("two-link", "six-dof") or a device TOML file
   std::uint64_t seed = 1;
-  std::string method = "default";  ///< "default" or "paper"
+  estimator::Method method = estimator::Method::kDefault;  ///< parsed from "default" or "paper"
 };
+
+/// What runs the devices' cycles (daemon.runner, --runner; see embedded_config()).
+enum class RunnerKind : std::uint8_t {
+  kEstimator,  ///< "estimator": the estimator calibrates the simulated device
+  kSynthetic,  ///< "synthetic": a deterministic, seeded result after synthetic.cycle_time
+};
+
+/// "estimator" or "synthetic", as daemon.runner spells it.
+[[nodiscard]] std::string_view to_string(RunnerKind runner);
+
+/// Reads daemon.runner's spelling. Throws std::invalid_argument "<source>: daemon.runner: must
+/// be "estimator" or "synthetic", not "<text>"".
+[[nodiscard]] RunnerKind parse_runner(std::string_view text, std::string_view source);
 
 struct Thresholds {
   double max_current_fraction_warn = 1.0;  ///< WARN above this peak |current| / limit
@@ -37,7 +51,7 @@ struct RetentionConfig {
 };
 
 struct DaemonConfig {
-  std::string runner = "estimator";  ///< "estimator" or "synthetic" (see embedded_config())
+  RunnerKind runner = RunnerKind::kEstimator;
   bool test_mode = false;
   std::uint64_t cycles = 0;  ///< per device; 0: run until stopped
   unsigned workers = 0;      ///< cycles at once; 0: one per core
@@ -72,7 +86,7 @@ struct DaemonConfig {
 /// Parses a --device flag: "MODEL", "ID=MODEL" or "ID=MODEL:SEED". Throws std::invalid_argument.
 [[nodiscard]] DeviceConfig parse_device_flag(std::string_view text, std::size_t index);
 
-/// Checks cross-field rules (unique ids, known runner, ...). Throws std::invalid_argument.
+/// Checks cross-field rules (unique ids, a device at all, ...). Throws std::invalid_argument.
 void validate(const DaemonConfig& config);
 
 }  // namespace gravitas::daemon::service

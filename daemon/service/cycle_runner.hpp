@@ -11,6 +11,7 @@
 #include "daemon/dds/command.hpp"
 #include "daemon/service/config.hpp"
 #include "estimator/calibration_result.hpp"
+#include "plant/fault.hpp"
 
 namespace gravitas::daemon::service {
 
@@ -30,9 +31,10 @@ class CycleRunner {
                                                           const std::stop_token& stop,
                                                           const ProgressFn& progress) = 0;
 
-  /// Queues a fault for the device, applied at the start of the next cycle. Thread-safe.
-  /// Returns an empty string when accepted, else why not.
-  virtual std::string inject_fault(const dds::FaultArguments& fault) = 0;
+  /// Queues a fault for the device (joint 0-based, as dds::check_command made it), applied at
+  /// the start of the next cycle. Thread-safe. Returns an empty string when accepted, else why
+  /// not.
+  virtual std::string inject_fault(const plant::FaultSpec& fault) = 0;
   /// Queues removal of every injected fault. Thread-safe.
   virtual void clear_faults() = 0;
 

@@ -427,7 +427,7 @@ struct Service::Impl {
             reply.reason(refused);
           } else {
             reply.reason("fault " + std::string(plant::to_string(command.fault->kind)) +
-                         " on joint " + std::to_string(command.fault->joint) + " of " +
+                         " on joint " + std::to_string(command.fault->joint + 1) + " of " +
                          command.device_id + " takes effect from the next cycle");
             log(Priority::kWarning, "TEST MODE: " + reply.reason());
           }

@@ -29,7 +29,7 @@ class SyntheticCycleRunner final : public CycleRunner {
 
   std::optional<estimator::CalibrationResult> run(std::uint64_t cycle, const std::stop_token& stop,
                                                   const ProgressFn& progress) override {
-    std::vector<dds::FaultArguments> faults;
+    std::vector<plant::FaultSpec> faults;
     {
       std::lock_guard lock(mutex_);
       faults = faults_;
@@ -63,7 +63,7 @@ class SyntheticCycleRunner final : public CycleRunner {
 
     result.device = device_.model;
     result.seed = device_.seed;
-    result.method = device_.method;
+    result.method = std::string(estimator::to_string(device_.method));
     result.status = "ok";
     result.sim_time_s = sim_time_s;
     for (int j = 0; j < joints_; ++j) {
@@ -74,7 +74,7 @@ class SyntheticCycleRunner final : public CycleRunner {
       double gain = kGainDegPerV[index];
       double offset = kOffsetDeg[index];
       for (const auto& fault : faults) {
-        if (fault.joint != j + 1) {
+        if (fault.joint != j) {
           continue;
         }
         if (fault.kind == plant::FaultKind::kSensorGain) {
@@ -125,12 +125,12 @@ class SyntheticCycleRunner final : public CycleRunner {
     return sd > 0.0 ? sd : otherwise;
   }
 
-  std::string inject_fault(const dds::FaultArguments& fault) override {
-    if (fault.joint < 1 || fault.joint > joints_) {
-      return "joint " + std::to_string(fault.joint) + " is not a joint of " + device_.id;
+  std::string inject_fault(const plant::FaultSpec& fault) override {
+    if (fault.joint < 0 || fault.joint >= joints_) {
+      return "joint " + std::to_string(fault.joint + 1) + " is not a joint of " + device_.id;
     }
     std::lock_guard lock(mutex_);
-    std::erase_if(faults_, [&](const dds::FaultArguments& f) {
+    std::erase_if(faults_, [&](const plant::FaultSpec& f) {
       return f.kind == fault.kind && f.joint == fault.joint;
     });
     faults_.push_back(fault);
@@ -148,7 +148,7 @@ class SyntheticCycleRunner final : public CycleRunner {
   const diagnostics::MeasuredModel* measured_;  ///< the model's measured spreads, if any
   std::chrono::milliseconds cycle_time_;
   std::mutex mutex_;
-  std::vector<dds::FaultArguments> faults_;
+  std::vector<plant::FaultSpec> faults_;
 };
 
 }  // namespace

@@ -34,7 +34,7 @@ class SleepyRunner : public CycleRunner {
     result.status = "ok";
     return result;
   }
-  std::string inject_fault(const dds::FaultArguments& /*fault*/) override { return {}; }
+  std::string inject_fault(const plant::FaultSpec& /*fault*/) override { return {}; }
   void clear_faults() override {}
 
  private:

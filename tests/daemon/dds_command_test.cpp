@@ -50,7 +50,7 @@ TEST(Command, AcceptsTheWellFormedOnes) {
                     policy(true));
   ASSERT_TRUE(check.command) << check.reason;
   EXPECT_EQ(check.command->kind, CommandKind::kInjectFault);
-  EXPECT_EQ(check.command->fault->joint, 6);
+  EXPECT_EQ(check.command->fault->joint, 5);  // 0-based, as the plant takes it
   EXPECT_DOUBLE_EQ(check.command->fault->magnitude, 0.01);
   EXPECT_EQ(check.command->fault->kind, plant::FaultKind::kSensorGain);
   EXPECT_EQ(check.command->fault->profile, plant::FaultProfile::kStep);

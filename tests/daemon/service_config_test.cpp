@@ -188,7 +188,7 @@ token = "secret"
   ASSERT_EQ(config.devices.size(), 2U);
   EXPECT_EQ(config.devices[1].id, "b");
   EXPECT_EQ(config.devices[1].seed, 8U);
-  EXPECT_EQ(config.devices[1].method, "paper");
+  EXPECT_EQ(config.devices[1].method, estimator::Method::kPaper);
   EXPECT_DOUBLE_EQ(config.thresholds.max_current_fraction_warn, 0.8);
   EXPECT_EQ(config.thresholds.stale_after_intervals, 5);
   EXPECT_EQ(config.storage_path, "/tmp/x.db");

@@ -32,7 +32,7 @@ class ThrowingRunner final : public CycleRunner {
     // What the estimator said of a zero gravity vector: the model's name, not the device's.
     throw std::invalid_argument("device 'two-link': gravity vector is not valid");
   }
-  std::string inject_fault(const dds::FaultArguments& /*fault*/) override { return "no"; }
+  std::string inject_fault(const plant::FaultSpec& /*fault*/) override { return "no"; }
   void clear_faults() override {}
 };
 

@@ -26,7 +26,7 @@ endfunction()
 gravitas_fuzz_target(config ${PROJECT_SOURCE_DIR}/daemon/service/config.cpp
                      ${PROJECT_SOURCE_DIR}/daemon/time/duration.cpp
                      ${PROJECT_SOURCE_DIR}/daemon/dds/security.cpp)
-target_link_libraries(fuzz_config PRIVATE gravitas_plant tomlplusplus::tomlplusplus
+target_link_libraries(fuzz_config PRIVATE gravitas_estimator gravitas_plant tomlplusplus::tomlplusplus
                                           gravitas_warnings)
 
 gravitas_fuzz_target(device)

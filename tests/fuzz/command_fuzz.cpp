@@ -84,7 +84,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     const int joints =
         policy.joint_counts[static_cast<std::size_t>(device - policy.device_ids.begin())];
-    if (!policy.test_mode || command.fault->joint < 1 || command.fault->joint > joints) {
+    if (!policy.test_mode || command.fault->joint < 0 || command.fault->joint >= joints) {
       std::abort();
     }
   }
