@@ -22,7 +22,7 @@ struct CalibrateOptions {
   std::string device = "two-link";
   std::uint64_t seed = 1;
   int trials = 1;
-  std::string method = "default";
+  estimator::Method method = estimator::Method::kDefault;
   std::string format = "table";
   std::string trace;
 };
@@ -45,12 +45,10 @@ void write_trace(const std::string& path, const std::vector<estimator::Calibrati
 }
 
 void run(const CalibrateOptions& o) {
-  const auto method = estimator::method_from_string(o.method);
-  if (!method) throw std::invalid_argument("--method must be 'paper' or 'default'");
   if (o.trials < 1) throw std::invalid_argument("--trials must be at least 1");
   const plant::DeviceModel device = plant::load_device(o.device);
   const estimator::CalibrationModel model =
-      estimator::make_calibration_model(device.description, estimator::options_for(*method));
+      estimator::make_calibration_model(device.description, estimator::options_for(o.method));
   estimator::CalibrationData data;
   std::vector<estimator::CalibrationResult> runs;
   for (int t = 0; t < o.trials; ++t) {
@@ -94,7 +92,13 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--trials", options->trials,
                   "Seeded trials (seed, seed + 1, ...); more than one prints the paper's Table 1")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--method", options->method, "paper (degree 2, no refinement) or default")
+  // Checked against the names, then parsed once here: the rest sees estimator::Method.
+  cmd->add_option_function<std::string>(
+         "--method",
+         [options](const std::string& name) {
+           options->method = *estimator::method_from_string(name);
+         },
+         "paper (degree 2, no refinement) or default")
       ->check(CLI::IsMember({"paper", "default"}));
   cmd->add_option("--format", options->format, "table or json")
       ->check(CLI::IsMember({"table", "json"}));

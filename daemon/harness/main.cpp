@@ -40,11 +40,17 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "run scenario files in process and report");
   std::vector<std::string> files;
   std::string format = "table";
-  std::string method = "default";
+  auto method = gravitas::estimator::Method::kDefault;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   run->add_option("FILE", files, "scenario TOML files (docs/HARNESS.md)")->required();
   run->add_option("--format", format, "table or json")->check(CLI::IsMember({"table", "json"}));
-  run->add_option("--method", method, "calibration method: default or paper")
+  // Checked against the names, then parsed once here: the run sees estimator::Method.
+  run->add_option_function<std::string>(
+         "--method",
+         [&method](const std::string& name) {
+           method = *gravitas::estimator::method_from_string(name);
+         },
+         "calibration method: default or paper")
       ->check(CLI::IsMember({"default", "paper"}));
   run->add_option("--jobs", jobs, "scenarios run in parallel")->check(CLI::Range(1, 64));
   int seeds = 1;
@@ -163,8 +169,7 @@ int main(int argc, char** argv) {
       }
     }
     HarnessOptions options;
-    options.calibration =
-        gravitas::estimator::options_for(*gravitas::estimator::method_from_string(method));
+    options.calibration = gravitas::estimator::options_for(method);
     options.jobs = jobs;
     const auto outcomes = run_scenarios(scenarios, options);
     print_report(outcomes, format);
