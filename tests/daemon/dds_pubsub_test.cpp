@@ -88,7 +88,7 @@ TEST(HealthAssessment, VerdictPerJointStatus) {
 
   auto wide = two_link_result();
   wide.joints[0].offset_ci95_deg = {-18.5, -16.5};
-  service::DeviceConfig config{"d", "two-link", 1, "default"};
+  service::DeviceConfig config{"d", "two-link", 1, estimator::Method::kDefault};
   health = service::assess_cycle(config, wide, 1, 0, service::Thresholds{});
   EXPECT_EQ(health[0].level(), 1);
   EXPECT_NE(health[0].message().find("offset uncertain"), std::string::npos);

@@ -222,7 +222,10 @@ TEST(Config, BadFilesNameTheKeyAndTheProblem) {
   expect_rejected("[schedule]\nintervall = \"5s\"\n" + device, "schedule.intervall");
   expect_rejected("[dds]\ndomain = 500\n" + device, "dds.domain");
   expect_rejected("[dds]\ndomain = \"x\"\n" + device, "dds.domain");
-  expect_rejected("[daemon]\nrunner = \"magic\"\n" + device, "daemon.runner");
+  expect_rejected("[daemon]\nrunner = \"magic\"\n" + device,
+                  "bad.toml: daemon.runner: must be \"estimator\" or \"synthetic\", not \"magic\"");
+  expect_rejected(device + "method = \"x\"\n",
+                  "bad.toml: device a.method: must be \"default\" or \"paper\", not \"x\"");
   expect_rejected("[[device]]\nmodel = \"two-link\"\n", "device[0].id");
   expect_rejected(device + device, "used twice");
   expect_rejected("[[device]]\nid = \"a\"\nmodel = \"two-link\"\nseed = -3\n", "seed");
@@ -237,6 +240,29 @@ TEST(Config, BadFilesNameTheKeyAndTheProblem) {
                   "storage.retention_interval");
   expect_rejected("this is = = not toml", "TOML syntax error");
   expect_rejected("[daemon]\ncycles = 1\n", "no device configured");
+}
+
+// Runner and method are parsed when read: the config holds enums, --runner is read alike.
+TEST(Config, RunnerAndMethodAreParsedWhenRead) {
+  const auto config = parse_config(
+      "[daemon]\nrunner = \"synthetic\"\n[[device]]\nid = \"a\"\nmodel = \"two-link\"\n"
+      "method = \"paper\"\n[[device]]\nid = \"b\"\nmodel = \"two-link\"\n",
+      "kinds.toml");
+  EXPECT_EQ(config.runner, RunnerKind::kSynthetic);
+  EXPECT_EQ(config.devices[0].method, estimator::Method::kPaper);
+  EXPECT_EQ(config.devices[1].method, estimator::Method::kDefault);
+  EXPECT_EQ(parse_config(embedded_config(), "embedded").runner, RunnerKind::kEstimator);
+  EXPECT_EQ(parse_runner("estimator", "flags"), RunnerKind::kEstimator);
+  for (const RunnerKind runner : {RunnerKind::kEstimator, RunnerKind::kSynthetic}) {
+    EXPECT_EQ(parse_runner(to_string(runner), "flags"), runner);
+  }
+  try {
+    (void)parse_runner("Synthetic", "flags");
+    ADD_FAILURE() << "accepted 'Synthetic'";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "flags: daemon.runner: must be \"estimator\" or \"synthetic\", not \"Synthetic\"");
+  }
 }
 
 TEST(Config, FleetKeysHaveDefaultsAndChecks) {
