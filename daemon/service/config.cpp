@@ -153,7 +153,8 @@ void read_value(const toml::table* table, std::string_view source, const std::st
   if (node == nullptr) {
     return;
   }
-  const auto value = node->value<T>();
+  // The type is checked before the value is read: toml++ converts a float to an integer
+  // without a range check (domain = 2e32 was undefined behaviour, found by fuzz_config).
   if constexpr (std::is_same_v<T, double>) {
     if (!node->is_number()) {
       fail(source, prefix + key, std::string("must be a ") + type_name);
@@ -171,7 +172,7 @@ void read_value(const toml::table* table, std::string_view source, const std::st
       fail(source, prefix + key, std::string("must be a ") + type_name);
     }
   }
-  out = *value;
+  out = *node->value<T>();
 }
 
 std::chrono::milliseconds read_duration(const toml::table* table, std::string_view source,

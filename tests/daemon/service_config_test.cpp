@@ -222,6 +222,9 @@ TEST(Config, BadFilesNameTheKeyAndTheProblem) {
   expect_rejected("[schedule]\nintervall = \"5s\"\n" + device, "schedule.intervall");
   expect_rejected("[dds]\ndomain = 500\n" + device, "dds.domain");
   expect_rejected("[dds]\ndomain = \"x\"\n" + device, "dds.domain");
+  // A float where an integer belongs is refused by type before toml++ converts it (2e32 does
+  // not fit an int64: undefined behaviour under UBSan, tests/fuzz/corpus/config).
+  expect_rejected("[dds]\ndomain = 2e32\n" + device, "dds.domain: must be a integer");
   expect_rejected("[daemon]\nrunner = \"magic\"\n" + device,
                   "bad.toml: daemon.runner: must be \"estimator\" or \"synthetic\", not \"magic\"");
   expect_rejected(device + "method = \"x\"\n",
