@@ -10,7 +10,6 @@
 #include <string_view>
 
 #include "daemon/gravitasd/estimator_cycle_runner.hpp"
-#include "daemon/service/duration.hpp"
 #include "daemon/service/log.hpp"
 #include "daemon/service/synthetic_cycle_runner.hpp"
 #include "daemon/store/fault_tracker.hpp"
@@ -18,6 +17,7 @@
 #include "daemon/store/rebaseline_marks.hpp"
 #include "daemon/store/retention_worker.hpp"
 #include "daemon/store/retry_queue.hpp"
+#include "daemon/time/duration.hpp"
 #include "diagnostics/health.hpp"
 #include "estimator/joint_status.hpp"
 
@@ -45,12 +45,13 @@ nlohmann::json config_json(const service::DaemonConfig& config) {
     devices.push_back({{"id", device.id},
                        {"model", device.model},
                        {"seed", device.seed},
-                       {"method", device.method}});
+                       {"method", std::string(estimator::to_string(device.method))}});
   }
-  return {{"source", config.source},        {"runner", config.runner},
-          {"test_mode", config.test_mode},  {"interval_ms", config.interval.count()},
-          {"cycles", config.cycles},        {"devices", devices},
-          {"dds_domain", config.domain_id}, {"localhost_only", config.network.localhost_only}};
+  return {
+      {"source", config.source},        {"runner", std::string(service::to_string(config.runner))},
+      {"test_mode", config.test_mode},  {"interval_ms", config.interval.count()},
+      {"cycles", config.cycles},        {"devices", devices},
+      {"dds_domain", config.domain_id}, {"localhost_only", config.network.localhost_only}};
 }
 
 std::optional<double> keep_days(double days) {
@@ -64,7 +65,7 @@ std::string describe(const service::RetentionConfig& retention) {
   return "traces " + age(keep_days(retention.trace_max_age_days)) + ", verdicts " +
          age(keep_days(retention.verdict_max_age_days)) + ", cycles " +
          age(keep_days(retention.cycle_max_age_days)) + ", a pass every " +
-         service::format_duration(retention.interval);
+         time::format_duration(retention.interval);
 }
 
 void log_pass(const store::RetentionReport& report) {
@@ -162,7 +163,7 @@ class StoreCycleSink final : public service::CycleSink {
  public:
   explicit StoreCycleSink(const service::DaemonConfig& config)
       : path_(config.storage_path),
-        runner_(config.runner),
+        runner_(service::to_string(config.runner)),
         config_json_(config_json(config)),
         retention_config_(config.retention) {
     try {
@@ -447,8 +448,8 @@ class StoreCycleSink final : public service::CycleSink {
                      ". gravitasd keeps running: completed cycles wait in memory (at most " +
                      std::to_string(policy.capacity) +
                      "; beyond that the oldest is dropped and counted), storing is retried after " +
-                     service::format_duration(policy.first_delay) + " doubling up to " +
-                     service::format_duration(policy.max_delay) + ", and it resumes by itself");
+                     time::format_duration(policy.first_delay) + " doubling up to " +
+                     time::format_duration(policy.max_delay) + ", and it resumes by itself");
   }
 
   std::string path_;
@@ -472,7 +473,7 @@ std::unique_ptr<service::CycleSink> make_cycle_sink(const service::DaemonConfig&
 
 std::unique_ptr<service::CycleRunner> make_cycle_runner(const service::DaemonConfig& config,
                                                         const service::DeviceConfig& device) {
-  if (config.runner == "synthetic") {
+  if (config.runner == service::RunnerKind::kSynthetic) {
     return service::make_synthetic_runner(config, device);
   }
   return make_estimator_runner(config, device);

@@ -12,12 +12,15 @@
 
 #include "daemon/dds/qos.hpp"
 #include "daemon/service/config.hpp"
-#include "daemon/service/duration.hpp"
+#include "daemon/time/duration.hpp"
 
 namespace gravitas::daemon::service {
 namespace {
 
 using std::chrono::milliseconds;
+using time::format_duration;
+using time::kMaxDuration;
+using time::parse_duration;
 
 TEST(Duration, ParsesTheDocumentedForms) {
   EXPECT_EQ(parse_duration("0"), milliseconds(0));
@@ -28,8 +31,41 @@ TEST(Duration, ParsesTheDocumentedForms) {
   EXPECT_EQ(parse_duration("1h30m"), milliseconds(5400000));
 }
 
+// The CLI's spellings, spaces and decimals: the one grammar of daemon/time.
+TEST(Duration, ParsesTheSpellingsTheCliReads) {
+  EXPECT_EQ(parse_duration("10min"), milliseconds(600000));
+  EXPECT_EQ(parse_duration("1.5s"), milliseconds(1500));
+  EXPECT_EQ(parse_duration("1 s"), milliseconds(1000));
+  EXPECT_EQ(parse_duration(" 1h 30min "), milliseconds(5400000));
+  EXPECT_EQ(parse_duration("2 Days"), milliseconds(2LL * 86400 * 1000));
+  EXPECT_EQ(parse_duration("1w"), kMaxDuration);
+  EXPECT_EQ(parse_duration("1000us"), milliseconds(1));
+}
+
+void expect_duration_refused(const std::string& text, const std::string& needle) {
+  try {
+    (void)parse_duration(text);
+    ADD_FAILURE() << "accepted '" << text << "'";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(Duration, RefusesABareNumberSayingToAddAUnit) {
+  expect_duration_refused("10", "a unit is missing after 10: add one, e.g. 10s");
+  expect_duration_refused("5", "a unit is missing after 5: add one, e.g. 5s");
+  expect_duration_refused("1h30", "a unit is missing after 30: add one, e.g. 30s");
+}
+
+TEST(Duration, RefusesWhatIsFinerThanAMillisecond) {
+  for (const char* fine : {"1500us", "0.5ms", "1.0001s"}) {
+    expect_duration_refused(fine, "finer than a millisecond");
+  }
+}
+
 TEST(Duration, RejectsBadTextWithTheAcceptedForms) {
-  for (const char* bad : {"", "5", "-1s", "1.5s", "10x", "s", "1 s", "99999999999h"}) {
+  for (const char* bad :
+       {"", "5", "-1s", "1.5us", "1.s", "10x", "s", "1 fortnight", "99999999999h"}) {
     try {
       (void)parse_duration(bad);
       ADD_FAILURE() << "accepted '" << bad << "'";
@@ -152,7 +188,7 @@ token = "secret"
   ASSERT_EQ(config.devices.size(), 2U);
   EXPECT_EQ(config.devices[1].id, "b");
   EXPECT_EQ(config.devices[1].seed, 8U);
-  EXPECT_EQ(config.devices[1].method, "paper");
+  EXPECT_EQ(config.devices[1].method, estimator::Method::kPaper);
   EXPECT_DOUBLE_EQ(config.thresholds.max_current_fraction_warn, 0.8);
   EXPECT_EQ(config.thresholds.stale_after_intervals, 5);
   EXPECT_EQ(config.storage_path, "/tmp/x.db");
@@ -186,7 +222,13 @@ TEST(Config, BadFilesNameTheKeyAndTheProblem) {
   expect_rejected("[schedule]\nintervall = \"5s\"\n" + device, "schedule.intervall");
   expect_rejected("[dds]\ndomain = 500\n" + device, "dds.domain");
   expect_rejected("[dds]\ndomain = \"x\"\n" + device, "dds.domain");
-  expect_rejected("[daemon]\nrunner = \"magic\"\n" + device, "daemon.runner");
+  // A float where an integer belongs is refused by type before toml++ converts it (2e32 does
+  // not fit an int64: undefined behaviour under UBSan, tests/fuzz/corpus/config).
+  expect_rejected("[dds]\ndomain = 2e32\n" + device, "dds.domain: must be a integer");
+  expect_rejected("[daemon]\nrunner = \"magic\"\n" + device,
+                  "bad.toml: daemon.runner: must be \"estimator\" or \"synthetic\", not \"magic\"");
+  expect_rejected(device + "method = \"x\"\n",
+                  "bad.toml: device a.method: must be \"default\" or \"paper\", not \"x\"");
   expect_rejected("[[device]]\nmodel = \"two-link\"\n", "device[0].id");
   expect_rejected(device + device, "used twice");
   expect_rejected("[[device]]\nid = \"a\"\nmodel = \"two-link\"\nseed = -3\n", "seed");
@@ -195,10 +237,35 @@ TEST(Config, BadFilesNameTheKeyAndTheProblem) {
   expect_rejected("[storage]\ntrace_max_age_days = -1\n" + device, "storage.trace_max_age_days");
   expect_rejected("[storage]\ncycle_max_age_days = \"1d\"\n" + device,
                   "storage.cycle_max_age_days");
-  expect_rejected("[storage]\nretention_interval = \"1d\"\n" + device,
+  expect_rejected("[storage]\nretention_interval = \"1 fortnight\"\n" + device,
+                  "storage.retention_interval");
+  expect_rejected("[storage]\nretention_interval = \"8d\"\n" + device,
                   "storage.retention_interval");
   expect_rejected("this is = = not toml", "TOML syntax error");
   expect_rejected("[daemon]\ncycles = 1\n", "no device configured");
+}
+
+// Runner and method are parsed when read: the config holds enums, --runner is read alike.
+TEST(Config, RunnerAndMethodAreParsedWhenRead) {
+  const auto config = parse_config(
+      "[daemon]\nrunner = \"synthetic\"\n[[device]]\nid = \"a\"\nmodel = \"two-link\"\n"
+      "method = \"paper\"\n[[device]]\nid = \"b\"\nmodel = \"two-link\"\n",
+      "kinds.toml");
+  EXPECT_EQ(config.runner, RunnerKind::kSynthetic);
+  EXPECT_EQ(config.devices[0].method, estimator::Method::kPaper);
+  EXPECT_EQ(config.devices[1].method, estimator::Method::kDefault);
+  EXPECT_EQ(parse_config(embedded_config(), "embedded").runner, RunnerKind::kEstimator);
+  EXPECT_EQ(parse_runner("estimator", "flags"), RunnerKind::kEstimator);
+  for (const RunnerKind runner : {RunnerKind::kEstimator, RunnerKind::kSynthetic}) {
+    EXPECT_EQ(parse_runner(to_string(runner), "flags"), runner);
+  }
+  try {
+    (void)parse_runner("Synthetic", "flags");
+    ADD_FAILURE() << "accepted 'Synthetic'";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "flags: daemon.runner: must be \"estimator\" or \"synthetic\", not \"Synthetic\"");
+  }
 }
 
 TEST(Config, FleetKeysHaveDefaultsAndChecks) {
