@@ -346,7 +346,7 @@ class StoreCycleSink final : public service::CycleSink {
     p.record.device_id = cycle.device->id;
     p.record.started_unix_s = unix_s(cycle.started_ns);
     p.record.ended_unix_s = p.finished_unix_s;
-    p.record.settings = {{"method", cycle.device->method},
+    p.record.settings = {{"method", std::string(estimator::to_string(cycle.device->method))},
                          {"runner", runner_},
                          {"seed", cycle.device->seed},
                          {"daemon_cycle", cycle.cycle}};

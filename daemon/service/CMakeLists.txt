@@ -13,6 +13,8 @@ add_library(gravitas_service STATIC
   rebaseline.cpp
   notifier.cpp
   service.cpp
+  service_commands.cpp
+  service_cycles.cpp
   signals.cpp
   synthetic_cycle_runner.cpp)
 target_include_directories(gravitas_service PUBLIC ${PROJECT_SOURCE_DIR})

@@ -111,6 +111,11 @@ TEST_F(GravitasdTest, CyclesFlagRunsNCyclesStoresThemAndExitsZero) {
   daemon::store::VerdictFilter verdicts;
   verdicts.device_id = "hand-1";
   EXPECT_EQ(history.verdicts(verdicts).size(), 8U);
+  // The cycle's settings say, by name, how it ran.
+  const auto first = history.cycle(1, false);
+  ASSERT_TRUE(first.has_value());
+  EXPECT_EQ(first->settings.at("method"), "default") << first->settings.dump();
+  EXPECT_EQ(first->settings.at("runner"), "synthetic") << first->settings.dump();
 
   // `gravitas history` shows them: 4 cycles x 2 joints.
   const auto [cli_code, output] =

@@ -1,0 +1,215 @@
+
+#include <algorithm>
+#include <chrono>
+#include <exception>
+#include <optional>
+#include <vector>
+
+#include "daemon/dds/command.hpp"
+#include "daemon/dds/command_server.hpp"
+#include "daemon/dds/conversions.hpp"
+#include "daemon/dds/daemon_publisher.hpp"
+#include "daemon/dds/participant.hpp"
+#include "daemon/service/command_admission.hpp"
+#include "daemon/service/cycle_pool.hpp"
+#include "daemon/service/device_slot.hpp"
+#include "daemon/service/health_assessment.hpp"
+#include "daemon/service/log.hpp"
+#include "daemon/service/notifier.hpp"
+#include "daemon/service/rebaseline.hpp"
+#include "daemon/service/service_impl.hpp"
+#include "daemon/time/duration.hpp"
+#include "diagnostics/monitor.hpp"
+
+namespace gravitas::daemon::service {
+
+using time::format_duration;
+
+bool Service::Impl::device_finished(const DeviceSlot& slot) const {
+  return !slot.runner || (config.cycles > 0 && slot.cycles_done >= config.cycles);
+}
+
+bool Service::Impl::all_finished() const {
+  return config.cycles > 0 &&
+         std::all_of(devices.begin(), devices.end(),
+                     [&](const DeviceSlot& slot) { return device_finished(slot); });
+}
+
+void Service::Impl::start_cycle(DeviceSlot& slot, Clock::time_point now) {
+  const dds::CycleStamp stamp{slot.config.id, slot.cycles_done + 1, wall_ns()};
+  // The interval is between cycle starts, moved by the jitter.
+  slot.next_due =
+      now + jittered_interval(config.interval, config.jitter, slot.config.id, stamp.cycle);
+  slot.running = true;
+  log(Priority::kDebug,
+      "cycle " + std::to_string(stamp.cycle) + " of " + slot.config.id + " started");
+  dds::ProgressRelay* relay = &progress;
+  pool.start(slot.config.id, stamp.cycle, slot.runner,
+             [relay, stamp](const estimator::TracePoint& point) {
+               relay->publish(dds::to_msg(point, stamp));
+             });
+}
+
+DeviceSlot* Service::Impl::find_slot(const std::string& id) {
+  const auto it = std::find_if(devices.begin(), devices.end(),
+                               [&](const DeviceSlot& slot) { return slot.config.id == id; });
+  return it == devices.end() ? nullptr : &*it;
+}
+
+// Stores and publishes every cycle that ended; the ones abandoned earlier are only noted.
+void Service::Impl::finish_cycles() {
+  for (auto& done : pool.take_finished()) {
+    DeviceSlot* slot = find_slot(done.device_id);
+    if (slot != nullptr) {
+      slot->running = false;
+    }
+    if (done.abandoned) {
+      log(Priority::kNotice, "cycle " + std::to_string(done.cycle) + " of " + done.device_id +
+                                 " ended after it was abandoned; nothing of it stored");
+    } else if (slot != nullptr) {
+      finish_cycle(*slot, done);
+    }
+    if (slot != nullptr) {
+      apply_rebaselines_after_cycle(*slot);
+    }
+  }
+}
+
+// Stores and publishes a cycle that ended.
+void Service::Impl::finish_cycle(DeviceSlot& slot, FinishedCycle& w) {
+  auto& outcome = w.outcome;
+  if (outcome.error) {
+    fail_cycle(slot, w.cycle, outcome.error);
+    return;
+  }
+  if (!outcome.result) {
+    ++cycles_abandoned;
+    log(Priority::kNotice, "cycle " + std::to_string(w.cycle) + " of " + slot.config.id +
+                               " abandoned (stop requested); nothing stored");
+    return;
+  }
+  auto& result = *outcome.result;
+  result.wall_time_s = std::chrono::duration<double>(Clock::now() - w.started).count();
+  const std::int64_t finished_ns = wall_ns();
+  slot.diagnostics_model.limits = cycle_limits(config.thresholds);
+  HealthRecord health;
+  health.verdict =
+      diagnostics::assess(slot.diagnostics_model, slot.diagnostics_data, slot.config.id, result);
+  health.model = result.device;
+  health.cycle = w.cycle;
+  health.stamp_ns = finished_ns;
+  health.results = result.joints;
+
+  CompletedCycle completed;
+  completed.device = &slot.config;
+  completed.cycle = w.cycle;
+  completed.started_ns = w.started_ns;
+  completed.finished_ns = finished_ns;
+  completed.result = &result;
+  completed.health = &health.verdict;
+  // Stored first: what is published with store_state "ok" is in the history. While the
+  // store fails the cycle waits in the sink's queue and is published all the same.
+  const bool stored = sink->store(completed);
+  store_status = sink->status();
+
+  const std::string what = slot.config.id + " cycle " + std::to_string(w.cycle);
+  log_publish_error(what, publisher->publish_result(dds::to_msg(
+                              result, dds::CycleStamp{slot.config.id, w.cycle, finished_ns})));
+  publish_health(what, health);
+
+  log_changes(slot, health.verdict);
+  slot.cycles_done = w.cycle;
+  slot.last_completed = Clock::now();
+  slot.stale = false;
+  const diagnostics::Level worst = health.verdict.level;
+  slot.last_health = std::move(health);
+  ++cycles_completed;
+
+  const std::string line =
+      slot.config.id + " cycle " + std::to_string(w.cycle) + ": " + result.status +
+      ", worst joint " + std::string(diagnostics::to_string(worst)) + " (" +
+      std::to_string(cycles_completed) + " cycles completed" +
+      (stored ? ")"
+              : "; not stored yet: store " + std::string(store_state_name(store_status.state)) +
+                    ", " + std::to_string(store_status.queued) + " cycle(s) waiting)");
+  log(worst >= diagnostics::Level::kError ? Priority::kWarning : Priority::kInfo, line);
+  notifier.status(line);
+}
+
+// A cycle that threw is that device's ERROR: logged, in its health (keeping the last
+// estimates), nothing stored; it counts as the device's cycle, and the next one runs on
+// schedule. The other devices go on.
+void Service::Impl::fail_cycle(DeviceSlot& slot, std::uint64_t cycle,
+                               const std::exception_ptr& error) {
+  std::string what = "unknown error";
+  try {
+    std::rethrow_exception(error);
+  } catch (const std::exception& e) {
+    what = e.what();
+  } catch (...) {
+  }
+  const std::string why = "cycle " + std::to_string(cycle) + " failed: " + what;
+  log(Priority::kError, device_name(slot.config) + ": " + why + "; nothing of it stored");
+  notifier.status(slot.config.id + ": " + why);
+  auto health =
+      device_error_record(slot.config, slot.last_health, slot.joints, cycle, why, wall_ns());
+  publish_health(slot.config.id, health);
+  log_changes(slot, health.verdict);
+  slot.last_health = std::move(health);
+  slot.cycles_done = cycle;
+  slot.last_completed = Clock::now();
+  slot.stale = false;
+}
+
+std::optional<std::size_t> Service::Impl::next_device_due(Clock::time_point now) const {
+  std::optional<std::size_t> best;
+  for (std::size_t i = 0; i < devices.size(); ++i) {
+    const auto& slot = devices[i];
+    if (slot.running || device_finished(slot) || slot.next_due > now) {
+      continue;
+    }
+    if (!best || slot.next_due < devices[*best].next_due) {
+      best = i;
+    }
+  }
+  return best;
+}
+
+void Service::Impl::check_stale(Clock::time_point now) {
+  if (config.interval.count() == 0) {
+    return;
+  }
+  const auto limit = config.interval * config.thresholds.stale_after_intervals;
+  for (auto& slot : devices) {
+    // A device that did not load stays ERROR with its reason: it runs no cycle to wait for.
+    if (slot.runner && !slot.stale && !slot.last_health.empty() &&
+        now - slot.last_completed > limit) {
+      slot.stale = true;
+      mark_record_stale(slot.last_health, "no completed cycle for " + format_duration(limit));
+      publish_health(slot.config.id, slot.last_health);
+      log(Priority::kWarning,
+          slot.config.id + " is STALE: no completed cycle for " + format_duration(limit));
+    }
+  }
+}
+
+// A cycle that overran schedule.cycle_timeout is abandoned: reported, its device marked
+// STALE; the other devices go on. Its outcome, if its thread ever ends, is discarded.
+void Service::Impl::abandon_overdue(Clock::time_point now) {
+  for (const auto& overdue : pool.abandon_overdue(now, config.cycle_timeout)) {
+    ++cycles_abandoned;
+    const std::string why = "cycle " + std::to_string(overdue.cycle) + " abandoned after " +
+                            format_duration(overdue.ran) + " (schedule.cycle_timeout " +
+                            format_duration(config.cycle_timeout) + ")";
+    log(Priority::kError, overdue.device_id + ": " + why + "; nothing of it stored");
+    notifier.status(overdue.device_id + ": " + why);
+    DeviceSlot* slot = find_slot(overdue.device_id);
+    if (slot != nullptr && !slot->last_health.empty()) {
+      slot->stale = true;
+      mark_record_stale(slot->last_health, why);
+      publish_health(slot->config.id, slot->last_health);
+    }
+  }
+}
+
+}  // namespace gravitas::daemon::service
