@@ -39,7 +39,7 @@ void run_health(const HealthOptions& options) {
   dds::HealthViewOptions view;
   view.domain_id = options.domain_given ? options.domain : dds::ros_domain_id().value_or(0);
   view.follow = options.follow;
-  view.format = options.format;
+  view.format = dds::parse_health_format(options.format);
   view.network.localhost_only = !options.network;
   view.network.discovery_servers = options.discovery_servers;
   if (!options.security.empty()) {

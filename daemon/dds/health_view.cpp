@@ -105,7 +105,7 @@ std::vector<gravitas::msg::JointHealth> rows(const std::map<Key, gravitas::msg::
                                              const HealthViewOptions& options) {
   std::vector<gravitas::msg::JointHealth> all;
   for (const auto& [key, joint] : state) {
-    if (joint.level() >= options.min_level) {
+    if (joint.level() >= static_cast<std::uint8_t>(options.min_level)) {
       all.push_back(joint);
     }
   }
@@ -118,15 +118,25 @@ std::vector<gravitas::msg::JointHealth> rows(const std::map<Key, gravitas::msg::
 
 }  // namespace
 
-std::uint8_t parse_level(const std::string& name) {
+diagnostics::Level parse_level(const std::string& name) {
   std::string upper;
   for (const char c : name) {
     upper += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   }
   if (const auto level = diagnostics::level_from_string(upper)) {
-    return static_cast<std::uint8_t>(*level);
+    return *level;
   }
   throw std::invalid_argument("level '" + name + "' is none of OK, WARN, ERROR, STALE");
+}
+
+HealthFormat parse_health_format(const std::string& name) {
+  if (name == "table") {
+    return HealthFormat::kTable;
+  }
+  if (name == "json") {
+    return HealthFormat::kJson;
+  }
+  throw std::invalid_argument("format '" + name + "' is none of table, json");
 }
 
 bool device_matches(const std::string& device_id, const std::vector<std::string>& patterns) {
@@ -172,18 +182,10 @@ std::string health_table(const std::vector<gravitas::msg::JointHealth>& health) 
 
 int run_health_view(const HealthViewOptions& options, std::ostream& out, std::ostream& err,
                     const std::atomic<bool>& stop) {
-  if (options.format != "table" && options.format != "json") {
-    err << "gravitas health: --format must be table or json, not '" << options.format << "'\n";
-    return 2;
-  }
-  if (options.min_level > 3) {
-    err << "gravitas health: the level must be OK, WARN, ERROR or STALE\n";
-    return 2;
-  }
   Participant participant(options.domain_id, options.network, "gravitas-health");
   SampleReader<gravitas::msg::JointHealth> reader(participant, Channel::kHealth);
   std::map<Key, gravitas::msg::JointHealth> state;
-  const bool json = options.format == "json";
+  const bool json = options.format == HealthFormat::kJson;
 
   if (!options.follow) {
     // TRANSIENT_LOCAL hands a new reader every instance's latest sample right after discovery,
@@ -265,7 +267,7 @@ int run_health_view(const HealthViewOptions& options, std::ostream& out, std::os
         continue;
       }
       state[{joint.device_id(), joint.joint()}] = joint;
-      if (joint.level() >= options.min_level) {
+      if (joint.level() >= static_cast<std::uint8_t>(options.min_level)) {
         print(joint);
       }
     }

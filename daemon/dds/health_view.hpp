@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "daemon/dds/network_settings.hpp"
+#include "diagnostics/health.hpp"
 #include "idl/gravitas.h"
 
 namespace gravitas::daemon::dds {
@@ -21,14 +22,17 @@ enum class HealthSort {
   kLevel,   ///< worst level first (STALE, ERROR, WARN, OK), then device and joint
 };
 
+/// How the view prints: a table, or one JSON object per joint (per line with follow).
+enum class HealthFormat : std::uint8_t { kTable, kJson };
+
 struct HealthViewOptions {
   int domain_id = 0;
   bool follow = false;
-  std::string format = "table";  ///< "table" or "json"
+  HealthFormat format = HealthFormat::kTable;
   /// Only these devices (exact ids, or a prefix ending in '*'); empty: every device.
   std::vector<std::string> devices;
-  /// Only joints at this level or above (0 OK, 1 WARN, 2 ERROR, 3 STALE).
-  std::uint8_t min_level = 0;
+  /// Only joints at this level or above.
+  diagnostics::Level min_level = diagnostics::Level::kOk;
   HealthSort sort = HealthSort::kDevice;
   /// Without --follow: how long to wait for the first sample before reporting no daemon.
   std::chrono::milliseconds discovery_timeout{5000};
@@ -41,7 +45,10 @@ int run_health_view(const HealthViewOptions& options, std::ostream& out, std::os
                     const std::atomic<bool>& stop);
 
 /// Parses a level name (OK, WARN, ERROR, STALE; any case). Throws std::invalid_argument.
-[[nodiscard]] std::uint8_t parse_level(const std::string& name);
+[[nodiscard]] diagnostics::Level parse_level(const std::string& name);
+
+/// Parses "table" or "json". Throws std::invalid_argument naming the accepted values.
+[[nodiscard]] HealthFormat parse_health_format(const std::string& name);
 
 /// Whether `device_id` is one of `patterns` (exact, or prefix with a trailing '*'); every id
 /// matches an empty list.

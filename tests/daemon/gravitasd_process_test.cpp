@@ -81,7 +81,7 @@ TEST_F(GravitasdTest, RunsCyclesForAFleetAndServesLiveAndLateSubscribers) {
   std::atomic<bool> stop{false};
   gdds::HealthViewOptions view;
   view.domain_id = kDomain;
-  view.format = "json";
+  view.format = gdds::HealthFormat::kJson;
   ASSERT_EQ(gdds::run_health_view(view, out, err, stop), 0) << err.str();
   const auto json = nlohmann::json::parse(out.str());
   EXPECT_EQ(json["health"].size(), 8U);
@@ -451,7 +451,7 @@ TEST_F(GravitasdTest, HealthFollowPrintsChangesAndStaleWhenTheDaemonDies) {
   gdds::HealthViewOptions view;
   view.domain_id = kDomain;
   view.follow = true;
-  view.format = "json";
+  view.format = gdds::HealthFormat::kJson;
   int code = -1;
   // `out` is only read after the view's thread has been joined.
   std::thread viewer([&] { code = gdds::run_health_view(view, out, err, stop); });
@@ -506,8 +506,10 @@ TEST_F(GravitasdTest, HealthViewSaysSoWhenNoDaemonRuns) {
   view.discovery_timeout = milliseconds(800);
   EXPECT_EQ(gdds::run_health_view(view, out, err, stop), 1);
   EXPECT_NE(err.str().find("no health received on DDS domain 188"), std::string::npos);
-  view.format = "yaml";
-  EXPECT_EQ(gdds::run_health_view(view, out, err, stop), 2);
+  EXPECT_EQ(gdds::parse_health_format("json"), gdds::HealthFormat::kJson);
+  EXPECT_THROW((void)gdds::parse_health_format("yaml"), std::invalid_argument);
+  EXPECT_EQ(gdds::parse_level("warn"), diagnostics::Level::kWarn);
+  EXPECT_THROW((void)gdds::parse_level("fine"), std::invalid_argument);
 }
 
 }  // namespace
