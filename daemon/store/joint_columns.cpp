@@ -15,8 +15,9 @@ namespace {
 constexpr bool columns_are_consistent() {
   for (std::size_t i = 0; i < kJointColumns.size(); ++i) {
     const auto& column = kJointColumns[i];
-    if (column.since_version < 1 || column.since_version > kSchemaVersion ||
-        column.bind == nullptr || column.read == nullptr) {
+    // (Not bind/read against nullptr: GCC cannot fold a function address comparison under
+    // -fsanitize=address, and every entry is built with both.)
+    if (column.since_version < 1 || column.since_version > kSchemaVersion) {
       return false;
     }
     for (const auto key : kJointKeyColumns) {
