@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include "plant/fault.hpp"
+
 namespace gravitas::diagnostics {
 
 enum class Level : std::uint8_t { kOk = 0, kWarn = 1, kError = 2, kStale = 3 };
@@ -41,8 +43,8 @@ struct Evidence {
 
 /// A candidate explanation of what is wrong with one joint.
 struct FaultHypothesis {
-  std::string kind;         ///< the plant's fault names: "sensor_gain", "tendon_slack", ...
-  int joint = 0;            ///< 1-based
+  plant::FaultKind kind = plant::FaultKind::kSensorGain;  ///< named by plant::to_string
+  int joint = 0;                                          ///< 1-based
   double confidence = 0.0;  ///< in [0, 1]; the hypotheses of one joint sum to at most 1
   std::vector<Evidence> evidence;
 };

@@ -10,14 +10,15 @@
 #include <string_view>
 
 #include "diagnostics/features.hpp"
+#include "plant/fault.hpp"
 
 namespace gravitas::diagnostics {
 
 /// One measured signature: the standardised shift of every (joint, feature) when `kind` strikes
 /// `joint`, row-major (joint_count rows of kFeatureCount values).
 struct SignatureRow {
-  const char* kind;  ///< plant fault name
-  int joint;         ///< 1-based faulty joint
+  plant::FaultKind kind;
+  int joint;  ///< 1-based faulty joint
   const double* shift;
 };
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "diagnostics/measured_models.hpp"
@@ -12,6 +13,7 @@ namespace gravitas::diagnostics {
 namespace {
 
 using estimator::JointStatus;
+using plant::FaultKind;
 
 constexpr double kNoPrior = std::numeric_limits<double>::quiet_NaN();
 
@@ -28,6 +30,9 @@ Level level_of(ChangeState s) {
 
 std::string_view status_name(JointStatus s) { return estimator::joint_status_name(s); }
 
+using Ranked = std::optional<std::pair<FaultKind, double>>;  ///< nullopt: no hypothesis
+constexpr Ranked ranked(FaultKind kind, double confidence) { return std::pair{kind, confidence}; }
+
 /// What a failed self-test most likely means, by its cause (estimator/failure_cause.hpp). The
 /// confidences are judgement from how each check fails on the simulated plant: an antagonism
 /// failure is a tendon that does not pull; a joint held on its end stop is a tendon or a drive;
@@ -37,32 +42,36 @@ std::string_view status_name(JointStatus s) { return estimator::joint_status_nam
 /// check); invalid samples are a sensor reading out of its range.
 struct CauseHypotheses {
   estimator::FailureCause cause;
-  std::array<std::pair<const char*, double>, 3> ranked;
+  std::array<Ranked, 3> ranked;
 };
-
-constexpr std::pair<const char*, double> kNoHypothesis{nullptr, 0.0};
 
 constexpr CauseHypotheses kCauseTable[] = {
     {estimator::FailureCause::kTendonAntagonism,
-     {{{"tendon_break", 0.85}, {"motor_torque", 0.1}, {"sensor_gain", 0.05}}}},
+     {{ranked(FaultKind::kTendonBreak, 0.85), ranked(FaultKind::kMotorTorque, 0.1),
+       ranked(FaultKind::kSensorGain, 0.05)}}},
     {estimator::FailureCause::kEndStop,
-     {{{"tendon_break", 0.7}, {"motor_torque", 0.2}, {"sensor_stuck", 0.1}}}},
+     {{ranked(FaultKind::kTendonBreak, 0.7), ranked(FaultKind::kMotorTorque, 0.2),
+       ranked(FaultKind::kSensorStuck, 0.1)}}},
     {estimator::FailureCause::kSensorStuck,
-     {{{"sensor_stuck", 0.9}, {"tendon_break", 0.1}, kNoHypothesis}}},
+     {{ranked(FaultKind::kSensorStuck, 0.9), ranked(FaultKind::kTendonBreak, 0.1), std::nullopt}}},
     {estimator::FailureCause::kTrackingDiverged,
-     {{{"motor_torque", 0.55}, {"tendon_break", 0.25}, {"tendon_friction", 0.2}}}},
+     {{ranked(FaultKind::kMotorTorque, 0.55), ranked(FaultKind::kTendonBreak, 0.25),
+       ranked(FaultKind::kTendonFriction, 0.2)}}},
     {estimator::FailureCause::kEstimateDiverged,
-     {{{"motor_torque", 0.55}, {"tendon_break", 0.25}, {"tendon_friction", 0.2}}}},
+     {{ranked(FaultKind::kMotorTorque, 0.55), ranked(FaultKind::kTendonBreak, 0.25),
+       ranked(FaultKind::kTendonFriction, 0.2)}}},
     {estimator::FailureCause::kInvalidSamples,
-     {{{"sensor_offset", 0.5}, {"sensor_gain", 0.3}, {"sensor_stuck", 0.2}}}},
+     {{ranked(FaultKind::kSensorOffset, 0.5), ranked(FaultKind::kSensorGain, 0.3),
+       ranked(FaultKind::kSensorStuck, 0.2)}}},
     // The device or its driver said no: nothing is known about the joint's mechanics.
-    {estimator::FailureCause::kHardwareRefused, {{kNoHypothesis, kNoHypothesis, kNoHypothesis}}},
+    {estimator::FailureCause::kHardwareRefused, {{std::nullopt, std::nullopt, std::nullopt}}},
 };
 
 /// Any other cause: a joint that does not calibrate, most often for a mechanical reason.
 constexpr CauseHypotheses kOtherCause{
     estimator::FailureCause::kNone,
-    {{{"tendon_break", 0.6}, {"motor_torque", 0.25}, {"sensor_stuck", 0.15}}}};
+    {{ranked(FaultKind::kTendonBreak, 0.6), ranked(FaultKind::kMotorTorque, 0.25),
+      ranked(FaultKind::kSensorStuck, 0.15)}}};
 
 std::vector<FaultHypothesis> self_test_hypotheses(const estimator::JointResult& jr) {
   const CauseHypotheses* entry = &kOtherCause;
@@ -72,8 +81,8 @@ std::vector<FaultHypothesis> self_test_hypotheses(const estimator::JointResult& 
   const Evidence status{"status(" + std::string(status_name(jr.status)) + ")", 1.0, 0.0};
   const Evidence cause{"cause(" + std::string(estimator::to_string(jr.cause)) + ")", 1.0, 0.0};
   std::vector<FaultHypothesis> out;
-  for (const auto& [kind, confidence] : entry->ranked) {
-    if (kind != nullptr) out.push_back({kind, jr.joint, confidence, {status, cause}});
+  for (const auto& ranked : entry->ranked) {
+    if (ranked) out.push_back({ranked->first, jr.joint, ranked->second, {status, cause}});
   }
   return out;
 }
@@ -287,8 +296,8 @@ DeviceHealth assess(const DiagnosticsModel& model, DiagnosticsData& data,
       jh.hypotheses = ranked;
       if (!ranked.empty()) {
         std::ostringstream msg;
-        msg << "parameter drift, most likely " << ranked.front().kind << " on joint "
-            << ranked.front().joint;
+        msg << "parameter drift, most likely " << plant::to_string(ranked.front().kind)
+            << " on joint " << ranked.front().joint;
         jh.message = msg.str();
       }
     }

@@ -18,21 +18,22 @@ Row row(std::initializer_list<std::pair<Feature, double>> entries) {
 
 }  // namespace
 
-bool two_sided_kind(std::string_view kind) {
-  const std::optional<plant::FaultKind> k = plant::fault_kind_from_string(kind);
-  return k == plant::FaultKind::kSensorGain || k == plant::FaultKind::kSensorOffset;
+bool two_sided_kind(plant::FaultKind kind) {
+  return kind == plant::FaultKind::kSensorGain || kind == plant::FaultKind::kSensorOffset;
 }
 
 std::vector<Signature> generic_signatures(int joint_count) {
-  const std::vector<std::pair<std::string, Row>> kinds{
-      {"sensor_gain", row({{Feature::kGain, 1.0}})},
-      {"sensor_offset", row({{Feature::kOffset, 1.0}})},
-      {"sensor_noise", row({{Feature::kLogResidual, 1.0}})},
-      {"motor_torque",
+  const std::vector<std::pair<plant::FaultKind, Row>> kinds{
+      {plant::FaultKind::kSensorGain, row({{Feature::kGain, 1.0}})},
+      {plant::FaultKind::kSensorOffset, row({{Feature::kOffset, 1.0}})},
+      {plant::FaultKind::kSensorNoise, row({{Feature::kLogResidual, 1.0}})},
+      {plant::FaultKind::kMotorTorque,
        row({{Feature::kGravityMoment, 1.0}, {Feature::kInertia, 1.0}, {Feature::kCoulomb, 1.0}})},
-      {"tendon_friction", row({{Feature::kCoulomb, 1.0}, {Feature::kViscous, 0.5}})},
-      {"tendon_slack", row({{Feature::kReversalDistortion, 1.0}})},
-      {"tendon_stiffness", row({{Feature::kLogResidual, 0.5}, {Feature::kConvergenceTime, 1.0}})},
+      {plant::FaultKind::kTendonFriction,
+       row({{Feature::kCoulomb, 1.0}, {Feature::kViscous, 0.5}})},
+      {plant::FaultKind::kTendonSlack, row({{Feature::kReversalDistortion, 1.0}})},
+      {plant::FaultKind::kTendonStiffness,
+       row({{Feature::kLogResidual, 0.5}, {Feature::kConvergenceTime, 1.0}})},
   };
   std::vector<Signature> out;
   for (int j = 0; j < joint_count; ++j) {

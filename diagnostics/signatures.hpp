@@ -3,18 +3,18 @@
 // their healthy spread. Isolation compares the observed pattern of deviations with them.
 
 #include <array>
-#include <string>
 #include <string_view>
 #include <vector>
 
 #include "diagnostics/features.hpp"
+#include "plant/fault.hpp"
 
 namespace gravitas::diagnostics {
 
 /// Expected standardised shift of every (joint, feature) when `kind` strikes `joint`.
 struct Signature {
-  std::string kind;  ///< plant fault name
-  int joint = 0;     ///< 1-based faulty joint
+  plant::FaultKind kind = plant::FaultKind::kSensorGain;
+  int joint = 0;  ///< 1-based faulty joint
   /// The kind moves its features either way (a sensor gain or offset can rise or fall), so
   /// isolation compares directions up to sign. A one-way kind (free play, stiffness or torque
   /// lost, friction or noise gained) must match the measured direction itself: a stiffness loss
@@ -31,7 +31,7 @@ struct Signature {
 [[nodiscard]] std::vector<Signature> generic_signatures(int joint_count);
 
 /// Whether a fault kind can move its features in both directions (see Signature::two_sided).
-[[nodiscard]] bool two_sided_kind(std::string_view kind);
+[[nodiscard]] bool two_sided_kind(plant::FaultKind kind);
 
 /// The measured table of a device model (diagnostics/measured_models.hpp), or the generic one
 /// when that model was never measured.

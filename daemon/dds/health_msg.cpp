@@ -3,6 +3,7 @@
 #include <string>
 
 #include "estimator/joint_status.hpp"
+#include "plant/fault.hpp"
 
 namespace gravitas::daemon::dds {
 namespace {
@@ -60,7 +61,7 @@ std::vector<gravitas::msg::JointHealth> to_msg(const diagnostics::DeviceHealth& 
     sample.message(joint.message);
     for (const auto& h : joint.hypotheses) {
       gravitas::msg::FaultHypothesis hypothesis;
-      hypothesis.kind(h.kind);
+      hypothesis.kind(std::string(plant::to_string(h.kind)));
       hypothesis.confidence(h.confidence);
       hypothesis.joint(static_cast<std::uint16_t>(h.joint));
       hypothesis.evidence(diagnostics::describe(h.evidence));

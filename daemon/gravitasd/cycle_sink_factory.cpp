@@ -20,6 +20,7 @@
 #include "daemon/time/duration.hpp"
 #include "diagnostics/health.hpp"
 #include "estimator/joint_status.hpp"
+#include "plant/fault.hpp"
 
 namespace gravitas::daemon {
 
@@ -89,13 +90,13 @@ store::JointCondition condition_of(const diagnostics::JointHealth& joint,
   condition.severity = joint.level;
   nlohmann::json hypotheses = nlohmann::json::array();
   for (const auto& h : joint.hypotheses) {
-    hypotheses.push_back({{"kind", h.kind},
+    hypotheses.push_back({{"kind", std::string(plant::to_string(h.kind))},
                           {"joint", h.joint},
                           {"confidence", h.confidence},
                           {"evidence", diagnostics::describe(h.evidence)}});
   }
   if (!joint.hypotheses.empty()) {
-    condition.kind = joint.hypotheses.front().kind;
+    condition.kind = std::string(plant::to_string(joint.hypotheses.front().kind));
     condition.confidence = std::clamp(joint.hypotheses.front().confidence, 0.0, 1.0);
   } else {
     condition.kind = joint.basis == diagnostics::Basis::kDrift ? "drift" : "self_test";
@@ -362,7 +363,7 @@ class StoreCycleSink final : public service::CycleSink {
       verdict.message = joint.message;
       verdict.evidence = {{"calibration_status", status}};
       for (const auto& h : joint.hypotheses) {
-        verdict.hypotheses.push_back({h.kind, h.confidence});
+        verdict.hypotheses.push_back({std::string(plant::to_string(h.kind)), h.confidence});
       }
       p.verdicts.push_back(std::move(verdict));
     }

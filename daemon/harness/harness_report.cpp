@@ -19,6 +19,11 @@ double median(std::vector<int> v) {
 
 std::string kind_name(const ScenarioFault& f) { return std::string(plant::to_string(f.kind)); }
 
+/// The isolated kind's name, or `none` when nothing was isolated.
+std::string isolated_name(const FaultOutcome& f, const char* none) {
+  return f.isolated_kind ? std::string(plant::to_string(*f.isolated_kind)) : none;
+}
+
 /// Acceptance: at or above the minimum, a step is detected within 2 cycles of onset and a ramp
 /// within 3 cycles of crossing the minimum. Precondition: f.minimum_cycle is set.
 bool within_acceptance(const FaultOutcome& f) {
@@ -46,8 +51,8 @@ json fault_json(const FaultOutcome& f) {
   if (f.detected) {
     j["detected_cycle"] = f.detected_cycle;
     j["delay_cycles"] = f.delay_cycles;
-    if (!f.isolated_kind.empty()) {
-      j["isolated_kind"] = f.isolated_kind;
+    if (f.isolated_kind) {
+      j["isolated_kind"] = std::string(plant::to_string(*f.isolated_kind));
       j["isolated_joint"] = f.isolated_joint;
       j["isolated_confidence"] = f.isolated_confidence;
     }
@@ -87,7 +92,7 @@ Summary summarise(const std::vector<ScenarioOutcome>& outcomes) {
       if (early_onset(f)) {
         ++s.early.faults;
         if (f.detected) ++s.early.detected;
-        if (f.detected && f.isolated_kind == kind_name(f.fault)) ++s.early.kind_correct;
+        if (f.detected && f.isolated_kind == f.fault.kind) ++s.early.kind_correct;
         continue;
       }
       ++s.faults;
@@ -106,8 +111,8 @@ Summary summarise(const std::vector<ScenarioOutcome>& outcomes) {
       ++s.detected;
       ++counts.detected;
       s.delays[kind].push_back(f.delay_cycles);
-      ++s.confusion[kind][f.isolated_kind.empty() ? "none" : f.isolated_kind];
-      if (f.isolated_kind == kind) ++s.kind_correct;
+      ++s.confusion[kind][isolated_name(f, "none")];
+      if (f.isolated_kind == f.fault.kind) ++s.kind_correct;
       if (f.isolated_joint == f.fault.joint) ++s.joint_correct;
     }
   }
@@ -195,7 +200,7 @@ std::string report_table(const std::vector<ScenarioOutcome>& outcomes) {
       faults << kind_name(f.fault) << "@" << f.fault.joint << " " << f.fault.onset_cycle;
       if (f.detected) {
         faults << " -> " << f.detected_cycle << " (+" << f.delay_cycles << ") as "
-               << (f.isolated_kind.empty() ? "?" : f.isolated_kind) << "@" << f.isolated_joint;
+               << isolated_name(f, "?") << "@" << f.isolated_joint;
       } else {
         faults << " -> undetected";
       }

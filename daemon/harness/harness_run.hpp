@@ -11,6 +11,7 @@
 #include "diagnostics/health.hpp"
 #include "estimator/calibration.hpp"
 #include "plant/device_model.hpp"
+#include "plant/fault.hpp"
 
 namespace gravitas::daemon::harness {
 
@@ -19,7 +20,7 @@ struct FaultOutcome {
   bool detected = false;
   int detected_cycle = -1;
   int delay_cycles = -1;
-  std::string isolated_kind;  ///< top hypothesis at detection ("" when none)
+  std::optional<plant::FaultKind> isolated_kind;  ///< top hypothesis at detection, if any
   int isolated_joint = 0;
   double isolated_confidence = 0.0;  ///< the top hypothesis's confidence (0 when none)
   diagnostics::Level level = diagnostics::Level::kOk;  ///< at detection

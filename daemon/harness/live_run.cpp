@@ -53,8 +53,14 @@ diagnostics::DeviceHealth to_device_health(const std::vector<gravitas::msg::Join
     jh.level = static_cast<diagnostics::Level>(std::min<std::uint8_t>(j.level(), 3));
     jh.message = j.message();
     for (const auto& h : j.hypotheses()) {
+      const std::optional<plant::FaultKind> kind = plant::fault_kind_from_string(h.kind());
+      if (!kind) {
+        throw std::runtime_error("gravitasd published a hypothesis of unknown fault kind '" +
+                                 h.kind() + "' for joint " + std::to_string(j.joint()) +
+                                 ": is the daemon of another version than this harness?");
+      }
       jh.hypotheses.push_back(
-          {h.kind(), h.joint() != 0 ? static_cast<int>(h.joint()) : jh.joint, h.confidence(), {}});
+          {*kind, h.joint() != 0 ? static_cast<int>(h.joint()) : jh.joint, h.confidence(), {}});
     }
     if (jh.level != diagnostics::Level::kOk) {
       jh.evidence.push_back({"health(" + j.calibration_status() + ")", 0.0, 0.0});

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -43,6 +44,22 @@ Features features_of(const estimator::CalibrationResult& r) {
 
 double probe_magnitude(plant::FaultKind kind, double multiple) {
   return largest_plausible_magnitude(kind, *documented_minimum(kind) * multiple);
+}
+
+/// The C++ spelling of `kind` in the generated tables: "sensor_gain" is
+/// plant::FaultKind::kSensorGain (the enumerators are the snake_case names in CamelCase).
+std::string enumerator(plant::FaultKind kind) {
+  std::string out = "plant::FaultKind::k";
+  bool upper = true;
+  for (const char c : plant::to_string(kind)) {
+    if (c == '_') {
+      upper = true;
+      continue;
+    }
+    out += upper ? static_cast<char>(std::toupper(static_cast<unsigned char>(c))) : c;
+    upper = false;
+  }
+  return out;
 }
 
 struct Job {
@@ -150,7 +167,7 @@ MeasuredTables measure_signatures(const SignatureMeasurement& s) {
     for (int fj = 0; fj < n; ++fj) {
       diagnostics::Signature sig;
       const plant::FaultKind kind = kProbes[static_cast<std::size_t>(p / multiples)];
-      sig.kind = std::string(plant::to_string(kind));
+      sig.kind = kind;
       out.magnitudes.push_back(
           probe_magnitude(kind, s.multiples[static_cast<std::size_t>(p % multiples)]));
       sig.joint = fj + 1;
@@ -208,7 +225,7 @@ std::string tables_as_cpp(const MeasuredTables& t, const std::string& symbol,
       << "constexpr double kShift[][" << t.joint_count << " * kFeatureCount] = {\n";
   for (std::size_t i = 0; i < t.signatures.size(); ++i) {
     const auto& sig = t.signatures[i];
-    out << "    {  // " << sig.kind << ", joint " << sig.joint << ", magnitude "
+    out << "    {  // " << plant::to_string(sig.kind) << ", joint " << sig.joint << ", magnitude "
         << number(t.magnitudes[i]) << "\n";
     for (const Row& r : sig.shift) {
       out << "       ";
@@ -219,8 +236,8 @@ std::string tables_as_cpp(const MeasuredTables& t, const std::string& symbol,
   }
   out << "};\n\nconstexpr SignatureRow kRows[] = {\n";
   for (std::size_t i = 0; i < t.signatures.size(); ++i) {
-    out << "    {\"" << t.signatures[i].kind << "\", " << t.signatures[i].joint << ", kShift[" << i
-        << "]},\n";
+    out << "    {" << enumerator(t.signatures[i].kind) << ", " << t.signatures[i].joint
+        << ", kShift[" << i << "]},\n";
   }
   out << "};\n\n}  // namespace\n\nextern const MeasuredModel " << symbol << ";\n"
       << "const MeasuredModel " << symbol << "{\"" << t.device << "\", " << t.joint_count << ", "

@@ -118,7 +118,8 @@ TEST(HealthSamples, CarryTheHypothesesAndTrendOfTheVerdict) {
   diagnostics::JointHealth& j2 = record.verdict.joints[1];
   j2.level = diagnostics::Level::kWarn;
   j2.message = "gain drifting";
-  j2.hypotheses.push_back({"sensor_gain", 2, 0.8, {{"cusum_up(gain_deg_per_v)", 9.5, 5.0}}});
+  j2.hypotheses.push_back(
+      {plant::FaultKind::kSensorGain, 2, 0.8, {{"cusum_up(gain_deg_per_v)", 9.5, 5.0}}});
   j2.trend = diagnostics::Trend{"gain_deg_per_v", 0.01, 0.5, 12.0};
   const auto health = service::to_samples(record, service::StoreStatus{});
   EXPECT_EQ(health[0].level(), 0);  // joint 1 untouched

@@ -16,6 +16,7 @@ namespace {
 using estimator::CalibrationResult;
 using estimator::JointResult;
 using estimator::JointStatus;
+using plant::FaultKind;
 
 using synthetic::cycle;
 using synthetic::healthy_joint;
@@ -31,7 +32,8 @@ TEST(Monitor, SelfTestFailureIsAnImmediateError) {
   EXPECT_EQ(h.level, Level::kError);
   EXPECT_EQ(h.joints[1].level, Level::kError);
   ASSERT_FALSE(h.joints[1].hypotheses.empty());
-  EXPECT_EQ(h.joints[1].hypotheses.front().kind, "sensor_stuck");
+  EXPECT_EQ(h.joints[1].hypotheses.front().kind, FaultKind::kSensorStuck)
+      << plant::to_string(h.joints[1].hypotheses.front().kind);
   EXPECT_EQ(h.joints[0].level, Level::kOk);
 }
 
@@ -41,15 +43,15 @@ TEST(Monitor, SelfTestHypothesesFollowTheCauseNotTheReason) {
   const DiagnosticsModel model = make_diagnostics_model("test", 2);
   const struct {
     estimator::FailureCause cause;
-    const char* first;
+    FaultKind first;
   } cases[] = {
-      {estimator::FailureCause::kSensorStuck, "sensor_stuck"},
-      {estimator::FailureCause::kTendonAntagonism, "tendon_break"},
-      {estimator::FailureCause::kEndStop, "tendon_break"},
-      {estimator::FailureCause::kTrackingDiverged, "motor_torque"},
-      {estimator::FailureCause::kEstimateDiverged, "motor_torque"},
-      {estimator::FailureCause::kInvalidSamples, "sensor_offset"},
-      {estimator::FailureCause::kNotSettled, "tendon_break"},
+      {estimator::FailureCause::kSensorStuck, FaultKind::kSensorStuck},
+      {estimator::FailureCause::kTendonAntagonism, FaultKind::kTendonBreak},
+      {estimator::FailureCause::kEndStop, FaultKind::kTendonBreak},
+      {estimator::FailureCause::kTrackingDiverged, FaultKind::kMotorTorque},
+      {estimator::FailureCause::kEstimateDiverged, FaultKind::kMotorTorque},
+      {estimator::FailureCause::kInvalidSamples, FaultKind::kSensorOffset},
+      {estimator::FailureCause::kNotSettled, FaultKind::kTendonBreak},
   };
   for (const auto& c : cases) {
     DiagnosticsData data;
@@ -60,7 +62,9 @@ TEST(Monitor, SelfTestHypothesesFollowTheCauseNotTheReason) {
     r.joints[0].reason = "the position sensor is stuck";  // misleading on purpose
     const DeviceHealth h = assess(model, data, "hc-1", r);
     ASSERT_FALSE(h.joints[0].hypotheses.empty());
-    EXPECT_EQ(h.joints[0].hypotheses.front().kind, c.first) << estimator::to_string(c.cause);
+    EXPECT_EQ(h.joints[0].hypotheses.front().kind, c.first)
+        << estimator::to_string(c.cause) << ": "
+        << plant::to_string(h.joints[0].hypotheses.front().kind);
   }
 }
 
@@ -101,23 +105,23 @@ TEST(Monitor, UnobservableJointIsNotAFault) {
 // kind whose signature moves that parameter, on the right joint.
 TEST(Monitor, DriftIsDetectedAndIsolated) {
   struct Case {
-    const char* kind;
+    FaultKind kind;
     void (*apply)(JointResult&);
   };
   const Case cases[] = {
-      {"sensor_gain", [](JointResult& j) { j.gain_deg_per_v *= 1.01; }},
-      {"sensor_offset", [](JointResult& j) { j.offset_deg += 0.2; }},
-      {"motor_torque",
+      {FaultKind::kSensorGain, [](JointResult& j) { j.gain_deg_per_v *= 1.01; }},
+      {FaultKind::kSensorOffset, [](JointResult& j) { j.offset_deg += 0.2; }},
+      {FaultKind::kMotorTorque,
        [](JointResult& j) {
          j.gravity_moment_n_m *= 1.05;
          j.inertia_kg_m2 *= 1.05;
          j.coulomb_friction_n_m *= 1.05;
        }},
-      {"tendon_friction", [](JointResult& j) { j.coulomb_friction_n_m *= 1.3; }},
+      {FaultKind::kTendonFriction, [](JointResult& j) { j.coulomb_friction_n_m *= 1.3; }},
   };
   for (const Case& c : cases) {
     for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-      SCOPED_TRACE(std::string(c.kind) + " seed " + std::to_string(seed));
+      SCOPED_TRACE(std::string(plant::to_string(c.kind)) + " seed " + std::to_string(seed));
       const DiagnosticsModel model = make_diagnostics_model("test", 2);
       DiagnosticsData data;
       std::mt19937_64 rng(seed);
@@ -132,7 +136,8 @@ TEST(Monitor, DriftIsDetectedAndIsolated) {
       }
       ASSERT_NE(h.joints[1].level, Level::kOk);
       ASSERT_FALSE(h.joints[1].hypotheses.empty());
-      EXPECT_EQ(h.joints[1].hypotheses.front().kind, c.kind);
+      EXPECT_EQ(h.joints[1].hypotheses.front().kind, c.kind)
+          << plant::to_string(h.joints[1].hypotheses.front().kind);
       EXPECT_EQ(h.joints[1].hypotheses.front().joint, 2);
       EXPECT_EQ(h.joints[0].level, Level::kOk);
     }
@@ -143,7 +148,7 @@ TEST(Monitor, DriftIsDetectedAndIsolated) {
 // (kind, joint), once, with the confidence of all its magnitudes together.
 TEST(Monitor, HypothesesAreOnePerKindAndJointWithTheirMagnitudesConfidence) {
   const DiagnosticsModel model = make_diagnostics_model("two-link", 2);
-  std::set<std::pair<std::string, int>> kinds;
+  std::set<std::pair<FaultKind, int>> kinds;
   for (const Signature& sig : model.signatures) kinds.insert({sig.kind, sig.joint});
   ASSERT_LT(kinds.size(), model.signatures.size()) << "no kind has several magnitudes";
   const MeasuredModel* measured = measured_model("two-link", 2);
@@ -180,14 +185,15 @@ TEST(Monitor, HypothesesAreOnePerKindAndJointWithTheirMagnitudesConfidence) {
     ASSERT_NE(h.joints[1].level, Level::kOk);
     const auto& hyps = h.joints[1].hypotheses;
     ASSERT_FALSE(hyps.empty());
-    std::set<std::pair<std::string, int>> seen;
+    std::set<std::pair<FaultKind, int>> seen;
     double sum = 0.0;
     for (const FaultHypothesis& hyp : hyps) {
-      EXPECT_TRUE(seen.insert({hyp.kind, hyp.joint}).second) << hyp.kind << " " << hyp.joint;
+      EXPECT_TRUE(seen.insert({hyp.kind, hyp.joint}).second)
+          << plant::to_string(hyp.kind) << " " << hyp.joint;
       sum += hyp.confidence;
     }
     EXPECT_LE(sum, 1.0 + 1e-12);
-    EXPECT_EQ(hyps.front().kind, "sensor_gain");
+    EXPECT_EQ(hyps.front().kind, FaultKind::kSensorGain) << plant::to_string(hyps.front().kind);
     EXPECT_EQ(hyps.front().joint, 2);
   }
 }

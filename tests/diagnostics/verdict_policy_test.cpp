@@ -139,7 +139,7 @@ TEST(HealthMarks, StaleAndDeviceErrorKeepTheJointsAndSayWhy) {
   h.joints[0].joint = 1;
   h.joints[1].joint = 2;
   h.joints[1].level = Level::kWarn;
-  h.joints[1].hypotheses.push_back({"sensor_gain", 2, 0.7, {}});
+  h.joints[1].hypotheses.push_back({plant::FaultKind::kSensorGain, 2, 0.7, {}});
   const DeviceHealth stale = mark_stale(h, "no completed cycle for 30s");
   EXPECT_EQ(stale.level, Level::kStale);
   for (const JointHealth& j : stale.joints) {

@@ -32,20 +32,20 @@ TEST(HarnessRun, ReducedSetDetectsIsolatesAndReports) {
   const FaultOutcome& offset = out[0].faults.at(0);
   EXPECT_TRUE(offset.detected);
   EXPECT_LE(offset.delay_cycles, 2);
-  EXPECT_EQ(offset.isolated_kind, "sensor_offset");
+  EXPECT_EQ(offset.isolated_kind, plant::FaultKind::kSensorOffset);
   EXPECT_EQ(offset.isolated_joint, 1);
 
   const FaultOutcome& stuck = out[1].faults.at(0);
   EXPECT_TRUE(stuck.detected);
   EXPECT_EQ(stuck.delay_cycles, 0);
   EXPECT_EQ(stuck.level, diagnostics::Level::kError);
-  EXPECT_EQ(stuck.isolated_kind, "sensor_stuck");
+  EXPECT_EQ(stuck.isolated_kind, plant::FaultKind::kSensorStuck);
   EXPECT_EQ(stuck.isolated_joint, 2);
 
   const FaultOutcome& slack = out[2].faults.at(0);
   EXPECT_TRUE(slack.detected);
   EXPECT_LE(slack.delay_cycles, 2);
-  EXPECT_EQ(slack.isolated_kind, "tendon_slack");
+  EXPECT_EQ(slack.isolated_kind, plant::FaultKind::kTendonSlack);
   EXPECT_EQ(slack.isolated_joint, 1);
 
   for (const ScenarioOutcome& o : out) {

@@ -84,7 +84,7 @@ TEST_F(LiveRun, StuckSensorIsAnErrorInItsOnsetCycle) {
   EXPECT_TRUE(stuck.detected) << log.str();
   EXPECT_EQ(stuck.delay_cycles, 0) << log.str();
   EXPECT_EQ(stuck.level, diagnostics::Level::kError) << log.str();
-  EXPECT_EQ(stuck.isolated_kind, "sensor_stuck") << log.str();
+  EXPECT_EQ(stuck.isolated_kind, plant::FaultKind::kSensorStuck) << log.str();
   EXPECT_EQ(stuck.isolated_joint, 2) << log.str();
   daemon->signal(SIGTERM);
   EXPECT_EQ(daemon->wait(milliseconds(5000)), 0);
