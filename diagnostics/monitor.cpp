@@ -28,8 +28,6 @@ Level level_of(ChangeState s) {
   }
 }
 
-std::string_view status_name(JointStatus s) { return estimator::joint_status_name(s); }
-
 using Ranked = std::optional<std::pair<FaultKind, double>>;  ///< nullopt: no hypothesis
 constexpr Ranked ranked(FaultKind kind, double confidence) { return std::pair{kind, confidence}; }
 
@@ -78,7 +76,8 @@ std::vector<FaultHypothesis> self_test_hypotheses(const estimator::JointResult& 
   for (const CauseHypotheses& c : kCauseTable) {
     if (c.cause == jr.cause) entry = &c;
   }
-  const Evidence status{"status(" + std::string(status_name(jr.status)) + ")", 1.0, 0.0};
+  const Evidence status{"status(" + std::string(estimator::joint_status_name(jr.status)) + ")", 1.0,
+                        0.0};
   const Evidence cause{"cause(" + std::string(estimator::to_string(jr.cause)) + ")", 1.0, 0.0};
   std::vector<FaultHypothesis> out;
   for (const auto& ranked : entry->ranked) {
@@ -230,9 +229,10 @@ DeviceHealth assess(const DiagnosticsModel& model, DiagnosticsData& data,
       ++jd.failed_cycles;
       jh.level = Level::kError;
       jh.basis = Basis::kSelfTest;
-      jh.message = "self-test failed: " + std::string(status_name(jr.status)) +
+      jh.message = "self-test failed: " + std::string(estimator::joint_status_name(jr.status)) +
                    (jr.reason.empty() ? "" : " (" + jr.reason + ")");
-      jh.evidence.push_back({"status(" + std::string(status_name(jr.status)) + ")", 1.0, 0.0});
+      jh.evidence.push_back(
+          {"status(" + std::string(estimator::joint_status_name(jr.status)) + ")", 1.0, 0.0});
       jh.hypotheses = self_test_hypotheses(jr);
       jh.baseline_ready = jd.streams[0].state != ChangeState::kLearning;
       health.joints.push_back(std::move(jh));

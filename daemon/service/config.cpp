@@ -314,11 +314,11 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
   }
   auto& t = config.thresholds;
   read_value(thresholds, source, "thresholds.", "max_current_fraction_warn",
-             t.max_current_fraction_warn, "number");
+             t.cycle.max_current_fraction_warn, "number");
   read_value(thresholds, source, "thresholds.", "gain_ci95_halfwidth_warn_percent",
-             t.gain_ci95_halfwidth_warn_percent, "number");
+             t.cycle.gain_ci95_halfwidth_warn_percent, "number");
   read_value(thresholds, source, "thresholds.", "offset_ci95_halfwidth_warn_deg",
-             t.offset_ci95_halfwidth_warn_deg, "number");
+             t.cycle.offset_ci95_halfwidth_warn_deg, "number");
   std::int64_t stale = t.stale_after_intervals;
   read_value(thresholds, source, "thresholds.", "stale_after_intervals", stale, "integer");
   if (stale < 1 || stale > 1000) {
@@ -334,11 +334,11 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
     const char* unit;
   };
   for (const auto& [key, value, max, unit] :
-       {Range{"max_current_fraction_warn", t.max_current_fraction_warn, 1.0,
+       {Range{"max_current_fraction_warn", t.cycle.max_current_fraction_warn, 1.0,
               "a fraction of the current limit"},
-        Range{"gain_ci95_halfwidth_warn_percent", t.gain_ci95_halfwidth_warn_percent, 100.0,
+        Range{"gain_ci95_halfwidth_warn_percent", t.cycle.gain_ci95_halfwidth_warn_percent, 100.0,
               "percent of the gain"},
-        Range{"offset_ci95_halfwidth_warn_deg", t.offset_ci95_halfwidth_warn_deg, 90.0,
+        Range{"offset_ci95_halfwidth_warn_deg", t.cycle.offset_ci95_halfwidth_warn_deg, 90.0,
               "degrees"}}) {
     if (!(value > 0.0 && value <= max)) {
       std::ostringstream range;

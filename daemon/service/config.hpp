@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "daemon/dds/network_settings.hpp"
+#include "diagnostics/cycle_limits.hpp"
 #include "estimator/calibration.hpp"
 
 namespace gravitas::daemon::service {
@@ -34,9 +35,9 @@ enum class RunnerKind : std::uint8_t {
 [[nodiscard]] RunnerKind parse_runner(std::string_view text, std::string_view source);
 
 struct Thresholds {
-  double max_current_fraction_warn = 1.0;  ///< WARN above this peak |current| / limit
-  double gain_ci95_halfwidth_warn_percent = 0.5;
-  double offset_ci95_halfwidth_warn_deg = 0.75;
+  /// [thresholds] max_current_fraction_warn, gain_ci95_halfwidth_warn_percent and
+  /// offset_ci95_halfwidth_warn_deg: the cycle limits diagnostics applies (their defaults).
+  diagnostics::CycleLimits cycle;
   int stale_after_intervals = 3;  ///< STALE when no cycle completed for this many intervals
 };
 

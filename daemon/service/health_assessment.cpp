@@ -6,14 +6,6 @@
 
 namespace gravitas::daemon::service {
 
-diagnostics::CycleLimits cycle_limits(const Thresholds& thresholds) {
-  diagnostics::CycleLimits limits;
-  limits.max_current_fraction_warn = thresholds.max_current_fraction_warn;
-  limits.gain_ci95_halfwidth_warn_percent = thresholds.gain_ci95_halfwidth_warn_percent;
-  limits.offset_ci95_halfwidth_warn_deg = thresholds.offset_ci95_halfwidth_warn_deg;
-  return limits;
-}
-
 std::string_view store_state_name(StoreState state) {
   switch (state) {
     case StoreState::kOk:

@@ -10,7 +10,6 @@
 
 #include "daemon/service/config.hpp"
 #include "daemon/service/cycle_sink.hpp"
-#include "diagnostics/cycle_limits.hpp"
 #include "diagnostics/health.hpp"
 #include "estimator/calibration_result.hpp"
 #include "idl/gravitas.h"
@@ -27,9 +26,6 @@ struct HealthRecord {
 
   [[nodiscard]] bool empty() const { return verdict.joints.empty(); }
 };
-
-/// The cycle limits of the configured thresholds (diagnostics applies them).
-[[nodiscard]] diagnostics::CycleLimits cycle_limits(const Thresholds& thresholds);
 
 /// The verdict as published while the store fails: every joint at least ERROR, its message
 /// saying the history is not being stored before the verdict's own. Unchanged while it works.

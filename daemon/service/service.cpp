@@ -13,21 +13,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "daemon/dds/command.hpp"
-#include "daemon/dds/command_server.hpp"
-#include "daemon/dds/conversions.hpp"
-#include "daemon/dds/daemon_publisher.hpp"
-#include "daemon/dds/participant.hpp"
-#include "daemon/service/command_admission.hpp"
-#include "daemon/service/cycle_pool.hpp"
-#include "daemon/service/device_slot.hpp"
-#include "daemon/service/health_assessment.hpp"
-#include "daemon/service/log.hpp"
-#include "daemon/service/notifier.hpp"
-#include "daemon/service/rebaseline.hpp"
 #include "daemon/service/service_impl.hpp"
-#include "daemon/time/duration.hpp"
-#include "diagnostics/monitor.hpp"
 
 namespace gravitas::daemon::service {
 

@@ -5,21 +5,7 @@
 #include <optional>
 #include <vector>
 
-#include "daemon/dds/command.hpp"
-#include "daemon/dds/command_server.hpp"
-#include "daemon/dds/conversions.hpp"
-#include "daemon/dds/daemon_publisher.hpp"
-#include "daemon/dds/participant.hpp"
-#include "daemon/service/command_admission.hpp"
-#include "daemon/service/cycle_pool.hpp"
-#include "daemon/service/device_slot.hpp"
-#include "daemon/service/health_assessment.hpp"
-#include "daemon/service/log.hpp"
-#include "daemon/service/notifier.hpp"
-#include "daemon/service/rebaseline.hpp"
 #include "daemon/service/service_impl.hpp"
-#include "daemon/time/duration.hpp"
-#include "diagnostics/monitor.hpp"
 
 namespace gravitas::daemon::service {
 
@@ -91,7 +77,7 @@ void Service::Impl::finish_cycle(DeviceSlot& slot, FinishedCycle& w) {
   auto& result = *outcome.result;
   result.wall_time_s = std::chrono::duration<double>(Clock::now() - w.started).count();
   const std::int64_t finished_ns = wall_ns();
-  slot.diagnostics_model.limits = cycle_limits(config.thresholds);
+  slot.diagnostics_model.limits = config.thresholds.cycle;
   HealthRecord health;
   health.verdict =
       diagnostics::assess(slot.diagnostics_model, slot.diagnostics_data, slot.config.id, result);

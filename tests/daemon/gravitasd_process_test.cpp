@@ -4,8 +4,6 @@
 // lifecycle_process_test.cpp. Loopback only, one DDS domain per test.
 
 #include <gtest/gtest.h>
-#include <sys/socket.h>
-#include <sys/un.h>
 #include <unistd.h>
 
 #include <atomic>

@@ -8,20 +8,11 @@
 #include <sys/un.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <chrono>
 #include <csignal>
-#include <filesystem>
-#include <fstream>
-#include <map>
-#include <nlohmann/json.hpp>
 #include <random>
-#include <set>
-#include <sstream>
 #include <thread>
 
-#include "daemon/dds/command_client.hpp"
-#include "daemon/dds/health_view.hpp"
 #include "daemon/dds/sample_reader.hpp"
 #include "daemon/store/history_writer.hpp"
 #include "tests/daemon/child_process.hpp"

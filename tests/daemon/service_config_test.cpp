@@ -189,7 +189,7 @@ token = "secret"
   EXPECT_EQ(config.devices[1].id, "b");
   EXPECT_EQ(config.devices[1].seed, 8U);
   EXPECT_EQ(config.devices[1].method, estimator::Method::kPaper);
-  EXPECT_DOUBLE_EQ(config.thresholds.max_current_fraction_warn, 0.8);
+  EXPECT_DOUBLE_EQ(config.thresholds.cycle.max_current_fraction_warn, 0.8);
   EXPECT_EQ(config.thresholds.stale_after_intervals, 5);
   EXPECT_EQ(config.storage_path, "/tmp/x.db");
   EXPECT_EQ(config.retention.interval, milliseconds(1800000));
