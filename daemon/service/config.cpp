@@ -53,7 +53,7 @@ seed = 1            # simulator seed of this instance
 method = "default"  # calibration method: "default" or "paper"
 
 [thresholds]
-# Per-cycle self-test verdicts (WARN) before diagnostics sees the history.
+# Limits on each converged cycle's own figures (WARN past one), applied by diagnostics beside drift.
 # WARN when the peak |current| / limit of the cycle exceeds this. 1.0 (the default) never warns:
 # the estimator's own self-test already fails a joint whose motors saturate for long.
 max_current_fraction_warn = 1.0
