@@ -9,6 +9,7 @@ add_library(gravitas_diagnostics
   measured_two_link.cpp
   monitor.cpp
   signatures.cpp
+  student_t.cpp
 )
 target_include_directories(gravitas_diagnostics PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_diagnostics PUBLIC gravitas_estimator PRIVATE gravitas_warnings)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "diagnostics/student_t.hpp"
+
 namespace gravitas::diagnostics {
 namespace {
 
@@ -46,11 +48,25 @@ void raise(ChangeDetectorData& data, ChangeState state, const char* rule, double
   data.rule_threshold = threshold;
 }
 
-/// Residual of `value` against the baseline: the predictive standard deviation of a new value
-/// is sigma * sqrt(1 + 1/n) when the mean is itself the average of n values.
-double residual(const ChangeDetectorData& data, double value) {
+/// Residual of `value` against the baseline in units of `sigma`: the predictive standard
+/// deviation of a new value is sigma * sqrt(1 + 1/n) when the mean is itself the average of n
+/// values.
+double deviation(const ChangeDetectorData& data, double value) {
   const double z = (value - data.mean) / data.sigma;
   return data.self_starting ? z / std::sqrt(1.0 + 1.0 / data.samples) : z;
+}
+
+/// The detection statistic: the residual against the posterior scale, a Student's t with
+/// prior_dof + n - 1 degrees of freedom, as a standard normal deviate (change_detector.hpp).
+double detection_z(const ChangeDetectorData& data, double value) {
+  if (!data.self_starting || data.prior_dof >= 1e6) return deviation(data, value);
+  const double n = data.samples;
+  const double shifted_mean = data.baseline_sum / n;
+  const double ss = std::max(0.0, data.baseline_sum_sq - n * shifted_mean * shifted_mean);
+  const double dof = data.prior_dof + n - 1.0;
+  const double scale = std::sqrt((data.prior_dof * data.prior_sigma * data.prior_sigma + ss) / dof);
+  const double t = (value - data.mean) / (scale * std::sqrt(1.0 + 1.0 / n));
+  return student_t_as_normal(t, dof);
 }
 
 }  // namespace
@@ -61,14 +77,20 @@ double z_score(const ChangeDetectorData& data, double value) {
 }
 
 ChangeState update(const ChangeDetectorModel& model, ChangeDetectorData& data, double value,
-                   double reported_sigma, double prior_sigma) {
+                   double reported_sigma, PriorScale prior) {
   if (!std::isfinite(value)) return data.state;
-  if (data.samples == 0) data.self_starting = std::isfinite(prior_sigma) && prior_sigma > 0.0;
+  if (data.samples == 0) {
+    data.self_starting = std::isfinite(prior.sigma) && prior.sigma > 0.0;
+    if (data.self_starting) {
+      data.prior_sigma = std::max(prior.sigma, model.relative_floor * std::abs(value));
+      data.prior_dof = prior.dof > 0.0 ? prior.dof : std::numeric_limits<double>::infinity();
+    }
+  }
   if (data.state == ChangeState::kLearning) {
     accumulate(data, value, reported_sigma);
     if (data.self_starting) {
       data.mean = value;
-      data.sigma = std::max(prior_sigma, model.relative_floor * std::abs(value));
+      data.sigma = data.prior_sigma;
       data.state = ChangeState::kInControl;
     } else if (data.samples >= model.baseline_cycles) {
       recompute(model, data);
@@ -76,9 +98,10 @@ ChangeState update(const ChangeDetectorModel& model, ChangeDetectorData& data, d
     }
     return data.state;
   }
-  const double z = residual(data, value);
+  const double z = detection_z(data, value);
   data.previous_z = data.last_z;
   data.last_z = z;
+  data.last_deviation = deviation(data, value);
   data.cusum_up = std::max(0.0, data.cusum_up + z - model.cusum_k);
   data.cusum_down = std::max(0.0, data.cusum_down - z - model.cusum_k);
   const double cusum = std::max(data.cusum_up, data.cusum_down);
@@ -106,17 +129,16 @@ ChangeState update(const ChangeDetectorModel& model, ChangeDetectorData& data, d
   } else if (cusum >= model.cusum_warn) {
     raise(data, ChangeState::kWarn, "cusum", cusum, model.cusum_warn);
   }
-  if (data.state == ChangeState::kInControl && std::abs(z) < 3.0 &&
+  if (data.state == ChangeState::kInControl && std::abs(z) < model.absorb_z &&
       data.samples < model.max_baseline_cycles) {
     accumulate(data, value, reported_sigma);
     if (data.self_starting) {
       const double n = data.samples;
       const double shifted_mean = data.baseline_sum / n;
       data.mean = data.reference + shifted_mean;
-      data.sigma = std::max(prior_sigma, model.relative_floor * std::abs(data.mean));
-      // The prior is the model's pooled spread; a unit whose own spread is wider (units differ
-      // in friction and stiffness, so in how noisy their estimates are) is judged by its own,
-      // once enough cycles give it: the prior is a floor, never a ceiling.
+      data.sigma = data.prior_sigma;
+      // The scale isolation and trends divide by: the prior is a floor, never a ceiling, once a
+      // unit's own spread is known well enough (detection uses the posterior, detection_z).
       if (data.samples >= model.own_scale_after_cycles) {
         const double variance =
             std::max(0.0, (data.baseline_sum_sq - n * shifted_mean * shifted_mean) / (n - 1.0));

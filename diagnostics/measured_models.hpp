@@ -32,6 +32,12 @@ struct MeasuredModel {
   /// (joint_count x kFeatureCount); 0 where the feature is not available (no scale).
   std::span<const double> spread;
   std::span<const SignatureRow> signatures;
+  /// Degrees of freedom of a unit's own spread about `spread`, same layout: units differ in how
+  /// noisy their estimates are, and a unit's variance is taken as scaled-inverse-chi-squared
+  /// about the pooled one with this many degrees of freedom (infinite: units do not differ
+  /// measurably). Estimated from the scatter of the units' log sample variances beyond what
+  /// sampling alone gives (harness signature_measurement.cpp).
+  std::span<const double> scale_dof = {};
 };
 
 /// The factor that turns a pooled spread measured with `dof` degrees of freedom into its

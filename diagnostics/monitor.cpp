@@ -15,8 +15,6 @@ namespace {
 using estimator::JointStatus;
 using plant::FaultKind;
 
-constexpr double kNoPrior = std::numeric_limits<double>::quiet_NaN();
-
 Level level_of(ChangeState s) {
   switch (s) {
     case ChangeState::kAlarm:
@@ -32,12 +30,16 @@ using Ranked = std::optional<std::pair<FaultKind, double>>;  ///< nullopt: no hy
 constexpr Ranked ranked(FaultKind kind, double confidence) { return std::pair{kind, confidence}; }
 
 /// What a failed self-test most likely means, by its cause (estimator/failure_cause.hpp). The
-/// confidences are judgement from how each check fails on the simulated plant: an antagonism
-/// failure is a tendon that does not pull; a joint held on its end stop is a tendon or a drive;
-/// a reading that does not follow motion is the sensor; a tracking error that will not come down
-/// is too little torque (measured on the two-link library: a -20 % torque constant on joint 1
-/// diverges; broken tendons end in the antagonism or end-stop checks, stuck sensors in the stuck
-/// check); invalid samples are a sensor reading out of its range.
+/// confidences follow which injected kinds ended in each check on the simulated two-link, in the
+/// sampled library's development runs (`gravitas-harness sample --device two-link --count 250
+/// --healthy 8 --healthy-cycles 100 --seed S`, S = 101-105, 1,250 faults; not the seeds the
+/// acceptance figures are measured on): the antagonism check caught 83 broken tendons and 6
+/// tendons that had lost 90 % of their stiffness (neither holds tension against the other);
+/// the end-stop check 68 broken tendons; the stuck check 136 stuck sensors; a tracking error that
+/// will not come down 26 weak motors and 2 stiff tendons; invalid or saturated sensor samples 9
+/// soft tendons (the joint rings beyond its sensor's range) and no sensor fault at the sampled
+/// magnitudes, though a gross offset or gain would read out of range the same way. Kinds never
+/// seen for a check keep a small share where the physics allows them.
 struct CauseHypotheses {
   estimator::FailureCause cause;
   std::array<Ranked, 3> ranked;
@@ -45,8 +47,8 @@ struct CauseHypotheses {
 
 constexpr CauseHypotheses kCauseTable[] = {
     {estimator::FailureCause::kTendonAntagonism,
-     {{ranked(FaultKind::kTendonBreak, 0.85), ranked(FaultKind::kMotorTorque, 0.1),
-       ranked(FaultKind::kSensorGain, 0.05)}}},
+     {{ranked(FaultKind::kTendonBreak, 0.85), ranked(FaultKind::kTendonStiffness, 0.1),
+       ranked(FaultKind::kMotorTorque, 0.05)}}},
     {estimator::FailureCause::kEndStop,
      {{ranked(FaultKind::kTendonBreak, 0.7), ranked(FaultKind::kMotorTorque, 0.2),
        ranked(FaultKind::kSensorStuck, 0.1)}}},
@@ -59,8 +61,8 @@ constexpr CauseHypotheses kCauseTable[] = {
      {{ranked(FaultKind::kMotorTorque, 0.55), ranked(FaultKind::kTendonBreak, 0.25),
        ranked(FaultKind::kTendonFriction, 0.2)}}},
     {estimator::FailureCause::kInvalidSamples,
-     {{ranked(FaultKind::kSensorOffset, 0.5), ranked(FaultKind::kSensorGain, 0.3),
-       ranked(FaultKind::kSensorStuck, 0.2)}}},
+     {{ranked(FaultKind::kTendonStiffness, 0.7), ranked(FaultKind::kSensorOffset, 0.2),
+       ranked(FaultKind::kSensorGain, 0.1)}}},
     // The device or its driver said no: nothing is known about the joint's mechanics.
     {estimator::FailureCause::kHardwareRefused, {{std::nullopt, std::nullopt, std::nullopt}}},
 };
@@ -137,7 +139,7 @@ std::vector<FaultHypothesis> isolate(const DiagnosticsModel& model, const Diagno
       for (std::size_t f = 0; f < kFeatureCount; ++f) {
         const ChangeDetectorData& s = data.joints[j].streams[f];
         if (!model.watched[f] || s.state == ChangeState::kLearning) continue;
-        const double z = s.last_z;
+        const double z = s.last_deviation;
         dot += z * sig.shift[j][f];
         zz += z * z;
         ss += sig.shift[j][f] * sig.shift[j][f];
@@ -196,10 +198,12 @@ DiagnosticsModel make_diagnostics_model(const std::string& device_model, int joi
     // The measured spread's upper confidence bound: the scale is known only as well as it was
     // measured, and a scale taken too small inflates every false-alarm rate.
     const double factor = spread_upper_bound_factor(measured->spread_dof);
-    m.prior_sigma.assign(static_cast<std::size_t>(joint_count), {});
-    for (std::size_t j = 0; j < m.prior_sigma.size(); ++j) {
+    m.prior.assign(static_cast<std::size_t>(joint_count), {});
+    for (std::size_t j = 0; j < m.prior.size(); ++j) {
       for (std::size_t f = 0; f < kFeatureCount; ++f) {
-        m.prior_sigma[j][f] = factor * measured->spread[j * kFeatureCount + f];
+        const std::size_t i = j * kFeatureCount + f;
+        m.prior[j][f].sigma = factor * measured->spread[i];
+        if (i < measured->scale_dof.size()) m.prior[j][f].dof = measured->scale_dof[i];
       }
     }
   }
@@ -242,9 +246,8 @@ DeviceHealth assess(const DiagnosticsModel& model, DiagnosticsData& data,
     const FeatureVector fv = extract_features(jr);
     for (std::size_t f = 0; f < kFeatureCount; ++f) {
       if (!model.watched[f]) continue;
-      const double prior = j < model.prior_sigma.size() ? model.prior_sigma[j][f] : kNoPrior;
       update(model.detector, jd.streams[f], fv.value[f], fv.reported_sigma[f],
-             prior > 0.0 ? prior : kNoPrior);
+             j < model.prior.size() ? model.prior[j][f] : PriorScale{});
     }
     jd.recent.push_back(fv.value);
     const auto window = static_cast<std::size_t>(std::max(3, model.trend_window));

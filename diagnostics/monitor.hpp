@@ -30,9 +30,10 @@ struct DiagnosticsModel {
   /// distribution is too irregular for a Gaussian detector).
   std::array<bool, kFeatureCount> watched{true, true, true, true, true, true, true, false, true};
   std::vector<Signature> signatures;
-  /// prior_sigma[j][f]: the model's measured cycle-to-cycle spread of joint j's feature f, the
-  /// detectors' prior scale (empty, or 0 for a feature: learned from the first cycles instead).
-  std::vector<std::array<double, kFeatureCount>> prior_sigma;
+  /// prior[j][f]: the model's measured cycle-to-cycle spread of joint j's feature f and its
+  /// unit-to-unit degrees of freedom, the detectors' prior scale (empty, or no finite positive
+  /// sigma for a feature: learned from the first cycles instead).
+  std::vector<std::array<PriorScale, kFeatureCount>> prior;
   double isolation_sharpness = 8.0;  ///< softmax temperature on signature similarity
   int trend_window = 10;             ///< cycles of the slope fit
   double stale_after_s = 0.0;        ///< a device silent for longer is STALE (0: never)

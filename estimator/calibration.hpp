@@ -156,7 +156,13 @@ struct SelfTestOptions {
   double stuck_band_v = 0.02;  ///< half width around the run's first reading (noise is 1.5 mV)
   double stuck_travel_scaled = 0.2;  ///< ... and the reference moved at least this far meanwhile
   double end_stop_scaled = 0.97;     ///< |scaled reading| beyond this: at an end stop, not stuck
-  double max_tracking_error = 0.6;   ///< scaled units, sustained for divergence_s
+  // The friction phase tracks with PD alone (no gravity model yet, and kp is the joint's
+  // maximum torque per scaled unit), so a healthy joint lags by about its gravity moment over
+  // kp: measured over 600 two-link and 12 six-dof units, the largest error sustained for 1 s was
+  // 0.56 median and 0.60 at most on the heaviest joints (two-link joint 1, six-dof joint 2), and
+  // 0.62 at the heavy corner of the tolerances (test HeavyCornerUnitPassesTheSelfTest); a 0.6
+  // limit failed 1 two-link unit in 600 at every cycle. A stalled or runaway joint exceeds 1.
+  double max_tracking_error = 0.8;  ///< scaled units, sustained for divergence_s
   double divergence_s = 1.0;
   double min_gravity_fraction = 0.02;   ///< gravity amplitude below this * max torque: unobservable
   double max_relative_gain_ci = 0.02;   ///< a wider 95 % interval is not converged

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <limits>
 #include <sstream>
 #include <thread>
 
@@ -62,6 +63,20 @@ std::string enumerator(plant::FaultKind kind) {
   return out;
 }
 
+double digamma(double x) {
+  double r = 0.0;
+  for (; x < 8.0; x += 1.0) r -= 1.0 / x;
+  const double f = 1.0 / (x * x);
+  return r + std::log(x) - 0.5 / x - f * (1.0 / 12 - f * (1.0 / 120 - f * (1.0 / 252)));
+}
+
+double trigamma(double x) {
+  double r = 0.0;
+  for (; x < 8.0; x += 1.0) r += 1.0 / (x * x);
+  const double f = 1.0 / (x * x);
+  return r + 1.0 / x + f / 2.0 + f / x * (1.0 / 6 - f * (1.0 / 30 - f * (1.0 / 42)));
+}
+
 struct Job {
   int probe = -1;  // -1: healthy; else kind index * multiples + multiple index
   int joint = 0;
@@ -70,6 +85,31 @@ struct Job {
 };
 
 }  // namespace
+
+double unit_scale_dof(const std::vector<std::pair<double, double>>& variance_and_dof) {
+  double sum = 0, sum2 = 0, sampling = 0, count = 0;
+  for (const auto& [variance, dof] : variance_and_dof) {
+    if (!(variance > 0.0) || dof < 1.0) continue;
+    // Unbiased for log sigma_u^2: E log(chi2_k / k) = digamma(k / 2) - log(k / 2).
+    const double l = std::log(variance) - (digamma(dof / 2) - std::log(dof / 2));
+    sum += l;
+    sum2 += l * l;
+    sampling += trigamma(dof / 2);
+    count += 1;
+  }
+  if (count < 3) return std::numeric_limits<double>::infinity();
+  const double scatter = (sum2 - sum * sum / count) / (count - 1);
+  const double excess = scatter - sampling / count;
+  if (!(excess > 0.0)) return std::numeric_limits<double>::infinity();
+  // Solve trigamma(nu / 2) = excess (trigamma decreases): bisect on log nu.
+  double lo = std::log(0.1), hi = std::log(1e6);
+  if (trigamma(std::exp(hi) / 2) > excess) return std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (trigamma(std::exp(mid) / 2) > excess ? lo : hi) = mid;
+  }
+  return std::exp(0.5 * (lo + hi));
+}
 
 MeasuredTables measure_signatures(const SignatureMeasurement& s) {
   const plant::DeviceModel nominal = plant::load_device(s.device);
@@ -130,6 +170,7 @@ MeasuredTables measure_signatures(const SignatureMeasurement& s) {
   out.spread_dof = s.units * (s.cycles_per_unit - 1);
   out.spread.assign(static_cast<std::size_t>(n), Row{});
   out.unit_ratio.assign(static_cast<std::size_t>(n), Row{});
+  out.scale_dof.assign(static_cast<std::size_t>(n), Row{});
   // healthy[u]: indices of unit u's healthy cycles, cycle 0 first.
   std::vector<std::vector<std::size_t>> healthy(static_cast<std::size_t>(s.units));
   for (std::size_t k = 0; k < jobs.size(); ++k) {
@@ -139,6 +180,7 @@ MeasuredTables measure_signatures(const SignatureMeasurement& s) {
     const auto jj = static_cast<std::size_t>(j);
     for (std::size_t f = 0; f < kFeatureCount; ++f) {
       double within = 0, dof = 0, mean_sum = 0, mean_sum2 = 0, unit_count = 0;
+      std::vector<std::pair<double, double>> unit_variances;
       for (const auto& cycles : healthy) {
         double sum = 0, count = 0;
         for (std::size_t k : cycles) {
@@ -146,9 +188,14 @@ MeasuredTables measure_signatures(const SignatureMeasurement& s) {
         }
         if (count < 2) continue;
         const double m = sum / count;
+        double unit_within = 0;
         for (std::size_t k : cycles) {
-          if (std::isfinite(value(k, j, f))) within += (value(k, j, f) - m) * (value(k, j, f) - m);
+          if (std::isfinite(value(k, j, f))) {
+            unit_within += (value(k, j, f) - m) * (value(k, j, f) - m);
+          }
         }
+        within += unit_within;
+        unit_variances.emplace_back(unit_within / (count - 1), count - 1);
         dof += count - 1;
         mean_sum += m;
         mean_sum2 += m * m;
@@ -156,6 +203,7 @@ MeasuredTables measure_signatures(const SignatureMeasurement& s) {
       }
       const double sd = dof > 0 ? std::sqrt(within / dof) : 0.0;
       out.spread[jj][f] = std::isfinite(sd) ? sd : 0.0;
+      out.scale_dof[jj][f] = unit_scale_dof(unit_variances);
       if (unit_count > 1 && sd > 0) {
         const double between = std::sqrt(
             std::max(0.0, (mean_sum2 - mean_sum * mean_sum / unit_count) / (unit_count - 1)));
@@ -234,6 +282,14 @@ std::string tables_as_cpp(const MeasuredTables& t, const std::string& symbol,
     }
     out << "    },\n";
   }
+  out << "};\n\n// Degrees of freedom of a unit's own spread about kSpread (1e+300: units do not "
+         "differ"
+      << "\n// measurably).\nconstexpr double kScaleDof[] = {\n";
+  for (const Row& r : t.scale_dof) {
+    out << "   ";
+    for (double v : r) out << " " << (std::isfinite(v) ? number(v) : std::string("1e+300")) << ",";
+    out << "\n";
+  }
   out << "};\n\nconstexpr SignatureRow kRows[] = {\n";
   for (std::size_t i = 0; i < t.signatures.size(); ++i) {
     out << "    {" << enumerator(t.signatures[i].kind) << ", " << t.signatures[i].joint
@@ -241,7 +297,7 @@ std::string tables_as_cpp(const MeasuredTables& t, const std::string& symbol,
   }
   out << "};\n\n}  // namespace\n\nextern const MeasuredModel " << symbol << ";\n"
       << "const MeasuredModel " << symbol << "{\"" << t.device << "\", " << t.joint_count << ", "
-      << t.spread_dof << ", \"" << command << "\", kSpread, kRows};\n\n"
+      << t.spread_dof << ", \"" << command << "\", kSpread, kRows, kScaleDof};\n\n"
       << "}  // namespace gravitas::diagnostics\n";
   return out.str();
 }
@@ -249,14 +305,14 @@ std::string tables_as_cpp(const MeasuredTables& t, const std::string& symbol,
 std::string tables_summary(const MeasuredTables& t) {
   std::ostringstream out;
   char buf[160];
-  out << "joint feature                          spread      units/spread\n";
+  out << "joint feature                          spread      units/spread  scale dof\n";
   for (int j = 0; j < t.joint_count; ++j) {
     for (std::size_t f = 0; f < kFeatureCount; ++f) {
       const auto jj = static_cast<std::size_t>(j);
       std::snprintf(
-          buf, sizeof buf, "%5d %-32s %-11.4g %.3g\n", j + 1,
+          buf, sizeof buf, "%5d %-32s %-11.4g %-13.3g %.3g\n", j + 1,
           std::string(diagnostics::to_string(static_cast<diagnostics::Feature>(f))).c_str(),
-          t.spread[jj][f], t.unit_ratio[jj][f]);
+          t.spread[jj][f], t.unit_ratio[jj][f], t.scale_dof[jj][f]);
       out << buf;
     }
   }

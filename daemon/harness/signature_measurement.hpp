@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "diagnostics/features.hpp"
@@ -35,11 +36,22 @@ struct MeasuredTables {
   std::vector<std::array<double, diagnostics::kFeatureCount>> spread;
   /// between-unit standard deviation of the unit means over spread (how much units differ)
   std::vector<std::array<double, diagnostics::kFeatureCount>> unit_ratio;
+  /// scale_dof[j][f]: degrees of freedom of a unit's own spread about spread[j][f] (infinite
+  /// where the units' sample variances scatter no more than sampling alone makes them)
+  std::vector<std::array<double, diagnostics::kFeatureCount>> scale_dof;
   std::vector<diagnostics::Signature> signatures;
   std::vector<double> magnitudes;  ///< the fault magnitude of each signature
 };
 
 [[nodiscard]] MeasuredTables measure_signatures(const SignatureMeasurement& settings);
+
+/// Degrees of freedom nu of the units' own variances about the pooled one, from each unit's
+/// (sample variance, its degrees of freedom m - 1). A unit's sample variance is
+/// sigma_u^2 chi2_{m-1} / (m - 1), so log s^2 scatters by trigamma((m - 1) / 2) from sampling
+/// alone; what scatters beyond that is log sigma_u^2, whose variance for a scaled-inverse-
+/// chi-squared with nu degrees of freedom is trigamma(nu / 2). Infinite when the excess is not
+/// positive (units do not differ measurably) or fewer than 3 units have a variance.
+[[nodiscard]] double unit_scale_dof(const std::vector<std::pair<double, double>>& variance_and_dof);
 
 /// The whole source file diagnostics/measured_<model>.cpp, defining `symbol`.
 [[nodiscard]] std::string tables_as_cpp(const MeasuredTables& tables, const std::string& symbol,

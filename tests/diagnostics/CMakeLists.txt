@@ -1,3 +1,4 @@
-add_executable(diagnostics_tests change_detector_test.cpp monitor_test.cpp verdict_policy_test.cpp)
+add_executable(diagnostics_tests change_detector_test.cpp monitor_test.cpp student_t_test.cpp
+  verdict_policy_test.cpp)
 target_link_libraries(diagnostics_tests PRIVATE gravitas_diagnostics GTest::gtest_main gravitas_warnings)
 gtest_discover_tests(diagnostics_tests DISCOVERY_TIMEOUT 60)

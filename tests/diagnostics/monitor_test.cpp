@@ -50,7 +50,7 @@ TEST(Monitor, SelfTestHypothesesFollowTheCauseNotTheReason) {
       {estimator::FailureCause::kEndStop, FaultKind::kTendonBreak},
       {estimator::FailureCause::kTrackingDiverged, FaultKind::kMotorTorque},
       {estimator::FailureCause::kEstimateDiverged, FaultKind::kMotorTorque},
-      {estimator::FailureCause::kInvalidSamples, FaultKind::kSensorOffset},
+      {estimator::FailureCause::kInvalidSamples, FaultKind::kTendonStiffness},
       {estimator::FailureCause::kNotSettled, FaultKind::kTendonBreak},
   };
   for (const auto& c : cases) {
@@ -72,7 +72,7 @@ TEST(Monitor, SelfTestHypothesesFollowTheCauseNotTheReason) {
 // values as its own instead of alarming on them; the other joint keeps its baseline.
 TEST(Monitor, RebaselineStartsANewBaselineForThatJointOnly) {
   const DiagnosticsModel model = make_diagnostics_model("two-link", 2);
-  ASSERT_FALSE(model.prior_sigma.empty()) << "two-link ships measured spreads";
+  ASSERT_FALSE(model.prior.empty()) << "two-link ships measured spreads";
   DiagnosticsData data;
   std::mt19937_64 rng(4);
   for (int c = 0; c < 5; ++c) (void)assess(model, data, "hc-1", cycle(rng));

@@ -151,6 +151,44 @@ TEST(CalibrationAcceptance, FaultsGiveNonConvergedVerdict) {
   }
 }
 
+/// The unit at the heavy corner of the model's tolerances: every link heavier, every motor
+/// weaker, every friction higher and every sensor offset larger by the full tolerance. What
+/// makes a joint lag furthest in the PD-tracked friction phase (gravity over a stiffness set
+/// from the nominal torque; the offset moves the excited range towards the horizontal).
+plant::DeviceModel heavy_corner_unit(const char* device) {
+  plant::DeviceModel unit = plant::load_device(device);
+  const plant::ManufacturingTolerances& t = unit.tolerances;
+  for (plant::JointTruth& j : unit.joints) {
+    j.sensor.offset_deg += t.sensor_offset_deg;
+    j.link.mass_kg *= 1.0 + t.mass_relative;
+    j.link.inertia_kg_m2 *= 1.0 + t.mass_relative;
+    j.friction.coulomb_n_m *= 1.0 + t.friction_relative;
+    j.friction.viscous_n_m_s_per_rad *= 1.0 + t.friction_relative;
+    j.motor.coulomb_friction_n_m *= 1.0 + t.friction_relative;
+    j.motor.viscous_friction_n_m_s_per_rad *= 1.0 + t.friction_relative;
+    j.motor.torque_constant_n_m_per_a *= 1.0 - t.torque_constant_relative;
+  }
+  return unit;
+}
+
+// A healthy unit anywhere inside the tolerances passes every self-test: the heavy corner of the
+// box converges on every observable joint of both models (the tracking limit once sat at the
+// healthy lag of the heaviest joints and failed 1 two-link unit in 600, every cycle).
+TEST(CalibrationAcceptance, HeavyCornerUnitPassesTheSelfTest) {
+  REQUIRE_OPTIMISED_BUILD();
+  for (const char* device : {"two-link", "six-dof"}) {
+    for (const std::uint64_t seed : {1U, 2U}) {
+      plant::SimulatedHand hand(heavy_corner_unit(device), seed);
+      const CalibrationResult r = calibrate(hand, options_for(Method::kDefault));
+      for (const JointResult& j : r.joints) {
+        if (j.status == JointStatus::kUnobservable) continue;
+        EXPECT_EQ(j.status, JointStatus::kConverged)
+            << device << " joint " << j.joint << " seed " << seed << ": " << j.reason;
+      }
+    }
+  }
+}
+
 // The backlash probe: 0.3 deg of free play in one joint's transmission must raise that
 // joint's reversal distortion well above its healthy value on the same seed (measured: about 2x
 // on joint 1 and 3x on joint 2, seeds 1-3) and leave the other joint's where it was. Seeds 11 and

@@ -1,4 +1,5 @@
-add_executable(harness_tests scenario_test.cpp harness_run_test.cpp sampled_library_test.cpp)
+add_executable(harness_tests scenario_test.cpp harness_run_test.cpp sampled_library_test.cpp
+  unit_scale_dof_test.cpp)
 target_link_libraries(harness_tests PRIVATE gravitas_harness GTest::gtest_main gravitas_warnings)
 target_compile_definitions(harness_tests PRIVATE
   GRAVITAS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/tests/scenarios")
