@@ -3,7 +3,9 @@
 #    above it (plant includes none of the others, estimator neither diagnostics nor daemon,
 #    diagnostics not daemon).
 # 2. Small rooms: no C++ source over 600 lines, except the simulator's hot loop
-#    (plant/simulated_hand.cpp), which stays in one file so the compiler sees it whole.
+#    (plant/simulated_hand.cpp), which stays in one file so the compiler sees it whole, and
+#    generated tables (a "(generated; do not edit)" line in their first lines: measured data,
+#    written whole by the command named in them, not code a reader carries).
 # Usage: cmake -DSOURCE_DIR=<repo> -P check_house.cmake
 cmake_minimum_required(VERSION 3.25)
 if(NOT SOURCE_DIR)
@@ -34,6 +36,10 @@ file(GLOB_RECURSE sources "${SOURCE_DIR}/plant/*.[ch]pp" "${SOURCE_DIR}/estimato
 foreach(f ${sources})
   file(RELATIVE_PATH rel "${SOURCE_DIR}" "${f}")
   if(rel IN_LIST exempt)
+    continue()
+  endif()
+  file(READ "${f}" head LIMIT 300)
+  if(head MATCHES "\\(generated; do not edit\\)")
     continue()
   endif()
   file(READ "${f}" text)
