@@ -8,14 +8,19 @@
 namespace gravitas::diagnostics {
 namespace {
 
+/// Sum of the baseline's squared deviations from its mean. The sums are kept relative to the
+/// first sample, so this does not cancel catastrophically for a parameter whose spread is tiny
+/// against its mean.
+double squared_deviations(const ChangeDetectorData& data) {
+  const double n = data.samples;
+  const double shifted_mean = data.baseline_sum / n;
+  return std::max(0.0, data.baseline_sum_sq - n * shifted_mean * shifted_mean);
+}
+
 void recompute(const ChangeDetectorModel& model, ChangeDetectorData& data) {
   const double n = data.samples;
-  // Sums are kept relative to the first sample, so the variance does not cancel catastrophically
-  // for a parameter whose spread is tiny against its mean.
-  const double shifted_mean = data.baseline_sum / n;
-  data.mean = data.reference + shifted_mean;
-  const double variance =
-      std::max(0.0, (data.baseline_sum_sq - n * shifted_mean * shifted_mean) / (n - 1.0));
+  data.mean = data.reference + data.baseline_sum / n;
+  const double variance = squared_deviations(data) / (n - 1.0);
   // The scale is the spread between cycles. The estimator's own interval is only a fallback for
   // a degenerate (zero) spread: it also carries the estimator's constant bias, which does not
   // vary between cycles, and is far wider than the spread (measured: gain interval +/-0.05 deg/V
@@ -61,8 +66,7 @@ double deviation(const ChangeDetectorData& data, double value) {
 double detection_z(const ChangeDetectorData& data, double value) {
   if (!data.self_starting || data.prior_dof >= 1e6) return deviation(data, value);
   const double n = data.samples;
-  const double shifted_mean = data.baseline_sum / n;
-  const double ss = std::max(0.0, data.baseline_sum_sq - n * shifted_mean * shifted_mean);
+  const double ss = squared_deviations(data);
   const double dof = data.prior_dof + n - 1.0;
   const double scale = std::sqrt((data.prior_dof * data.prior_sigma * data.prior_sigma + ss) / dof);
   const double t = (value - data.mean) / (scale * std::sqrt(1.0 + 1.0 / n));
@@ -140,8 +144,7 @@ ChangeState update(const ChangeDetectorModel& model, ChangeDetectorData& data, d
       // The scale isolation and trends divide by: the prior is a floor, never a ceiling, once a
       // unit's own spread is known well enough (detection uses the posterior, detection_z).
       if (data.samples >= model.own_scale_after_cycles) {
-        const double variance =
-            std::max(0.0, (data.baseline_sum_sq - n * shifted_mean * shifted_mean) / (n - 1.0));
+        const double variance = squared_deviations(data) / (n - 1.0);
         data.sigma = std::max(data.sigma, std::sqrt(variance));
       }
     } else {
