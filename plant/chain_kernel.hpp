@@ -147,8 +147,9 @@ inline void turn_trig(double cos_ref, double sin_ref, double d, double& cos_thet
 /// cos and sin of each `theta` from those of a nearby `theta_ref` (turn_trig), or from the
 /// library functions where the two are farther apart than kTrigNearRange.
 template <std::size_t N>
-void trig_near(const std::array<double, N>& theta_ref, const JointTrig& reference,
-               std::span<const double, N> theta, JointTrig& out) {
+[[gnu::always_inline]] inline void trig_near(const std::array<double, N>& theta_ref,
+                                             const JointTrig& reference,
+                                             std::span<const double, N> theta, JointTrig& out) {
   std::array<double, N> d;
   for (std::size_t i = 0; i < N; ++i) {
     d[i] = theta[i] - theta_ref[i];

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "plant/chain_kernel.hpp"
 #include "plant/fault_range.hpp"
@@ -140,6 +141,7 @@ struct SimulatedHand::Impl {
   int n = 0;
   double substep_s = 0.0;
   bool faults_in_force = false;  ///< fault levels other than none were last set
+  bool tensions_stale = false;   ///< state's tensions predate the last period (see state())
   std::array<double, kMaxJoints> trig_reference_theta{};  ///< see advance_fixed()
   JointTrig trig_reference;
   /// One sampling period of substeps, compiled for the joint count (chosen once).
@@ -388,30 +390,29 @@ struct SimulatedHand::Impl {
             &state.motor_a_rad_per_s, &state.motor_b_rad,         &state.motor_b_rad_per_s};
   }
 
+  /// Compiled for the joint count: with a run-time count each block was a library memcpy.
+  template <std::size_t N>
   void pack(Packed& x) {
     const auto blocks = state_blocks();
     for (std::size_t b = 0; b < kBlocks; ++b) {
-      for (int j = 0; j < n; ++j) {
-        x[b * static_cast<std::size_t>(n) + static_cast<std::size_t>(j)] = (*blocks[b])(j);
-      }
+      for (std::size_t i = 0; i < N; ++i) x[b * N + i] = (*blocks[b])(static_cast<Eigen::Index>(i));
     }
   }
 
+  template <std::size_t N>
   void unpack(const Packed& x) {
     const auto blocks = state_blocks();
     for (std::size_t b = 0; b < kBlocks; ++b) {
-      for (int j = 0; j < n; ++j) {
-        (*blocks[b])(j) = x[b * static_cast<std::size_t>(n) + static_cast<std::size_t>(j)];
-      }
+      for (std::size_t i = 0; i < N; ++i) (*blocks[b])(static_cast<Eigen::Index>(i)) = x[b * N + i];
     }
   }
 
   /// All substeps of one sampling period. The tendon tensions in `state` are diagnostic only, so
-  /// they are computed once, for the state the period ends in.
+  /// they are computed when state() is next read, for the state the period ends in.
   template <std::size_t N, const auto& Tableau>
   void advance_fixed() {
     Packed x;  // pack() fills the N-joint part, the only part the substeps touch
-    pack(x);
+    pack<N>(x);
     // A joint keeps its reference angle (and the library's cosine and sine of it) until it
     // starts a period farther than half of trig_near's range from it; every other angle's
     // cosine and sine come from the reference's by the angle-sum formulas. A reference is
@@ -443,8 +444,8 @@ struct SimulatedHand::Impl {
       }
       state.time_s += h;
     }
-    unpack(x);
-    update_tensions();
+    unpack<N>(x);
+    tensions_stale = true;
   }
 
   void set_trig_reference(std::size_t i, double theta_rad) {
@@ -453,7 +454,14 @@ struct SimulatedHand::Impl {
     trig_reference.sin_theta[i] = std::sin(theta_rad);
   }
 
+  /// Brings the diagnostic tensions up to date before anything changes the laws or the state
+  /// they were in force for (a fault, a brake) and before state() is read.
+  void refresh_tensions() {
+    if (tensions_stale) update_tensions();
+  }
+
   void update_tensions() {
+    tensions_stale = false;
     state.tension_a_n.resize(n);
     state.tension_b_n.resize(n);
     for (int j = 0; j < n; ++j) {
@@ -691,6 +699,7 @@ ReturnType SimulatedHand::write(const MotorCommand& command) {
 
 ReturnType SimulatedHand::lock(int joint) {
   if (joint < 0 || joint >= impl_->n) return ReturnType::kError;
+  impl_->refresh_tensions();
   impl_->locked[static_cast<std::size_t>(joint)] = true;
   impl_->state.theta_dot_rad_per_s(joint) = 0.0;
   return ReturnType::kOk;
@@ -753,6 +762,7 @@ void SimulatedHand::inject(const FaultSpec& fault) {
   if (const auto error = magnitude_error(fault.kind, fault.magnitude); !error.empty()) {
     throw std::invalid_argument("fault " + std::string(to_string(fault.kind)) + ": " + error);
   }
+  s.refresh_tensions();
   std::erase_if(s.faults,
                 [&](const FaultSpec& f) { return f.kind == fault.kind && f.joint == fault.joint; });
   s.faults.push_back(fault);
@@ -760,13 +770,17 @@ void SimulatedHand::inject(const FaultSpec& fault) {
 }
 
 void SimulatedHand::clear_faults() {
+  impl_->refresh_tensions();
   impl_->faults.clear();
   impl_->update_fault_levels();
 }
 
 const std::vector<FaultSpec>& SimulatedHand::faults() const { return impl_->faults; }
 const DeviceModel& SimulatedHand::model() const { return impl_->model; }
-const PlantState& SimulatedHand::state() const { return impl_->state; }
+const PlantState& SimulatedHand::state() const {
+  impl_->refresh_tensions();
+  return impl_->state;
+}
 
 double SimulatedHand::true_gain_deg_per_v(int joint) const {
   return impl_->truth(joint).sensor.gain_deg_per_v * (1.0 + impl_->fault(joint).gain_relative);
