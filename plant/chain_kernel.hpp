@@ -281,10 +281,19 @@ void spatial_bias_and_mass(const ChainKernel& k, const JointTrig& trig,
     out.mass[i][i] = inertia.zz;
     Vec3 lin{-first_moment.y, first_moment.x, 0.0};
     Vec3 ang{inertia.xz, inertia.yz, inertia.zz};
-    for (std::size_t j = i; j-- > 0;) {
+    for (std::size_t j = i; j-- > 1;) {
       lin = rotation[j + 1] * lin;
       ang = rotation[j + 1] * ang + cross(k.origin_m[j + 1], lin);
       out.mass[i][j] = ang.z;
+    }
+    if (i > 0) {
+      // The base joint needs only the z component: the same sums, the rest left out.
+      const Rot3& r = rotation[1];
+      const Vec3& p = k.origin_m[1];
+      const double lin_x = r.m[0] * lin.x + r.m[1] * lin.y + r.m[2] * lin.z;
+      const double lin_y = r.m[3] * lin.x + r.m[4] * lin.y + r.m[5] * lin.z;
+      out.mass[i][0] =
+          (r.m[6] * ang.x + r.m[7] * ang.y + r.m[8] * ang.z) + (p.x * lin_y - p.y * lin_x);
     }
   }
 }
@@ -388,8 +397,12 @@ void solve_free_joints(BiasAndMass<N>& bm, const std::array<bool, kMaxJoints>& l
                        std::span<const double, N> tau, std::span<double, N> theta_ddot) {
   auto& a = bm.mass;
   std::array<double, N> rhs;
+  bool any_locked = false;
   for (std::size_t i = 0; i < N; ++i) {
     rhs[i] = locked[i] ? 0.0 : tau[i] - bm.bias[i];
+    any_locked = any_locked || locked[i];
+  }
+  for (std::size_t i = 0; any_locked && i < N; ++i) {
     for (std::size_t j = 0; j <= i; ++j) {
       if (locked[i] || locked[j]) a[i][j] = i == j ? 1.0 : 0.0;
     }

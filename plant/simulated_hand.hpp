@@ -56,6 +56,9 @@ class SimulatedHand final : public HardwareInterface {
   [[nodiscard]] const std::vector<FaultSpec>& faults() const;
 
   [[nodiscard]] const DeviceModel& model() const;
+  /// The tendon tensions in it are computed on the first read after a period (they cost a
+  /// transmission pass the integration does not need), so even this const call is not for use
+  /// from two threads at once.
   [[nodiscard]] const PlantState& state() const;
   /// Sensor calibration currently in effect (includes gain / offset faults): ground truth.
   [[nodiscard]] double true_gain_deg_per_v(int joint) const;
