@@ -14,6 +14,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   gnuplot-nox openssl
   clang-16 libclang-rt-16-dev
+  libmujoco-dev
 )
 
 missing=()

@@ -75,38 +75,6 @@ void expect_matches_reference(const ChainModel& c, std::mt19937_64& rng, int tri
   }
 }
 
-Eigen::Matrix3d random_rotation(std::mt19937_64& rng) {
-  std::normal_distribution<double> g(0.0, 1.0);
-  return Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
-}
-
-/// A chain of n links; with `planar`, every placement is a rotation about z (the joint axes all
-/// stay the base z axis) while origins, centres of mass, inertia tensors and gravity still have
-/// components out of the plane.
-ChainModel random_chain(int n, bool planar, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  std::uniform_real_distribution<double> positive(0.2, 1.0);
-  ChainModel c;
-  c.joint_count = n;
-  c.gravity_m_per_s2 = 9.81 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized();
-  for (int j = 0; j < n; ++j) {
-    const auto i = static_cast<std::size_t>(j);
-    c.rotation[i] =
-        planar ? Eigen::AngleAxisd(3.0 * unit(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix()
-               : random_rotation(rng);
-    c.origin_m[i] = 0.2 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
-    c.mass_kg[i] = 0.5 * positive(rng);
-    c.com_m[i] = 0.1 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
-    // Principal moments that satisfy the triangle inequality, turned to a random orientation.
-    const double a = positive(rng);
-    const double b = positive(rng);
-    const Eigen::Vector3d principal = 1e-4 * Eigen::Vector3d(a, b, 0.5 * (a + b));
-    const Eigen::Matrix3d r = random_rotation(rng);
-    c.inertia_kg_m2[i] = r * principal.asDiagonal() * r.transpose();
-  }
-  return c;
-}
-
 TEST(ChainKernel, DevicesTakeTheirPath) {
   EXPECT_TRUE(make_chain_kernel(test::chain_of(load_device("two-link"))).planar);
   EXPECT_FALSE(make_chain_kernel(test::chain_of(load_device("six-dof"))).planar);
@@ -125,7 +93,7 @@ TEST(ChainKernel, MatchesReferenceOnRandomChains) {
   for (const bool planar : {false, true}) {
     for (int n = 1; n <= kMaxJoints; ++n) {
       SCOPED_TRACE(std::string(planar ? "planar" : "spatial") + " chain of " + std::to_string(n));
-      const ChainModel c = random_chain(n, planar, rng);
+      const ChainModel c = test::random_chain(n, planar, rng);
       ASSERT_EQ(make_chain_kernel(c).planar, planar);
       expect_matches_reference(c, rng, 3);
     }
