@@ -23,3 +23,8 @@ target_link_libraries(dds_bench
   PRIVATE gravitas_dds gravitas_test_process benchmark::benchmark gravitas_warnings)
 target_compile_definitions(dds_bench PRIVATE GRAVITASD_PATH="$<TARGET_FILE:gravitasd>")
 add_dependencies(dds_bench gravitasd)
+
+# The plant against MuJoCo on six-dof at the same accuracy (calibrates MuJoCo's timestep first).
+add_executable(mujoco_bench mujoco_bench.cpp)
+target_link_libraries(mujoco_bench
+  PRIVATE gravitas_mujoco_model gravitas_plant benchmark::benchmark gravitas_warnings)

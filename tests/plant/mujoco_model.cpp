@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cmath>
@@ -63,7 +64,7 @@ void write_header(std::ostringstream& out, const Eigen::Vector3d& gravity,
                   const MjcfOptions& options, bool with_user) {
   out << "<mujoco model=\"gravitas\">\n"
       << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n";
-  if (with_user) out << "  <size nuser_jnt=\"2\"/>\n";
+  if (with_user) out << "  <size nuser_jnt=\"2\" nuser_tendon=\"2\"/>\n";
   out << "  <option timestep=\"" << options.timestep_s << "\" integrator=\"" << options.integrator
       << "\" gravity=\"" << vector3(gravity) << "\">\n"
       << "    <flag contact=\"disable\" constraint=\"disable\"/>\n"
@@ -143,9 +144,9 @@ std::string drive_mjcf(const DeviceModel& model, const MjcfOptions& options) {
     for (const char side : {'a', 'b'}) {
       // Tendon A shortens as the drum turns towards +q, tendon B lengthens.
       const double joint_coef = (side == 'a' ? -1.0 : 1.0) * sign * d.joint_drum_radius_m;
-      out << "    <fixed name=\"tendon_" << side << j << "\" stiffness=\""
-          << t.tendon.stiffness_n_per_m << "\" damping=\"" << t.tendon.damping_n_s_per_m
-          << "\" springlength=\"0\" limited=\"false\">\n"
+      out << "    <fixed name=\"tendon_" << side << j
+          << "\" stiffness=\"0\" damping=\"0\" limited=\"false\" user=\""
+          << t.tendon.stiffness_n_per_m << ' ' << t.tendon.damping_n_s_per_m << "\">\n"
           << "      <joint joint=\"motor_" << side << j << "\" coef=\"" << d.motor_capstan_radius_m
           << "\"/>\n"
           << "      <joint joint=\"theta" << j << "\" coef=\"" << joint_coef << "\"/>\n"
@@ -184,9 +185,17 @@ MjModelPtr compile_mjcf(const std::string& xml) {
   return MjModelPtr(m);
 }
 
-void add_smooth_coulomb(const mjModel* m, mjData* d) {
-  if (m->nuser_jnt < 2) return;
-  for (int j = 0; j < m->njnt; ++j) {
+void add_plant_passive_forces(const mjModel* m, mjData* d) {
+  for (int t = 0; m->nuser_tendon >= 2 && t < m->ntendon; ++t) {
+    const mjtNum stretch = d->ten_length[t];
+    if (stretch <= 0.0) continue;
+    const mjtNum tension = std::max(
+        0.0, m->tendon_user[2 * t] * stretch + m->tendon_user[2 * t + 1] * d->ten_velocity[t]);
+    for (int dof = 0; dof < m->nv; ++dof) {
+      d->qfrc_passive[dof] -= tension * d->ten_J[t * m->nv + dof];
+    }
+  }
+  for (int j = 0; m->nuser_jnt >= 2 && j < m->njnt; ++j) {
     const mjtNum force = m->jnt_user[2 * j];
     if (force == 0.0) continue;
     const mjtNum scale = m->jnt_user[2 * j + 1];

@@ -38,20 +38,22 @@ struct MjcfOptions {
 /// The chain with its pull-pull drive (docs/PLANT.md, "Physics"): per joint two rotor bodies on
 /// the base (hinge "motor_a<j>" / "motor_b<j>", rotor inertia about the axis, motor viscous
 /// friction as joint damping), two fixed tendons "tendon_a<j>" / "tendon_b<j>" coupling rotor and
-/// joint through capstan and drum radii with the tendon's stiffness and damping, joint viscous
-/// friction as joint damping, and one motor actuator per rotor whose control is the current in
-/// amperes (gear = torque constant). The tendons are linear springs (they also push), so the
-/// model equals the plant only while both tendons of every joint are stretched. Each rotor
-/// angle is offset so that a tendon's spring length is zero: rotor qpos = plant motor angle +
-/// pretension / (stiffness capstan). The smooth Coulomb friction of joints and motors is in each
-/// joint's user data (force, velocity scale) for add_smooth_coulomb(). End stops are absent.
+/// joint through capstan and drum radii, joint viscous friction as joint damping, and one motor
+/// actuator per rotor whose control is the current in amperes (gear = torque constant). Each
+/// rotor angle is offset so that a tendon's length is its stretch: rotor qpos = plant motor
+/// angle + pretension / (stiffness capstan). MuJoCo's tendon springs also push, the plant's
+/// tendons cannot, so the tendons carry no native stiffness: their stiffness and damping are in
+/// the tendon's user data, and the joints' and motors' smooth Coulomb friction (force, velocity
+/// scale) in each joint's, for add_plant_passive_forces(). End stops are absent.
 [[nodiscard]] std::string drive_mjcf(const DeviceModel& model, const MjcfOptions& options);
 
 /// Compiles MJCF text through a temporary file. Throws std::runtime_error with MuJoCo's message.
 [[nodiscard]] MjModelPtr compile_mjcf(const std::string& xml);
 
-/// mjcb_passive callback: adds -F v / sqrt(v^2 + v_s^2) to every hinge with user data (F, v_s),
-/// the plant's smooth Coulomb law. Install with `mjcb_passive = add_smooth_coulomb;`.
-void add_smooth_coulomb(const mjModel* m, mjData* d);
+/// mjcb_passive callback, the plant's laws where MuJoCo has none: each tendon with user data
+/// (k, c) pulls with tension max(0, k s + c s_dot) while stretched (s = its length > 0), zero when
+/// slack; each hinge with user data (F, v_s) gets -F v / sqrt(v^2 + v_s^2). Install with
+/// `mjcb_passive = add_plant_passive_forces;`.
+void add_plant_passive_forces(const mjModel* m, mjData* d);
 
 }  // namespace gravitas::plant::test
