@@ -27,12 +27,12 @@ foreach(_dir IN LISTS _mujoco_includes)
 endforeach()
 set_target_properties(mujoco::mujoco
   PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mujoco_existing_includes}")
-add_library(gravitas_mujoco_model STATIC mujoco_model.cpp)
+add_library(gravitas_mujoco_model STATIC mujoco_model.cpp mujoco_drive.cpp)
 target_include_directories(gravitas_mujoco_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gravitas_mujoco_model PUBLIC gravitas_plant mujoco::mujoco
                                             PRIVATE gravitas_warnings)
 
-add_executable(plant_mujoco_tests mujoco_rigid_body_test.cpp)
+add_executable(plant_mujoco_tests mujoco_rigid_body_test.cpp mujoco_drive_test.cpp)
 target_link_libraries(plant_mujoco_tests
   PRIVATE gravitas_mujoco_model gravitas_plant GTest::gtest_main gravitas_warnings)
 gtest_discover_tests(plant_mujoco_tests DISCOVERY_TIMEOUT 60)

@@ -50,13 +50,7 @@ struct StateRanges {
 StateRanges device_ranges(const DeviceModel& m) {
   StateRanges out;
   for (int j = 0; j < m.description.joint_count(); ++j) {
-    const auto i = static_cast<std::size_t>(j);
-    const SensorTruth& s = m.joints[i].sensor;
-    const double a = (s.gain_deg_per_v * m.description.joints[i].limit_min_v + s.offset_deg) *
-                     std::numbers::pi / 180.0;
-    const double b = (s.gain_deg_per_v * m.description.joints[i].limit_max_v + s.offset_deg) *
-                     std::numbers::pi / 180.0;
-    out.angle_rad.emplace_back(std::min(a, b), std::max(a, b));
+    out.angle_rad.push_back(test::joint_range_rad(m, j));
     out.torque_n_m.push_back(max_joint_torque_n_m(m.description, j));
   }
   return out;

@@ -2,7 +2,10 @@
 // Helpers shared by the plant tests: model tweaks and an independent chain for checks.
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <numbers>
 #include <random>
+#include <utility>
 
 #include "plant/device_loader.hpp"
 #include "plant/rigid_body_dynamics.hpp"
@@ -31,6 +34,19 @@ inline void silence_sensors(DeviceModel& m) {
     j.sensor.position_noise_v = 0.0;
     j.sensor.velocity_noise_v = 0.0;
   }
+}
+
+/// Joint j's angle range between its mechanical stops (its limits in sensor volts through its
+/// true sensor law), radians, low end first.
+inline std::pair<double, double> joint_range_rad(const DeviceModel& m, int j) {
+  const auto i = static_cast<std::size_t>(j);
+  const SensorTruth& s = m.joints[i].sensor;
+  const double rad_per_deg = std::numbers::pi / 180.0;
+  const double a =
+      (s.gain_deg_per_v * m.description.joints[i].limit_min_v + s.offset_deg) * rad_per_deg;
+  const double b =
+      (s.gain_deg_per_v * m.description.joints[i].limit_max_v + s.offset_deg) * rad_per_deg;
+  return {std::min(a, b), std::max(a, b)};
 }
 
 /// Gravity torque G(theta) of the chain.
