@@ -66,6 +66,20 @@ Differences compare(const StateRanges& ranges, const ChainModel& chain,
   const int n = chain.joint_count;
   EXPECT_EQ(model->nq, n);
   EXPECT_EQ(model->nv, n);
+  // Nothing but the rigid bodies and gravity may act: no armature, damping, friction loss,
+  // joint springs, limits or contacts on MuJoCo's side.
+  for (int dof = 0; dof < model->nv; ++dof) {
+    EXPECT_EQ(model->dof_armature[dof], 0.0);
+    EXPECT_EQ(model->dof_damping[dof], 0.0);
+    EXPECT_EQ(model->dof_frictionloss[dof], 0.0);
+    EXPECT_EQ(model->jnt_stiffness[dof], 0.0);
+    EXPECT_EQ(model->jnt_limited[dof], 0);
+  }
+  EXPECT_EQ(model->ngeom, 0);
+  EXPECT_NE(model->opt.disableflags & mjDSBL_CONTACT, 0);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_EQ(model->opt.gravity[a], mujoco_chain.gravity_m_per_s2(a));
+  }
   const ChainKernel kernel = make_chain_kernel(chain);
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
