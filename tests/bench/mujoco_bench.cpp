@@ -18,11 +18,10 @@
 // and classical RK4 at 64 steps per sample. MuJoCo's error at k steps per sample (timestep
 // 1 ms / k) is the same difference against MuJoCo's own reference, RK4 at 128 steps per sample.
 // Slack events make the error at a given k partly a matter of where the steps fall (RK4's is
-// not monotonic in k here), so for each integrator (RK4 on k up to 64, semi-implicit Euler up to
-// 256) the chosen k is the smallest of the ladder 1, 2, 3, 4, 6, 8, 12, 16, 24, ... at which it
-// and every larger rung have an error at most the plant's. MuJoCo's implicit integrator is left
-// out: first order like Euler, with a costlier step. The calibration prints every figure to
-// stderr and takes about a minute.
+// not monotonic in k here), so for each integrator (RK4 on k up to 64, semi-implicit Euler and
+// implicit up to 256) the chosen k is the smallest of the ladder 1, 2, 3, 4, 6, 8, 12, 16, 24,
+// ... at which it and every larger rung have an error at most the plant's. The calibration
+// prints every figure to stderr and takes a few minutes (the implicit integrator's most).
 //
 // Run: build/release/bin/mujoco_bench --benchmark_repetitions=3
 //        --benchmark_report_aggregates_only=true
@@ -94,7 +93,8 @@ Calibration calibrate(const DeviceModel& m) {
   // Slack events make the error of any step count partly a matter of where the steps fall
   // (RK4's is not monotonic in k here), so k must hold from itself up to the ladder's end.
   const std::vector<int> ladder = {1, 2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64, 96, 128, 192, 256};
-  for (const auto& [integrator, largest] : {std::pair{"RK4", 64}, std::pair{"Euler", 256}}) {
+  for (const auto& [integrator, largest] :
+       {std::pair{"RK4", 64}, std::pair{"Euler", 256}, std::pair{"implicit", 256}}) {
     Calibrated c{integrator, 0, INFINITY};
     for (const int k : ladder) {
       if (k > largest) break;
