@@ -14,7 +14,7 @@
 // Same accuracy. The scenario is the plant's IntegrationAccuracy test: 3 s of gravity-
 // compensated PD tracking of a 0.7 Hz sine, the controller closed once per 1 ms sample on each
 // simulator's own state; tendons go slack in it. The plant's error is its worst joint-angle
-// difference between its default integration (six-dof: 4 low-dissipation RK steps per sample)
+// difference between its default integration (the device file's low-dissipation substeps)
 // and classical RK4 at 64 steps per sample. MuJoCo's error at k steps per sample (timestep
 // 1 ms / k) is the same difference against MuJoCo's own reference, RK4 at 128 steps per sample.
 // Slack events make the error at a given k partly a matter of where the steps fall (RK4's is
