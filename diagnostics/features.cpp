@@ -6,9 +6,11 @@ namespace gravitas::diagnostics {
 namespace {
 
 constexpr std::array<std::string_view, kFeatureCount> kNames{
-    "gain_deg_per_v",      "offset_deg",           "gravity_moment_n_m",
-    "inertia_kg_m2",       "coulomb_friction_n_m", "viscous_friction_n_m_s_per_rad",
-    "log_torque_residual", "converged_after_s",    "log_reversal_distortion"};
+    "gain_deg_per_v",         "offset_deg",
+    "gravity_moment_n_m",     "inertia_kg_m2",
+    "friction_at_sweep_n_m",  "viscous_friction_n_m_s_per_rad",
+    "log_torque_residual",    "converged_after_s",
+    "log_reversal_distortion"};
 
 double sigma_from_ci95(const estimator::Interval& ci) {
   const double width = ci[1] - ci[0];
@@ -24,7 +26,8 @@ double log_or_missing(double value) {
 
 std::string_view to_string(Feature feature) { return kNames[static_cast<std::size_t>(feature)]; }
 
-FeatureVector extract_features(const estimator::JointResult& joint) {
+FeatureVector extract_features(const estimator::JointResult& joint,
+                               double friction_speed_rad_per_s) {
   FeatureVector f;
   f.value.fill(estimator::kNotAvailable);
   f.reported_sigma.fill(estimator::kNotAvailable);
@@ -33,7 +36,10 @@ FeatureVector extract_features(const estimator::JointResult& joint) {
   set(Feature::kOffset, joint.offset_deg);
   set(Feature::kGravityMoment, joint.gravity_moment_n_m);
   set(Feature::kInertia, joint.inertia_kg_m2);
-  set(Feature::kCoulomb, joint.coulomb_friction_n_m);
+  set(Feature::kCoulomb, friction_speed_rad_per_s == 0.0
+                             ? joint.coulomb_friction_n_m
+                             : joint.coulomb_friction_n_m +
+                                   friction_speed_rad_per_s * joint.viscous_friction_n_m_s_per_rad);
   set(Feature::kViscous, joint.viscous_friction_n_m_s_per_rad);
   set(Feature::kLogResidual, log_or_missing(joint.torque_residual_rms_n_m));
   set(Feature::kConvergenceTime, joint.converged_after_s);

@@ -10,11 +10,16 @@
 namespace gravitas::diagnostics {
 
 enum class Feature : std::uint8_t {
-  kGain,                ///< gain_deg_per_v
-  kOffset,              ///< offset_deg
-  kGravityMoment,       ///< gravity_moment_n_m
-  kInertia,             ///< inertia_kg_m2
-  kCoulomb,             ///< coulomb_friction_n_m
+  kGain,           ///< gain_deg_per_v
+  kOffset,         ///< offset_deg
+  kGravityMoment,  ///< gravity_moment_n_m
+  kInertia,        ///< inertia_kg_m2
+  /// friction_at_sweep_n_m: coulomb_friction_n_m + viscous_friction_n_m_s_per_rad times the
+  /// model's friction speed (below). A gain phase sweeps each joint at one speed, so the fit
+  /// tells the two friction terms apart only through the corners: their errors are almost
+  /// perfectly anti-correlated (two-link, 40 units: -1.000 and -0.998) while their sum at that
+  /// speed is known 5-15 times better than either.
+  kCoulomb,
   kViscous,             ///< viscous_friction_n_m_s_per_rad
   kLogResidual,         ///< ln(torque_residual_rms_n_m): noise multiplies it, so watch its log
   kConvergenceTime,     ///< converged_after_s
@@ -32,6 +37,10 @@ struct FeatureVector {
   std::array<double, kFeatureCount> reported_sigma{};
 };
 
-[[nodiscard]] FeatureVector extract_features(const estimator::JointResult& joint);
+/// friction_speed_rad_per_s: the speed at which the joint's friction terms are best determined
+/// together (MeasuredModel::friction_speed_rad_per_s; 0 where none is known, which makes the
+/// friction feature the Coulomb level alone).
+[[nodiscard]] FeatureVector extract_features(const estimator::JointResult& joint,
+                                             double friction_speed_rad_per_s = 0.0);
 
 }  // namespace gravitas::diagnostics

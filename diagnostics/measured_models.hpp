@@ -38,6 +38,10 @@ struct MeasuredModel {
   /// measurably). Estimated from the scatter of the units' log sample variances beyond what
   /// sampling alone gives (harness signature_measurement.cpp).
   std::span<const double> scale_dof = {};
+  /// Per joint, rad/s: the speed w at which coulomb + w * viscous varies least between a
+  /// healthy unit's cycles (pooled within-unit -cov(c, v) / var(v)), the friction feature's
+  /// weight (features.hpp). Empty: 0 for every joint.
+  std::span<const double> friction_speed_rad_per_s = {};
 };
 
 /// The factor that turns a pooled spread measured with `dof` degrees of freedom into its

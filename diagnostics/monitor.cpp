@@ -206,6 +206,8 @@ DiagnosticsModel make_diagnostics_model(const std::string& device_model, int joi
         if (i < measured->scale_dof.size()) m.prior[j][f].dof = measured->scale_dof[i];
       }
     }
+    m.friction_speed_rad_per_s.assign(measured->friction_speed_rad_per_s.begin(),
+                                      measured->friction_speed_rad_per_s.end());
   }
   return m;
 }
@@ -243,7 +245,8 @@ DeviceHealth assess(const DiagnosticsModel& model, DiagnosticsData& data,
       continue;
     }
     jd.failed_cycles = 0;
-    const FeatureVector fv = extract_features(jr);
+    const FeatureVector fv = extract_features(
+        jr, j < model.friction_speed_rad_per_s.size() ? model.friction_speed_rad_per_s[j] : 0.0);
     for (std::size_t f = 0; f < kFeatureCount; ++f) {
       if (!model.watched[f]) continue;
       update(model.detector, jd.streams[f], fv.value[f], fv.reported_sigma[f],

@@ -34,6 +34,8 @@ struct DiagnosticsModel {
   /// unit-to-unit degrees of freedom, the detectors' prior scale (empty, or no finite positive
   /// sigma for a feature: learned from the first cycles instead).
   std::vector<std::array<PriorScale, kFeatureCount>> prior;
+  /// Per joint, the friction feature's speed (MeasuredModel::friction_speed_rad_per_s).
+  std::vector<double> friction_speed_rad_per_s;
   double isolation_sharpness = 8.0;  ///< softmax temperature on signature similarity
   int trend_window = 10;             ///< cycles of the slope fit
   double stale_after_s = 0.0;        ///< a device silent for longer is STALE (0: never)

@@ -4,6 +4,7 @@ add_library(gravitas_estimator
   backlash_probe.cpp
   batch_signals.cpp
   calibration.cpp
+  calibration_options.cpp
   calibration_io.cpp
   composite_adaptive.cpp
   failure_cause.cpp

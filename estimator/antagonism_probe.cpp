@@ -21,8 +21,9 @@ std::string antagonism_test(const CalibrationModel& m, Io& io, int j, const Eige
   const double kp = o.control.stiffness_fraction * m.max_torque_n_m[u];
   const double expected_n_m = o.antagonism.current_a * tr.torque_constant_n_m_per_a /
                               tr.motor_capstan_radius_m * tr.joint_drum_radius_m;
-  // 0.5 s settle, 0.2 s ramp up, 0.8 s hold, 0.2 s ramp down, 0.3 s settle.
-  constexpr double kRampUp = 0.5, kHold = 0.7, kRampDown = 1.5, kRampEnd = 1.7, kEnd = 2.0;
+  // 0.45 s settle, 0.15 s ramp up, 0.6 s hold, 0.15 s ramp down, 0.15 s settle (the next move
+  // holds the joint under PD with the same feed-forward).
+  constexpr double kRampUp = 0.45, kHold = 0.6, kRampDown = 1.2, kRampEnd = 1.35, kEnd = 1.5;
   // The baseline mean starts once the hold at mid-range has settled from the move.
   constexpr double kBaselineFrom = 0.25;
   // The loaded mean starts once the joint has settled from the ramp up.

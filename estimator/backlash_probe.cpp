@@ -24,7 +24,10 @@ double reversal_probe(const CalibrationModel& m, Io& io, int j, const Eigen::Vec
   const auto u = static_cast<std::size_t>(j);
   const double low = visited_min + o.backlash.margin_scaled;
   const double high = visited_max - o.backlash.margin_scaled;
-  if (!(high > low)) return kNan;
+  if (!(high > low)) {
+    (void)move_to(m, io, j, 0.0, poly);
+    return kNan;
+  }
   constexpr int kGrid = 200;  // candidate poses: 0.5 % steps of the swept range
   double pose = low;
   double load = std::abs(evaluate_polynomial(poly, low));

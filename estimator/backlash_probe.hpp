@@ -18,7 +18,8 @@ namespace gravitas::estimator::procedure {
 // harmonics, rattle and wander. The result is the RMS of the velocity response left after its
 // mean and fundamental are removed, divided by the fundamental amplitude (dimensionless, NaN
 // when the probe could not run). It includes the sensor noise, so it has no absolute threshold:
-// the diagnostics watch it against the joint's own healthy baseline.
+// the diagnostics watch it against the joint's own healthy baseline. It starts wherever the
+// joint is (moving or not) and ends at rest at mid-range, whether or not it could run.
 double reversal_probe(const CalibrationModel& m, Io& io, int j, const Eigen::VectorXd& poly,
                       double visited_min, double visited_max);
 

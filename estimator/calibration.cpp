@@ -31,6 +31,8 @@ constexpr double kPlanarTolerance = 1e-9;
 // (whose gain is within a few percent), or of 1 when the polynomial gave none.
 constexpr double kCosineSearchRatio = 1.3;
 constexpr double kCosineBlindSearchRatio = 3.0;
+// A locked joint this close to mid-range (scaled units) starts its gain phase where it is.
+constexpr double kAtRestTolerance = 0.02;
 
 // The in-plane angles of a planar two-link chain (axes along the base z, gravity in the plane),
 // which the paper's expanded offset model needs; throws otherwise.
@@ -61,87 +63,9 @@ PlanarAngles planar_two_link_angles(const plant::DeviceDescription& d, const Cha
 
 }  // namespace
 
-std::string_view to_string(Method method) { return method == Method::kPaper ? "paper" : "default"; }
-
-std::optional<Method> method_from_string(std::string_view name) {
-  if (name == "paper") return Method::kPaper;
-  if (name == "default") return Method::kDefault;
-  return std::nullopt;
-}
-
-CalibrationOptions options_for(Method method) {
-  CalibrationOptions o;
-  o.method = method;
-  if (method == Method::kPaper) {
-    o.polynomial_degree = 2;
-    o.batch.refine = false;
-    o.gain.attempts = 1;  // the paper ran each gain phase once
-    o.gain.warmup_runs = 0;
-    o.antagonism.current_a = 0.0;
-    o.backlash.load_ratio = 0.0;
-  }
-  return o;
-}
-
 CalibrationModel make_calibration_model(const plant::DeviceDescription& description,
                                         const CalibrationOptions& options) {
-  const CalibrationOptions& o = options;
-  if (o.polynomial_degree < 2 || o.polynomial_degree > kMaxPolynomialDegree ||
-      o.polynomial_degree + 3 > kMaxParameters) {
-    throw std::invalid_argument("calibration: polynomial_degree must be between 2 and " +
-                                std::to_string(kMaxPolynomialDegree));
-  }
-  if (!(o.excitation.range_fraction > 0.1 && o.excitation.range_fraction < 1.0)) {
-    throw std::invalid_argument("calibration: excitation.range_fraction must lie in (0.1, 1)");
-  }
-  if (!(o.gain.phase_s > o.gain.soft_start_s + 2.0 * o.gain.period_s) ||
-      !(o.offset.phase_s > o.offset.soft_start_s + o.offset.period_s) ||
-      !(o.control.move_s > 0.0) || !(o.control.stiffness_fraction > 0.0) ||
-      !(o.control.sliding_bandwidth_rad_per_s > 0.0) || !(o.batch.block_s > 0.0) ||
-      !(o.trace_rate_hz > 0.0) || !(o.control.tracking_weight_per_damping > 0.0)) {
-    throw std::invalid_argument(
-        "calibration: phase durations must cover the soft start and two periods; gains, block "
-        "length, trace rate and control.tracking_weight_per_damping must be positive");
-  }
-  if (!(o.antagonism.current_a >= 0.0) || !(o.antagonism.max_fraction > 0.0)) {
-    throw std::invalid_argument(
-        "calibration: antagonism.current_a must be >= 0 and antagonism.max_fraction > 0");
-  }
-  if (!(o.backlash.load_ratio >= 0.0) || !(o.backlash.min_fraction >= 0.0) ||
-      !(o.backlash.max_fraction >= o.backlash.min_fraction) || !(o.backlash.max_fraction <= 1.0) ||
-      !(o.backlash.frequency_hz > 0.0) ||
-      !(o.backlash.frequency_hz * 2.0 * description.period_s < 0.1) || o.backlash.periods < 4 ||
-      !(o.backlash.margin_scaled >= 0.0)) {
-    throw std::invalid_argument(
-        "calibration: backlash probe: load ratio >= 0, 0 <= min fraction <= max fraction <= 1, "
-        "a frequency below a twentieth of the sampling rate, at least 4 periods, margin >= 0");
-  }
-  if (!std::isfinite(o.gain.fit_from_s) ||
-      !(o.gain.fit_from_s + o.gain.period_s <= o.gain.phase_s)) {
-    throw std::invalid_argument(
-        "calibration: gain.fit_from_s must leave at least one gain period of the gain phase to "
-        "fit");
-  }
-  if (o.friction.periods < 1 || o.friction.periods > 10 || !(o.friction.slow_period_s > 0.0) ||
-      !(o.friction.fast_period_s > 0.0) || !(o.friction.soft_start_s >= 0.0)) {
-    throw std::invalid_argument(
-        "calibration: friction.periods must be between 1 and 10, its periods positive and its "
-        "soft start >= 0");
-  }
-  if (o.gain.warmup_runs < 0 || o.gain.warmup_runs > 3) {
-    throw std::invalid_argument("calibration: gain.warmup_runs must be between 0 and 3");
-  }
-  if (o.gain.attempts < 1 || o.gain.attempts > 5) {
-    throw std::invalid_argument("calibration: gain.attempts must be between 1 and 5");
-  }
-  if (!(o.self_test.stuck_samples >= 10.0) || !(o.self_test.stuck_band_v > 0.0)) {
-    throw std::invalid_argument(
-        "calibration: self_test.stuck_samples must be at least 10 and self_test.stuck_band_v "
-        "positive");
-  }
-  o.control.law.validate(o.polynomial_degree + 3);
-  (void)LagFilterModel::make(o.control.regressor_filter_omega_rad_per_s,
-                             o.control.regressor_filter_stages, description.period_s);
+  validate_options(options, description);
   CalibrationModel m;
   m.description = description;
   m.options = options;
@@ -158,7 +82,7 @@ CalibrationModel make_calibration_model(const plant::DeviceDescription& descript
     m.max_torque_n_m.push_back(tmax);
     m.unobservable_reason.push_back(structural_unobservability(m.chain, j));
   }
-  if (o.method == Method::kPaper) m.planar = planar_two_link_angles(description, m.chain);
+  if (options.method == Method::kPaper) m.planar = planar_two_link_angles(description, m.chain);
   return m;
 }
 
@@ -241,7 +165,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     prepare_segment(data.friction, n, {j}, static_cast<std::size_t>(friction_s / dt) + 4);
     data.friction.first = static_cast<std::size_t>(o.friction.soft_start_s / dt);
     bool ok = true;
-    for (int speed = 0; speed < 2 && ok; ++speed) {
+    for (int speed = 0; speed < 2 && ok && o.friction.periods > 0; ++speed) {
       TriangleExcitation ex;
       ex.low = -o.excitation.range_fraction;
       ex.high = o.excitation.range_fraction;
@@ -254,7 +178,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
           [&](std::size_t, double t) { return evaluate(ex, t); },
           [](std::size_t, double, const ReferenceSample&) { return 0.0; }, &data.friction);
     }
-    if (ok) {
+    if (ok && o.friction.periods > 0) {
       J.friction = fit_friction(series_of(data.friction, m, 0, o.batch.block_s), o.batch.fit);
     }
     const double coulomb = J.friction.ok ? std::max(0.0, J.friction.coulomb_n_m) : 0.0;
@@ -271,9 +195,13 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       io.stats(j) = saved;
       return moved;
     };
-    // The friction phase ends at mid-range at full speed; every gain run (the first and a
-    // repeat alike) starts at rest there, so the runs of successive cycles start alike.
-    if (ok && o.gain.start_from_rest) ok = rest_at_mid_range(Eigen::VectorXd::Zero(1));
+    // Every gain run (the first and a repeat alike) starts at rest at mid-range, so the runs of
+    // successive cycles start alike. A joint that was locked there is at rest already; after a
+    // friction phase it arrives at full speed.
+    if (ok && o.gain.start_from_rest &&
+        (o.friction.periods > 0 || std::abs(io.scaled(j)) > kAtRestTolerance)) {
+      ok = rest_at_mid_range(Eigen::VectorXd::Zero(1));
+    }
     for (int w = 0; ok && w < o.gain.warmup_runs; ++w) {
       J.gain = run_gain_phase(m, data, io, j, coulomb, result);  // reported if it fails
       ok = J.gain.completed;
@@ -313,13 +241,19 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
               ? Eigen::VectorXd(J.gain.final_estimate.tail(o.polynomial_degree + 1))
               : Eigen::VectorXd::Zero(1);
       const JointStats saved = io.stats(j);
-      (void)move_to(m, io, j, 0.0, poly);
-      if (ok && o.antagonism.current_a > 0.0) {
-        J.tendon_failure = antagonism_test(m, io, j, poly);
-      }
-      if (ok && J.tendon_failure.empty() && o.backlash.load_ratio > 0.0) {
+      // The backlash probe comes straight from the gain phase (its move to the probe pose also
+      // stops the joint) and ends at rest at mid-range, where the antagonism test holds it: one
+      // move fewer than the other order.
+      if (ok && o.backlash.load_ratio > 0.0) {
         J.reversal_distortion =
             reversal_probe(m, io, j, poly, J.gain.visited_min, J.gain.visited_max);
+      } else {
+        (void)move_to(m, io, j, 0.0, poly);
+      }
+      if (ok && o.antagonism.current_a > 0.0) {
+        J.tendon_failure = antagonism_test(m, io, j, poly);
+        // A tendon that cannot pull makes the reversal statistic meaningless.
+        if (!J.tendon_failure.empty()) J.reversal_distortion = kNan;
       }
       io.stats(j) = saved;
     }
@@ -470,6 +404,8 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     const double h = m.scaling[u].half_range_v;
     if (J.friction.ok) {
       jr.coulomb_friction_n_m = J.friction.coulomb_n_m;
+    } else if (J.cosine.ok) {
+      jr.coulomb_friction_n_m = J.cosine.coulomb_n_m;
     }
     jr.max_current_fraction = st.max_current_fraction;
     jr.reversal_distortion = J.reversal_distortion;

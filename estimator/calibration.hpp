@@ -61,46 +61,59 @@ struct ExcitationOptions {
   double corner_blend_s = 0.2;   ///< 0.04 excited the drive (alpha2 -0.32 %), 0.3 slowed settling
 };
 
-/// Friction identification under PD control at two speeds (paper section 4.2).
+/// Friction identification under PD control at two speeds (paper section 4.2). The default
+/// method runs none: its gain phase adapts the Coulomb level itself (a column tanh(s_dot_r / eps)
+/// in the composite law) and the cosine refinement fits it, which saves 14 s per joint. Measured
+/// over two-link seeds 1-20 with the default gain phase: with the friction phase (one period at
+/// each speed) worst gain error 0.024 %, offset 0.012 deg; without it 0.028 %, 0.014 deg. The
+/// paper method keeps one period at each speed (its offset phase feeds Coulomb forward).
 struct FrictionOptions {
   double slow_period_s = 8.0;
   double fast_period_s = 3.0;
   double soft_start_s = 1.5;
-  /// Triangle periods at each friction speed after its soft start. Seeds 1-20, 1 period (14 s
-  /// per joint) against 2 (25 s): mean gain errors +0.011 / -0.004 % (sd 0.006 / 0.003) against
-  /// +0.010 / -0.004 % (sd 0.005 / 0.004), offsets +0.009 / +0.004 deg against +0.009 / +0.005.
-  int periods = 1;
+  /// Triangle periods at each friction speed after its soft start; 0: no friction phase.
+  int periods = 0;
 };
 
-/// The gain phase of each joint: the composite adaptive law on a soft-started triangle wave.
+/// The gain phase of each joint: the composite adaptive law on a soft-started triangle wave. It
+/// ends at the first whole period after min_phase_s at which the estimates have settled (the
+/// online test below), and at phase_s at the latest (then it is repeated, see attempts).
 struct GainOptions {
-  double soft_start_s = 3.0;
-  double period_s = 4.0;
-  // Soft start plus four whole periods, so the recorded sweeps cover the range evenly. 24 s let
-  // a broken tendon on joint 1 (seed 5) converge to a gain 20 % off before the antagonism test
-  // existed; the online convergence test needs two settled periods after the first.
-  double phase_s = 19.0;
-  // The batch refinement skips the first period after the soft start: while the zero-start
-  // estimates settle (up to 6.5 s) the tracking transient excites drive dynamics the model
-  // lacks, and with it in the fit the gains depended on how the run began (seeds 1-20, mean
-  // gain error: from rest +0.033 / +0.032 %, moving on +0.042 / +0.050 %, after a warm-up run
-  // +0.017 / +0.021 %); from 7 s on: from rest +0.011 / -0.004 %, moving +0.015 / -0.008 %.
-  double fit_from_s = 7.0;
+  double soft_start_s = 1.5;
+  double period_s =
+      4.0;  ///< 3 s biased joint 1's gain by -0.03 % (faster corners excite the drive)
+  /// Longest run: soft start plus four whole periods; a run that has not settled by then failed.
+  double phase_s = 17.5;
+  /// Shortest run: soft start plus two whole periods (the fit then holds two up and two down
+  /// sweeps). Two-link seeds 1-20 settled at this boundary in every run.
+  double min_phase_s = 9.5;
+  /// The batch refinement skips the soft start and half a period: while the zero-start
+  /// estimates settle (about 2 s with the forgetting rate below) the tracking transient excites
+  /// drive dynamics the model lacks. Two-link seeds 1-20, fitting the first 9.5 s: from 1.5 s
+  /// worst gain error 0.045 %, from 3.5 s 0.028 %, from 5.5 s 0.024 % (and 0.021 deg offsets).
+  double fit_from_s = 3.5;
+  /// lambda0 of the composite law in the gain phase: 0.2/s settled joint 2 after 6 s, 1/s after
+  /// 4-4.5 s, 2/s after about 3.5 s with the smallest offset errors of the three (seeds 1-20).
+  double forgetting_rate_per_s = 2.0;
   /// Quintic move to rest at mid-range before the first gain run, as before a repeat: every
   /// measured run starts alike whether or not it is a repeat.
   bool start_from_rest = true;
-  double convergence_tolerance = 0.02;  ///< period-to-period change of the gravity function
-  int convergence_periods = 2;          ///< consecutive settled periods required
+  /// Settling test, every half period: the gravity function of the mean estimate over the last
+  /// whole period against that of the whole period half a period earlier, at nine points of the
+  /// excited range; settled when the largest change is below this fraction of its largest value
+  /// in convergence_periods consecutive checks.
+  double convergence_tolerance = 0.02;
+  int convergence_periods = 1;
   // A gain phase whose estimates had not settled is run once more from zero estimates before
-  // the joint is declared not converged: a healthy joint 1 missed the settling test in about
-  // 3 % of cycles (the dominant false alarm), a faulty joint fails the repeat as well.
+  // the joint is declared not converged: a faulty joint fails the repeat as well.
   int attempts = 2;
-  // Gain phases run and discarded before the measured one. One warm-up run (20 s per joint) was
-  // the default while the fit used the run's first period: the first run after the friction
-  // phase then read differently from a repeat (a false drift). Starting every run from rest and
-  // fitting from fit_from_s removed the difference without it.
+  // Gain phases run and discarded before the measured one (none: starting every run from rest
+  // and fitting from fit_from_s made the first run read like a repeat).
   int warmup_runs = 0;
   double settle_band = 0.05;  ///< of the largest coefficient, for converged_after_s
+  /// The phase does not end before every polynomial coefficient has stayed within this fraction
+  /// of the largest one around the last period's mean for the whole fit window.
+  double fit_settle_band = 0.2;
 };
 
 /// The paper's offset phase (method paper): both joints of the planar two-link chain together.
@@ -134,7 +147,7 @@ struct BacklashOptions {
   double min_fraction = 0.05;
   double max_fraction = 0.6;
   double frequency_hz = 15.0;
-  int periods = 30;
+  int periods = 15;  ///< 1 s of fit; the statistic's healthy spread is a few percent of its rise
   double margin_scaled = 0.1;
 };
 
@@ -206,6 +219,11 @@ struct CalibrationModel {
   std::vector<std::string> unobservable_reason;  ///< empty for observable joints
   PlanarAngles planar;
 };
+
+/// Throws std::invalid_argument saying which option is wrong for this device
+/// (calibration_options.cpp).
+void validate_options(const CalibrationOptions& options,
+                      const plant::DeviceDescription& description);
 
 /// Validates the options against the device. Throws std::invalid_argument with what is wrong.
 [[nodiscard]] CalibrationModel make_calibration_model(const plant::DeviceDescription& description,

@@ -15,13 +15,37 @@ namespace {
 // The online convergence test compares the gravity function at this many intervals of the
 // excited range (nine points resolve a degree 4 polynomial's shape).
 constexpr int kConvergenceGrid = 8;
+// Time since the phase began from which every traced polynomial coefficient stays within
+// band_fraction of the largest coefficient of `estimate` around it; NaN if the last one is
+// outside.
+double settling_time_s(const CalibrationData& data, std::size_t trace_base,
+                       const Eigen::VectorXd& estimate, int poly0, int p, double band_fraction) {
+  double band = 0.0;
+  for (int i = poly0; i < p; ++i) band = std::max(band, std::abs(estimate(i)));
+  band *= band_fraction;
+  double settled = kNan;
+  for (std::size_t ti = data.trace_time.size(); ti-- > trace_base;) {
+    for (int i = poly0; i < p; ++i) {
+      if (std::abs(data.trace_values[ti][static_cast<std::size_t>(i)] - estimate(i)) > band) {
+        return settled;
+      }
+    }
+    settled = data.trace_time[ti];
+  }
+  return settled;
+}
+
 }  // namespace
 
 GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data, Io& io, int j,
                                 double coulomb_n_m, CalibrationResult& result) {
   const CalibrationOptions& o = m.options;
   const int d = o.polynomial_degree;
-  const int p = d + 3;
+  // Without a friction phase the law adapts the Coulomb level itself (a regressor column
+  // tanh(s_dot_r / eps) before the polynomial).
+  const int nc = o.friction.periods == 0 ? 1 : 0;
+  const int poly0 = 2 + nc;
+  const int p = d + 3 + nc;
   const double dt = m.description.period_s;
   const auto u = static_cast<std::size_t>(j);
   const double kp = o.control.stiffness_fraction * m.max_torque_n_m[u];
@@ -38,6 +62,7 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
   validate(ex);
 
   CompositeAdaptiveModel law_model = o.control.law;
+  law_model.forgetting_rate_per_s = o.gain.forgetting_rate_per_s;
   law_model.tracking_weight =
       std::min(o.control.law.tracking_weight, o.control.tracking_weight_per_damping * kd);
   CompositeAdaptiveData law;
@@ -45,12 +70,13 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
   const LagFilterModel fm = LagFilterModel::make(o.control.regressor_filter_omega_rad_per_s,
                                                  o.control.regressor_filter_stages, dt);
   LagFilterData fd;
-  Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxFilterChannels, 1> inputs(d + 2);
+  Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxFilterChannels, 1> inputs(d + 2 +
+                                                                                          nc);
   RegressorMatrix y(1, p), w(1, p);
   RowVector sigma(1), tau_f(1);
 
   const auto steps = static_cast<long>(std::llround(o.gain.phase_s / dt));
-  const auto period_steps = static_cast<long>(std::llround(o.gain.period_s / dt));
+  const auto half_steps = static_cast<long>(std::llround(0.5 * o.gain.period_s / dt));
   const auto soft_steps = static_cast<long>(std::llround(o.gain.soft_start_s / dt));
   RecordedSegment& seg = data.sweeps[u];
   prepare_segment(seg, m.description.joint_count(), {j}, static_cast<std::size_t>(steps + 1));
@@ -62,11 +88,12 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
 
   MaskGuard g;
   g.mask[j] = true;
-  ParameterVector period_sum = ParameterVector::Zero(p);
-  ParameterVector previous_mean = ParameterVector::Zero(p);
+  ParameterVector half_sum = ParameterVector::Zero(p);
+  ParameterVector previous_half = ParameterVector::Zero(p);
+  ParameterVector second_half = ParameterVector::Zero(p);
   ParameterVector last_mean = ParameterVector::Zero(p);
   bool have_previous = false;
-  int settled_periods = 0;
+  int settled_checks = 0;
   double prediction_sq_sum = 0.0;
   long prediction_count = 0;
   double prev_tau = 0.0;
@@ -74,7 +101,9 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
   out.visited_min = std::numeric_limits<double>::infinity();
   out.visited_max = -std::numeric_limits<double>::infinity();
   const double phase_start = io.sim_time_s;
+  const double fit_length_s = o.gain.min_phase_s - std::max(o.gain.soft_start_s, o.gain.fit_from_s);
   long k = 0;
+  bool stop_early = false;
   for (; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt;
     io.read(g.mask);
@@ -88,9 +117,10 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
     const double sddr = r.acceleration - lambda * ed;
     y(0, 0) = sddr;
     y(0, 1) = sdr;
+    if (nc == 1) y(0, 2) = std::tanh(sdr / eps);
     double power = 1.0;
     for (int i = 0; i <= d; ++i) {
-      y(0, 2 + i) = power;
+      y(0, poly0 + i) = power;
       power *= s;
     }
     double tau = 0.0;
@@ -111,11 +141,13 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
       power *= s;
     }
     inputs(d + 1) = aligned - coulomb_n_m * std::tanh(sd / eps);
+    if (nc == 1) inputs(d + 2) = std::tanh(sd / eps);
     step(fm, fd, inputs);
     w(0, 0) = output_acceleration(fm, fd, 0, s);
     w(0, 1) = output_rate(fm, fd, 0, s);
-    w(0, 2) = 1.0;
-    for (int i = 1; i <= d; ++i) w(0, 2 + i) = output(fm, fd, i);
+    if (nc == 1) w(0, 2) = output(fm, fd, d + 2);
+    w(0, poly0) = 1.0;
+    for (int i = 1; i <= d; ++i) w(0, poly0 + i) = output(fm, fd, i);
     tau_f(0) = output(fm, fd, d + 1);
     if (io.valid(j) && k > kAdaptiveStartSamples) {
       if (!update(law_model, law, y, sigma, w, tau_f) ||
@@ -146,64 +178,78 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
       auto& row = data.trace_values[data.trace_time.size() - 1];
       row.assign(law.estimate.data(), law.estimate.data() + p);
     }
-    // Online convergence: period means of the gravity function on a grid.
-    period_sum += law.estimate;
-    if (k >= soft_steps && (k - soft_steps + 1) % period_steps == 0) {
-      last_mean = period_sum / static_cast<double>(period_steps);
-      if (have_previous) {
+    // Online convergence, every half period: the mean estimate over the last whole period
+    // against the mean over the whole period half a period earlier (both windows hold one up and
+    // one down sweep), compared as gravity functions on a grid.
+    half_sum += law.estimate;
+    if (k >= soft_steps && (k - soft_steps + 1) % half_steps == 0) {
+      const long halves = (k - soft_steps + 1) / half_steps;
+      const bool whole_period = halves % 2 == 0;
+      if (halves >= 2) {
+        last_mean = (half_sum + previous_half) / static_cast<double>(2 * half_steps);
+      }
+      if (halves >= 3) {
+        const ParameterVector before_mean =
+            (previous_half + second_half) / static_cast<double>(2 * half_steps);
         double change = 0.0, scale = 0.0;
         for (int gi = 0; gi <= kConvergenceGrid; ++gi) {
           const double sg = -o.excitation.range_fraction +
                             2.0 * o.excitation.range_fraction * gi / kConvergenceGrid;
           double now = 0.0, before = 0.0, pw = 1.0;
           for (int i = 0; i <= d; ++i) {
-            now += last_mean(2 + i) * pw;
-            before += previous_mean(2 + i) * pw;
+            now += last_mean(poly0 + i) * pw;
+            before += before_mean(poly0 + i) * pw;
             pw *= sg;
           }
           change = std::max(change, std::abs(now - before));
           scale = std::max(scale, std::abs(now));
         }
         if (scale > 0.0 && change <= o.gain.convergence_tolerance * scale) {
-          ++settled_periods;
-          if (settled_periods >= o.gain.convergence_periods && std::isnan(out.converged_at_s)) {
-            out.converged_at_s = t - o.gain.period_s * o.gain.convergence_periods;
+          ++settled_checks;
+          if (settled_checks >= o.gain.convergence_periods && std::isnan(out.converged_at_s)) {
+            out.converged_at_s = t - 0.5 * o.gain.period_s * o.gain.convergence_periods;
           }
         } else {
-          settled_periods = 0;
+          settled_checks = 0;
           out.converged_at_s = kNan;
         }
       }
-      previous_mean = last_mean;
-      have_previous = true;
-      period_sum.setZero();
+      have_previous = halves >= 2;
+      second_half = previous_half;
+      previous_half = half_sum;
+      half_sum.setZero();
+      // The phase ends on a whole period (the sweeps then cover the range evenly) once settled,
+      // and once the coefficients have stayed near the period's mean for the whole fit window
+      // (a joint whose estimates creep, six-dof's joint 5, runs on: fitted from 3.5 s its gain
+      // error reached -0.08 %).
+      if (whole_period && !std::isnan(out.converged_at_s) &&
+          t + dt >= o.gain.min_phase_s - 0.5 * dt &&
+          settling_time_s(data, trace_base, Eigen::VectorXd(last_mean.head(p)), poly0, p,
+                          o.gain.fit_settle_band) <= t - fit_length_s) {
+        io.sim_time_s += dt;
+        ++k;
+        stop_early = true;
+        break;
+      }
     } else if (k < soft_steps) {
-      period_sum.setZero();
+      half_sum.setZero();
     }
     io.sim_time_s += dt;
   }
-  out.completed = k == steps;
+  out.completed = k == steps || stop_early;
+  // A run that settled later than the shortest one is fitted over the same length at its end:
+  // its earlier samples still carry the slower transient.
+  const auto fit_steps = static_cast<long>(std::llround(fit_length_s / dt));
+  if (k - fit_steps > static_cast<long>(seg.first))
+    seg.first = static_cast<std::size_t>(k - fit_steps);
   out.final_estimate = Eigen::VectorXd(last_mean.head(p));
   if (!have_previous) out.final_estimate = Eigen::VectorXd(law.estimate.head(p));
   if (prediction_count > 0) {
     out.prediction_rms_n_m = std::sqrt(prediction_sq_sum / static_cast<double>(prediction_count));
   }
   // Retrospective settling time of the polynomial coefficients (the paper's Figure 1 reading).
-  double band = 0.0;
-  for (int i = 2; i < p; ++i) band = std::max(band, std::abs(out.final_estimate(i)));
-  band *= o.gain.settle_band;
-  double settled = kNan;
-  for (std::size_t ti = data.trace_time.size(); ti-- > trace_base;) {
-    bool inside = true;
-    for (int i = 2; i < p; ++i) {
-      if (std::abs(data.trace_values[ti][static_cast<std::size_t>(i)] - out.final_estimate(i)) >
-          band) {
-        inside = false;
-      }
-    }
-    if (!inside) break;
-    settled = data.trace_time[ti];
-  }
+  const double settled =
+      settling_time_s(data, trace_base, out.final_estimate, poly0, p, o.gain.settle_band);
   out.settled_after_s = settled;
   for (std::size_t ti = trace_base; ti < data.trace_time.size(); ++ti) {
     TracePoint tp;

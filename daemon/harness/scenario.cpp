@@ -163,7 +163,10 @@ std::optional<double> documented_minimum(plant::FaultKind kind) {
     case plant::FaultKind::kTendonSlack:
       return 0.3;
     case plant::FaultKind::kTendonStiffness:
-      return 0.5;
+      // A softer tendon shows in the drive's response at the sweep corners and in the backlash
+      // probe: at -50 % the largest standardised shift is 4.3 (joint 1) and 3.4 (joint 2), at
+      // -60 % 11.7 and 27 (diagnostics/measured_two_link.cpp's command with --multiples 1.2).
+      return 0.6;
     case plant::FaultKind::kTendonFriction:
       return 0.3;
     case plant::FaultKind::kMotorTorque:

@@ -111,6 +111,23 @@ double unit_scale_dof(const std::vector<std::pair<double, double>>& variance_and
   return std::exp(0.5 * (lo + hi));
 }
 
+double friction_speed(const std::vector<std::vector<std::pair<double, double>>>& groups) {
+  double cov = 0, var = 0;
+  for (const auto& g : groups) {
+    double sc = 0, sv = 0, count = 0;
+    for (const auto& [c, v] : g) {
+      if (std::isfinite(c) && std::isfinite(v)) sc += c, sv += v, count += 1;
+    }
+    if (count < 2) continue;
+    for (const auto& [c, v] : g) {
+      if (!std::isfinite(c) || !std::isfinite(v)) continue;
+      cov += (c - sc / count) * (v - sv / count);
+      var += (v - sv / count) * (v - sv / count);
+    }
+  }
+  return var > 0.0 ? -cov / var : 0.0;
+}
+
 MeasuredTables measure_signatures(const SignatureMeasurement& s) {
   const plant::DeviceModel nominal = plant::load_device(s.device);
   const int n = nominal.description.joint_count();
@@ -175,6 +192,25 @@ MeasuredTables measure_signatures(const SignatureMeasurement& s) {
   std::vector<std::vector<std::size_t>> healthy(static_cast<std::size_t>(s.units));
   for (std::size_t k = 0; k < jobs.size(); ++k) {
     if (jobs[k].probe < 0) healthy[static_cast<std::size_t>(jobs[k].unit)].push_back(k);
+  }
+  // The friction feature's speed per joint from the healthy cycles, then applied to every
+  // result (extract_features gave the Coulomb level alone: speed 0).
+  constexpr auto kFriction = static_cast<std::size_t>(diagnostics::Feature::kCoulomb);
+  constexpr auto kViscous = static_cast<std::size_t>(diagnostics::Feature::kViscous);
+  for (int j = 0; j < n; ++j) {
+    std::vector<std::vector<std::pair<double, double>>> groups;
+    for (const auto& cycles : healthy) {
+      groups.emplace_back();
+      for (std::size_t k : cycles) {
+        groups.back().emplace_back(value(k, j, kFriction), value(k, j, kViscous));
+      }
+    }
+    const double w = friction_speed(groups);
+    out.friction_speed_rad_per_s.push_back(w);
+    for (auto& r : results) {
+      auto& fv = r[static_cast<std::size_t>(j)].value;
+      fv[kFriction] += w * fv[kViscous];
+    }
   }
   for (int j = 0; j < n; ++j) {
     const auto jj = static_cast<std::size_t>(j);
@@ -290,6 +326,11 @@ std::string tables_as_cpp(const MeasuredTables& t, const std::string& symbol,
     for (double v : r) out << " " << (std::isfinite(v) ? number(v) : std::string("1e+300")) << ",";
     out << "\n";
   }
+  out << "};\n\n// Speed of the friction feature per joint, rad/s (coulomb + speed * viscous).\n"
+      << "constexpr double kFrictionSpeed[] = {";
+  for (std::size_t j = 0; j < t.friction_speed_rad_per_s.size(); ++j) {
+    out << (j ? ", " : "") << number(t.friction_speed_rad_per_s[j]);
+  }
   out << "};\n\nconstexpr SignatureRow kRows[] = {\n";
   for (std::size_t i = 0; i < t.signatures.size(); ++i) {
     out << "    {" << enumerator(t.signatures[i].kind) << ", " << t.signatures[i].joint
@@ -297,7 +338,7 @@ std::string tables_as_cpp(const MeasuredTables& t, const std::string& symbol,
   }
   out << "};\n\n}  // namespace\n\nextern const MeasuredModel " << symbol << ";\n"
       << "const MeasuredModel " << symbol << "{\"" << t.device << "\", " << t.joint_count << ", "
-      << t.spread_dof << ", \"" << command << "\", kSpread, kRows, kScaleDof};\n\n"
+      << t.spread_dof << ", \"" << command << "\", kSpread, kRows, kScaleDof, kFrictionSpeed};\n\n"
       << "}  // namespace gravitas::diagnostics\n";
   return out.str();
 }
@@ -305,7 +346,9 @@ std::string tables_as_cpp(const MeasuredTables& t, const std::string& symbol,
 std::string tables_summary(const MeasuredTables& t) {
   std::ostringstream out;
   char buf[160];
-  out << "joint feature                          spread      units/spread  scale dof\n";
+  out << "friction speed, rad/s, per joint:";
+  for (double w : t.friction_speed_rad_per_s) out << " " << w;
+  out << "\njoint feature                          spread      units/spread  scale dof\n";
   for (int j = 0; j < t.joint_count; ++j) {
     for (std::size_t f = 0; f < kFeatureCount; ++f) {
       const auto jj = static_cast<std::size_t>(j);

@@ -41,7 +41,14 @@ struct MeasuredTables {
   std::vector<std::array<double, diagnostics::kFeatureCount>> scale_dof;
   std::vector<diagnostics::Signature> signatures;
   std::vector<double> magnitudes;  ///< the fault magnitude of each signature
+  /// Per joint, rad/s: the friction feature's speed (MeasuredModel::friction_speed_rad_per_s).
+  std::vector<double> friction_speed_rad_per_s;
 };
+
+/// The speed w (rad/s) minimising the pooled within-group variance of c + w v over groups of
+/// (coulomb c, viscous v) pairs, -cov(c, v) / var(v) within groups; 0 when v does not vary.
+[[nodiscard]] double friction_speed(
+    const std::vector<std::vector<std::pair<double, double>>>& groups);
 
 [[nodiscard]] MeasuredTables measure_signatures(const SignatureMeasurement& settings);
 

@@ -9,12 +9,14 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -219,7 +221,16 @@ TEST_F(GravitasdTest, DiagnosticsAreRepublishedEverySecondAndAtOnceOnALevelChang
 // device goes on calibrating; the abandoned thread's late end is noted, nothing of it stored.
 TEST_F(GravitasdTest, ACycleOverItsTimeoutIsAbandonedAndTheOtherDevicesGoOn) {
   constexpr int kDomain = 216;
-  // Six-dof calibrations take seconds (and cannot be interrupted), two-link ones a fraction.
+  // A six-dof unit integrated at 8 steps per sample (the shipped model takes 2) calibrates for
+  // several seconds in every build, a two-link one for a fraction of one.
+  std::ifstream six_dof(std::string(GRAVITAS_SOURCE_DIR) + "/plant/devices/six-dof.toml");
+  std::stringstream slow_model;
+  slow_model << six_dof.rdbuf();
+  std::string slow_text = slow_model.str();
+  const auto substeps = slow_text.find("substeps = 2\n");
+  ASSERT_NE(substeps, std::string::npos);
+  slow_text.replace(substeps, 13, "substeps = 8\n");
+  const std::string slow_file = write_config("slow-six-dof.toml", slow_text);
   const auto config = write_config("timeout.toml", R"(
 [daemon]
 workers = 2
@@ -227,11 +238,11 @@ workers = 2
 interval = "0"
 cycle_timeout = "1500ms"
 [[device]]
-id = "slow"
-model = "six-dof"
-[[device]]
 id = "quick"
 model = "two-link"
+[[device]]
+id = "slow"
+model = ")" + slow_file + R"("
 )");
   auto daemon = start({"--config", config, "--domain", std::to_string(kDomain)});
   const auto count = [](const std::string& text, const std::string& needle) {

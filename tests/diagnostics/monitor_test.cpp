@@ -227,3 +227,23 @@ TEST(Monitor, SilentDeviceGoesStale) {
 
 }  // namespace
 }  // namespace gravitas::diagnostics
+
+namespace gravitas::diagnostics {
+namespace {
+
+// The friction feature is Coulomb plus viscous at the model's friction speed, and the Coulomb
+// level alone where no speed is known; the two-link model ships a speed for each joint.
+TEST(Features, FrictionFeatureWeighsViscousByTheModelsSpeed) {
+  estimator::JointResult j;
+  j.coulomb_friction_n_m = 0.05;
+  j.viscous_friction_n_m_s_per_rad = 0.02;
+  const auto friction = static_cast<std::size_t>(Feature::kCoulomb);
+  EXPECT_DOUBLE_EQ(extract_features(j).value[friction], 0.05);
+  EXPECT_DOUBLE_EQ(extract_features(j, 0.9).value[friction], 0.05 + 0.9 * 0.02);
+  const DiagnosticsModel m = make_diagnostics_model("two-link", 2);
+  ASSERT_EQ(m.friction_speed_rad_per_s.size(), 2U);
+  for (const double w : m.friction_speed_rad_per_s) EXPECT_GT(w, 0.1);
+}
+
+}  // namespace
+}  // namespace gravitas::diagnostics

@@ -59,7 +59,7 @@ TEST(CalibrationOptions, RejectsAProcedureThatLeavesNothingToFit) {
   o.gain.fit_from_s = std::numeric_limits<double>::quiet_NaN();
   EXPECT_NE(rejected(o).find("gain.fit_from_s"), std::string::npos) << rejected(o);
   o = options_for(Method::kDefault);
-  for (const int bad : {0, -1, 11}) {
+  for (const int bad : {-1, 11}) {
     o.friction.periods = bad;
     EXPECT_NE(rejected(o).find("friction.periods"), std::string::npos) << bad;
   }

@@ -70,3 +70,33 @@ TEST(UnitScaleDof, TooFewUnitsSayNothing) {
 
 }  // namespace
 }  // namespace gravitas::daemon::harness
+
+namespace gravitas::daemon::harness {
+namespace {
+
+// Units whose Coulomb and viscous estimates trade off along c + w v = const (one sweep speed),
+// each unit with its own friction level: the pooled within-unit estimate recovers w whatever
+// the units' levels, and a viscous term that never varies gives 0.
+TEST(FrictionSpeed, RecoversTheSpeedAtWhichTheSumIsKnown) {
+  for (const std::uint64_t seed : {11U, 12U, 13U}) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    const double w = 0.4 + 0.3 * static_cast<double>(seed % 5);
+    std::vector<std::vector<std::pair<double, double>>> groups;
+    for (int u = 0; u < 30; ++u) {
+      const double level = 0.05 + 0.01 * noise(rng);  // the unit's own friction at speed w
+      groups.emplace_back();
+      for (int c = 0; c < 20; ++c) {
+        const double v = 0.02 + 3e-4 * noise(rng);
+        const double c_level = level - w * v + 2e-6 * noise(rng);
+        groups.back().emplace_back(c_level, v);
+      }
+    }
+    EXPECT_NEAR(friction_speed(groups), w, 0.01 * w) << "seed " << seed;
+  }
+  const std::vector<std::vector<std::pair<double, double>>> constant{{{0.1, 0.02}, {0.2, 0.02}}};
+  EXPECT_EQ(friction_speed(constant), 0.0);
+}
+
+}  // namespace
+}  // namespace gravitas::daemon::harness
