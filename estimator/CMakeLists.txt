@@ -17,6 +17,7 @@ add_library(gravitas_estimator
   least_squares.cpp
   offset_fit.cpp
   paper_offset_phase.cpp
+  quick_check.cpp
   sensor_scaling.cpp
   single_joint_fit.cpp
   triangle_excitation.cpp

@@ -68,6 +68,9 @@ int run_cli(CLI::App& app, int argc, char** argv) {
     // `gravitas rebaseline` is scripted by operators: its usage errors exit 2, like most tools.
     const bool rebaseline = argc > 1 && std::string(argv[1]) == "rebaseline";
     return rebaseline && code != 0 ? 2 : code;
+  } catch (const ExitStatus& status) {
+    std::cout.flush();
+    return status.code;
   } catch (const std::exception& error) {
     std::cout.flush();
     std::cerr << "gravitas: error: " << error.what() << '\n';

@@ -27,8 +27,14 @@ void require_known_device(const store::HistoryReader& store,
 /// Empty text means "every device".
 [[nodiscard]] std::optional<std::string> optional_text(const std::string& text);
 
+/// Thrown by a subcommand, after its output, whose outcome is an exit status other than 0 (not
+/// an error: `gravitas check` exits 3 when a full calibration is due).
+struct ExitStatus {
+  int code = 0;
+};
+
 /// Parses and runs the selected subcommand; prints errors as "gravitas: error: ..." and returns
-/// the exit code (0 success, 1 runtime error, CLI11's codes for usage errors).
+/// the exit code (0 success, 1 runtime error, CLI11's codes for usage errors, or an ExitStatus).
 [[nodiscard]] int run_cli(CLI::App& app, int argc, char** argv);
 
 }  // namespace gravitas::daemon::cli

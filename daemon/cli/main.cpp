@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 
 #include "daemon/cli/calibrate_command.hpp"
+#include "daemon/cli/check_command.hpp"
 #include "daemon/cli/cli_common.hpp"
 #include "daemon/cli/drift_command.hpp"
 #include "daemon/cli/faults_command.hpp"
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
       "takes --help."};
   app.require_subcommand(1);
   gravitas::daemon::cli::add_calibrate_command(app);
+  gravitas::daemon::cli::add_check_command(app);
   gravitas::daemon::cli::add_history_command(app);
   gravitas::daemon::cli::add_show_command(app);
   gravitas::daemon::cli::add_drift_command(app);

@@ -2,6 +2,7 @@
 add_library(gravitas_report
   calibration_json.cpp
   calibration_table.cpp
+  check_json.cpp
   text_table.cpp
   trial_table.cpp)
 target_include_directories(gravitas_report PUBLIC ${PROJECT_SOURCE_DIR})

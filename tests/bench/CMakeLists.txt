@@ -28,3 +28,7 @@ add_dependencies(dds_bench gravitasd)
 add_executable(mujoco_bench mujoco_bench.cpp)
 target_link_libraries(mujoco_bench
   PRIVATE gravitas_mujoco_model gravitas_plant benchmark::benchmark gravitas_warnings)
+
+# The quick check's figures over seeded units (healthy and faulted): CSV on stdout.
+add_executable(quick_check_sweep quick_check_sweep.cpp)
+target_link_libraries(quick_check_sweep PRIVATE gravitas_estimator gravitas_plant gravitas_warnings)

@@ -17,6 +17,7 @@ add_executable(estimator_tests
   single_joint_fit_test.cpp
   sensor_scaling_test.cpp
   offset_fit_test.cpp
+  quick_check_test.cpp
 )
 target_link_libraries(estimator_tests PRIVATE gravitas_estimator gravitas_warnings GTest::gtest_main)
 gtest_discover_tests(estimator_tests DISCOVERY_TIMEOUT 60)

@@ -15,42 +15,10 @@
 #include "plant/hardware_interface.hpp"
 #include "plant/simulated_hand.hpp"
 #include "tests/estimator/optimised_build.hpp"
+#include "tests/estimator/stopping_hardware.hpp"
 
 namespace gravitas::estimator {
 namespace {
-
-// Requests the stop when the `stop_at`-th command is written, then counts the commands and
-// reads that still reach the device.
-class StoppingHardware final : public plant::HardwareInterface {
- public:
-  StoppingHardware(plant::HardwareInterface& inner, long stop_at, std::stop_source& source)
-      : inner_(inner), stop_at_(stop_at), source_(source) {}
-
-  [[nodiscard]] const plant::DeviceDescription& description() const override {
-    return inner_.description();
-  }
-  plant::ReturnType read(plant::SensorReading& r) override {
-    if (source_.stop_requested()) ++reads_after_stop;
-    return inner_.read(r);
-  }
-  plant::ReturnType write(const plant::MotorCommand& c) override {
-    if (source_.stop_requested()) ++writes_after_stop;
-    if (++writes == stop_at_) source_.request_stop();
-    return inner_.write(c);
-  }
-  plant::ReturnType lock(int joint) override { return inner_.lock(joint); }
-  plant::ReturnType unlock(int joint) override { return inner_.unlock(joint); }
-  [[nodiscard]] bool is_locked(int joint) const override { return inner_.is_locked(joint); }
-
-  long writes = 0;
-  long writes_after_stop = 0;
-  long reads_after_stop = 0;
-
- private:
-  plant::HardwareInterface& inner_;
-  long stop_at_;
-  std::stop_source& source_;
-};
 
 long commands_of_a_whole_run(const char* device) {
   plant::SimulatedHand hand(plant::load_device(device), 1);

@@ -61,3 +61,10 @@ add_executable(store_full_disk_test full_disk_test.cpp)
 target_link_libraries(store_full_disk_test PRIVATE
   gravitas_store gravitas_store_test_support gravitas_warnings GTest::gtest_main)
 gtest_discover_tests(store_full_disk_test)
+
+add_executable(check_cli_test check_cli_test.cpp)
+target_compile_definitions(check_cli_test PRIVATE GRAVITAS_CLI_PATH="$<TARGET_FILE:gravitas>")
+target_link_libraries(check_cli_test PRIVATE
+  gravitas_store_test_support nlohmann_json::nlohmann_json gravitas_warnings GTest::gtest_main)
+add_dependencies(check_cli_test gravitas)
+gtest_discover_tests(check_cli_test)
