@@ -87,7 +87,7 @@ struct FaultCase {
 TEST(QuickCheck, AFaultAfterTheCalibrationFailsTheFaultedJointWithItsCause) {
   REQUIRE_OPTIMISED_BUILD();
   // The documented minimum detectable magnitudes (docs/HARNESS.md). An offset of joint 1 moves
-  // every distal joint's angle too, so only the distal joint's cases require the other to pass.
+  // joint 2's gravity torque too: the joint fit must still leave joint 2 passing.
   const FaultCase cases[] = {
       {plant::FaultKind::kSensorGain, 0.005, 0, CheckCause::kGainChanged},
       {plant::FaultKind::kSensorGain, 0.005, 1, CheckCause::kGainChanged},
@@ -119,10 +119,8 @@ TEST(QuickCheck, AFaultAfterTheCalibrationFailsTheFaultedJointWithItsCause) {
       EXPECT_FALSE(faulted.passed) << where;
       EXPECT_EQ(faulted.cause, f.cause) << where << ": " << faulted.reason;
       EXPECT_FALSE(faulted.reason.empty()) << where;
-      if (f.joint == 1 || f.kind != plant::FaultKind::kSensorOffset) {
-        const JointCheck& other = r.joints[static_cast<std::size_t>(1 - f.joint)];
-        EXPECT_TRUE(other.passed) << where << ": the healthy joint failed: " << other.reason;
-      }
+      const JointCheck& other = r.joints[static_cast<std::size_t>(1 - f.joint)];
+      EXPECT_TRUE(other.passed) << where << ": the healthy joint failed: " << other.reason;
     }
     // Cleared again, the unit passes: the faults left nothing behind.
     const CheckResult cleared = u.check_now();
