@@ -20,6 +20,9 @@
 namespace gravitas::daemon::cli {
 namespace {
 
+// Offset of the noise seed of the plant the check runs on from the calibration's.
+constexpr std::uint64_t kLaterNoiseSeed = 1000003;
+
 struct CheckOptions {
   std::string device = "two-link";
   std::uint64_t seed = 1;
@@ -75,12 +78,12 @@ void run(const CheckOptions& o) {
   // The reference sweep belongs to the calibration: taken at once, on the device it calibrated.
   estimator::CheckResult reference = timed_check(model, check_data, hand, calibration, nullptr);
   reference.seed = o.seed;
-  if (fault) {
-    fault->onset_s = hand.state().time_s;
-    hand.inject(*fault);
-  }
+  // The device some time later, at rest: a fresh plant of the same unit with other noise, as
+  // gravitasd builds each cycle's plant.
+  plant::SimulatedHand later(device, o.seed + kLaterNoiseSeed);
+  if (fault) later.inject(*fault);
   // Without a usable reference there is nothing to compare with: the result says so.
-  estimator::CheckResult result = timed_check(model, check_data, hand, calibration,
+  estimator::CheckResult result = timed_check(model, check_data, later, calibration,
                                               reference.status == "ok" ? &reference : nullptr);
   result.seed = o.seed;
   if (reference.status != "ok") result.needs_calibration = true;

@@ -5,10 +5,13 @@
 //   build/release/bin/quick_check_sweep DEVICE FIRST_SEED LAST_SEED [KIND:MAGNITUDE:JOINT ...]
 // (JOINT 1-based; e.g. sensor_gain:0.01:1). The healthy rows measure false failures and the
 // check's own spread, the faulted rows detection. QC_PERIOD, QC_SOFT and QC_PERIODS in the
-// environment override the sweep's period, soft start and number of periods.
+// environment override the sweep's period, soft start and number of periods. Each seed is one
+// unit (plant::manufacture_unit) with its own noise; the check runs on a fresh plant of that unit
+// (at rest, other noise), as gravitasd's cycles do, or with QC_SAME=1 on the calibrated plant.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -17,10 +20,14 @@
 #include "estimator/quick_check.hpp"
 #include "plant/device_loader.hpp"
 #include "plant/simulated_hand.hpp"
+#include "plant/unit_variation.hpp"
 
 namespace {
 
 using namespace gravitas;
+
+// Offset of the noise seed of the plant a check runs on from the calibration's.
+constexpr std::uint64_t kLaterNoiseSeed = 1000003;
 
 plant::FaultSpec parse_fault(const std::string& text) {
   const auto a = text.find(':');
@@ -79,7 +86,9 @@ int main(int argc, char** argv) {
     // would start differently.
     const auto unit_check = [&](std::uint64_t seed, const std::string& name,
                                 const plant::FaultSpec* fault) {
-      plant::SimulatedHand hand(device, seed);
+      // The seed is the unit (manufacturing variation) and its noise, as in gravitasd.
+      const plant::DeviceModel unit = plant::manufacture_unit(device, seed);
+      plant::SimulatedHand hand(unit, seed);
       estimator::CalibrationResult calibration = estimator::calibrate(model, data, hand);
       calibration.seed = seed;
       if (calibration.status != "ok") {
@@ -93,14 +102,19 @@ int main(int argc, char** argv) {
         print(seed, "reference_failed", reference, 0.0);
         return;
       }
+      // The check runs on a fresh plant of the same unit with other noise, as gravitasd's cycles
+      // do; QC_SAME=1 checks the calibrated plant itself.
+      std::optional<plant::SimulatedHand> fresh;
+      if (std::getenv("QC_SAME") == nullptr) fresh.emplace(unit, seed + kLaterNoiseSeed);
+      plant::SimulatedHand& checked = fresh ? *fresh : hand;
       if (fault != nullptr) {
         plant::FaultSpec spec = *fault;
-        spec.onset_s = hand.state().time_s;
-        hand.inject(spec);
+        spec.onset_s = checked.state().time_s;
+        checked.inject(spec);
       }
       const auto start = std::chrono::steady_clock::now();
       const estimator::CheckResult r =
-          estimator::check(model, options, check_data, hand, calibration, &reference);
+          estimator::check(model, options, check_data, checked, calibration, &reference);
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       print(seed, name, r, wall);

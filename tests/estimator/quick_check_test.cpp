@@ -18,19 +18,23 @@
 namespace gravitas::estimator {
 namespace {
 
-// One calibrated unit with its reference sweep.
+// One calibrated unit with its reference sweep. Later checks run on `later`, a fresh plant of the
+// same device with other noise (at rest: the device some time after its calibration), as
+// gravitasd builds each cycle's plant.
 struct Unit {
   Unit(const char* device, std::uint64_t seed)
       : hand(plant::load_device(device), seed),
+        later(plant::load_device(device), seed + 1000003),
         model(make_calibration_model(hand.description(), options_for(Method::kDefault))) {
     CalibrationData data;
     calibration = calibrate(model, data, hand);
     reference = check(model, options, check_data, hand, calibration, nullptr);
   }
   CheckResult check_now(const std::stop_token& stop = {}) {
-    return check(model, options, check_data, hand, calibration, &reference, stop);
+    return check(model, options, check_data, later, calibration, &reference, stop);
   }
   plant::SimulatedHand hand;
+  plant::SimulatedHand later;
   CalibrationModel model;
   QuickCheckOptions options;
   QuickCheckData check_data;
@@ -109,10 +113,10 @@ TEST(QuickCheck, AFaultAfterTheCalibrationFailsTheFaultedJointWithItsCause) {
       spec.kind = f.kind;
       spec.joint = f.joint;
       spec.magnitude = f.magnitude;
-      spec.onset_s = u.hand.state().time_s;
-      u.hand.inject(spec);
+      spec.onset_s = u.later.state().time_s;
+      u.later.inject(spec);
       const CheckResult r = u.check_now();
-      u.hand.clear_faults();
+      u.later.clear_faults();
       EXPECT_TRUE(r.needs_calibration) << where;
       EXPECT_EQ(r.status, "failed") << where;
       const JointCheck& faulted = r.joints[static_cast<std::size_t>(f.joint)];
@@ -138,8 +142,8 @@ TEST(QuickCheck, AStuckSensorFailsItsJointsSelfTestAndLeavesTheOthersUnjudged) {
   plant::FaultSpec spec;
   spec.kind = plant::FaultKind::kSensorStuck;
   spec.joint = 1;
-  spec.onset_s = u.hand.state().time_s;
-  u.hand.inject(spec);
+  spec.onset_s = u.later.state().time_s;
+  u.later.inject(spec);
   const CheckResult r = u.check_now();
   EXPECT_TRUE(r.needs_calibration);
   EXPECT_EQ(r.joints[1].cause, CheckCause::kSelfTest) << r.joints[1].reason;
@@ -172,7 +176,7 @@ TEST(QuickCheck, AStopEndsTheCheckAtTheSampleItIsSeenWithEveryJointLocked) {
   Unit u("two-link", 2);
   ASSERT_EQ(u.reference.status, "ok");
   std::stop_source never;
-  StoppingHardware whole(u.hand, -1, never);
+  StoppingHardware whole(u.later, -1, never);
   const CheckResult full =
       check(u.model, u.options, u.check_data, whole, u.calibration, &u.reference);
   ASSERT_EQ(full.status, "ok");
@@ -184,7 +188,7 @@ TEST(QuickCheck, AStopEndsTheCheckAtTheSampleItIsSeenWithEveryJointLocked) {
     const std::string where = "stop at command " + std::to_string(stop_at) + " of " +
                               std::to_string(whole.writes) + " (seed 20261221)";
     std::stop_source source;
-    StoppingHardware hw(u.hand, stop_at, source);
+    StoppingHardware hw(u.later, stop_at, source);
     const CheckResult r = check(u.model, u.options, u.check_data, hw, u.calibration, &u.reference,
                                 source.get_token());
     EXPECT_TRUE(r.interrupted) << where;
@@ -192,8 +196,8 @@ TEST(QuickCheck, AStopEndsTheCheckAtTheSampleItIsSeenWithEveryJointLocked) {
     EXPECT_FALSE(r.needs_calibration) << where;
     EXPECT_EQ(hw.writes, stop_at) << where;
     EXPECT_EQ(hw.writes_after_stop, 0) << where;
-    for (int j = 0; j < u.hand.joint_count(); ++j) {
-      EXPECT_TRUE(u.hand.is_locked(j)) << where << ": joint " << j + 1 << " left unlocked";
+    for (int j = 0; j < u.later.joint_count(); ++j) {
+      EXPECT_TRUE(u.later.is_locked(j)) << where << ": joint " << j + 1 << " left unlocked";
     }
   }
 }
