@@ -1,11 +1,13 @@
 // Wall time of the estimator on the real simulator: one full two-link and six-dof calibration
-// (friction identification, gains, offsets, refinements, and the self-test probes; two-link also
-// without the probes), and the cost of one controller plus composite-adaptive step. Run the
-// release build: build/release/bin/estimator_bench.
+// (gains with friction, offsets, refinements, and the self-test probes; two-link also without
+// the probes), one two-link quick check against a calibration and its reference sweep, and the
+// cost of one controller plus composite-adaptive step. Run the release build:
+// build/release/bin/estimator_bench.
 #include <benchmark/benchmark.h>
 
 #include "estimator/calibration.hpp"
 #include "estimator/composite_adaptive.hpp"
+#include "estimator/quick_check.hpp"
 #include "plant/device_loader.hpp"
 #include "plant/simulated_hand.hpp"
 
@@ -33,9 +35,29 @@ void full_calibration(benchmark::State& state, const char* device, bool self_tes
 // The default cycle: calibration plus the two self-test probes (antagonism test, backlash probe).
 void BM_TwoLinkCalibration(benchmark::State& state) { full_calibration(state, "two-link", true); }
 void BM_SixDofCalibration(benchmark::State& state) { full_calibration(state, "six-dof", true); }
-// The calibration benchmarks: friction identification, both gains, offsets.
+// The calibration alone: both gains with their friction, offsets.
 void BM_TwoLinkCalibrationWithoutProbes(benchmark::State& state) {
   full_calibration(state, "two-link", false);
+}
+
+// One quick check of a two-link unit (5 s of device time per joint) against its calibration and
+// reference sweep, each on a fresh plant of the same unit as gravitasd runs them.
+void BM_TwoLinkQuickCheck(benchmark::State& state) {
+  const plant::DeviceModel model = plant::load_device("two-link");
+  const estimator::CalibrationModel cm = estimator::make_calibration_model(
+      model.description, estimator::options_for(estimator::Method::kDefault));
+  estimator::CalibrationData data;
+  plant::SimulatedHand calibrated(model, 1);
+  const estimator::CalibrationResult last = estimator::calibrate(cm, data, calibrated);
+  const estimator::QuickCheckOptions options;
+  estimator::QuickCheckData check_data;
+  const estimator::CheckResult reference =
+      estimator::check(cm, options, check_data, calibrated, last, nullptr);
+  std::uint64_t seed = 2;
+  for (auto _ : state) {
+    plant::SimulatedHand hand(model, seed++);
+    benchmark::DoNotOptimize(estimator::check(cm, options, check_data, hand, last, &reference));
+  }
 }
 
 // The estimator's share of one 1 kHz step: the composite law with the gain phase's 7 parameters.
@@ -62,6 +84,7 @@ void BM_CompositeStep(benchmark::State& state) {
 
 BENCHMARK(BM_TwoLinkCalibration)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_TwoLinkCalibrationWithoutProbes)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_TwoLinkQuickCheck)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_SixDofCalibration)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_CompositeStep);
 BENCHMARK_MAIN();
