@@ -39,7 +39,11 @@ constexpr Ranked ranked(FaultKind kind, double confidence) { return std::pair{ki
 /// will not come down 26 weak motors and 2 stiff tendons; invalid or saturated sensor samples 9
 /// soft tendons (the joint rings beyond its sensor's range) and no sensor fault at the sampled
 /// magnitudes, though a gross offset or gain would read out of range the same way. Kinds never
-/// seen for a check keep a small share where the physics allows them.
+/// seen for a check keep a small share where the physics allows them. On today's shorter
+/// procedure (no friction phase; seed 101, 250 faults) the shares hold: antagonism 20 broken and
+/// 3 soft tendons, stuck 25 stuck sensors and 1 broken tendon (a joint hanging inside its range,
+/// now read as one that stopped following: `end_stop`), invalid samples 6 soft tendons and 1
+/// broken, current saturation 4 broken tendons (the default row, tendon_break first).
 struct CauseHypotheses {
   estimator::FailureCause cause;
   std::array<Ranked, 3> ranked;

@@ -169,6 +169,11 @@ struct SelfTestOptions {
   double stuck_band_v = 0.02;  ///< half width around the run's first reading (noise is 1.5 mV)
   double stuck_travel_scaled = 0.2;  ///< ... and the reference moved at least this far meanwhile
   double end_stop_scaled = 0.97;     ///< |scaled reading| beyond this: at an end stop, not stuck
+  // A reading that stops changing after it had moved this far (scaled units) from the joint's
+  // first one is a joint that stopped following, not a dead sensor. Two-link, a tendon broken
+  // from the start, 40 units: joint 2 hung at -0.90 to -0.95 of its range in 6, inside the end-stop
+  // band's reach of unit-to-unit sensor variation, and read as a stuck sensor before this.
+  double stall_travel_scaled = 0.2;
   // The friction phase tracks with PD alone (no gravity model yet, and kp is the joint's
   // maximum torque per scaled unit), so a healthy joint lags by about its gravity moment over
   // kp: measured over 600 two-link and 12 six-dof units, the largest error sustained for 1 s was

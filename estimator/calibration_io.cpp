@@ -39,8 +39,14 @@ bool check_joint(const CalibrationModel& m, Io& io, int j, double error, double 
       std::abs(reference - s.run_reference) >= m.options.self_test.stuck_travel_scaled) {
     s.stuck = true;
     const double at = io.scaled(j);
-    char text[256];
-    s.abort_cause = std::abs(at) >= m.options.self_test.end_stop_scaled
+    const double half_range_v = m.scaling[static_cast<std::size_t>(j)].half_range_v;
+    // A dead channel reads wherever it died and never moved; a joint that moved and then stopped
+    // following (pinned on an end stop, or hanging where a tendon that cannot pull leaves it)
+    // read other values first.
+    const bool moved_before = std::abs(s.run_anchor_v - s.first_v) >=
+                              m.options.self_test.stall_travel_scaled * half_range_v;
+    char text[320];
+    s.abort_cause = std::abs(at) >= m.options.self_test.end_stop_scaled || moved_before
                         ? FailureCause::kEndStop
                         : FailureCause::kSensorStuck;
     if (std::abs(at) >= m.options.self_test.end_stop_scaled) {
@@ -49,6 +55,12 @@ bool check_joint(const CalibrationModel& m, Io& io, int j, double error, double 
                     "the joint stayed at its %s end stop (%.3f V) for %ld samples while commanded "
                     "to move away: a tendon does not pull or the motor does not drive",
                     at > 0.0 ? "upper" : "lower", io.volts(j), s.same_run);
+    } else if (moved_before) {
+      std::snprintf(text, sizeof text,
+                    "the joint stopped following at %.3f V (%.2f of the half range) for %ld "
+                    "samples while commanded to move, after moving there from %.3f V: a tendon "
+                    "does not pull or the motor does not drive",
+                    io.volts(j), at, s.same_run, s.first_v);
     } else {
       std::snprintf(text, sizeof text,
                     "the position sensor is stuck: its reading stayed within %.3f V of %.3f V for "

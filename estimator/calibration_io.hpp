@@ -40,6 +40,8 @@ struct JointStats {
   long same_run = 0;
   double run_anchor_v = kNan;
   double run_reference = 0.0;  ///< scaled reference when the current in-band run began
+  double first_v = kNan;       ///< the joint's first valid reading while moving
+  double max_travel_v = 0.0;   ///< the farthest valid reading from first_v
   bool stuck = false;
   double error_time_s = 0.0;
   bool diverged = false;
@@ -82,6 +84,10 @@ class Io {
         JointStats& s = stats_[u];
         ++s.samples;
         if (!valid_[u]) ++s.bad;
+        if (v) {
+          if (std::isnan(s.first_v)) s.first_v = q;
+          s.max_travel_v = std::max(s.max_travel_v, std::abs(q - s.first_v));
+        }
         if (v && std::abs(q - s.run_anchor_v) <= m_.options.self_test.stuck_band_v) {
           ++s.same_run;
         } else if (v) {

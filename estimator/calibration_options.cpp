@@ -97,10 +97,11 @@ void validate_options(const CalibrationOptions& o, const plant::DeviceDescriptio
   if (o.gain.attempts < 1 || o.gain.attempts > 5) {
     throw std::invalid_argument("calibration: gain.attempts must be between 1 and 5");
   }
-  if (!(o.self_test.stuck_samples >= 10.0) || !(o.self_test.stuck_band_v > 0.0)) {
+  if (!(o.self_test.stuck_samples >= 10.0) || !(o.self_test.stuck_band_v > 0.0) ||
+      !(o.self_test.stall_travel_scaled > 0.0)) {
     throw std::invalid_argument(
-        "calibration: self_test.stuck_samples must be at least 10 and self_test.stuck_band_v "
-        "positive");
+        "calibration: self_test.stuck_samples must be at least 10, self_test.stuck_band_v and "
+        "self_test.stall_travel_scaled positive");
   }
   // The gain phase adds a Coulomb column to the law when there is no friction phase.
   o.control.law.validate(o.polynomial_degree + 3 + (o.friction.periods == 0 ? 1 : 0));
