@@ -32,18 +32,16 @@ constexpr Ranked ranked(FaultKind kind, double confidence) { return std::pair{ki
 /// What a failed self-test most likely means, by its cause (estimator/failure_cause.hpp). The
 /// confidences follow which injected kinds ended in each check on the simulated two-link, in the
 /// sampled library's development runs (`gravitas-harness sample --device two-link --count 250
-/// --healthy 8 --healthy-cycles 100 --seed S`, S = 101-105, 1,250 faults; not the seeds the
-/// acceptance figures are measured on): the antagonism check caught 83 broken tendons and 6
-/// tendons that had lost 90 % of their stiffness (neither holds tension against the other);
-/// the end-stop check 68 broken tendons; the stuck check 136 stuck sensors; a tracking error that
-/// will not come down 26 weak motors and 2 stiff tendons; invalid or saturated sensor samples 9
-/// soft tendons (the joint rings beyond its sensor's range) and no sensor fault at the sampled
-/// magnitudes, though a gross offset or gain would read out of range the same way. Kinds never
-/// seen for a check keep a small share where the physics allows them. On today's shorter
-/// procedure (no friction phase; seed 101, 250 faults) the shares hold: antagonism 20 broken and
-/// 3 soft tendons, stuck 25 stuck sensors and 1 broken tendon (a joint hanging inside its range,
-/// now read as one that stopped following: `end_stop`), invalid samples 6 soft tendons and 1
-/// broken, current saturation 4 broken tendons (the default row, tendon_break first).
+/// --healthy 8 --healthy-cycles 100 --seed S`, S = 101-104, 1,000 faults; not the seeds the
+/// acceptance figures are measured on): the antagonism check caught 51 broken tendons and 8
+/// tendons that had lost most of their stiffness (neither holds tension against the other); the
+/// stuck check 82 stuck sensors and 9 broken tendons (joints hanging inside their range, which
+/// the end-stop check now reads as joints that stopped following), the end-stop check 6 more
+/// broken tendons; invalid or saturated sensor samples 19 soft and 8 broken tendons (the joint
+/// rings or falls beyond its sensor's range; no sensor fault at the sampled magnitudes, though a
+/// gross offset or gain would read out of range the same way); current saturation 14 broken and
+/// 3 soft tendons; a tracking error that will not come down is left to weak motors and stiff
+/// tendons. Kinds never seen for a check keep a small share where the physics allows them.
 struct CauseHypotheses {
   estimator::FailureCause cause;
   std::array<Ranked, 3> ranked;
@@ -65,8 +63,11 @@ constexpr CauseHypotheses kCauseTable[] = {
      {{ranked(FaultKind::kMotorTorque, 0.55), ranked(FaultKind::kTendonBreak, 0.25),
        ranked(FaultKind::kTendonFriction, 0.2)}}},
     {estimator::FailureCause::kInvalidSamples,
-     {{ranked(FaultKind::kTendonStiffness, 0.7), ranked(FaultKind::kSensorOffset, 0.2),
-       ranked(FaultKind::kSensorGain, 0.1)}}},
+     {{ranked(FaultKind::kTendonStiffness, 0.7), ranked(FaultKind::kTendonBreak, 0.25),
+       ranked(FaultKind::kSensorOffset, 0.05)}}},
+    {estimator::FailureCause::kCurrentSaturated,
+     {{ranked(FaultKind::kTendonBreak, 0.8), ranked(FaultKind::kTendonStiffness, 0.15),
+       ranked(FaultKind::kMotorTorque, 0.05)}}},
     // The device or its driver said no: nothing is known about the joint's mechanics.
     {estimator::FailureCause::kHardwareRefused, {{std::nullopt, std::nullopt, std::nullopt}}},
 };
