@@ -65,8 +65,9 @@ struct ExcitationOptions {
 /// method runs none: its gain phase adapts the Coulomb level itself (a column tanh(s_dot_r / eps)
 /// in the composite law) and the cosine refinement fits it, which saves 14 s per joint. Measured
 /// over two-link seeds 1-20 with the default gain phase: with the friction phase (one period at
-/// each speed) worst gain error 0.024 %, offset 0.012 deg; without it 0.028 %, 0.014 deg. The
-/// paper method keeps one period at each speed (its offset phase feeds Coulomb forward).
+/// each speed, 58.7 s in all) worst gain error 0.040 %, offset 0.012 deg; without it (29.5 s)
+/// 0.027 %, 0.016 deg. The paper method keeps one period at each speed (its offset phase feeds
+/// Coulomb forward).
 struct FrictionOptions {
   double slow_period_s = 8.0;
   double fast_period_s = 3.0;
@@ -174,12 +175,14 @@ struct SelfTestOptions {
   // from the start, 40 units: joint 2 hung at -0.90 to -0.95 of its range in 6, inside the end-stop
   // band's reach of unit-to-unit sensor variation, and read as a stuck sensor before this.
   double stall_travel_scaled = 0.2;
-  // The friction phase tracks with PD alone (no gravity model yet, and kp is the joint's
-  // maximum torque per scaled unit), so a healthy joint lags by about its gravity moment over
-  // kp: measured over 600 two-link and 12 six-dof units, the largest error sustained for 1 s was
-  // 0.56 median and 0.60 at most on the heaviest joints (two-link joint 1, six-dof joint 2), and
-  // 0.62 at the heavy corner of the tolerances (test HeavyCornerUnitPassesTheSelfTest); a 0.6
-  // limit failed 1 two-link unit in 600 at every cycle. A stalled or runaway joint exceeds 1.
+  // Without a gravity model (the paper method's friction phase, the first second of a gain
+  // phase from zero estimates) a healthy joint lags by about its gravity moment over kp (the
+  // joint's maximum torque per scaled unit): measured in the friction phase over 600 two-link
+  // and 12 six-dof units, the largest error sustained for 1 s was 0.56 median and 0.60 at most
+  // on the heaviest joints (two-link joint 1, six-dof joint 2), and 0.62 at the heavy corner of
+  // the tolerances (test HeavyCornerUnitPassesTheSelfTest, which today's procedure passes too);
+  // a 0.6 limit failed 1 two-link unit in 600 at every cycle. A stalled or runaway joint
+  // exceeds 1.
   double max_tracking_error = 0.8;  ///< scaled units, sustained for divergence_s
   double divergence_s = 1.0;
   double min_gravity_fraction = 0.02;   ///< gravity amplitude below this * max torque: unobservable

@@ -153,8 +153,9 @@ TEST(CalibrationAcceptance, FaultsGiveNonConvergedVerdict) {
 
 /// The unit at the heavy corner of the model's tolerances: every link heavier, every motor
 /// weaker, every friction higher and every sensor offset larger by the full tolerance. What
-/// makes a joint lag furthest in the PD-tracked friction phase (gravity over a stiffness set
-/// from the nominal torque; the offset moves the excited range towards the horizontal).
+/// makes a joint lag furthest while it is tracked without a gravity model (gravity over a
+/// stiffness set from the nominal torque; the offset moves the excited range towards the
+/// horizontal).
 plant::DeviceModel heavy_corner_unit(const char* device) {
   plant::DeviceModel unit = plant::load_device(device);
   const plant::ManufacturingTolerances& t = unit.tolerances;
