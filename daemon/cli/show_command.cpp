@@ -21,15 +21,28 @@ struct ShowOptions {
   bool trace = false;
 };
 
-void print_table(const store::StoredCycle& cycle, const std::vector<store::HealthVerdict>& verdicts,
-                 bool with_trace, std::ostream& out) {
-  out << "cycle " << cycle.id << "  device_id " << cycle.device_id << "  started "
-      << iso_utc(cycle.started_unix_s) << "  ended " << iso_utc(cycle.ended_unix_s);
-  if (cycle.run) {
-    out << "  run " << *cycle.run;
+// A quick check's outcome per joint, as stored (the "joints" of the check's JSON).
+void print_check(const store::StoredCycle& cycle, std::ostream& out) {
+  out << "quick check: status " << cycle.result.status << ", sim "
+      << report::format_fixed(cycle.result.sim_time_s, 1) << " s\n";
+  report::TextTable table;
+  using Align = report::TextTable::Align;
+  table.add_column("joint", Align::kRight);
+  table.add_column("verdict", Align::kLeft);
+  table.add_column("cause", Align::kLeft);
+  table.add_column("reason", Align::kLeft);
+  for (const auto& joint : cycle.check_joints) {
+    const bool checked = joint.value("checked", false);
+    const bool passed = joint.value("passed", true);
+    const std::string reason = joint.value("reason", "");
+    table.add_row({std::to_string(joint.value("joint", 0)),
+                   !checked ? "unobservable" : (passed ? "passed" : "failed"),
+                   joint.value("cause", "none"), reason.empty() ? "-" : reason});
   }
-  out << "\nsettings " << cycle.settings.dump() << "\n";
-  out << report::render_calibration_table(cycle.result);
+  out << table.render();
+}
+
+void print_trace(const store::StoredCycle& cycle, bool with_trace, std::ostream& out) {
   if (cycle.trace_dropped) {
     out << "trace: removed by the retention policy\n";
   } else {
@@ -55,6 +68,23 @@ void print_table(const store::StoredCycle& cycle, const std::vector<store::Healt
         out << '\n';
       }
     }
+  }
+}
+
+void print_table(const store::StoredCycle& cycle, const std::vector<store::HealthVerdict>& verdicts,
+                 bool with_trace, std::ostream& out) {
+  out << "cycle " << cycle.id << "  device_id " << cycle.device_id << "  started "
+      << iso_utc(cycle.started_unix_s) << "  ended " << iso_utc(cycle.ended_unix_s);
+  if (cycle.run) {
+    out << "  run " << *cycle.run;
+  }
+  out << "  kind " << store::cycle_kind_name(cycle.kind);
+  out << "\nsettings " << cycle.settings.dump() << "\n";
+  if (cycle.kind == store::CycleKind::kCheck) {
+    print_check(cycle, out);  // a check records no trace
+  } else {
+    out << report::render_calibration_table(cycle.result);
+    print_trace(cycle, with_trace, out);
   }
   if (verdicts.empty()) {
     out << "verdicts: none stored\n";

@@ -14,21 +14,85 @@ std::uint64_t cycle_seed(std::uint64_t device_seed, std::int64_t cycle) {
   return z ^ (z >> 31);
 }
 
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+plant::SimulatedHand faulted_hand(const plant::DeviceModel& device, std::uint64_t seed,
+                                  const std::vector<plant::FaultSpec>& faults) {
+  plant::SimulatedHand hand(device, seed);
+  for (const plant::FaultSpec& fault : faults) {
+    hand.inject(fault);
+  }
+  return hand;
+}
+
+estimator::CalibrationResult calibrate_on(plant::SimulatedHand& hand, std::uint64_t seed,
+                                          const estimator::CalibrationOptions& options,
+                                          const std::stop_token& stop) {
+  const auto start = std::chrono::steady_clock::now();
+  estimator::CalibrationResult result = estimator::calibrate(hand, options, stop);
+  result.seed = seed;
+  result.wall_time_s = seconds_since(start);
+  return result;
+}
+
+estimator::CheckResult check_on(const plant::DeviceModel& device, plant::SimulatedHand& hand,
+                                std::uint64_t seed, const estimator::CalibrationOptions& options,
+                                const estimator::CalibrationResult& last,
+                                const estimator::CheckResult* reference,
+                                const std::stop_token& stop) {
+  const auto start = std::chrono::steady_clock::now();
+  const estimator::CalibrationModel model =
+      estimator::make_calibration_model(device.description, options);
+  estimator::QuickCheckData data;
+  estimator::CheckResult result =
+      estimator::check(model, estimator::QuickCheckOptions{}, data, hand, last, reference, stop);
+  result.seed = seed;
+  result.wall_time_s = seconds_since(start);
+  return result;
+}
+
+}  // namespace
+
 estimator::CalibrationResult run_simulated_cycle(const plant::DeviceModel& device,
                                                  std::uint64_t seed,
                                                  const std::vector<plant::FaultSpec>& faults,
                                                  const estimator::CalibrationOptions& options,
                                                  const std::stop_token& stop) {
-  const auto start = std::chrono::steady_clock::now();
-  plant::SimulatedHand hand(device, seed);
-  for (const plant::FaultSpec& fault : faults) {
-    hand.inject(fault);
+  plant::SimulatedHand hand = faulted_hand(device, seed, faults);
+  return calibrate_on(hand, seed, options, stop);
+}
+
+CalibrationWithReference run_simulated_calibration(const plant::DeviceModel& device,
+                                                   std::uint64_t seed,
+                                                   const std::vector<plant::FaultSpec>& faults,
+                                                   const estimator::CalibrationOptions& options,
+                                                   const std::stop_token& stop) {
+  plant::SimulatedHand hand = faulted_hand(device, seed, faults);
+  CalibrationWithReference out{calibrate_on(hand, seed, options, stop), std::nullopt};
+  if (out.result.interrupted || stop.stop_requested()) {
+    return out;
   }
-  estimator::CalibrationResult result = estimator::calibrate(hand, options, stop);
-  result.seed = seed;
-  result.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return result;
+  // The reference belongs to the calibration: taken at once, on the plant it calibrated.
+  estimator::CheckResult reference =
+      check_on(device, hand, seed, options, out.result, nullptr, stop);
+  if (reference.status == "ok") {
+    out.reference = std::move(reference);
+  }
+  return out;
+}
+
+estimator::CheckResult run_simulated_check(const plant::DeviceModel& device, std::uint64_t seed,
+                                           const std::vector<plant::FaultSpec>& faults,
+                                           const estimator::CalibrationOptions& options,
+                                           const estimator::CalibrationResult& last,
+                                           const estimator::CheckResult& reference,
+                                           const std::stop_token& stop) {
+  plant::SimulatedHand hand = faulted_hand(device, seed, faults);
+  return check_on(device, hand, seed, options, last, &reference, stop);
 }
 
 }  // namespace gravitas::daemon::cycle

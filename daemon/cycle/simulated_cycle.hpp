@@ -4,11 +4,13 @@
 // so the harness measures exactly what the daemon does.
 
 #include <cstdint>
+#include <optional>
 #include <stop_token>
 #include <vector>
 
 #include "estimator/calibration.hpp"
 #include "estimator/calibration_result.hpp"
+#include "estimator/quick_check.hpp"
 #include "plant/device_model.hpp"
 #include "plant/fault.hpp"
 
@@ -36,6 +38,31 @@ namespace gravitas::daemon::cycle {
 [[nodiscard]] estimator::CalibrationResult run_simulated_cycle(
     const plant::DeviceModel& device, std::uint64_t seed,
     const std::vector<plant::FaultSpec>& faults, const estimator::CalibrationOptions& options,
+    const std::stop_token& stop = {});
+
+/// A full calibration with the reference sweep of the quick check taken on the same plant right
+/// after it (estimator/quick_check.hpp).
+struct CalibrationWithReference {
+  estimator::CalibrationResult result;
+  /// The reference sweep; nullopt when the calibration was interrupted or the sweep did not pass
+  /// (nothing to check against: the next cycle calibrates again).
+  std::optional<estimator::CheckResult> reference;
+};
+
+/// run_simulated_cycle(), then the reference sweep on the same plant unless interrupted.
+[[nodiscard]] CalibrationWithReference run_simulated_calibration(
+    const plant::DeviceModel& device, std::uint64_t seed,
+    const std::vector<plant::FaultSpec>& faults, const estimator::CalibrationOptions& options,
+    const std::stop_token& stop = {});
+
+/// The quick check of `last` (a calibration by `options` of this device) against `reference`,
+/// on a fresh plant of the device seeded `seed` with `faults` injected, as a later cycle finds
+/// it. Throws std::invalid_argument only for a fault that does not fit the device. A requested
+/// `stop` ends it within a sample; the result is then `interrupted`.
+[[nodiscard]] estimator::CheckResult run_simulated_check(
+    const plant::DeviceModel& device, std::uint64_t seed,
+    const std::vector<plant::FaultSpec>& faults, const estimator::CalibrationOptions& options,
+    const estimator::CalibrationResult& last, const estimator::CheckResult& reference,
     const std::stop_token& stop = {});
 
 }  // namespace gravitas::daemon::cycle

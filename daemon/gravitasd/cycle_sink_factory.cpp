@@ -48,11 +48,15 @@ nlohmann::json config_json(const service::DaemonConfig& config) {
                        {"seed", device.seed},
                        {"method", std::string(estimator::to_string(device.method))}});
   }
-  return {
-      {"source", config.source},        {"runner", std::string(service::to_string(config.runner))},
-      {"test_mode", config.test_mode},  {"interval_ms", config.interval.count()},
-      {"cycles", config.cycles},        {"devices", devices},
-      {"dds_domain", config.domain_id}, {"localhost_only", config.network.localhost_only}};
+  return {{"source", config.source},
+          {"runner", std::string(service::to_string(config.runner))},
+          {"test_mode", config.test_mode},
+          {"interval_ms", config.interval.count()},
+          {"check_interval_ms", config.check_interval.count()},
+          {"cycles", config.cycles},
+          {"devices", devices},
+          {"dds_domain", config.domain_id},
+          {"localhost_only", config.network.localhost_only}};
 }
 
 std::optional<double> keep_days(double days) {
@@ -351,21 +355,53 @@ class StoreCycleSink final : public service::CycleSink {
                          {"runner", runner_},
                          {"seed", cycle.device->seed},
                          {"daemon_cycle", cycle.cycle}};
+    if (cycle.check != nullptr) {
+      return pending_check(cycle, std::move(p));
+    }
     p.record.result = *cycle.result;
     for (const auto& joint : cycle.health->joints) {
       const std::string_view status = calibration_status_of(*cycle.result, joint.joint);
       p.conditions.push_back(condition_of(joint, status, cycle.cycle));
-      store::HealthVerdict verdict;
-      verdict.device_id = cycle.device->id;
-      verdict.time_unix_s = p.finished_unix_s;
-      verdict.joint = joint.joint;
-      verdict.severity = joint.level;
-      verdict.message = joint.message;
-      verdict.evidence = {{"calibration_status", status}};
-      for (const auto& h : joint.hypotheses) {
-        verdict.hypotheses.push_back({std::string(plant::to_string(h.kind)), h.confidence});
-      }
-      p.verdicts.push_back(std::move(verdict));
+      p.verdicts.push_back(
+          verdict_of(cycle, joint, p.finished_unix_s, {{"calibration_status", status}}));
+    }
+    return p;
+  }
+
+  static store::HealthVerdict verdict_of(const service::CompletedCycle& cycle,
+                                         const diagnostics::JointHealth& joint, double time_unix_s,
+                                         nlohmann::json evidence) {
+    store::HealthVerdict verdict;
+    verdict.device_id = cycle.device->id;
+    verdict.time_unix_s = time_unix_s;
+    verdict.joint = joint.joint;
+    verdict.severity = joint.level;
+    verdict.message = joint.message;
+    verdict.evidence = std::move(evidence);
+    for (const auto& h : joint.hypotheses) {
+      verdict.hypotheses.push_back({std::string(plant::to_string(h.kind)), h.confidence});
+    }
+    return verdict;
+  }
+
+  // A quick check: its row and per-joint outcome, and the verdicts after it. It neither opens
+  // nor clears fault events: those follow the full calibrations, which diagnostics assess.
+  static PendingCycle pending_check(const service::CompletedCycle& cycle, PendingCycle p) {
+    const estimator::CheckResult& check = *cycle.check;
+    p.record.check = check;
+    p.record.result.device = check.device.empty() ? cycle.device->model : check.device;
+    p.record.result.seed = check.seed;
+    p.record.result.method = std::string(estimator::to_string(cycle.device->method));
+    p.record.result.status = check.status;
+    p.record.result.sim_time_s = check.sim_time_s;
+    p.record.result.wall_time_s = check.wall_time_s;
+    for (const auto& joint : cycle.health->joints) {
+      const auto it = std::find_if(check.joints.begin(), check.joints.end(),
+                                   [&](const auto& c) { return c.joint == joint.joint; });
+      p.verdicts.push_back(verdict_of(
+          cycle, joint, p.finished_unix_s,
+          {{"check_cause",
+            it == check.joints.end() ? "none" : std::string(estimator::to_string(it->cause))}}));
     }
     return p;
   }
@@ -383,7 +419,9 @@ class StoreCycleSink final : public service::CycleSink {
           verdict.cycle = id;
           store_->insert_verdict(verdict);
         }
-        changes = faults_->update(*store_, p.device_id, id, p.finished_unix_s, p.conditions);
+        if (!p.record.check) {
+          changes = faults_->update(*store_, p.device_id, id, p.finished_unix_s, p.conditions);
+        }
       });
     } catch (...) {
       *faults_ = before;

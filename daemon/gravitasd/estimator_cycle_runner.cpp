@@ -1,7 +1,10 @@
 #include "daemon/gravitasd/estimator_cycle_runner.hpp"
 
 #include <mutex>
+#include <optional>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "daemon/cycle/simulated_cycle.hpp"
 #include "estimator/calibration.hpp"
@@ -22,16 +25,18 @@ class EstimatorCycleRunner final : public service::CycleRunner {
 
   std::optional<estimator::CalibrationResult> run(std::uint64_t cycle, const std::stop_token& stop,
                                                   const service::ProgressFn& progress) override {
-    std::vector<plant::FaultSpec> faults;
+    const std::vector<plant::FaultSpec> faults = current_faults();
     {
+      // A new calibration replaces what checks compare with, whatever it finds.
       std::lock_guard lock(mutex_);
-      faults = faults_;
+      last_.reset();
     }
     // The estimator polls `stop` every sample: a stop ends the calibration within one sample
     // period of device time, joints locked.
-    auto result = cycle::run_simulated_cycle(
+    auto done = cycle::run_simulated_calibration(
         model_, cycle::cycle_seed(device_.seed, static_cast<std::int64_t>(cycle)), faults, options_,
         stop);
+    auto& result = done.result;
     if (result.interrupted || stop.stop_requested()) {
       return std::nullopt;
     }
@@ -43,6 +48,36 @@ class EstimatorCycleRunner final : public service::CycleRunner {
       }
       progress(point);
     }
+    if (done.reference) {
+      std::lock_guard lock(mutex_);
+      last_ = LastCalibration{result, std::move(*done.reference)};
+    }
+    return std::move(result);
+  }
+
+  [[nodiscard]] bool can_check() const override {
+    std::lock_guard lock(mutex_);
+    return last_.has_value();
+  }
+
+  std::optional<estimator::CheckResult> run_check(std::uint64_t cycle,
+                                                  const std::stop_token& stop) override {
+    const std::vector<plant::FaultSpec> faults = current_faults();
+    std::optional<LastCalibration> last;
+    {
+      std::lock_guard lock(mutex_);
+      last = last_;
+    }
+    if (!last) {
+      throw std::logic_error("a quick check of " + device_.id + " without a calibration");
+    }
+    auto result = cycle::run_simulated_check(
+        model_, cycle::cycle_seed(device_.seed, static_cast<std::int64_t>(cycle)), faults, options_,
+        last->result, last->reference, stop);
+    if (result.interrupted || stop.stop_requested()) {
+      return std::nullopt;
+    }
+    result.device = device_.model;
     return result;
   }
 
@@ -68,11 +103,22 @@ class EstimatorCycleRunner final : public service::CycleRunner {
   }
 
  private:
+  struct LastCalibration {
+    estimator::CalibrationResult result;  ///< converged, with its reference sweep passed
+    estimator::CheckResult reference;
+  };
+
+  std::vector<plant::FaultSpec> current_faults() const {
+    std::lock_guard lock(mutex_);
+    return faults_;
+  }
+
   service::DeviceConfig device_;
   plant::DeviceModel model_;
   estimator::CalibrationOptions options_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::vector<plant::FaultSpec> faults_;
+  std::optional<LastCalibration> last_;  ///< what checks compare with; empty: calibrate next
 };
 
 }  // namespace

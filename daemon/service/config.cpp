@@ -35,9 +35,14 @@ cycles = 0
 workers = 0
 
 [schedule]
-# Time between the starts of two cycles of a device: "0" (back to back), "500ms", "30s", "5m",
-# "10min", "1h 30min" (a number needs a unit). --interval.
+# Time between the starts of two full calibrations of a device: "0" (back to back), "500ms",
+# "30s", "5m", "10min", "1h 30min" (a number needs a unit). --interval. `calibration_interval`
+# is the same setting under its other name (give one). A real device: "24h".
 interval = "10s"
+# Time between the starts of two cycles of a device between its full calibrations, each a quick
+# check of the last one ("0": no checks, every cycle calibrates). A check that fails schedules a
+# full calibration at once. Shorter than the calibration interval. A real device: "10min".
+check_interval = "0"
 # Each next start is moved by up to this fraction of the interval, seeded per device and
 # cycle, so that a fleet does not calibrate in lock-step. 0..0.5.
 jitter = 0.1
@@ -257,9 +262,18 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
 
   const auto* schedule = subtable(root, source, "schedule");
   if (schedule != nullptr) {
-    check_keys(*schedule, source, "schedule", {"interval", "jitter", "cycle_timeout"});
+    check_keys(*schedule, source, "schedule",
+               {"interval", "calibration_interval", "check_interval", "jitter", "cycle_timeout"});
+    if (schedule->contains("interval") && schedule->contains("calibration_interval")) {
+      fail(source, "schedule.calibration_interval",
+           "is schedule.interval under its other name; give one of them");
+    }
   }
   config.interval = read_duration(schedule, source, "schedule.", "interval", config.interval);
+  config.interval =
+      read_duration(schedule, source, "schedule.", "calibration_interval", config.interval);
+  config.check_interval =
+      read_duration(schedule, source, "schedule.", "check_interval", config.check_interval);
   read_value(schedule, source, "schedule.", "jitter", config.jitter, "number");
   if (!(config.jitter >= 0.0 && config.jitter <= 0.5)) {
     fail(source, "schedule.jitter", "must be a fraction of the interval, 0..0.5");
@@ -486,6 +500,14 @@ void validate(const DaemonConfig& config) {
   const std::string& source = config.source;
   if (config.devices.empty()) {
     fail(source, "device", "no device configured (add a [[device]] table or --device)");
+  }
+  // After the flags: --interval may have moved the calibration interval.
+  if (config.check_interval.count() > 0 &&
+      (config.interval.count() == 0 || config.check_interval >= config.interval)) {
+    fail(source, "schedule.check_interval",
+         "must be shorter than the calibration interval (schedule.interval, " +
+             time::format_duration(config.interval) +
+             "), which a check fills; set it below, or to \"0\" for no checks");
   }
   std::set<std::string> ids;
   for (const auto& device : config.devices) {

@@ -54,9 +54,10 @@ struct RetentionConfig {
 struct DaemonConfig {
   RunnerKind runner = RunnerKind::kEstimator;
   bool test_mode = false;
-  std::uint64_t cycles = 0;  ///< per device; 0: run until stopped
-  unsigned workers = 0;      ///< cycles at once; 0: one per core
-  std::chrono::milliseconds interval{10000};
+  std::uint64_t cycles = 0;                   ///< per device; 0: run until stopped
+  unsigned workers = 0;                       ///< cycles at once; 0: one per core
+  std::chrono::milliseconds interval{10000};  ///< between full calibrations (calibration_interval)
+  std::chrono::milliseconds check_interval{0};  ///< between quick checks; 0: none
   double jitter = 0.1;  ///< next start moved by up to this fraction of the interval
   std::chrono::milliseconds cycle_timeout{600000};  ///< a longer cycle is abandoned; 0: none
   std::vector<DeviceConfig> devices;

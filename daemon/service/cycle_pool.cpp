@@ -23,12 +23,12 @@ CyclePool::CyclePool(unsigned size)
     : size_(size > 0 ? size : std::max(1U, std::thread::hardware_concurrency())) {}
 
 void CyclePool::start(std::string device_id, std::uint64_t cycle,
-                      std::shared_ptr<CycleRunner> runner, ProgressFn progress) {
+                      std::shared_ptr<CycleRunner> runner, ProgressFn progress, CycleKind kind) {
   Entry entry;
   entry.device_id = std::move(device_id);
   entry.runner = std::move(runner);
   entry.worker =
-      std::make_unique<CycleWorker>(cycle, *entry.runner, std::move(progress), done_.fd());
+      std::make_unique<CycleWorker>(cycle, *entry.runner, std::move(progress), done_.fd(), kind);
   running_.push_back(std::move(entry));
 }
 

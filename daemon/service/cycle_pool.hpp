@@ -48,9 +48,9 @@ class CyclePool {
   /// Readable (poll POLLIN) when a cycle may have ended.
   [[nodiscard]] int fd() const { return done_.fd(); }
 
-  /// Starts a cycle; the runner is kept alive until its thread ends. Only when !full().
+  /// Starts a cycle of `kind`; the runner is kept alive until its thread ends. Only when !full().
   void start(std::string device_id, std::uint64_t cycle, std::shared_ptr<CycleRunner> runner,
-             ProgressFn progress);
+             ProgressFn progress, CycleKind kind = CycleKind::kCalibration);
   /// Every cycle whose thread has ended, running or abandoned, in start order.
   [[nodiscard]] std::vector<FinishedCycle> take_finished();
   /// Abandons every running cycle that started `timeout` or longer before `now`.

@@ -7,13 +7,21 @@
 #include <optional>
 #include <stop_token>
 #include <string>
+#include <string_view>
 
 #include "daemon/dds/command.hpp"
 #include "daemon/service/config.hpp"
 #include "estimator/calibration_result.hpp"
+#include "estimator/quick_check.hpp"
 #include "plant/fault.hpp"
 
 namespace gravitas::daemon::service {
+
+/// What a cycle does: a full calibration, or the quick check of the last one
+/// (estimator/quick_check.hpp). The store and the CLI spell them "calibration" and "check".
+enum class CycleKind : std::uint8_t { kCalibration, kCheck };
+
+[[nodiscard]] std::string_view to_string(CycleKind kind);
 
 /// Called from the cycle's thread with points of the parameter evolution.
 using ProgressFn = std::function<void(const estimator::TracePoint&)>;
@@ -30,6 +38,16 @@ class CycleRunner {
   virtual std::optional<estimator::CalibrationResult> run(std::uint64_t cycle,
                                                           const std::stop_token& stop,
                                                           const ProgressFn& progress) = 0;
+
+  /// True when run_check() has something to check against: a calibration converged on every
+  /// observable joint and its reference sweep. Thread-safe.
+  [[nodiscard]] virtual bool can_check() const { return false; }
+
+  /// Runs one quick check of the device against its last converged calibration and reference,
+  /// in the calling (worker) thread; nullopt when `stop` was requested before it completed.
+  /// Called only while can_check() (a runner without checks throws std::logic_error).
+  virtual std::optional<estimator::CheckResult> run_check(std::uint64_t cycle,
+                                                          const std::stop_token& stop);
 
   /// Queues a fault for the device (joint 0-based, as dds::check_command made it), applied at
   /// the start of the next cycle. Thread-safe. Returns an empty string when accepted, else why

@@ -18,6 +18,7 @@
 #include "daemon/service/config.hpp"
 #include "diagnostics/health.hpp"
 #include "estimator/calibration_result.hpp"
+#include "estimator/quick_check.hpp"
 
 namespace gravitas::daemon::service {
 
@@ -26,8 +27,10 @@ struct CompletedCycle {
   std::uint64_t cycle = 0;      ///< 1-based per device and daemon run
   std::int64_t started_ns = 0;  ///< wall time, ns since the Unix epoch
   std::int64_t finished_ns = 0;
+  /// Exactly one of `result` (a full calibration) and `check` (a quick check) is set.
   const estimator::CalibrationResult* result = nullptr;
-  const diagnostics::DeviceHealth* health = nullptr;  ///< the verdict on `result`
+  const estimator::CheckResult* check = nullptr;
+  const diagnostics::DeviceHealth* health = nullptr;  ///< the verdict after the cycle
 };
 
 /// A stored cycle's joint results with the cycle's start (wall time, s since the Unix epoch).

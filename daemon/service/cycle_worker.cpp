@@ -4,6 +4,8 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include <stdexcept>
+
 namespace gravitas::daemon::service {
 
 namespace {
@@ -20,20 +22,35 @@ void lower_this_thread_priority() {
 
 }  // namespace
 
+std::string_view to_string(CycleKind kind) {
+  return kind == CycleKind::kCheck ? "check" : "calibration";
+}
+
+std::optional<estimator::CheckResult> CycleRunner::run_check(std::uint64_t /*cycle*/,
+                                                             const std::stop_token& /*stop*/) {
+  throw std::logic_error("this cycle runner has no quick check");
+}
+
 std::int64_t wall_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
 
-CycleWorker::CycleWorker(std::uint64_t cycle, CycleRunner& runner, ProgressFn progress, int done_fd)
+CycleWorker::CycleWorker(std::uint64_t cycle, CycleRunner& runner, ProgressFn progress, int done_fd,
+                         CycleKind kind)
     : cycle_(cycle), started_ns_(wall_ns()), started_(Clock::now()) {
   thread_ = std::jthread(
-      [this, &runner, progress = std::move(progress), done_fd](const std::stop_token& stop) {
+      [this, &runner, progress = std::move(progress), done_fd, kind](const std::stop_token& stop) {
         lower_this_thread_priority();
         CycleOutcome outcome;
+        outcome.kind = kind;
         try {
-          outcome.result = runner.run(cycle_, stop, progress);
+          if (kind == CycleKind::kCheck) {
+            outcome.check = runner.run_check(cycle_, stop);
+          } else {
+            outcome.result = runner.run(cycle_, stop, progress);
+          }
         } catch (...) {
           outcome.error = std::current_exception();
         }

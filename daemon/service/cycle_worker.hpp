@@ -16,17 +16,21 @@ namespace gravitas::daemon::service {
 
 /// What a cycle's thread hands back.
 struct CycleOutcome {
-  std::optional<estimator::CalibrationResult> result;  ///< nullopt: abandoned (stop requested)
-  std::exception_ptr error;                            ///< the runner threw
+  CycleKind kind = CycleKind::kCalibration;
+  /// Of a calibration; nullopt: abandoned (stop requested), or a check cycle.
+  std::optional<estimator::CalibrationResult> result;
+  std::optional<estimator::CheckResult> check;  ///< of a check; nullopt: abandoned, or not one
+  std::exception_ptr error;                     ///< the runner threw
 };
 
 class CycleWorker {
  public:
   using Clock = std::chrono::steady_clock;
 
-  /// Starts cycle `cycle` on `runner` (which must outlive the worker); writes 1 to `done_fd` (an
-  /// eventfd) when the cycle ends.
-  CycleWorker(std::uint64_t cycle, CycleRunner& runner, ProgressFn progress, int done_fd);
+  /// Starts cycle `cycle` of `kind` on `runner` (which must outlive the worker); writes 1 to
+  /// `done_fd` (an eventfd) when the cycle ends.
+  CycleWorker(std::uint64_t cycle, CycleRunner& runner, ProgressFn progress, int done_fd,
+              CycleKind kind = CycleKind::kCalibration);
   /// Asks the cycle to stop and joins it (std::jthread).
   ~CycleWorker() = default;
   CycleWorker(const CycleWorker&) = delete;

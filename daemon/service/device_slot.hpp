@@ -27,7 +27,11 @@ struct DeviceSlot {
   bool running = false;  ///< a cycle of it runs (or, abandoned, still unwinds)
   int joints = 0;
   std::uint64_t cycles_done = 0;
-  Clock::time_point next_due;
+  Clock::time_point next_due;          ///< the next cycle, of whichever kind
+  Clock::time_point next_calibration;  ///< when checks give way to a full calibration
+  /// The next cycle must be a full calibration: none since the start, a check failed, or a
+  /// calibrate command.
+  bool calibration_due = true;
   Clock::time_point last_completed;
   bool stale = false;
   HealthRecord last_health;  ///< the latest verdict, as published (before the store mark)

@@ -1,6 +1,7 @@
 #include "daemon/service/health_assessment.hpp"
 
 #include <algorithm>
+#include <iterator>
 
 #include "daemon/dds/health_msg.hpp"
 
@@ -52,6 +53,39 @@ HealthRecord device_error_record(const DeviceConfig& device, HealthRecord last, 
     last.model = device.model;
   }
   last.verdict = diagnostics::device_error(std::move(last.verdict), joints, reason);
+  last.cycle = cycle;
+  last.stamp_ns = stamp_ns;
+  return last;
+}
+
+HealthRecord check_record(const DeviceConfig& device, HealthRecord last,
+                          const estimator::CheckResult& check, std::uint64_t cycle,
+                          std::int64_t stamp_ns) {
+  if (last.empty()) {
+    last.verdict.device_id = device.id;
+    last.model = device.model;
+  }
+  for (const auto& joint : check.joints) {
+    if (joint.passed) {
+      continue;
+    }
+    auto it = std::find_if(last.verdict.joints.begin(), last.verdict.joints.end(),
+                           [&](const auto& h) { return h.joint == joint.joint; });
+    if (it == last.verdict.joints.end()) {
+      last.verdict.joints.push_back(diagnostics::JointHealth{});
+      it = std::prev(last.verdict.joints.end());
+      it->joint = joint.joint;
+    }
+    it->level = std::max(it->level, diagnostics::Level::kWarn);
+    std::string cause(estimator::to_string(joint.cause));
+    if (joint.cause == estimator::CheckCause::kSelfTest) {
+      cause += " (" + std::string(estimator::to_string(joint.self_test)) + ")";
+    }
+    it->message = "quick check failed: " + cause +
+                  (joint.reason.empty() ? "" : ": " + joint.reason) +
+                  "; a full calibration follows";
+  }
+  diagnostics::summarise(last.verdict);
   last.cycle = cycle;
   last.stamp_ns = stamp_ns;
   return last;

@@ -12,6 +12,7 @@
 #include "daemon/service/cycle_sink.hpp"
 #include "diagnostics/health.hpp"
 #include "estimator/calibration_result.hpp"
+#include "estimator/quick_check.hpp"
 #include "idl/gravitas.h"
 
 namespace gravitas::daemon::service {
@@ -42,5 +43,12 @@ struct HealthRecord {
 [[nodiscard]] HealthRecord device_error_record(const DeviceConfig& device, HealthRecord last,
                                                int joints, std::uint64_t cycle,
                                                const std::string& reason, std::int64_t stamp_ns);
+
+/// The record after a quick check of `last`'s calibration at `cycle` and `stamp_ns`: `last`'s
+/// verdict where every joint passed; a failed joint at least WARN, its message naming the cause
+/// and that a full calibration follows (which then decides). Estimates are `last`'s.
+[[nodiscard]] HealthRecord check_record(const DeviceConfig& device, HealthRecord last,
+                                        const estimator::CheckResult& check, std::uint64_t cycle,
+                                        std::int64_t stamp_ns);
 
 }  // namespace gravitas::daemon::service

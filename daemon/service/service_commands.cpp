@@ -83,6 +83,8 @@ void Service::Impl::handle_commands() {
       case dds::CommandKind::kSelfTest:
         for (auto* slot : targets) {
           slot->next_due = Clock::now();
+          // calibrate asks for a full calibration; self_test for the cycle due (a check).
+          slot->calibration_due |= command.kind == dds::CommandKind::kCalibrate;
         }
         reply.reason(std::string(dds::command_name(command.kind)) + " queued for " +
                      std::to_string(targets.size()) + " device(s); verdicts follow on " +

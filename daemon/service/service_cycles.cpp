@@ -23,17 +23,32 @@ bool Service::Impl::all_finished() const {
 
 void Service::Impl::start_cycle(DeviceSlot& slot, Clock::time_point now) {
   const dds::CycleStamp stamp{slot.config.id, slot.cycles_done + 1, wall_ns()};
-  // The interval is between cycle starts, moved by the jitter.
-  slot.next_due =
-      now + jittered_interval(config.interval, config.jitter, slot.config.id, stamp.cycle);
+  // Between full calibrations (schedule.interval) come quick checks (schedule.check_interval)
+  // while there is a converged calibration with its reference to check against. Intervals are
+  // between cycle starts, moved by the jitter.
+  const bool checks = config.check_interval.count() > 0;
+  const CycleKind kind =
+      checks && !slot.calibration_due && now < slot.next_calibration && slot.runner->can_check()
+          ? CycleKind::kCheck
+          : CycleKind::kCalibration;
+  if (kind == CycleKind::kCalibration) {
+    slot.next_calibration =
+        now + jittered_interval(config.interval, config.jitter, slot.config.id, stamp.cycle);
+  }
+  slot.next_due = checks ? std::min(slot.next_calibration,
+                                    now + jittered_interval(config.check_interval, config.jitter,
+                                                            slot.config.id, stamp.cycle))
+                         : slot.next_calibration;
   slot.running = true;
-  log(Priority::kDebug,
-      "cycle " + std::to_string(stamp.cycle) + " of " + slot.config.id + " started");
+  log(Priority::kDebug, std::string(to_string(kind)) + " cycle " + std::to_string(stamp.cycle) +
+                            " of " + slot.config.id + " started");
   dds::ProgressRelay* relay = &progress;
-  pool.start(slot.config.id, stamp.cycle, slot.runner,
-             [relay, stamp](const estimator::TracePoint& point) {
-               relay->publish(dds::to_msg(point, stamp));
-             });
+  pool.start(
+      slot.config.id, stamp.cycle, slot.runner,
+      [relay, stamp](const estimator::TracePoint& point) {
+        relay->publish(dds::to_msg(point, stamp));
+      },
+      kind);
 }
 
 DeviceSlot* Service::Impl::find_slot(const std::string& id) {
@@ -41,6 +56,22 @@ DeviceSlot* Service::Impl::find_slot(const std::string& id) {
                                [&](const DeviceSlot& slot) { return slot.config.id == id; });
   return it == devices.end() ? nullptr : &*it;
 }
+
+namespace {
+
+// What the sink stores of a cycle that ended, but its result or check.
+CompletedCycle completed_cycle(const DeviceSlot& slot, const FinishedCycle& w,
+                               std::int64_t finished_ns, const HealthRecord& health) {
+  CompletedCycle completed;
+  completed.device = &slot.config;
+  completed.cycle = w.cycle;
+  completed.started_ns = w.started_ns;
+  completed.finished_ns = finished_ns;
+  completed.health = &health.verdict;
+  return completed;
+}
+
+}  // namespace
 
 // Stores and publishes every cycle that ended; the ones abandoned earlier are only noted.
 void Service::Impl::finish_cycles() {
@@ -68,6 +99,10 @@ void Service::Impl::finish_cycle(DeviceSlot& slot, FinishedCycle& w) {
     fail_cycle(slot, w.cycle, outcome.error);
     return;
   }
+  if (outcome.kind == CycleKind::kCheck && outcome.check) {
+    finish_check(slot, w);
+    return;
+  }
   if (!outcome.result) {
     ++cycles_abandoned;
     log(Priority::kNotice, "cycle " + std::to_string(w.cycle) + " of " + slot.config.id +
@@ -86,13 +121,8 @@ void Service::Impl::finish_cycle(DeviceSlot& slot, FinishedCycle& w) {
   health.stamp_ns = finished_ns;
   health.results = result.joints;
 
-  CompletedCycle completed;
-  completed.device = &slot.config;
-  completed.cycle = w.cycle;
-  completed.started_ns = w.started_ns;
-  completed.finished_ns = finished_ns;
+  CompletedCycle completed = completed_cycle(slot, w, finished_ns, health);
   completed.result = &result;
-  completed.health = &health.verdict;
   // Stored first: what is published with store_state "ok" is in the history. While the
   // store fails the cycle waits in the sink's queue and is published all the same.
   const bool stored = sink->store(completed);
@@ -107,6 +137,7 @@ void Service::Impl::finish_cycle(DeviceSlot& slot, FinishedCycle& w) {
   slot.cycles_done = w.cycle;
   slot.last_completed = Clock::now();
   slot.stale = false;
+  slot.calibration_due = false;
   const diagnostics::Level worst = health.verdict.level;
   slot.last_health = std::move(health);
   ++cycles_completed;
@@ -119,6 +150,51 @@ void Service::Impl::finish_cycle(DeviceSlot& slot, FinishedCycle& w) {
               : "; not stored yet: store " + std::string(store_state_name(store_status.state)) +
                     ", " + std::to_string(store_status.queued) + " cycle(s) waiting)");
   log(worst >= diagnostics::Level::kError ? Priority::kWarning : Priority::kInfo, line);
+  notifier.status(line);
+}
+
+// Stores and publishes a quick check that ended. A failed one makes the device WARN on the
+// failed joints and starts a full calibration at once, whose verdict then replaces it.
+void Service::Impl::finish_check(DeviceSlot& slot, FinishedCycle& w) {
+  auto& check = *w.outcome.check;
+  check.wall_time_s = std::chrono::duration<double>(Clock::now() - w.started).count();
+  const std::int64_t finished_ns = wall_ns();
+  HealthRecord health = check_record(slot.config, slot.last_health, check, w.cycle, finished_ns);
+
+  CompletedCycle completed = completed_cycle(slot, w, finished_ns, health);
+  completed.check = &check;
+  const bool stored = sink->store(completed);
+  store_status = sink->status();
+
+  const std::string what = slot.config.id + " cycle " + std::to_string(w.cycle);
+  publish_health(what, health);
+  log_changes(slot, health.verdict);
+  slot.cycles_done = w.cycle;
+  slot.last_completed = Clock::now();
+  slot.stale = false;
+  std::string failed;
+  for (const auto& joint : check.joints) {
+    if (!joint.passed) {
+      failed += (failed.empty() ? "" : ", ") + std::to_string(joint.joint) + " (" +
+                std::string(estimator::to_string(joint.cause)) + ")";
+    }
+  }
+  if (check.needs_calibration) {
+    slot.calibration_due = true;
+    slot.next_due = Clock::now();
+  }
+  slot.last_health = std::move(health);
+  ++cycles_completed;
+
+  const std::string line =
+      what + ": quick check " + check.status +
+      (failed.empty() ? "" : ", failed joint(s) " + failed) +
+      (check.needs_calibration ? "; full calibration next" : "") + " (" +
+      std::to_string(cycles_completed) + " cycles completed" +
+      (stored ? ")"
+              : "; not stored yet: store " + std::string(store_state_name(store_status.state)) +
+                    ", " + std::to_string(store_status.queued) + " cycle(s) waiting)");
+  log(check.needs_calibration ? Priority::kWarning : Priority::kInfo, line);
   notifier.status(line);
 }
 

@@ -96,6 +96,8 @@ struct Service::Impl {
 
   // Stores and publishes a cycle that ended.
   void finish_cycle(DeviceSlot& slot, FinishedCycle& w);
+  // Stores and publishes a quick check that ended; a failed one makes a calibration due now.
+  void finish_check(DeviceSlot& slot, FinishedCycle& w);
 
   // A cycle that threw is that device's ERROR: logged, in its health (keeping the last
   // estimates), nothing stored; it counts as the device's cycle, and the next one runs on

@@ -1,5 +1,6 @@
 #include "daemon/service/synthetic_cycle_runner.hpp"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <mutex>
@@ -114,7 +115,78 @@ class SyntheticCycleRunner final : public CycleRunner {
       joint.max_current_fraction = 0.5;
       result.joints.push_back(joint);
     }
+    std::lock_guard lock(mutex_);
+    calibrated_faults_ = faults;
+    calibrated_ = true;
     return result;
+  }
+
+  [[nodiscard]] bool can_check() const override {
+    std::lock_guard lock(mutex_);
+    return calibrated_;
+  }
+
+  // A trivial check: a joint fails when a fault arrived (or changed) since the last calibration,
+  // with the cause the quick check would give; it passes otherwise.
+  std::optional<estimator::CheckResult> run_check(std::uint64_t /*cycle*/,
+                                                  const std::stop_token& stop) override {
+    std::vector<plant::FaultSpec> faults;
+    std::vector<plant::FaultSpec> calibrated;
+    {
+      std::lock_guard lock(mutex_);
+      faults = faults_;
+      calibrated = calibrated_faults_;
+    }
+    const auto end = std::chrono::steady_clock::now() + cycle_time_ / 4;
+    while (std::chrono::steady_clock::now() < end) {
+      if (stop.stop_requested()) {
+        return std::nullopt;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    estimator::CheckResult result;
+    result.device = device_.model;
+    result.seed = device_.seed;
+    result.status = "ok";
+    for (int j = 0; j < joints_; ++j) {
+      estimator::JointCheck joint;
+      joint.joint = j + 1;
+      joint.checked = true;
+      for (const auto& fault : faults) {
+        const bool known = std::any_of(calibrated.begin(), calibrated.end(), [&](const auto& f) {
+          return f.kind == fault.kind && f.joint == fault.joint && f.magnitude == fault.magnitude;
+        });
+        if (fault.joint == j && !known) {
+          joint.passed = false;
+          joint.cause = check_cause(fault.kind, joint.self_test);
+          joint.reason = "synthetic " + std::string(plant::to_string(fault.kind));
+        }
+      }
+      if (!joint.passed) {
+        result.status = "failed";
+        result.needs_calibration = true;
+      }
+      result.joints.push_back(joint);
+    }
+    return result;
+  }
+
+  static estimator::CheckCause check_cause(plant::FaultKind kind,
+                                           estimator::FailureCause& self_test) {
+    switch (kind) {
+      case plant::FaultKind::kSensorGain:
+        return estimator::CheckCause::kGainChanged;
+      case plant::FaultKind::kSensorOffset:
+        return estimator::CheckCause::kOffsetChanged;
+      case plant::FaultKind::kSensorStuck:
+        self_test = estimator::FailureCause::kSensorStuck;
+        return estimator::CheckCause::kSelfTest;
+      case plant::FaultKind::kTendonBreak:
+        self_test = estimator::FailureCause::kTendonAntagonism;
+        return estimator::CheckCause::kSelfTest;
+      default:
+        return estimator::CheckCause::kTorqueChanged;
+    }
   }
 
   /// The measured spread of joint j's feature for this model, or `otherwise`.
@@ -147,8 +219,10 @@ class SyntheticCycleRunner final : public CycleRunner {
   int joints_;
   const diagnostics::MeasuredModel* measured_;  ///< the model's measured spreads, if any
   std::chrono::milliseconds cycle_time_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::vector<plant::FaultSpec> faults_;
+  std::vector<plant::FaultSpec> calibrated_faults_;  ///< in effect at the last calibration
+  bool calibrated_ = false;
 };
 
 }  // namespace

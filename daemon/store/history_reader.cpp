@@ -22,6 +22,7 @@ namespace {
 constexpr int kDiagnosticsVersion = 2;    // health_verdicts and fault_events
 constexpr int kGravityModelVersion = 5;   // cycles.gravity_model_json
 constexpr int kClearedReasonVersion = 6;  // fault_events.cleared_reason
+constexpr int kCycleKindVersion = 7;      // cycles.kind, cycles.check_json
 
 Severity read_severity(const std::string& text, const Connection& connection) {
   try {
@@ -135,6 +136,8 @@ std::optional<StoredCycle> HistoryReader::cycle(CycleId id, bool with_trace) con
       "c.seed, c.method, c.status, c.sim_time_s, c.wall_time_s, c.settings_json, "
       "c.trace_dropped, " +
           std::string(schema_version_ >= kGravityModelVersion ? "c.gravity_model_json" : "'[]'") +
+          (schema_version_ >= kCycleKindVersion ? ", c.kind, c.check_json"
+                                                : ", 'calibration', NULL") +
           " FROM cycles c JOIN devices d ON d.id = c.device_ref WHERE c.id = ?1");
   select.bind(1, id);
   if (!select.step()) {
@@ -162,6 +165,18 @@ std::optional<StoredCycle> HistoryReader::cycle(CycleId id, bool with_trace) con
   } catch (const std::invalid_argument& error) {
     throw StoreError("history database " + connection_.path().string() + ": " + error.what() +
                          " (the file was edited or is corrupt)",
+                     SQLITE_CORRUPT);
+  }
+
+  const std::string kind = select.column_text(13);
+  if (kind == cycle_kind_name(CycleKind::kCheck)) {
+    cycle.kind = CycleKind::kCheck;
+    cycle.check_joints = parse_json_column(select.column_text(14), connection_,
+                                           "check of cycle " + std::to_string(id));
+  } else if (kind != cycle_kind_name(CycleKind::kCalibration)) {
+    throw StoreError("history database " + connection_.path().string() + ": cycle " +
+                         std::to_string(id) + " has kind '" + kind +
+                         "' (the file was edited or is corrupt)",
                      SQLITE_CORRUPT);
   }
 

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "daemon/report/calibration_json.hpp"
+#include "daemon/report/check_json.hpp"
 #include "daemon/store/history_file.hpp"
 #include "daemon/store/joint_columns.hpp"
 #include "daemon/store/json_columns.hpp"
@@ -219,8 +220,8 @@ CycleId HistoryWriter::insert_cycle(const CycleRecord& record) {
     Statement cycle(connection_,
                     "INSERT INTO cycles(device_ref, run_ref, started_unix_s, ended_unix_s, seed, "
                     "method, status, sim_time_s, wall_time_s, settings_json, joint_count, "
-                    "trace_point_count, gravity_model_json) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, "
-                    "?8, ?9, ?10, ?11, 0, ?12)");
+                    "trace_point_count, gravity_model_json, kind, check_json) VALUES (?1, ?2, "
+                    "?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, 0, ?12, ?13, ?14)");
     cycle.bind(1, device)
         .bind(2, record.run)
         .bind(3, record.started_unix_s)
@@ -232,8 +233,15 @@ CycleId HistoryWriter::insert_cycle(const CycleRecord& record) {
         .bind(8, result.sim_time_s)
         .bind(9, result.wall_time_s)
         .bind(10, record.settings.dump())
-        .bind(11, static_cast<std::int64_t>(result.joints.size()))
-        .bind(12, report::gravity_model_to_json(result.gravity_model).dump());
+        .bind(11, static_cast<std::int64_t>(record.check ? record.check->joints.size()
+                                                         : result.joints.size()))
+        .bind(12, report::gravity_model_to_json(result.gravity_model).dump())
+        .bind(13, cycle_kind_name(record.check ? CycleKind::kCheck : CycleKind::kCalibration));
+    if (record.check) {
+      cycle.bind(14, report::to_json(*record.check).at("joints").dump());
+    } else {
+      cycle.bind_null(14);
+    }
     cycle.run();
     const CycleId id = connection_.last_insert_rowid();
 

@@ -6,10 +6,12 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "daemon/store/severity.hpp"
 #include "estimator/calibration_result.hpp"
+#include "estimator/quick_check.hpp"
 
 namespace gravitas::daemon::store {
 
@@ -37,7 +39,11 @@ struct CycleRecord {
   std::optional<RunId> run{};
   /// Procedure settings in effect (method, degree, excitation, ...), stored verbatim.
   nlohmann::json settings = nlohmann::json::object();
+  /// Of a full calibration: its result. Of a quick check: the cycle's device (model), seed,
+  /// method, status and times only, no joints or trace.
   estimator::CalibrationResult result{};
+  /// Set for a quick check (kind "check"): its per-joint outcome.
+  std::optional<estimator::CheckResult> check{};
 };
 
 struct DeviceRecord {
@@ -45,6 +51,13 @@ struct DeviceRecord {
   std::string model{};
   double first_seen_unix_s = 0.0;
 };
+
+/// What a stored cycle was; the store spells them "calibration" and "check".
+enum class CycleKind : std::uint8_t { kCalibration, kCheck };
+
+[[nodiscard]] inline std::string_view cycle_kind_name(CycleKind kind) {
+  return kind == CycleKind::kCheck ? "check" : "calibration";
+}
 
 /// A stored cycle, read back in full.
 struct StoredCycle {
@@ -56,7 +69,11 @@ struct StoredCycle {
   nlohmann::json settings{};
   /// True once retention deleted this cycle's trace (result.trace is then empty).
   bool trace_dropped = false;
+  CycleKind kind = CycleKind::kCalibration;
+  /// Of a check: what CycleRecord::result holds for one (no joints).
   estimator::CalibrationResult result{};
+  /// Of a check: its per-joint outcome, the "joints" array of report::to_json(CheckResult).
+  nlohmann::json check_joints = nullptr;
 };
 
 /// A candidate explanation of a verdict.
@@ -108,6 +125,8 @@ struct HistoryRow {
   double started_unix_s = 0.0;
   std::string cycle_status{};
   std::string method{};
+  /// Always a calibration: a quick check stores no joint results (see StoredCycle).
+  CycleKind kind = CycleKind::kCalibration;
   estimator::JointResult result{};
 };
 

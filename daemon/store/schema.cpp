@@ -169,8 +169,18 @@ CREATE INDEX rebaseline_marks_by_device_time ON rebaseline_marks(device_ref, tim
 ALTER TABLE fault_events ADD COLUMN cleared_reason TEXT;
 )sql";
 
+// Version 7: the kind of a cycle, a full calibration or a quick check of the last one
+// (estimator/quick_check.hpp), and a check's per-joint outcome as the JSON array "joints" of
+// report::to_json(CheckResult). Cycles written before it are calibrations. A check has no
+// joint_results rows, so trends and drift see calibrations only.
+constexpr const char* kMigration7 = R"sql(
+ALTER TABLE cycles ADD COLUMN kind TEXT NOT NULL DEFAULT 'calibration'
+  CHECK (kind IN ('calibration', 'check'));
+ALTER TABLE cycles ADD COLUMN check_json TEXT;
+)sql";
+
 constexpr std::array<const char*, kSchemaVersion> kMigrations{
-    kMigration1, kMigration2, kMigration3, kMigration4, kMigration5, kMigration6};
+    kMigration1, kMigration2, kMigration3, kMigration4, kMigration5, kMigration6, kMigration7};
 
 }  // namespace
 

@@ -246,6 +246,40 @@ TEST(Config, BadFilesNameTheKeyAndTheProblem) {
 }
 
 // Runner and method are parsed when read: the config holds enums, --runner is read alike.
+TEST(Config, ScheduleReadsTheCheckAndCalibrationIntervals) {
+  const std::string device = "[[device]]\nid = \"a\"\nmodel = \"two-link\"\n";
+  const auto embedded = parse_config(embedded_config(), "embedded");
+  EXPECT_EQ(embedded.check_interval, milliseconds(0));  // no checks: every cycle calibrates
+
+  auto real = parse_config(
+      "[schedule]\ncalibration_interval = \"24h\"\ncheck_interval = \"10min\"\n" + device,
+      "real.toml");
+  validate(real);
+  EXPECT_EQ(real.interval, milliseconds(24 * 3600000));
+  EXPECT_EQ(real.check_interval, milliseconds(600000));
+
+  // schedule.interval is the calibration interval under its older name.
+  auto old =
+      parse_config("[schedule]\ninterval = \"2h\"\ncheck_interval = \"5m\"\n" + device, "old.toml");
+  validate(old);
+  EXPECT_EQ(old.interval, milliseconds(7200000));
+  EXPECT_EQ(old.check_interval, milliseconds(300000));
+
+  expect_rejected("[schedule]\ninterval = \"1h\"\ncalibration_interval = \"2h\"\n" + device,
+                  "give one of them");
+  expect_rejected("[schedule]\ncheck_interval = \"10\"\n" + device, "schedule.check_interval");
+  expect_rejected("[schedule]\ncalibration_interval = \"daily\"\n" + device,
+                  "schedule.calibration_interval");
+  expect_rejected("[schedule]\ncalibration_interval = \"1h\"\ncheck_interval = \"1h\"\n" + device,
+                  "must be shorter than the calibration interval");
+  expect_rejected("[schedule]\ninterval = \"0\"\ncheck_interval = \"1s\"\n" + device,
+                  "schedule.check_interval");
+  // --interval is applied before validate(): a check interval it undercuts is refused then.
+  auto flagged = parse_config("[schedule]\ncheck_interval = \"5m\"\n" + device, "flag.toml");
+  flagged.interval = milliseconds(60000);
+  EXPECT_THROW(validate(flagged), std::invalid_argument);
+}
+
 TEST(Config, RunnerAndMethodAreParsedWhenRead) {
   const auto config = parse_config(
       "[daemon]\nrunner = \"synthetic\"\n[[device]]\nid = \"a\"\nmodel = \"two-link\"\n"

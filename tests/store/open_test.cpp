@@ -136,6 +136,7 @@ TEST_P(StoreMigration, FromAnOlderVersionKeepsItsData) {
     EXPECT_EQ(reader.history({}).size(), 1U);
     EXPECT_EQ(reader.drift({}).size(), std::size(kAllDriftParameters));
     EXPECT_TRUE(reader.faults({}).empty());
+    EXPECT_EQ(reader.cycle(1)->kind, CycleKind::kCalibration);
   }
   auto store = HistoryWriter::open_writer(path);
   EXPECT_EQ(store.schema_version(), kSchemaVersion);
@@ -154,6 +155,31 @@ TEST_P(StoreMigration, FromAnOlderVersionKeepsItsData) {
   // Written before version 5: no gravity model was stored.
   EXPECT_TRUE(cycle->result.gravity_model.empty());
   EXPECT_EQ(cycle->result.seed, 7U);
+  // Written before version 7: every cycle was a full calibration.
+  EXPECT_EQ(cycle->kind, CycleKind::kCalibration);
+  EXPECT_TRUE(cycle->check_joints.is_null());
+  // A quick check after the migration: stored with its kind and outcome, outside the trends.
+  CycleRecord check_cycle;
+  check_cycle.device_id = "old";
+  check_cycle.started_unix_s = 1e9 + 200;
+  check_cycle.ended_unix_s = 1e9 + 210;
+  check_cycle.result.device = "two-link";
+  check_cycle.result.status = "failed";
+  check_cycle.check.emplace();
+  check_cycle.check->status = "failed";
+  estimator::JointCheck failed_joint;
+  failed_joint.joint = 1;
+  failed_joint.checked = true;
+  failed_joint.passed = false;
+  failed_joint.cause = estimator::CheckCause::kOffsetChanged;
+  check_cycle.check->joints.push_back(failed_joint);
+  const CycleId check_id = store.insert_cycle(check_cycle);
+  const auto stored_check = store.cycle(check_id);
+  ASSERT_TRUE(stored_check.has_value());
+  EXPECT_EQ(stored_check->kind, CycleKind::kCheck);
+  ASSERT_EQ(stored_check->check_joints.size(), 1U) << stored_check->check_joints.dump();
+  EXPECT_EQ(stored_check->check_joints[0].at("cause"), "offset_changed");
+  EXPECT_EQ(store.history({}).size(), 1U);
   const auto fault = store.open_fault(
       {.device_id = "old", .joint = 1, .kind = "sensor_gain", .opened_unix_s = 1e9 + 100});
   EXPECT_EQ(store.faults({.open_only = true}).at(0).id, fault);

@@ -1,0 +1,105 @@
+// Process test of the quick check between full calibrations: a real gravitasd with the estimator
+// runner calibrates a simulated two-link, checks it (passes), gets a sensor-gain fault on joint 1,
+// checks again (fails on joint 1) and calibrates at once without being asked. The history file
+// holds each cycle with its kind; the check's outcome per joint; the drift statistics only the
+// calibrations. Real processes, a real SQLite file, Fast DDS on loopback.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "daemon/dds/command_client.hpp"
+#include "daemon/store/history_reader.hpp"
+#include "tests/daemon/child_process.hpp"
+#include "tests/daemon/gravitasd_fixture.hpp"
+
+namespace gravitas::test {
+namespace {
+
+constexpr int kDomain = 204;
+
+TEST_F(GravitasdTest, AQuickCheckOnAFaultedJointTriggersAFullCalibration) {
+  gdds::Participant p(kDomain, gdds::NetworkSettings{}, "test-check-schedule");
+  gdds::CommandClient client(p, "tester-" + std::to_string(::getpid()));
+  // Checks every 10 min between daily calibrations: in this test only commands and a failed
+  // check start cycles after the first.
+  const auto config = write_config("check.toml",
+                                   "[schedule]\ncalibration_interval = \"24h\"\n"
+                                   "check_interval = \"10min\"\n"
+                                   "[[device]]\nid = \"hand-1\"\nmodel = \"two-link\"\nseed = 7\n");
+  const auto command = [&](const std::string& name,
+                           const std::map<std::string, std::string>& arguments = {}) {
+    const auto reply = client.call(name, "hand-1", arguments, "", milliseconds(5000));
+    ASSERT_TRUE(reply) << name;
+    EXPECT_TRUE(reply->accepted()) << reply->reason();
+  };
+  auto daemon = start({"--config", config, "--domain", std::to_string(kDomain), "--test-mode"});
+  ASSERT_TRUE(client.wait_for_server(milliseconds(10000))) << daemon->stderr_text();
+  ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 1: ok, worst joint", milliseconds(60000)))
+      << daemon->stderr_text();
+
+  // self_test runs the cycle due: a check, the calibration being fresh.
+  command("self_test");
+  ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 2: quick check ok (", milliseconds(60000)))
+      << daemon->stderr_text();
+
+  command("inject_fault", {{"kind", "sensor_gain"}, {"joint", "1"}, {"magnitude", "0.02"}});
+  command("self_test");
+  ASSERT_TRUE(wait_for_log(*daemon,
+                           "hand-1 cycle 3: quick check failed, failed joint(s) 1 (gain_changed); "
+                           "full calibration next",
+                           milliseconds(60000)))
+      << daemon->stderr_text();
+  // No command: the failed check scheduled it.
+  ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 4: ", milliseconds(60000)))
+      << daemon->stderr_text();
+  EXPECT_NE(daemon->stderr_text().find("hand-1 joint 1: OK -> WARN"), std::string::npos)
+      << daemon->stderr_text();
+  const std::string log = daemon->stderr_text();
+  EXPECT_EQ(log.find("hand-1 cycle 4: quick check"), std::string::npos) << log;
+  daemon->signal(SIGTERM);
+  ASSERT_EQ(daemon->wait(milliseconds(20000)), 0) << daemon->stderr_text();
+
+  auto history = daemon::store::HistoryReader::open_reader(path("history.db"));
+  const std::vector<daemon::store::CycleKind> kinds{
+      daemon::store::CycleKind::kCalibration, daemon::store::CycleKind::kCheck,
+      daemon::store::CycleKind::kCheck, daemon::store::CycleKind::kCalibration};
+  for (daemon::store::CycleId id = 1; id <= 4; ++id) {
+    const auto cycle = history.cycle(id, false);
+    ASSERT_TRUE(cycle) << id;
+    EXPECT_EQ(cycle->kind, kinds[static_cast<std::size_t>(id - 1)]) << id;
+    EXPECT_EQ(cycle->settings.at("daemon_cycle"), id);
+    if (cycle->kind == daemon::store::CycleKind::kCheck) {
+      EXPECT_TRUE(cycle->result.joints.empty()) << id;
+      ASSERT_EQ(cycle->check_joints.size(), 2U) << cycle->check_joints.dump();
+    }
+  }
+  const auto passed = history.cycle(2, false)->check_joints;
+  EXPECT_EQ(passed[0].at("passed"), true) << passed.dump();
+  const auto failed = history.cycle(3, false)->check_joints;
+  EXPECT_EQ(failed[0].at("passed"), false) << failed.dump();
+  EXPECT_EQ(failed[0].at("cause"), "gain_changed") << failed.dump();
+  EXPECT_EQ(failed[1].at("passed"), true) << failed.dump();
+  EXPECT_EQ(history.cycle(3, false)->result.status, "failed");
+  // The calibration after the fault measured the new gain: 2 % off the first one's.
+  const double before = history.cycle(1, false)->result.joints.at(0).gain_deg_per_v;
+  const double after = history.cycle(4, false)->result.joints.at(0).gain_deg_per_v;
+  EXPECT_NEAR(after / before - 1.0, 0.02, 0.005) << before << " " << after;
+
+  // Trends and drift read joint results: the calibrations' only.
+  daemon::store::HistoryFilter filter;
+  filter.joint = 1;
+  const auto rows = history.history(filter);
+  ASSERT_EQ(rows.size(), 2U);
+  EXPECT_EQ(rows[0].cycle, 1);
+  EXPECT_EQ(rows[1].cycle, 4);
+}
+
+}  // namespace
+}  // namespace gravitas::test
