@@ -227,6 +227,60 @@ TEST_F(HistoryCli, ShowPrintsOneCycleInFull) {
   EXPECT_NE(missing.err.find("no cycle 999999"), std::string::npos) << missing.err;
 }
 
+// A quick check is a cycle of kind "check": show gives its per-joint outcome; history, which
+// lists joint results, gives the calibrations only, each with its kind.
+TEST(CheckCycleCli, ShowGivesTheKindAndTheOutcomeHistoryTheCalibrations) {
+  TempDir dir;
+  const auto path = dir.file("history.db");
+  store::CycleId check_id = 0;
+  {
+    auto history = store::HistoryWriter::open_writer(path);
+    (void)fill_history(history, {.cycles = 1});
+    store::CycleRecord check;
+    check.device_id = "two-link";
+    check.started_unix_s = 2e9;
+    check.ended_unix_s = 2e9 + 10;
+    check.result.device = "two-link";
+    check.result.status = "failed";
+    check.check.emplace();
+    check.check->status = "failed";
+    estimator::JointCheck joint;
+    joint.joint = 1;
+    joint.checked = true;
+    joint.passed = false;
+    joint.cause = estimator::CheckCause::kGainChanged;
+    joint.reason = "gain moved";
+    check.check->joints.push_back(joint);
+    check_id = history.insert_cycle(check);
+  }
+  const auto run = run_process(
+      kGravitas, {"show", std::to_string(check_id), "--db", path.string(), "--format", "json"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const json cycle = json::parse(run.out);
+  EXPECT_EQ(cycle.at("kind"), "check");
+  EXPECT_EQ(cycle.at("status"), "failed");
+  ASSERT_EQ(cycle.at("check").size(), 1U) << cycle.dump();
+  EXPECT_EQ(cycle.at("check")[0].at("cause"), "gain_changed");
+  const auto table =
+      run_process(kGravitas, {"show", std::to_string(check_id), "--db", path.string()});
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  EXPECT_NE(table.out.find("kind check"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("gain moved"), std::string::npos) << table.out;
+  const auto calibration =
+      run_process(kGravitas, {"show", "1", "--db", path.string(), "--format", "json"});
+  ASSERT_EQ(calibration.exit_code, 0) << calibration.err;
+  EXPECT_EQ(json::parse(calibration.out).at("kind"), "calibration");
+  const auto history =
+      run_process(kGravitas, {"history", "--db", path.string(), "--format", "json"});
+  ASSERT_EQ(history.exit_code, 0) << history.err;
+  const json rows = json::parse(history.out);
+  ASSERT_FALSE(rows.empty());
+  for (const auto& row : rows) {
+    EXPECT_EQ(row.at("kind"), "calibration");
+    EXPECT_NE(row.at("cycle"), check_id);
+  }
+}
+
 TEST_F(HistoryCli, DriftFindsTheDriftingJoint) {
   const auto run =
       gravitas(with_db({"drift", "--joint", "2", "--param", "gain,offset", "--format", "json"}));
