@@ -101,5 +101,42 @@ TEST_F(GravitasdTest, AQuickCheckOnAFaultedJointTriggersAFullCalibration) {
   EXPECT_EQ(rows[1].cycle, 4);
 }
 
+// The synthetic runner's check fails on a fault that arrived since its last calibration and
+// passes again once a calibration has seen it.
+TEST_F(GravitasdTest, SyntheticChecksFailOnANewFaultAndPassOnceCalibrated) {
+  constexpr int kSyntheticDomain = 205;
+  gdds::Participant p(kSyntheticDomain, gdds::NetworkSettings{}, "test-check-synthetic");
+  gdds::CommandClient client(p, "tester-" + std::to_string(::getpid()));
+  const auto config = write_config("synthetic.toml",
+                                   "[daemon]\nrunner = \"synthetic\"\n[schedule]\n"
+                                   "interval = \"24h\"\ncheck_interval = \"10min\"\n"
+                                   "[[device]]\nid = \"hand-1\"\nmodel = \"two-link\"\n"
+                                   "[synthetic]\ncycle_time = \"20ms\"\n");
+  const auto command = [&](const std::string& name,
+                           const std::map<std::string, std::string>& arguments = {}) {
+    const auto reply = client.call(name, "hand-1", arguments, "", milliseconds(5000));
+    ASSERT_TRUE(reply) << name;
+    EXPECT_TRUE(reply->accepted()) << reply->reason();
+  };
+  auto daemon =
+      start({"--config", config, "--domain", std::to_string(kSyntheticDomain), "--test-mode"});
+  ASSERT_TRUE(client.wait_for_server(milliseconds(10000))) << daemon->stderr_text();
+  ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 1: ok, worst joint")) << daemon->stderr_text();
+  command("self_test");
+  ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 2: quick check ok (")) << daemon->stderr_text();
+  command("inject_fault", {{"kind", "sensor_offset"}, {"joint", "2"}, {"magnitude", "1.0"}});
+  command("self_test");
+  ASSERT_TRUE(wait_for_log(*daemon,
+                           "hand-1 cycle 3: quick check failed, failed joint(s) 2 "
+                           "(offset_changed); full calibration next"))
+      << daemon->stderr_text();
+  ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 4: ok, worst joint")) << daemon->stderr_text();
+  command("self_test");
+  ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 5: quick check ok (")) << daemon->stderr_text();
+  // calibrate always starts a full calibration.
+  command("calibrate");
+  ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 6: ok, worst joint")) << daemon->stderr_text();
+}
+
 }  // namespace
 }  // namespace gravitas::test
