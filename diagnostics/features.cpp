@@ -26,6 +26,11 @@ double log_or_missing(double value) {
 
 std::string_view to_string(Feature feature) { return kNames[static_cast<std::size_t>(feature)]; }
 
+double friction_at_speed(double coulomb_n_m, double viscous_n_m_s_per_rad, double speed_rad_per_s) {
+  return speed_rad_per_s == 0.0 ? coulomb_n_m
+                                : coulomb_n_m + speed_rad_per_s * viscous_n_m_s_per_rad;
+}
+
 FeatureVector extract_features(const estimator::JointResult& joint,
                                double friction_speed_rad_per_s) {
   FeatureVector f;
@@ -36,10 +41,9 @@ FeatureVector extract_features(const estimator::JointResult& joint,
   set(Feature::kOffset, joint.offset_deg);
   set(Feature::kGravityMoment, joint.gravity_moment_n_m);
   set(Feature::kInertia, joint.inertia_kg_m2);
-  set(Feature::kCoulomb, friction_speed_rad_per_s == 0.0
-                             ? joint.coulomb_friction_n_m
-                             : joint.coulomb_friction_n_m +
-                                   friction_speed_rad_per_s * joint.viscous_friction_n_m_s_per_rad);
+  set(Feature::kCoulomb,
+      friction_at_speed(joint.coulomb_friction_n_m, joint.viscous_friction_n_m_s_per_rad,
+                        friction_speed_rad_per_s));
   set(Feature::kViscous, joint.viscous_friction_n_m_s_per_rad);
   set(Feature::kLogResidual, log_or_missing(joint.torque_residual_rms_n_m));
   set(Feature::kConvergenceTime, joint.converged_after_s);

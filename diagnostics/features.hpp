@@ -37,6 +37,11 @@ struct FeatureVector {
   std::array<double, kFeatureCount> reported_sigma{};
 };
 
+/// The friction feature's value: coulomb + speed * viscous, or the Coulomb level alone at speed 0
+/// (where the viscous term may be missing).
+[[nodiscard]] double friction_at_speed(double coulomb_n_m, double viscous_n_m_s_per_rad,
+                                       double speed_rad_per_s);
+
 /// friction_speed_rad_per_s: the speed at which the joint's friction terms are best determined
 /// together (MeasuredModel::friction_speed_rad_per_s; 0 where none is known, which makes the
 /// friction feature the Coulomb level alone).

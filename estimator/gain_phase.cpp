@@ -19,7 +19,8 @@ constexpr int kConvergenceGrid = 8;
 // band_fraction of the largest coefficient of `estimate` around it; NaN if the last one is
 // outside.
 double settling_time_s(const CalibrationData& data, std::size_t trace_base,
-                       const Eigen::VectorXd& estimate, int poly0, int p, double band_fraction) {
+                       const Eigen::Ref<const Eigen::VectorXd>& estimate, int poly0, int p,
+                       double band_fraction) {
   double band = 0.0;
   for (int i = poly0; i < p; ++i) band = std::max(band, std::abs(estimate(i)));
   band *= band_fraction;
@@ -224,8 +225,8 @@ GainPhaseOutcome run_gain_phase(const CalibrationModel& m, CalibrationData& data
       // error reached -0.08 %).
       if (whole_period && !std::isnan(out.converged_at_s) &&
           t + dt >= o.gain.min_phase_s - 0.5 * dt &&
-          settling_time_s(data, trace_base, Eigen::VectorXd(last_mean.head(p)), poly0, p,
-                          o.gain.fit_settle_band) <= t - fit_length_s) {
+          settling_time_s(data, trace_base, last_mean.head(p), poly0, p, o.gain.fit_settle_band) <=
+              t - fit_length_s) {
         io.sim_time_s += dt;
         ++k;
         stop_early = true;

@@ -209,7 +209,7 @@ MeasuredTables measure_signatures(const SignatureMeasurement& s) {
     out.friction_speed_rad_per_s.push_back(w);
     for (auto& r : results) {
       auto& fv = r[static_cast<std::size_t>(j)].value;
-      fv[kFriction] += w * fv[kViscous];
+      fv[kFriction] = diagnostics::friction_at_speed(fv[kFriction], fv[kViscous], w);
     }
   }
   for (int j = 0; j < n; ++j) {

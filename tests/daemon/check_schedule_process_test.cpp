@@ -35,9 +35,7 @@ TEST_F(GravitasdTest, AQuickCheckOnAFaultedJointTriggersAFullCalibration) {
                                    "[[device]]\nid = \"hand-1\"\nmodel = \"two-link\"\nseed = 7\n");
   const auto command = [&](const std::string& name,
                            const std::map<std::string, std::string>& arguments = {}) {
-    const auto reply = client.call(name, "hand-1", arguments, "", milliseconds(5000));
-    ASSERT_TRUE(reply) << name;
-    EXPECT_TRUE(reply->accepted()) << reply->reason();
+    expect_accepted(client, name, arguments);
   };
   auto daemon = start({"--config", config, "--domain", std::to_string(kDomain), "--test-mode"});
   ASSERT_TRUE(client.wait_for_server(milliseconds(10000))) << daemon->stderr_text();
@@ -114,9 +112,7 @@ TEST_F(GravitasdTest, SyntheticChecksFailOnANewFaultAndPassOnceCalibrated) {
                                    "[synthetic]\ncycle_time = \"20ms\"\n");
   const auto command = [&](const std::string& name,
                            const std::map<std::string, std::string>& arguments = {}) {
-    const auto reply = client.call(name, "hand-1", arguments, "", milliseconds(5000));
-    ASSERT_TRUE(reply) << name;
-    EXPECT_TRUE(reply->accepted()) << reply->reason();
+    expect_accepted(client, name, arguments);
   };
   auto daemon =
       start({"--config", config, "--domain", std::to_string(kSyntheticDomain), "--test-mode"});

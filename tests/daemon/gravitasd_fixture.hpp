@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "daemon/dds/command_client.hpp"
 #include "daemon/dds/sample_reader.hpp"
 #include "idl/gravitas.h"
 #include "tests/daemon/child_process.hpp"
@@ -94,6 +95,15 @@ inline bool wait_for_log(const ChildProcess& daemon, const std::string& needle,
     std::this_thread::sleep_for(milliseconds(20));
   }
   return daemon.stderr_text().find(needle) != std::string::npos;
+}
+
+/// Sends `name` to `device` and expects a reply that accepts it (bounded by 5 s).
+inline void expect_accepted(gdds::CommandClient& client, const std::string& name,
+                            const std::map<std::string, std::string>& arguments = {},
+                            const std::string& device = "hand-1") {
+  const auto reply = client.call(name, device, arguments, "", milliseconds(5000));
+  ASSERT_TRUE(reply) << name;
+  EXPECT_TRUE(reply->accepted()) << reply->reason();
 }
 
 /// `gravitas faults --format json` on the test's database, parsed.

@@ -261,9 +261,7 @@ TEST_F(GravitasdTest, FaultEventsFollowTheVerdictsAndSurviveARestart) {
   const auto config = one_synthetic_device("faults.toml", "50ms");
   const auto command = [&](const std::string& name,
                            const std::map<std::string, std::string>& arguments = {}) {
-    const auto reply = client.call(name, "hand-1", arguments, "", milliseconds(5000));
-    ASSERT_TRUE(reply) << name;
-    EXPECT_TRUE(reply->accepted()) << reply->reason();
+    expect_accepted(client, name, arguments);
   };
   {
     auto daemon = start({"--config", config, "--domain", std::to_string(kDomain), "--test-mode"});

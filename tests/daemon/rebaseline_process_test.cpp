@@ -41,9 +41,7 @@ TEST_F(GravitasdTest, RebaselineClosesTheFaultStartsANewBaselineAndSurvivesARest
   const auto config = one_synthetic_device("rebaseline.toml", "20ms");
   const auto command = [&](const std::string& name,
                            const std::map<std::string, std::string>& arguments = {}) {
-    const auto reply = client.call(name, "hand-1", arguments, "", milliseconds(5000));
-    ASSERT_TRUE(reply) << name;
-    EXPECT_TRUE(reply->accepted()) << reply->reason();
+    expect_accepted(client, name, arguments);
   };
   const auto cycle = [&](const ChildProcess& daemon, int n) {
     command("self_test");
