@@ -75,6 +75,30 @@ DeviceHealth device_error(DeviceHealth last, int joints, const std::string& reas
   return last;
 }
 
+DeviceHealth interrupted(DeviceHealth last, int joints, const std::string& reason) {
+  const std::string note = "calibration interrupted: " + reason;
+  if (last.joints.empty()) {
+    for (int j = 1; j <= joints; ++j) {
+      JointHealth joint;
+      joint.joint = j;
+      joint.level = Level::kWarn;
+      joint.basis = Basis::kInterrupted;
+      joint.message = note + "; not verified yet";
+      last.joints.push_back(std::move(joint));
+    }
+    summarise(last);
+    last.message = note;
+    return last;
+  }
+  for (JointHealth& joint : last.joints) {
+    joint.basis = Basis::kInterrupted;
+    joint.message = note + (joint.message.empty() ? "" : "; last verdict: " + joint.message);
+  }
+  summarise(last);
+  last.message = note;
+  return last;
+}
+
 void summarise(DeviceHealth& health) {
   int bad = 0;
   health.level = Level::kOk;

@@ -32,6 +32,9 @@ enum class Basis : std::uint8_t {
   kDrift,         ///< a change detector: the joint's parameters moved from its baseline
   kDeviceError,   ///< the device could not be calibrated (model, validation, a cycle that threw)
   kStale,         ///< no fresh cycle within the limit
+  /// The last calibration was interrupted (aborted, motion not permitted, the device taken
+  /// over): no fresh evidence; the level is the verdict before it.
+  kInterrupted,
 };
 
 /// One statistic that supports a verdict, and how far it is past its threshold.
@@ -88,6 +91,11 @@ struct DeviceHealth {
 /// on joints 1..`joints` fresh; `joints` 0 (model not loaded) gives one record for the device
 /// as a whole, joint 0.
 [[nodiscard]] DeviceHealth device_error(DeviceHealth last, int joints, const std::string& reason);
+
+/// The health after a calibration that was interrupted for `reason`: `last`'s levels (an
+/// interruption is not a fault), each joint's message saying so before the last verdict's; with
+/// no verdict before it, joints 1..`joints` WARN: the device has not been verified yet.
+[[nodiscard]] DeviceHealth interrupted(DeviceHealth last, int joints, const std::string& reason);
 
 /// The worst joint's level and a one-line count ("all joints healthy", "2 joint(s) WARN").
 void summarise(DeviceHealth& health);

@@ -12,6 +12,7 @@ add_library(gravitas_estimator
   gravity_compensation.cpp
   gravity_model.cpp
   gravity_polynomial.cpp
+  interruption.cpp
   joint_status.cpp
   joint_verdict.cpp
   lag_filter.cpp

@@ -109,10 +109,14 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
                            std::vector<double>(static_cast<std::size_t>(kMaxParameters)));
   Io io(m, hw, stop);
   io.lock_all();
-  // After a stop: brake every joint and hand back a result that claims nothing.
+  // After a stop, a refusal of motion or a take-over: brake every joint (no command has been
+  // sent since it was seen) and hand back a result that claims nothing.
   const auto interrupted = [&] {
     io.lock_all();
     result.interrupted = true;
+    result.interruption = io.interruption();
+    result.interruption_reason = io.interruption_reason();
+    result.interrupted_at_s = io.interrupted_at_s();
     result.status = "interrupted";
     result.sim_time_s = io.sim_time_s;
     result.gravity_model.clear();
@@ -120,7 +124,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       JointResult& jr = result.joints[static_cast<std::size_t>(j)];
       jr = JointResult{};
       jr.joint = j + 1;
-      jr.reason = "interrupted by a stop request";
+      jr.reason = io.interruption_reason();
       if (!io.refusal(j).empty()) jr.reason += "; " + io.refusal(j);
     }
     return result;

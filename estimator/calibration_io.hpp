@@ -11,6 +11,7 @@
 #include <limits>
 #include <stop_token>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "estimator/calibration.hpp"
@@ -102,8 +103,9 @@ class Io {
   // the hardware refused the command or a stop was requested (then nothing is sent, so every
   // phase loop ends at the sample the stop is seen).
   bool write(bool moving_mask[plant::kMaxJoints]) {
-    if (stopped_ || stop_.stop_requested()) {
-      stopped_ = true;
+    if (stopped_) return false;
+    if (stop_.stop_requested()) {
+      stop(Interruption::kStopRequested, "interrupted by a stop request");
       return false;
     }
     const int n = m_.description.joint_count();
@@ -146,7 +148,12 @@ class Io {
                       command_.current_b_amp(j) / lim});
       }
     }
-    if (hw_.write(command_) != plant::ReturnType::kOk) {
+    const plant::ReturnType sent = hw_.write(command_);
+    if (sent == plant::ReturnType::kNotPermitted) {
+      stop(Interruption::kTakenOver, "the device was taken over: motion is no longer permitted");
+      return false;
+    }
+    if (sent != plant::ReturnType::kOk) {
       refused_ = true;
       for (int j = 0; j < n; ++j) {
         if (moving_mask[static_cast<std::size_t>(j)]) note_refusal(j, "command");
@@ -174,8 +181,13 @@ class Io {
   [[nodiscard]] const plant::JointVector& position() const { return q_; }
   JointStats& stats(int j) { return stats_[static_cast<std::size_t>(j)]; }
   plant::HardwareInterface& hw() { return hw_; }
-  /// A stop request has been seen: no command has been written since.
+  /// A stop request, a refusal of motion or a take-over has been seen: no command has been
+  /// written since.
   [[nodiscard]] bool stopped() const { return stopped_; }
+  /// Why the run stopped (kNone while it goes on), for people, and at which device time.
+  [[nodiscard]] Interruption interruption() const { return interruption_; }
+  [[nodiscard]] const std::string& interruption_reason() const { return interruption_reason_; }
+  [[nodiscard]] double interrupted_at_s() const { return interrupted_at_s_; }
   /// The device refused a command: the phase that sent it ended there.
   [[nodiscard]] bool refused() const { return refused_; }
 
@@ -183,7 +195,17 @@ class Io {
   void lock(int j) {
     if (hw_.lock(j) != plant::ReturnType::kOk) note_refusal(j, "lock");
   }
+  /// Releases joint j's brake if the device permits motion; else nothing moves from here on
+  /// (stopped() turns true, every later write() is refused) and the run ends interrupted.
   void unlock(int j) {
+    if (stopped_) return;
+    const plant::MotionPermission permission = hw_.is_motion_permitted();
+    if (!permission.permitted) {
+      stop(Interruption::kMotionNotPermitted,
+           "motion is not permitted" +
+               (permission.reason.empty() ? std::string() : ": " + permission.reason));
+      return;
+    }
     if (hw_.unlock(j) != plant::ReturnType::kOk) note_refusal(j, "unlock");
   }
   void lock_all() {
@@ -201,6 +223,16 @@ class Io {
   std::stop_token stop_;
   bool stopped_ = false;
   bool refused_ = false;
+  Interruption interruption_ = Interruption::kNone;
+  std::string interruption_reason_;
+  double interrupted_at_s_ = 0.0;
+
+  void stop(Interruption why, std::string reason) {
+    stopped_ = true;
+    interruption_ = why;
+    interruption_reason_ = std::move(reason);
+    interrupted_at_s_ = sim_time_s;
+  }
   std::array<std::string, plant::kMaxJoints> refusals_{};
 
   void note_refusal(int j, const char* what) {

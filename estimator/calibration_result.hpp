@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "estimator/failure_cause.hpp"
+#include "estimator/interruption.hpp"
 
 namespace gravitas::estimator {
 
@@ -87,6 +88,11 @@ struct CalibrationResult {
   /// A stop request ended the run early: its verdicts describe no calibration and callers must
   /// neither store nor diagnose it.
   bool interrupted = false;
+  Interruption interruption = Interruption::kNone;  ///< why, when interrupted
+  std::string interruption_reason;                  ///< the same for people
+  /// Device time since the run started at which the interruption was seen; every joint was
+  /// locked at that sample and no command followed.
+  double interrupted_at_s = 0.0;
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;  ///< filled by the caller that owns a clock
   std::vector<JointResult> joints;

@@ -360,6 +360,7 @@ CheckResult check(const CalibrationModel& m, const QuickCheckOptions& o, QuickCh
   const auto interrupted = [&] {
     io.lock_all();
     result.interrupted = true;
+    result.interruption = io.interruption();
     result.needs_calibration = false;
     result.status = "interrupted";
     result.sim_time_s = io.sim_time_s;
@@ -367,7 +368,7 @@ CheckResult check(const CalibrationModel& m, const QuickCheckOptions& o, QuickCh
       JointCheck& c = result.joints[static_cast<std::size_t>(j)];
       c = JointCheck{};
       c.joint = j + 1;
-      c.reason = "interrupted by a stop request";
+      c.reason = io.interruption_reason();
     }
     return result;
   };

@@ -24,6 +24,7 @@
 #include "estimator/calibration.hpp"
 #include "estimator/calibration_result.hpp"
 #include "estimator/failure_cause.hpp"
+#include "estimator/interruption.hpp"
 #include "estimator/offset_fit.hpp"
 #include "plant/hardware_interface.hpp"
 
@@ -102,6 +103,7 @@ struct CheckResult {
   /// against); "interrupted": a stop ended the check (it then decides nothing).
   std::string status;
   bool interrupted = false;
+  Interruption interruption = Interruption::kNone;  ///< why, when interrupted
   bool needs_calibration = false;  ///< a full calibration is due (false when interrupted)
   bool reference = false;          ///< run without a reference: this is one (see check())
   double sim_time_s = 0.0;

@@ -25,3 +25,8 @@ target_include_directories(gravitas_plant
 target_link_libraries(gravitas_plant
   PUBLIC Eigen3::Eigen
   PRIVATE gravitas_warnings tomlplusplus::tomlplusplus)
+# The simulator plugin links the plant into a shared object.
+set_target_properties(gravitas_plant PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(gravitas_plant PRIVATE -fno-semantic-interposition)
+
+add_subdirectory(driver)

@@ -35,6 +35,8 @@ class TableReader {
     }
   }
 
+  [[nodiscard]] bool has(std::string_view key) const { return table_.get(key) != nullptr; }
+
   [[nodiscard]] double number(std::string_view key) const {
     const toml::node* node = table_.get(key);
     if (node == nullptr) fail(key, "is missing");
@@ -118,13 +120,17 @@ Eigen::Matrix3d rotation_from_rpy_deg(const Eigen::Vector3d& rpy_deg) {
 }
 
 void read_joint(const TableReader& jr, JointDescription& jd, JointTruth& jt) {
-  jr.allow_only({"name", "origin_m", "rpy_deg", "limit_min_v", "limit_max_v", "link", "sensor",
-                 "tendon", "motor", "friction", "end_stop"});
+  jr.allow_only({"name", "origin_m", "rpy_deg", "limit_min_v", "limit_max_v",
+                 "velocity_limit_v_per_s", "link", "sensor", "tendon", "motor", "friction",
+                 "end_stop"});
   jd.name = jr.text("name");
   jd.placement.origin_m = jr.vector3("origin_m");
   jd.placement.rotation = rotation_from_rpy_deg(jr.vector3("rpy_deg"));
   jd.limit_min_v = jr.number("limit_min_v");
   jd.limit_max_v = jr.number("limit_max_v");
+  if (jr.has("velocity_limit_v_per_s")) {
+    jd.velocity_limit_v_per_s = jr.number("velocity_limit_v_per_s");
+  }
 
   const TableReader link = jr.sub("link");
   link.allow_only({"mass_kg", "com_m", "inertia_kg_m2"});

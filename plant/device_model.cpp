@@ -111,6 +111,7 @@ void validate(const DeviceModel& model) {
       fail(model, j, "limit_min_v", "joint limits must lie inside the ADC span");
     }
     require_positive(model, j, "sensor.differentiator_gain_s", jd.differentiator_gain_s);
+    require_non_negative(model, j, "velocity_limit_v_per_s", jd.velocity_limit_v_per_s);
     const TransmissionDatasheet& t = jd.transmission;
     require_positive(model, j, "tendon.joint_drum_radius_m", t.joint_drum_radius_m);
     require_positive(model, j, "tendon.motor_capstan_radius_m", t.motor_capstan_radius_m);

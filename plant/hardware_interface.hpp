@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <string>
 
 #include "plant/device_description.hpp"
 
@@ -15,6 +16,15 @@ namespace gravitas::plant {
 enum class ReturnType : std::uint8_t {
   kOk,     ///< the call did what it was asked
   kError,  ///< the call was refused (bad argument, broken device); nothing changed
+  /// Motion is no longer permitted (an operator took the device over): nothing was sent, and the
+  /// caller must lock every joint and end what it was doing.
+  kNotPermitted,
+};
+
+/// Whether the device may be moved now, as its operator-present or handle sensor says.
+struct MotionPermission {
+  bool permitted = true;
+  std::string reason;  ///< why not, for people (empty when permitted)
 };
 
 /// Per-channel validity of one ADC sample.
@@ -65,6 +75,9 @@ class HardwareInterface {
   virtual ReturnType lock(int joint) = 0;
   virtual ReturnType unlock(int joint) = 0;
   [[nodiscard]] virtual bool is_locked(int joint) const = 0;
+  /// Asked before a calibration moves a joint; not in the 1 kHz loop (a device taken over during
+  /// a cycle says so through write()). Devices with no such sensor are always permitted.
+  [[nodiscard]] virtual MotionPermission is_motion_permitted() { return {}; }
 
  protected:
   HardwareInterface() = default;

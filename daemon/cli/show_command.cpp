@@ -80,7 +80,12 @@ void print_table(const store::StoredCycle& cycle, const std::vector<store::Healt
   }
   out << "  kind " << store::cycle_kind_name(cycle.kind);
   out << "\nsettings " << cycle.settings.dump() << "\n";
-  if (cycle.kind == store::CycleKind::kCheck) {
+  if (cycle.result.interrupted) {
+    out << "interrupted (" << estimator::to_string(cycle.result.interruption) << ") at "
+        << report::format_fixed(cycle.result.interrupted_at_s, 3)
+        << " s of device time: " << cycle.result.interruption_reason
+        << "\nno estimates: an interrupted calibration claims nothing about the device\n";
+  } else if (cycle.kind == store::CycleKind::kCheck) {
     print_check(cycle, out);  // a check records no trace
   } else {
     out << report::render_calibration_table(cycle.result);

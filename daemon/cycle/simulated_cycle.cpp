@@ -29,33 +29,51 @@ plant::SimulatedHand faulted_hand(const plant::DeviceModel& device, std::uint64_
   return hand;
 }
 
-estimator::CalibrationResult calibrate_on(plant::SimulatedHand& hand, std::uint64_t seed,
-                                          const estimator::CalibrationOptions& options,
-                                          const std::stop_token& stop) {
+}  // namespace
+
+estimator::CalibrationResult calibrate_hardware(plant::HardwareInterface& hardware,
+                                                std::uint64_t seed,
+                                                const estimator::CalibrationOptions& options,
+                                                const std::stop_token& stop) {
   const auto start = std::chrono::steady_clock::now();
-  estimator::CalibrationResult result = estimator::calibrate(hand, options, stop);
+  estimator::CalibrationResult result = estimator::calibrate(hardware, options, stop);
   result.seed = seed;
   result.wall_time_s = seconds_since(start);
   return result;
 }
 
-estimator::CheckResult check_on(const plant::DeviceModel& device, plant::SimulatedHand& hand,
-                                std::uint64_t seed, const estimator::CalibrationOptions& options,
-                                const estimator::CalibrationResult& last,
-                                const estimator::CheckResult* reference,
-                                const std::stop_token& stop) {
+estimator::CheckResult check_hardware(plant::HardwareInterface& hardware, std::uint64_t seed,
+                                      const estimator::CalibrationOptions& options,
+                                      const estimator::CalibrationResult& last,
+                                      const estimator::CheckResult* reference,
+                                      const std::stop_token& stop) {
   const auto start = std::chrono::steady_clock::now();
   const estimator::CalibrationModel model =
-      estimator::make_calibration_model(device.description, options);
+      estimator::make_calibration_model(hardware.description(), options);
   estimator::QuickCheckData data;
-  estimator::CheckResult result =
-      estimator::check(model, estimator::QuickCheckOptions{}, data, hand, last, reference, stop);
+  estimator::CheckResult result = estimator::check(model, estimator::QuickCheckOptions{}, data,
+                                                   hardware, last, reference, stop);
   result.seed = seed;
   result.wall_time_s = seconds_since(start);
   return result;
 }
 
-}  // namespace
+CalibrationWithReference calibrate_with_reference(plant::HardwareInterface& hardware,
+                                                  std::uint64_t seed,
+                                                  const estimator::CalibrationOptions& options,
+                                                  const std::stop_token& stop) {
+  CalibrationWithReference out{calibrate_hardware(hardware, seed, options, stop), std::nullopt};
+  if (out.result.interrupted || stop.stop_requested()) {
+    return out;
+  }
+  // The reference belongs to the calibration: taken at once, on the device it calibrated.
+  estimator::CheckResult reference =
+      check_hardware(hardware, seed, options, out.result, nullptr, stop);
+  if (reference.status == "ok") {
+    out.reference = std::move(reference);
+  }
+  return out;
+}
 
 estimator::CalibrationResult run_simulated_cycle(const plant::DeviceModel& device,
                                                  std::uint64_t seed,
@@ -63,7 +81,7 @@ estimator::CalibrationResult run_simulated_cycle(const plant::DeviceModel& devic
                                                  const estimator::CalibrationOptions& options,
                                                  const std::stop_token& stop) {
   plant::SimulatedHand hand = faulted_hand(device, seed, faults);
-  return calibrate_on(hand, seed, options, stop);
+  return calibrate_hardware(hand, seed, options, stop);
 }
 
 CalibrationWithReference run_simulated_calibration(const plant::DeviceModel& device,
@@ -72,17 +90,7 @@ CalibrationWithReference run_simulated_calibration(const plant::DeviceModel& dev
                                                    const estimator::CalibrationOptions& options,
                                                    const std::stop_token& stop) {
   plant::SimulatedHand hand = faulted_hand(device, seed, faults);
-  CalibrationWithReference out{calibrate_on(hand, seed, options, stop), std::nullopt};
-  if (out.result.interrupted || stop.stop_requested()) {
-    return out;
-  }
-  // The reference belongs to the calibration: taken at once, on the plant it calibrated.
-  estimator::CheckResult reference =
-      check_on(device, hand, seed, options, out.result, nullptr, stop);
-  if (reference.status == "ok") {
-    out.reference = std::move(reference);
-  }
-  return out;
+  return calibrate_with_reference(hand, seed, options, stop);
 }
 
 estimator::CheckResult run_simulated_check(const plant::DeviceModel& device, std::uint64_t seed,
@@ -92,7 +100,7 @@ estimator::CheckResult run_simulated_check(const plant::DeviceModel& device, std
                                            const estimator::CheckResult& reference,
                                            const std::stop_token& stop) {
   plant::SimulatedHand hand = faulted_hand(device, seed, faults);
-  return check_on(device, hand, seed, options, last, &reference, stop);
+  return check_hardware(hand, seed, options, last, &reference, stop);
 }
 
 }  // namespace gravitas::daemon::cycle

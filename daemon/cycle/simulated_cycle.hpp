@@ -13,6 +13,7 @@
 #include "estimator/quick_check.hpp"
 #include "plant/device_model.hpp"
 #include "plant/fault.hpp"
+#include "plant/hardware_interface.hpp"
 
 namespace gravitas::daemon::cycle {
 
@@ -48,6 +49,26 @@ struct CalibrationWithReference {
   /// (nothing to check against: the next cycle calibrates again).
   std::optional<estimator::CheckResult> reference;
 };
+
+/// A full calibration of any device behind the hardware interface (the simulator of one cycle,
+/// a driver's device), `seed` recorded with it; its wall time measured.
+[[nodiscard]] estimator::CalibrationResult calibrate_hardware(
+    plant::HardwareInterface& hardware, std::uint64_t seed,
+    const estimator::CalibrationOptions& options, const std::stop_token& stop = {});
+
+/// The quick check of `last` (a calibration by `options`) on `hardware`; `reference` null takes
+/// the reference sweep itself.
+[[nodiscard]] estimator::CheckResult check_hardware(plant::HardwareInterface& hardware,
+                                                    std::uint64_t seed,
+                                                    const estimator::CalibrationOptions& options,
+                                                    const estimator::CalibrationResult& last,
+                                                    const estimator::CheckResult* reference,
+                                                    const std::stop_token& stop = {});
+
+/// calibrate_hardware(), then the reference sweep on the same device unless interrupted.
+[[nodiscard]] CalibrationWithReference calibrate_with_reference(
+    plant::HardwareInterface& hardware, std::uint64_t seed,
+    const estimator::CalibrationOptions& options, const std::stop_token& stop = {});
 
 /// run_simulated_cycle(), then the reference sweep on the same plant unless interrupted.
 [[nodiscard]] CalibrationWithReference run_simulated_calibration(

@@ -142,6 +142,8 @@ const char* command_name(CommandKind kind) {
       return "clear_faults";
     case CommandKind::kRebaseline:
       return "rebaseline";
+    case CommandKind::kAbort:
+      return "abort";
   }
   return "unknown";
 }
@@ -155,15 +157,18 @@ CommandCheck check_command(const gravitas::msg::CommandRequest& request,
     return refuse("unauthorised: wrong or missing token (use the daemon's [commands] token)");
   }
 
-  static const std::map<std::string, CommandKind> kinds{
-      {"calibrate", CommandKind::kCalibrate},      {"self_test", CommandKind::kSelfTest},
-      {"get_state", CommandKind::kGetState},       {"inject_fault", CommandKind::kInjectFault},
-      {"clear_faults", CommandKind::kClearFaults}, {"rebaseline", CommandKind::kRebaseline}};
+  static const std::map<std::string, CommandKind> kinds{{"calibrate", CommandKind::kCalibrate},
+                                                        {"self_test", CommandKind::kSelfTest},
+                                                        {"get_state", CommandKind::kGetState},
+                                                        {"inject_fault", CommandKind::kInjectFault},
+                                                        {"clear_faults", CommandKind::kClearFaults},
+                                                        {"rebaseline", CommandKind::kRebaseline},
+                                                        {"abort", CommandKind::kAbort}};
   const auto kind = kinds.find(request.command());
   if (kind == kinds.end()) {
-    return refuse(
-        "malformed request: unknown command '" + excerpt(request.command()) +
-        "' (known: calibrate, self_test, get_state, inject_fault, clear_faults, rebaseline)");
+    return refuse("malformed request: unknown command '" + excerpt(request.command()) +
+                  "' (known: calibrate, self_test, get_state, inject_fault, clear_faults, "
+                  "rebaseline, abort)");
   }
 
   Command command;

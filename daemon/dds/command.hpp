@@ -23,6 +23,7 @@ enum class CommandKind {
   kInjectFault,  ///< "inject_fault": test mode only; arguments joint, kind, magnitude, ...
   kClearFaults,  ///< "clear_faults": test mode only
   kRebaseline,   ///< "rebaseline": a device (or joint) was repaired; arguments joint, reason
+  kAbort,        ///< "abort": stop the running cycle of the device (every device: no device_id) now
 };
 
 /// Longest re-baseline reason accepted, in bytes.

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "daemon/driver/driver_cycle_runner.hpp"
 #include "daemon/gravitasd/estimator_cycle_runner.hpp"
 #include "daemon/service/log.hpp"
 #include "daemon/service/synthetic_cycle_runner.hpp"
@@ -359,6 +360,15 @@ class StoreCycleSink final : public service::CycleSink {
       return pending_check(cycle, std::move(p));
     }
     p.record.result = *cycle.result;
+    if (cycle.result->interrupted) {
+      // Recorded with what was published; it neither opens nor clears fault events.
+      for (const auto& joint : cycle.health->joints) {
+        p.verdicts.push_back(verdict_of(
+            cycle, joint, p.finished_unix_s,
+            {{"interruption", std::string(estimator::to_string(cycle.result->interruption))}}));
+      }
+      return p;
+    }
     for (const auto& joint : cycle.health->joints) {
       const std::string_view status = calibration_status_of(*cycle.result, joint.joint);
       p.conditions.push_back(condition_of(joint, status, cycle.cycle));
@@ -512,6 +522,10 @@ std::unique_ptr<service::CycleSink> make_cycle_sink(const service::DaemonConfig&
 
 std::unique_ptr<service::CycleRunner> make_cycle_runner(const service::DaemonConfig& config,
                                                         const service::DeviceConfig& device) {
+  if (!device.driver.empty()) {
+    // A device behind a driver is calibrated through it whatever daemon.runner says.
+    return driver::make_driver_runner(device);
+  }
   if (config.runner == service::RunnerKind::kSynthetic) {
     return service::make_synthetic_runner(config, device);
   }

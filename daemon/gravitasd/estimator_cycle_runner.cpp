@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "daemon/cycle/last_calibration.hpp"
 #include "daemon/cycle/simulated_cycle.hpp"
 #include "estimator/calibration.hpp"
 #include "plant/device_loader.hpp"
@@ -26,18 +27,17 @@ class EstimatorCycleRunner final : public service::CycleRunner {
   std::optional<estimator::CalibrationResult> run(std::uint64_t cycle, const std::stop_token& stop,
                                                   const service::ProgressFn& progress) override {
     const std::vector<plant::FaultSpec> faults = current_faults();
-    {
-      // A new calibration replaces what checks compare with, whatever it finds.
-      std::lock_guard lock(mutex_);
-      last_.reset();
-    }
+    last_.reset();
     // The estimator polls `stop` every sample: a stop ends the calibration within one sample
     // period of device time, joints locked.
     auto done = cycle::run_simulated_calibration(
         model_, cycle::cycle_seed(device_.seed, static_cast<std::int64_t>(cycle)), faults, options_,
         stop);
     auto& result = done.result;
-    if (result.interrupted || stop.stop_requested()) {
+    if (result.interrupted) {
+      return std::move(result);  // the service records it, or drops it at shutdown
+    }
+    if (stop.stop_requested()) {
       return std::nullopt;
     }
     // The estimator reports its parameter evolution with the result, so the stream follows the
@@ -49,25 +49,17 @@ class EstimatorCycleRunner final : public service::CycleRunner {
       progress(point);
     }
     if (done.reference) {
-      std::lock_guard lock(mutex_);
-      last_ = LastCalibration{result, std::move(*done.reference)};
+      last_.set(result, std::move(*done.reference));
     }
     return std::move(result);
   }
 
-  [[nodiscard]] bool can_check() const override {
-    std::lock_guard lock(mutex_);
-    return last_.has_value();
-  }
+  [[nodiscard]] bool can_check() const override { return last_.has(); }
 
   std::optional<estimator::CheckResult> run_check(std::uint64_t cycle,
                                                   const std::stop_token& stop) override {
     const std::vector<plant::FaultSpec> faults = current_faults();
-    std::optional<LastCalibration> last;
-    {
-      std::lock_guard lock(mutex_);
-      last = last_;
-    }
+    const auto last = last_.get();
     if (!last) {
       throw std::logic_error("a quick check of " + device_.id + " without a calibration");
     }
@@ -103,11 +95,6 @@ class EstimatorCycleRunner final : public service::CycleRunner {
   }
 
  private:
-  struct LastCalibration {
-    estimator::CalibrationResult result;  ///< converged, with its reference sweep passed
-    estimator::CheckResult reference;
-  };
-
   std::vector<plant::FaultSpec> current_faults() const {
     std::lock_guard lock(mutex_);
     return faults_;
@@ -118,7 +105,7 @@ class EstimatorCycleRunner final : public service::CycleRunner {
   estimator::CalibrationOptions options_;
   mutable std::mutex mutex_;
   std::vector<plant::FaultSpec> faults_;
-  std::optional<LastCalibration> last_;  ///< what checks compare with; empty: calibrate next
+  cycle::LastCalibration last_;
 };
 
 }  // namespace

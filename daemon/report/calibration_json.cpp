@@ -158,6 +158,11 @@ json to_json(const CalibrationResult& result, const JsonOptions& options) {
               {"wall_time_s", number_or_null(result.wall_time_s)},
               {"joints", std::move(joints)}};
   object["gravity_model"] = gravity_model_to_json(result.gravity_model);
+  if (result.interrupted) {
+    object["interruption"] = {{"kind", estimator::to_string(result.interruption)},
+                              {"reason", result.interruption_reason},
+                              {"at_s", number_or_null(result.interrupted_at_s)}};
+  }
   if (options.include_trace) {
     json trace = json::array();
     for (const auto& point : result.trace) {
@@ -273,6 +278,18 @@ CalibrationResult calibration_from_json(const json& object) {
   }
   for (const auto& joint : joints) {
     result.joints.push_back(joint_from_json(joint));
+  }
+  if (const auto interruption = object.find("interruption"); interruption != object.end()) {
+    const std::string at = "interruption";
+    const std::string kind = read_string(member(*interruption, "kind", at), at + ".kind");
+    const auto parsed = estimator::parse_interruption(kind);
+    if (!parsed || *parsed == estimator::Interruption::kNone) {
+      fail(at + ".kind", "expected stop_requested, motion_not_permitted or taken_over");
+    }
+    result.interrupted = true;
+    result.interruption = *parsed;
+    result.interruption_reason = read_string(member(*interruption, "reason", at), at + ".reason");
+    result.interrupted_at_s = required_number(*interruption, "at_s", at);
   }
   if (const auto gravity = object.find("gravity_model"); gravity != object.end()) {
     result.gravity_model = gravity_model_from_json(*gravity, "gravity_model");

@@ -9,6 +9,7 @@ add_library(gravitas_service STATIC
   cycle_worker.cpp
   device_slot.cpp
   health_assessment.cpp
+  maintenance_window.cpp
   log.cpp
   rebaseline.cpp
   notifier.cpp

@@ -43,6 +43,9 @@ interval = "10s"
 # check of the last one ("0": no checks, every cycle calibrates). A check that fails schedules a
 # full calibration at once. Shorter than the calibration interval. A real device: "10min".
 check_interval = "0"
+# Full calibrations the schedule (or a failed check) asks for run only inside this daily window,
+# "HH:MM-HH:MM" in local time (it may pass midnight); quick checks and a calibrate command run
+# at any time. Left out: any time. A real device in service: e.g. window = "02:00-04:00".
 # Each next start is moved by up to this fraction of the interval, seeded per device and
 # cycle, so that a fleet does not calibrate in lock-step. 0..0.5.
 jitter = 0.1
@@ -56,6 +59,11 @@ id = "hand-1"       # unique in this daemon: the DDS key and the store's device 
 model = "two-link"  # embedded model ("two-link", "six-dof") or a device TOML file
 seed = 1            # simulator seed of this instance
 method = "default"  # calibration method: "default" or "paper"
+# A device behind a driver plugin (docs/DRIVERS.md) instead of the built-in simulator:
+# driver = "/usr/lib/x86_64-linux-gnu/gravitas/libgravitas-simulator.so"  # the plugin's path
+# driver_config = "model=two-link; seed=7"  # handed to the driver's open() as written
+# description = "/etc/gravitas/hand.toml"   # device file, if the driver does not describe it
+# With a driver, model names the model whose signatures diagnostics use.
 
 [thresholds]
 # Limits on each converged cycle's own figures (WARN past one), applied by diagnostics beside drift.
@@ -263,7 +271,8 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
   const auto* schedule = subtable(root, source, "schedule");
   if (schedule != nullptr) {
     check_keys(*schedule, source, "schedule",
-               {"interval", "calibration_interval", "check_interval", "jitter", "cycle_timeout"});
+               {"interval", "calibration_interval", "check_interval", "window", "jitter",
+                "cycle_timeout"});
     if (schedule->contains("interval") && schedule->contains("calibration_interval")) {
       fail(source, "schedule.calibration_interval",
            "is schedule.interval under its other name; give one of them");
@@ -274,6 +283,15 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
       read_duration(schedule, source, "schedule.", "calibration_interval", config.interval);
   config.check_interval =
       read_duration(schedule, source, "schedule.", "check_interval", config.check_interval);
+  if (schedule != nullptr && schedule->contains("window")) {
+    std::string window;
+    read_value(schedule, source, "schedule.", "window", window, "string");
+    try {
+      config.window = parse_window(window);
+    } catch (const std::invalid_argument& e) {
+      fail(source, "schedule.window", e.what());
+    }
+  }
   read_value(schedule, source, "schedule.", "jitter", config.jitter, "number");
   if (!(config.jitter >= 0.0 && config.jitter <= 0.5)) {
     fail(source, "schedule.jitter", "must be a fraction of the interval, 0..0.5");
@@ -294,10 +312,17 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
         fail(source, "device[" + std::to_string(index) + "]", "must be a table");
       }
       check_keys(*table, source, "device[" + std::to_string(index) + "]",
-                 {"id", "model", "seed", "method"});
+                 {"id", "model", "seed", "method", "driver", "driver_config", "description"});
       DeviceConfig device;
       read_value(table, source, prefix, "id", device.id, "string");
       read_value(table, source, prefix, "model", device.model, "string");
+      read_value(table, source, prefix, "driver", device.driver, "string");
+      read_value(table, source, prefix, "driver_config", device.driver_config, "string");
+      read_value(table, source, prefix, "description", device.description, "string");
+      if (device.driver.empty() && (!device.driver_config.empty() || !device.description.empty())) {
+        fail(source, prefix + (device.driver_config.empty() ? "description" : "driver_config"),
+             "needs driver (the plugin it is for)");
+      }
       std::int64_t seed = 1;
       read_value(table, source, prefix, "seed", seed, "integer");
       device.seed = to_unsigned(seed, source, prefix + "seed");

@@ -4,21 +4,30 @@
 
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "daemon/dds/network_settings.hpp"
+#include "daemon/service/maintenance_window.hpp"
 #include "diagnostics/cycle_limits.hpp"
 #include "estimator/calibration.hpp"
 
 namespace gravitas::daemon::service {
 
 struct DeviceConfig {
-  std::string id;     ///< unique per daemon: DDS key and store id
-  std::string model;  ///< embedded model name ("two-link", "six-dof") or a device TOML file
+  std::string id;  ///< unique per daemon: DDS key and store id
+  /// Embedded model name ("two-link", "six-dof") or a device TOML file: the simulated device,
+  /// and the model whose signatures diagnostics use. With a driver, only the latter.
+  std::string model;
   std::uint64_t seed = 1;
   estimator::Method method = estimator::Method::kDefault;  ///< parsed from "default" or "paper"
+  /// Path of a driver plugin (gravitas/driver.h); empty: the built-in simulator of `model`.
+  std::string driver;
+  std::string driver_config;  ///< handed to the driver's open(), as written
+  /// Device file giving the description when the driver does not describe the device.
+  std::string description;
 };
 
 /// What runs the devices' cycles (daemon.runner, --runner; see embedded_config()).
@@ -58,6 +67,9 @@ struct DaemonConfig {
   unsigned workers = 0;                       ///< cycles at once; 0: one per core
   std::chrono::milliseconds interval{10000};  ///< between full calibrations (calibration_interval)
   std::chrono::milliseconds check_interval{0};  ///< between quick checks; 0: none
+  /// Scheduled full calibrations only inside this daily window (local time); none: any time.
+  /// A calibrate command runs at once all the same.
+  std::optional<MaintenanceWindow> window;
   double jitter = 0.1;  ///< next start moved by up to this fraction of the interval
   std::chrono::milliseconds cycle_timeout{600000};  ///< a longer cycle is abandoned; 0: none
   std::vector<DeviceConfig> devices;

@@ -32,6 +32,16 @@ void CyclePool::start(std::string device_id, std::uint64_t cycle,
   running_.push_back(std::move(entry));
 }
 
+bool CyclePool::request_stop(const std::string& device_id) {
+  for (auto& entry : running_) {
+    if (entry.device_id == device_id) {
+      entry.worker->request_stop();
+      return true;
+    }
+  }
+  return false;
+}
+
 std::vector<FinishedCycle> CyclePool::take_finished() {
   done_.clear();
   std::vector<FinishedCycle> finished;

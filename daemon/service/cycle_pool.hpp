@@ -59,6 +59,8 @@ class CyclePool {
   /// When the next running cycle reaches `timeout`; nullopt when none runs.
   [[nodiscard]] std::optional<Clock::time_point> next_timeout(
       std::chrono::milliseconds timeout) const;
+  /// Asks the running cycle of `device_id` to stop; false when none of it runs.
+  bool request_stop(const std::string& device_id);
   /// Asks every cycle to stop and waits until `deadline` for their threads; true when all ended,
   /// false when some still run. The cycles that ended meanwhile are appended to `ended`.
   bool stop_all(Clock::time_point deadline, std::vector<FinishedCycle>& ended);

@@ -32,9 +32,10 @@ class CycleRunner {
   CycleRunner(const CycleRunner&) = delete;
   CycleRunner& operator=(const CycleRunner&) = delete;
 
-  /// Runs one cycle in the calling (worker) thread. Returns nullopt when `stop` was requested
-  /// before the cycle completed: the cycle is abandoned and nothing of it may be stored. Must
-  /// return within a few hundred milliseconds of a stop request.
+  /// Runs one cycle in the calling (worker) thread. A calibration that a stop request, a refusal
+  /// of motion or a take-over interrupted comes back with `interrupted` set (the service records
+  /// it, or drops it when the daemon stops); nullopt when the runner has nothing to record of a
+  /// stopped cycle. Must return within a few hundred milliseconds of a stop request.
   virtual std::optional<estimator::CalibrationResult> run(std::uint64_t cycle,
                                                           const std::stop_token& stop,
                                                           const ProgressFn& progress) = 0;
@@ -48,6 +49,10 @@ class CycleRunner {
   /// Called only while can_check() (a runner without checks throws std::logic_error).
   virtual std::optional<estimator::CheckResult> run_check(std::uint64_t cycle,
                                                           const std::stop_token& stop);
+
+  /// The device's joints as the runner knows them (a driver describes its device); 0: ask the
+  /// device's model file (JointCountFn).
+  [[nodiscard]] virtual int joint_count() const { return 0; }
 
   /// Queues a fault for the device (joint 0-based, as dds::check_command made it), applied at
   /// the start of the next cycle. Thread-safe. Returns an empty string when accepted, else why

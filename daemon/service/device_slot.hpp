@@ -32,11 +32,17 @@ struct DeviceSlot {
   /// The next cycle must be a full calibration: none since the start, a check failed, or a
   /// calibrate command.
   bool calibration_due = true;
+  /// A calibrate command asked for the next calibration: it runs outside the maintenance window.
+  bool calibration_commanded = false;
+  bool waiting_for_window = false;  ///< logged once per wait for schedule.window
+  Clock::time_point next_check;     ///< when the next quick check is due
   Clock::time_point last_completed;
   bool stale = false;
   HealthRecord last_health;  ///< the latest verdict, as published (before the store mark)
   diagnostics::DiagnosticsModel diagnostics_model;
   diagnostics::DiagnosticsData diagnostics_data;  ///< this run's history of the device
+  /// Why its running cycle was asked to stop by an abort command (empty: it was not).
+  std::string abort_reason;
   /// Joints (0: all) re-baselined while a cycle of the device ran: reset again when it ends.
   std::vector<int> rebaselined_while_running;
 };

@@ -15,7 +15,9 @@ using time::format_duration;
 namespace {
 
 bool same_device(const DeviceConfig& a, const DeviceConfig& b) {
-  return a.id == b.id && a.model == b.model && a.seed == b.seed && a.method == b.method;
+  return a.id == b.id && a.model == b.model && a.seed == b.seed && a.method == b.method &&
+         a.driver == b.driver && a.driver_config == b.driver_config &&
+         a.description == b.description;
 }
 
 bool same_dds(const DaemonConfig& a, const DaemonConfig& b) {
@@ -85,6 +87,7 @@ void Service::Impl::handle_commands() {
           slot->next_due = Clock::now();
           // calibrate asks for a full calibration; self_test for the cycle due (a check).
           slot->calibration_due |= command.kind == dds::CommandKind::kCalibrate;
+          slot->calibration_commanded |= command.kind == dds::CommandKind::kCalibrate;
         }
         reply.reason(std::string(dds::command_name(command.kind)) + " queued for " +
                      std::to_string(targets.size()) + " device(s); verdicts follow on " +
@@ -119,6 +122,9 @@ void Service::Impl::handle_commands() {
       case dds::CommandKind::kRebaseline:
         rebaseline(*targets.front(), *command.rebaseline, reply);
         break;
+      case dds::CommandKind::kAbort:
+        abort_cycles(targets, dds::excerpt(request.client_id()), reply);
+        break;
     }
     // Read-only answers are as frequent as their senders like; what changes state is always
     // logged (its sender passed the authority check and the per-client rate limit).
@@ -133,6 +139,26 @@ void Service::Impl::handle_commands() {
     log_publish_error("reply to '" + dds::excerpt(request.client_id()) + "'",
                       commands->reply(reply));
   }
+}
+
+void Service::Impl::abort_cycles(const std::vector<DeviceSlot*>& targets, const std::string& client,
+                                 gravitas::msg::CommandReply& reply) {
+  std::string aborted;
+  for (auto* slot : targets) {
+    if (slot->running && slot->abort_reason.empty() && pool.request_stop(slot->config.id)) {
+      slot->abort_reason = "aborted by '" + client + "'";
+      aborted += (aborted.empty() ? "" : ", ") + slot->config.id;
+    }
+  }
+  if (aborted.empty()) {
+    reply.accepted(false);
+    reply.reason(targets.size() == 1
+                     ? targets.front()->config.id + " runs no cycle now: nothing to abort"
+                     : std::string("no device runs a cycle now: nothing to abort"));
+    return;
+  }
+  reply.reason("aborting the running cycle of " + aborted +
+               ": every joint is braked at its next sample; the cycle is recorded as interrupted");
 }
 
 // Through the store's one writer (this thread): the mark, the closed events, the new baseline
@@ -229,7 +255,8 @@ DeviceSlot Service::Impl::make_slot(const DeviceConfig& device) {
   DeviceSlot slot;
   slot.config = device;
   slot.runner = hooks.make_runner(config, device);
-  slot.joints = hooks.joint_count(device);
+  slot.joints =
+      slot.runner->joint_count() > 0 ? slot.runner->joint_count() : hooks.joint_count(device);
   slot.diagnostics_model = diagnostics::make_diagnostics_model(device.model, slot.joints);
   slot.next_due = Clock::now();
   slot.last_completed = Clock::now();

@@ -1,8 +1,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <exception>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "daemon/service/service_impl.hpp"
@@ -10,6 +12,18 @@
 namespace gravitas::daemon::service {
 
 using time::format_duration;
+
+namespace {
+
+// The local time's minute of the day, as schedule.window is written.
+int local_minute_of_day() {
+  const std::time_t now = std::time(nullptr);
+  std::tm local{};
+  ::localtime_r(&now, &local);
+  return local.tm_hour * 60 + local.tm_min;
+}
+
+}  // namespace
 
 bool Service::Impl::device_finished(const DeviceSlot& slot) const {
   return !slot.runner || (config.cycles > 0 && slot.cycles_done >= config.cycles);
@@ -27,18 +41,42 @@ void Service::Impl::start_cycle(DeviceSlot& slot, Clock::time_point now) {
   // while there is a converged calibration with its reference to check against. Intervals are
   // between cycle starts, moved by the jitter.
   const bool checks = config.check_interval.count() > 0;
-  const CycleKind kind =
+  CycleKind kind =
       checks && !slot.calibration_due && now < slot.next_calibration && slot.runner->can_check()
           ? CycleKind::kCheck
           : CycleKind::kCalibration;
+  // Outside the maintenance window a full calibration waits for it, unless a command asked for
+  // it; meanwhile the checks go on where there is something to check.
+  if (kind == CycleKind::kCalibration && config.window && !slot.calibration_commanded) {
+    const int wait_min = config.window->minutes_until_open(local_minute_of_day());
+    if (wait_min > 0) {
+      if (checks && slot.runner->can_check() && now >= slot.next_check) {
+        kind = CycleKind::kCheck;
+      } else {
+        const auto opens = now + std::chrono::minutes(wait_min);
+        slot.next_due =
+            checks && slot.runner->can_check() ? std::min(opens, slot.next_check) : opens;
+        if (!slot.waiting_for_window) {
+          slot.waiting_for_window = true;
+          log(Priority::kInfo, slot.config.id +
+                                   ": full calibration waits for the maintenance "
+                                   "window " +
+                                   config.window->to_string() + " (in " + std::to_string(wait_min) +
+                                   " min)");
+        }
+        return;
+      }
+    }
+  }
+  slot.waiting_for_window = false;
+  slot.calibration_commanded = false;
   if (kind == CycleKind::kCalibration) {
     slot.next_calibration =
         now + jittered_interval(config.interval, config.jitter, slot.config.id, stamp.cycle);
   }
-  slot.next_due = checks ? std::min(slot.next_calibration,
-                                    now + jittered_interval(config.check_interval, config.jitter,
-                                                            slot.config.id, stamp.cycle))
-                         : slot.next_calibration;
+  slot.next_check =
+      now + jittered_interval(config.check_interval, config.jitter, slot.config.id, stamp.cycle);
+  slot.next_due = checks ? std::min(slot.next_calibration, slot.next_check) : slot.next_calibration;
   slot.running = true;
   log(Priority::kDebug, std::string(to_string(kind)) + " cycle " + std::to_string(stamp.cycle) +
                             " of " + slot.config.id + " started");
@@ -87,6 +125,9 @@ void Service::Impl::finish_cycles() {
       finish_cycle(*slot, done);
     }
     if (slot != nullptr) {
+      slot->abort_reason.clear();  // an abort that came after its cycle had completed
+    }
+    if (slot != nullptr) {
       apply_rebaselines_after_cycle(*slot);
     }
   }
@@ -101,6 +142,10 @@ void Service::Impl::finish_cycle(DeviceSlot& slot, FinishedCycle& w) {
   }
   if (outcome.kind == CycleKind::kCheck && outcome.check) {
     finish_check(slot, w);
+    return;
+  }
+  if (outcome.result && outcome.result->interrupted) {
+    finish_interrupted(slot, w);
     return;
   }
   if (!outcome.result) {
@@ -150,6 +195,53 @@ void Service::Impl::finish_cycle(DeviceSlot& slot, FinishedCycle& w) {
               : "; not stored yet: store " + std::string(store_state_name(store_status.state)) +
                     ", " + std::to_string(store_status.queued) + " cycle(s) waiting)");
   log(worst >= diagnostics::Level::kError ? Priority::kWarning : Priority::kInfo, line);
+  notifier.status(line);
+}
+
+void Service::Impl::finish_interrupted(DeviceSlot& slot, FinishedCycle& w) {
+  auto& result = *w.outcome.result;
+  const std::string aborted = std::exchange(slot.abort_reason, {});
+  if (result.interruption == estimator::Interruption::kStopRequested && aborted.empty()) {
+    // The daemon stops (or the cycle overran): abandoned, as a stop always was.
+    ++cycles_abandoned;
+    log(Priority::kNotice, "cycle " + std::to_string(w.cycle) + " of " + slot.config.id +
+                               " abandoned (stop requested); nothing stored");
+    return;
+  }
+  if (!aborted.empty()) {
+    result.interruption = estimator::Interruption::kStopRequested;
+    result.interruption_reason = aborted;
+  }
+  result.wall_time_s = std::chrono::duration<double>(Clock::now() - w.started).count();
+  const std::int64_t finished_ns = wall_ns();
+  // An interruption is not a fault: the published health keeps the last verdict's levels and
+  // says why; slot.last_health stays the verdict itself, so repeated interruptions do not nest.
+  HealthRecord health = slot.last_health;
+  if (health.empty()) {
+    health.verdict.device_id = slot.config.id;
+    health.model = result.device;
+  }
+  health.verdict =
+      diagnostics::interrupted(std::move(health.verdict), slot.joints, result.interruption_reason);
+  health.cycle = w.cycle;
+  health.stamp_ns = finished_ns;
+
+  CompletedCycle completed = completed_cycle(slot, w, finished_ns, health);
+  completed.result = &result;
+  const bool stored = sink->store(completed);
+  store_status = sink->status();
+  const std::string what = slot.config.id + " cycle " + std::to_string(w.cycle);
+  publish_health(what, health);
+  log_changes(slot, health.verdict);
+  slot.cycles_done = w.cycle;
+  slot.calibration_due = true;  // the next cycle calibrates again, on schedule
+  ++cycles_interrupted;
+  const std::string line = what + ": calibration interrupted (" +
+                           std::string(estimator::to_string(result.interruption)) + ") at " +
+                           std::to_string(result.interrupted_at_s) +
+                           " s of device time, every joint braked: " + result.interruption_reason +
+                           (stored ? "" : "; not stored yet");
+  log(Priority::kNotice, line);
   notifier.status(line);
 }
 

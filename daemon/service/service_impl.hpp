@@ -49,6 +49,7 @@ struct Service::Impl {
   std::optional<DaemonConfig> pending_config;
   std::uint64_t cycles_completed = 0;
   std::uint64_t cycles_abandoned = 0;
+  std::uint64_t cycles_interrupted = 0;  ///< recorded as interrupted (abort, motion, take-over)
   CyclePool pool;  // last member: destroyed (its threads asked to stop and joined) first
 
   Impl(DaemonConfig c, ServiceHooks h)
@@ -96,6 +97,9 @@ struct Service::Impl {
 
   // Stores and publishes a cycle that ended.
   void finish_cycle(DeviceSlot& slot, FinishedCycle& w);
+  // Stores and publishes a calibration that an abort, a refusal of motion or a take-over
+  // interrupted: recorded as interrupted, never diagnosed; the next cycle calibrates again.
+  void finish_interrupted(DeviceSlot& slot, FinishedCycle& w);
   // Stores and publishes a quick check that ended; a failed one makes a calibration due now.
   void finish_check(DeviceSlot& slot, FinishedCycle& w);
 
@@ -112,6 +116,9 @@ struct Service::Impl {
 
   // Through the store's one writer (this thread): the mark, the closed events, the new baseline
   // and the health subscribers see.
+  // The abort command: stops the running cycles of `targets` (motion ends within one sample).
+  void abort_cycles(const std::vector<DeviceSlot*>& targets, const std::string& client,
+                    gravitas::msg::CommandReply& reply);
   void rebaseline(DeviceSlot& slot, const dds::RebaselineArguments& arguments,
                   gravitas::msg::CommandReply& reply);
 

@@ -23,6 +23,7 @@ constexpr int kDiagnosticsVersion = 2;    // health_verdicts and fault_events
 constexpr int kGravityModelVersion = 5;   // cycles.gravity_model_json
 constexpr int kClearedReasonVersion = 6;  // fault_events.cleared_reason
 constexpr int kCycleKindVersion = 7;      // cycles.kind, cycles.check_json
+constexpr int kInterruptionVersion = 8;   // cycles.interruption, _reason, interrupted_at_s
 
 Severity read_severity(const std::string& text, const Connection& connection) {
   try {
@@ -138,6 +139,9 @@ std::optional<StoredCycle> HistoryReader::cycle(CycleId id, bool with_trace) con
           std::string(schema_version_ >= kGravityModelVersion ? "c.gravity_model_json" : "'[]'") +
           (schema_version_ >= kCycleKindVersion ? ", c.kind, c.check_json"
                                                 : ", 'calibration', NULL") +
+          (schema_version_ >= kInterruptionVersion
+               ? ", c.interruption, c.interruption_reason, c.interrupted_at_s"
+               : ", NULL, NULL, NULL") +
           " FROM cycles c JOIN devices d ON d.id = c.device_ref WHERE c.id = ?1");
   select.bind(1, id);
   if (!select.step()) {
@@ -178,6 +182,21 @@ std::optional<StoredCycle> HistoryReader::cycle(CycleId id, bool with_trace) con
                          std::to_string(id) + " has kind '" + kind +
                          "' (the file was edited or is corrupt)",
                      SQLITE_CORRUPT);
+  }
+
+  if (!select.column_is_null(15)) {
+    const std::string interruption = select.column_text(15);
+    const auto parsed = estimator::parse_interruption(interruption);
+    if (!parsed || *parsed == estimator::Interruption::kNone) {
+      throw StoreError("history database " + connection_.path().string() + ": cycle " +
+                           std::to_string(id) + " has interruption '" + interruption +
+                           "' (the file was edited or is corrupt)",
+                       SQLITE_CORRUPT);
+    }
+    cycle.result.interrupted = true;
+    cycle.result.interruption = *parsed;
+    cycle.result.interruption_reason = select.column_text(16);
+    cycle.result.interrupted_at_s = select.column_double(17);
   }
 
   Statement joints(connection_, "SELECT joint, " + joint_select_list(schema_version_, "") +

@@ -220,8 +220,9 @@ CycleId HistoryWriter::insert_cycle(const CycleRecord& record) {
     Statement cycle(connection_,
                     "INSERT INTO cycles(device_ref, run_ref, started_unix_s, ended_unix_s, seed, "
                     "method, status, sim_time_s, wall_time_s, settings_json, joint_count, "
-                    "trace_point_count, gravity_model_json, kind, check_json) VALUES (?1, ?2, "
-                    "?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, 0, ?12, ?13, ?14)");
+                    "trace_point_count, gravity_model_json, kind, check_json, interruption, "
+                    "interruption_reason, interrupted_at_s) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, "
+                    "?8, ?9, ?10, ?11, 0, ?12, ?13, ?14, ?15, ?16, ?17)");
     cycle.bind(1, device)
         .bind(2, record.run)
         .bind(3, record.started_unix_s)
@@ -242,11 +243,20 @@ CycleId HistoryWriter::insert_cycle(const CycleRecord& record) {
     } else {
       cycle.bind_null(14);
     }
+    if (result.interrupted) {
+      cycle.bind(15, estimator::to_string(result.interruption))
+          .bind(16, result.interruption_reason)
+          .bind(17, result.interrupted_at_s);
+    } else {
+      cycle.bind_null(15).bind_null(16).bind_null(17);
+    }
     cycle.run();
     const CycleId id = connection_.last_insert_rowid();
 
     Statement joint(connection_, joint_insert_sql());
+    // An interrupted calibration estimated nothing: no joint rows for trends and drift to see.
     for (const auto& result_joint : result.joints) {
+      if (result.interrupted) break;
       joint.bind(1, device).bind(2, result_joint.joint).bind(3, record.started_unix_s).bind(4, id);
       bind_joint_columns(joint, 5, result_joint);
       joint.run();

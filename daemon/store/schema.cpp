@@ -179,8 +179,20 @@ ALTER TABLE cycles ADD COLUMN kind TEXT NOT NULL DEFAULT 'calibration'
 ALTER TABLE cycles ADD COLUMN check_json TEXT;
 )sql";
 
-constexpr std::array<const char*, kSchemaVersion> kMigrations{
-    kMigration1, kMigration2, kMigration3, kMigration4, kMigration5, kMigration6, kMigration7};
+// Version 8: why a calibration was interrupted (estimator/interruption.hpp: an abort, motion not
+// permitted, the device taken over), for people, and at which device time. NULL for a cycle that
+// completed; an interrupted cycle has no joint_results rows, so trends and drift never see it.
+constexpr const char* kMigration8 = R"sql(
+ALTER TABLE cycles ADD COLUMN interruption TEXT
+  CHECK (interruption IS NULL OR
+         interruption IN ('stop_requested', 'motion_not_permitted', 'taken_over'));
+ALTER TABLE cycles ADD COLUMN interruption_reason TEXT;
+ALTER TABLE cycles ADD COLUMN interrupted_at_s REAL;
+)sql";
+
+constexpr std::array<const char*, kSchemaVersion> kMigrations{kMigration1, kMigration2, kMigration3,
+                                                              kMigration4, kMigration5, kMigration6,
+                                                              kMigration7, kMigration8};
 
 }  // namespace
 

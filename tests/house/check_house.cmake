@@ -28,6 +28,19 @@ foreach(layer plant estimator diagnostics)
   endforeach()
 endforeach()
 
+# 1b. Only the daemon loads driver plugins: plant/ and estimator/ never use the dynamic loader.
+foreach(layer plant estimator diagnostics)
+  file(GLOB_RECURSE files "${SOURCE_DIR}/${layer}/*.cpp" "${SOURCE_DIR}/${layer}/*.hpp"
+       "${SOURCE_DIR}/${layer}/*.h")
+  foreach(f ${files})
+    file(STRINGS "${f}" loader REGEX "^#include <dlfcn.h>")
+    if(loader)
+      file(RELATIVE_PATH rel "${SOURCE_DIR}" "${f}")
+      string(APPEND failures "layering: ${rel} uses the plugin loader (dlfcn.h): only daemon/ may\n")
+    endif()
+  endforeach()
+endforeach()
+
 set(max_lines 600)
 set(exempt "plant/simulated_hand.cpp")
 file(GLOB_RECURSE sources "${SOURCE_DIR}/plant/*.[ch]pp" "${SOURCE_DIR}/estimator/*.[ch]pp"

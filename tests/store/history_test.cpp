@@ -359,3 +359,40 @@ TEST(History, RunsAreRecorded) {
 
 }  // namespace
 }  // namespace gravitas::daemon::store
+
+namespace gravitas::daemon::store {
+namespace {
+
+TEST(History, AnInterruptedCalibrationKeepsWhyAndNoEstimates) {
+  test::TempDir dir;
+  auto store = HistoryWriter::open_writer(dir.file("h.db"));
+  for (const auto why :
+       {estimator::Interruption::kStopRequested, estimator::Interruption::kMotionNotPermitted,
+        estimator::Interruption::kTakenOver}) {
+    auto record = make_record(7, 2, 10, kT0);
+    record.device_id = "hand-" + std::string(estimator::to_string(why));
+    record.result.interrupted = true;
+    record.result.status = "interrupted";
+    record.result.interruption = why;
+    record.result.interruption_reason = "because " + std::string(estimator::to_string(why));
+    record.result.interrupted_at_s = 3.25;
+    const auto back = store.cycle(store.insert_cycle(record));
+    ASSERT_TRUE(back);
+    EXPECT_TRUE(back->result.interrupted);
+    EXPECT_EQ(back->result.interruption, why);
+    EXPECT_EQ(back->result.interruption_reason, record.result.interruption_reason);
+    EXPECT_EQ(back->result.interrupted_at_s, 3.25);
+    EXPECT_EQ(back->result.status, "interrupted");
+    EXPECT_TRUE(back->result.joints.empty()) << "trends and drift must never see it";
+  }
+  const auto completed = store.cycle(store.insert_cycle(make_record(8, 2, 0, kT0 + 60.0)));
+  ASSERT_TRUE(completed);
+  EXPECT_FALSE(completed->result.interrupted);
+  EXPECT_EQ(completed->result.joints.size(), 2U);
+  // The column takes only the three spellings: a damaged one is a clear error.
+  Statement edit(store.connection(), "UPDATE cycles SET interruption = 'bored' WHERE id = 1");
+  EXPECT_THROW(edit.run(), StoreError);
+}
+
+}  // namespace
+}  // namespace gravitas::daemon::store
