@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# The README's two commands: `cmake/dev.sh run` and `cmake/dev.sh test`.
+# The README's commands: `cmake/dev.sh run`, `cmake/dev.sh test` and `cmake/dev.sh package`.
 # Installs the missing Debian 12 packages (non-interactive), configures and builds the release
-# preset incrementally, then runs the daemon on its embedded default or the whole test suite.
+# preset incrementally, then runs the daemon on its embedded default, runs the whole test suite,
+# or builds the Debian package (build/release/package/gravitas_<version>_<arch>.deb).
 set -euo pipefail
 
 cd "$(dirname "$0")/.."
@@ -15,6 +16,7 @@ packages=(
   gnuplot-nox openssl
   clang-16 libclang-rt-16-dev
   libmujoco-dev
+  dpkg-dev file help2man lintian bash-completion man-db
 )
 
 missing=()
@@ -50,8 +52,12 @@ case "${1:-}" in
     shift
     exec ctest --preset "${preset}" "$@"
     ;;
+  package)
+    (cd "build/${preset}" && cpack -G DEB)
+    ls -1 "build/${preset}"/package/gravitas_*.deb
+    ;;
   *)
-    echo "usage: cmake/dev.sh run|test [args...]" >&2
+    echo "usage: cmake/dev.sh run|test|package [args...]" >&2
     exit 2
     ;;
 esac

@@ -4,4 +4,4 @@ add_executable(gravitasd cycle_sink_factory.cpp estimator_cycle_runner.cpp main.
 target_link_libraries(gravitasd
   PRIVATE gravitas_service gravitas_store gravitas_time gravitas_cycle gravitas_plant CLI11::CLI11 gravitas_warnings)
 target_compile_definitions(gravitasd PRIVATE GRAVITAS_VERSION="${PROJECT_VERSION}")
-install(TARGETS gravitasd RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR})
+install(TARGETS gravitasd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

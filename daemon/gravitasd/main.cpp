@@ -19,7 +19,8 @@ int main(int argc, char** argv) {
   DaemonOptions options;
   bool print_config = false;
   app.add_option("--config", options.config_file,
-                 "TOML configuration file (default: the embedded one, see --print-config)")
+                 "TOML configuration file (default: " + service::default_config_path() +
+                     " if it exists, else the embedded one, see --print-config)")
       ->check(CLI::ExistingFile);
   app.add_option("--db", options.db, "SQLite history database (overrides storage.path)");
   app.add_option("--domain", options.domain, "DDS domain id 0..232 (overrides dds.domain)");

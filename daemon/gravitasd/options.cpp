@@ -10,10 +10,18 @@
 namespace gravitas::daemon {
 
 service::DaemonConfig resolve_config(const DaemonOptions& options) {
-  service::DaemonConfig config =
-      options.config_file.empty()
-          ? service::parse_config(service::embedded_config(), "embedded default configuration")
-          : service::load_config_file(options.config_file);
+  const std::string file =
+      service::config_file_to_read(options.config_file, service::default_config_path());
+  service::DaemonConfig config;
+  if (file.empty()) {
+    config = service::parse_config(service::embedded_config(), "embedded default configuration");
+  } else if (options.config_file.empty()) {
+    config = service::load_config_file(
+        file,
+        "the default configuration file; fix it, or move it away to use the embedded default");
+  } else {
+    config = service::load_config_file(file);
+  }
   if (options.db) {
     config.storage_path = *options.db;
   }

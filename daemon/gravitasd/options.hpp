@@ -10,7 +10,7 @@
 namespace gravitas::daemon {
 
 struct DaemonOptions {
-  std::string config_file;  ///< empty: the embedded default
+  std::string config_file;  ///< empty: service::default_config_path() if present, else embedded
   std::optional<std::string> db;
   std::optional<int> domain;
   std::optional<std::string> interval;

@@ -21,3 +21,6 @@ target_include_directories(gravitas_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_service
   PUBLIC gravitas_dds gravitas_time gravitas_estimator gravitas_plant gravitas_diagnostics tomlplusplus::tomlplusplus
   PRIVATE gravitas_warnings PkgConfig::LIBSYSTEMD)
+# Where gravitasd looks for its configuration without --config (the package's conffile).
+set_source_files_properties(config.cpp PROPERTIES COMPILE_DEFINITIONS
+  GRAVITAS_DEFAULT_CONFIG_PATH="${CMAKE_INSTALL_FULL_SYSCONFDIR}/gravitas/gravitasd.toml")

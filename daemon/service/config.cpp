@@ -18,8 +18,9 @@ namespace gravitas::daemon::service {
 namespace {
 
 constexpr std::string_view kEmbedded =
-    R"toml(# gravitasd configuration. Every key is optional; this text is the embedded default that
-# gravitasd uses when it is given no --config file. Flags override the file.
+    R"toml(# gravitasd configuration. Every key is optional. Without --config, gravitasd reads
+# /etc/gravitas/gravitasd.toml when it exists (the package installs it with this text), else it
+# uses this text, which is embedded in it. Flags override the file.
 
 [daemon]
 # What a cycle runs: "estimator" calibrates the simulated device with the estimator;
@@ -445,11 +446,27 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
   return config;
 }
 
-DaemonConfig load_config_file(const std::string& path) {
-  const std::string text = plant::read_bounded_file(
-      path, "config file",
-      "check the path and permissions, or omit --config to use the embedded default");
+DaemonConfig load_config_file(const std::string& path, const std::string& hint) {
+  const std::string text = plant::read_bounded_file(path, "config file", hint);
   return parse_config(text, path);
+}
+
+std::string default_config_path() { return GRAVITAS_DEFAULT_CONFIG_PATH; }
+
+std::string config_file_to_read(const std::string& config_flag,
+                                const std::filesystem::path& default_path) {
+  if (!config_flag.empty()) {
+    return config_flag;
+  }
+  std::error_code error;
+  const auto status = std::filesystem::symlink_status(default_path, error);
+  // Absent (or a path through a non-directory): the embedded default. Any other trouble, such as
+  // a directory that may not be searched, is reported by reading the file.
+  if (status.type() == std::filesystem::file_type::not_found ||
+      error == std::errc::no_such_file_or_directory || error == std::errc::not_a_directory) {
+    return {};
+  }
+  return default_path.string();
 }
 
 DeviceConfig parse_device_flag(std::string_view text, std::size_t index) {

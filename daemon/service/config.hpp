@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -82,8 +83,22 @@ struct DaemonConfig {
 /// source, the key and what is wrong (unknown keys are errors, so typos do not pass silently).
 [[nodiscard]] DaemonConfig parse_config(std::string_view toml_text, std::string_view source);
 
-/// Reads and parses a file (throws std::invalid_argument when it cannot be read).
-[[nodiscard]] DaemonConfig load_config_file(const std::string& path);
+/// Reads and parses a file (throws std::invalid_argument when it cannot be read); `hint` says
+/// what to do then.
+[[nodiscard]] DaemonConfig load_config_file(
+    const std::string& path, const std::string& hint =
+                                 "check the path and permissions, or omit --config to use the "
+                                 "embedded default");
+
+/// Where gravitasd looks for its configuration when given no --config: the build's
+/// <sysconfdir>/gravitas/gravitasd.toml (/etc/gravitas/gravitasd.toml for the Debian package).
+[[nodiscard]] std::string default_config_path();
+
+/// The configuration file to read: `config_flag` when not empty (--config wins), else
+/// `default_path` when anything is there (also one that cannot be read or examined, so that
+/// reading it fails saying why), else empty: the embedded default.
+[[nodiscard]] std::string config_file_to_read(const std::string& config_flag,
+                                              const std::filesystem::path& default_path);
 
 /// Parses a --device flag: "MODEL", "ID=MODEL" or "ID=MODEL:SEED". Throws std::invalid_argument.
 [[nodiscard]] DeviceConfig parse_device_flag(std::string_view text, std::size_t index);

@@ -8,6 +8,8 @@ add_executable(gravitas_daemon_unit_tests service_config_test.cpp dds_command_te
   command_gate_test.cpp cycle_pool_test.cpp store_state_test.cpp service_cycle_failure_test.cpp)
 target_link_libraries(gravitas_daemon_unit_tests
   PRIVATE gravitas_service GTest::gtest_main gravitas_warnings)
+target_compile_definitions(gravitas_daemon_unit_tests PRIVATE
+  GRAVITAS_TEST_DEFAULT_CONFIG_PATH="${CMAKE_INSTALL_FULL_SYSCONFDIR}/gravitas/gravitasd.toml")
 gtest_discover_tests(gravitas_daemon_unit_tests)
 
 add_executable(gravitas_dds_tests dds_pubsub_test.cpp)
@@ -28,7 +30,8 @@ target_compile_definitions(gravitasd_tests PRIVATE
   GRAVITASD_PATH="$<TARGET_FILE:gravitasd>" GRAVITAS_CLI_PATH="$<TARGET_FILE:gravitas>"
   COMMAND_FLOODER_PATH="$<TARGET_FILE:command_flooder>"
   MAKE_PKI_PATH="${CMAKE_CURRENT_SOURCE_DIR}/security/make_pki.sh"
-  GRAVITAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  GRAVITAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GRAVITAS_TEST_DEFAULT_CONFIG_PATH="${CMAKE_INSTALL_FULL_SYSCONFDIR}/gravitas/gravitasd.toml")
 add_dependencies(gravitasd_tests gravitasd gravitas command_flooder)
 gtest_discover_tests(gravitasd_tests PROPERTIES TIMEOUT 120)
 
@@ -39,7 +42,8 @@ target_compile_definitions(gravitas_systemd_tests PRIVATE
   GRAVITASD_PATH="$<TARGET_FILE:gravitasd>"
   INSTALLED_UNIT_PATH="${PROJECT_BINARY_DIR}/systemd/gravitas.service"
   BUILD_TREE_UNIT_PATH="${PROJECT_BINARY_DIR}/systemd/build-tree/gravitas.service"
-  GRAVITAS_INSTALL_SBINDIR="${CMAKE_INSTALL_FULL_SBINDIR}")
+  SYSUSERS_PATH="${PROJECT_SOURCE_DIR}/systemd/gravitas.sysusers"
+  GRAVITAS_INSTALL_BINDIR="${CMAKE_INSTALL_FULL_BINDIR}")
 add_dependencies(gravitas_systemd_tests gravitasd)
 gtest_discover_tests(gravitas_systemd_tests)
 

@@ -119,5 +119,21 @@ TEST_F(GravitasdTest, ABadDeviceAddedBySighupIsThatDevicesErrorAndTheOtherGoesOn
   EXPECT_NE(log.find("now supervising c"), std::string::npos) << log;
 }
 
+// Without --config gravitasd reads the build's default file when it exists (the package's
+// /etc/gravitas/gravitasd.toml); --help names it, and a --config file is read instead of it.
+TEST_F(GravitasdTest, HelpNamesTheDefaultConfigFileAndConfigIsReadInsteadOfIt) {
+  const auto [code, help] = run_capture({GRAVITASD_PATH, "--help"}, milliseconds(10000));
+  EXPECT_EQ(code, 0) << help;
+  EXPECT_NE(help.find(GRAVITAS_TEST_DEFAULT_CONFIG_PATH), std::string::npos) << help;
+  const std::string broken = path("broken.toml");
+  std::ofstream(broken) << "[daemon]\nrunner = \"estimator\"\nno_such_key = 1\n";
+  auto daemon = start({"--config", broken, "--domain", "232"});
+  EXPECT_EQ(daemon->wait(milliseconds(10000)), 2) << daemon->stderr_text();
+  const std::string log = daemon->stderr_text();
+  EXPECT_NE(log.find(broken), std::string::npos) << log;
+  EXPECT_NE(log.find("no_such_key"), std::string::npos) << log;
+  EXPECT_EQ(log.find(GRAVITAS_TEST_DEFAULT_CONFIG_PATH), std::string::npos) << log;
+}
+
 }  // namespace
 }  // namespace gravitas::test

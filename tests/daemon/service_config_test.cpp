@@ -467,5 +467,45 @@ TEST(Config, DeviceFlagForms) {
   EXPECT_THROW((void)parse_device_flag("a=", 0), std::invalid_argument);
 }
 
+// Without --config the daemon reads the build's <sysconfdir>/gravitas/gravitasd.toml when it is
+// there (the Debian package's conffile), else the embedded default; --config always wins.
+TEST(Config, DefaultFileIsTheInstalledConffile) {
+  EXPECT_EQ(default_config_path(), GRAVITAS_TEST_DEFAULT_CONFIG_PATH);
+  EXPECT_EQ(std::filesystem::path(default_config_path()).filename(), "gravitasd.toml");
+}
+
+TEST(Config, ConfigFlagWinsOverThePresentDefaultFile) {
+  const std::string present = ::testing::TempDir() + "/present-default.toml";
+  std::ofstream(present) << "[daemon]\n";
+  EXPECT_EQ(config_file_to_read("", present), present);
+  EXPECT_EQ(config_file_to_read("/srv/mine.toml", present), "/srv/mine.toml");
+  const std::string absent = ::testing::TempDir() + "/absent-default.toml";
+  std::filesystem::remove(absent);
+  EXPECT_EQ(config_file_to_read("", absent), "");
+  EXPECT_EQ(config_file_to_read("/srv/mine.toml", absent), "/srv/mine.toml");
+  // A path through a regular file cannot exist: the embedded default, as for an absent file.
+  EXPECT_EQ(config_file_to_read("", present + "/gravitasd.toml"), "");
+}
+
+TEST(Config, ADefaultFileThatCannotBeReadIsAnErrorNotTheEmbeddedDefault) {
+  // A directory (or a dangling link) where the file should be is picked and then refused.
+  const std::string dir = ::testing::TempDir() + "/default-is-a-directory.toml";
+  std::filesystem::create_directories(dir);
+  ASSERT_EQ(config_file_to_read("", dir), dir);
+  EXPECT_THROW((void)load_config_file(dir, "fix it"), std::invalid_argument);
+  const std::string dangling = ::testing::TempDir() + "/dangling-default.toml";
+  std::filesystem::remove(dangling);
+  std::filesystem::create_symlink(::testing::TempDir() + "/nowhere.toml", dangling);
+  EXPECT_EQ(config_file_to_read("", dangling), dangling);
+  try {
+    (void)load_config_file(dangling, "fix it, or move it away");
+    ADD_FAILURE() << "a dangling default file was accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(dangling), std::string::npos) << what;
+    EXPECT_NE(what.find("move it away"), std::string::npos) << what;
+  }
+}
+
 }  // namespace
 }  // namespace gravitas::daemon::service

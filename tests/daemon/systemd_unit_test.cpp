@@ -30,7 +30,8 @@ TEST(SystemdUnit, VerifyPasses) {
   }
   ASSERT_TRUE(std::filesystem::exists(GRAVITASD_PATH)) << "build gravitasd first";
   const auto [code, output] =
-      run_capture({tool, "verify", BUILD_TREE_UNIT_PATH}, std::chrono::seconds(60));
+      // --man=no: Documentation=man:gravitasd(8) is installed by the package, not in the build.
+      run_capture({tool, "verify", "--man=no", BUILD_TREE_UNIT_PATH}, std::chrono::seconds(60));
   EXPECT_EQ(code, 0) << output;
   EXPECT_EQ(output.find("gravitas.service"), std::string::npos) << output;  // no complaints
 }
@@ -57,12 +58,34 @@ TEST(SystemdUnit, DeclaresTheServiceContract) {
   text << file.rdbuf();
   for (const char* line :
        {"Type=notify", "WatchdogSec=", "Restart=on-failure", "StateDirectory=gravitas",
-        "DynamicUser=yes", "ProtectSystem=strict", "NoNewPrivileges=yes", "PrivateTmp=yes",
-        "PrivateDevices=yes", "ProtectKernelTunables=yes", "ProtectKernelModules=yes",
+        "User=gravitas\n", "Group=gravitas\n", "UMask=0027\n", "StateDirectoryMode=0750\n",
+        "ProtectSystem=strict", "NoNewPrivileges=yes", "PrivateTmp=yes", "PrivateDevices=yes",
+        "ProtectKernelTunables=yes", "ProtectKernelModules=yes",
         "RestrictAddressFamilies=", "SystemCallFilter=", "MemoryDenyWriteExecute=yes",
-        "ExecStart=" GRAVITAS_INSTALL_SBINDIR "/gravitasd"}) {
+        "ExecStart=" GRAVITAS_INSTALL_BINDIR "/gravitasd "}) {
     EXPECT_NE(text.str().find(line), std::string::npos) << line;
   }
+  // A dynamic user keeps its state under /var/lib/private (0700): the group could not read it.
+  EXPECT_EQ(text.str().find("DynamicUser="), std::string::npos);
+}
+
+// The user the unit runs as is the one sysusers.d creates, with a group of the same name.
+TEST(SystemdUnit, SysusersDeclaresTheServiceUser) {
+  std::ifstream file(SYSUSERS_PATH);
+  ASSERT_TRUE(file) << SYSUSERS_PATH;
+  std::string line;
+  int users = 0;
+  while (std::getline(file, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    std::string type, name, id;
+    fields >> type >> name >> id;
+    EXPECT_EQ(type, "u") << line;
+    EXPECT_EQ(name, "gravitas") << line;
+    EXPECT_EQ(id, "-") << line;  // a system id chosen by systemd-sysusers, group of the same name
+    ++users;
+  }
+  EXPECT_EQ(users, 1);
 }
 
 }  // namespace
