@@ -53,7 +53,7 @@ case "${1:-}" in
     exec ctest --preset "${preset}" "$@"
     ;;
   package)
-    (cd "build/${preset}" && cpack -G DEB)
+    cpack --preset "${preset}"
     ls -1 "build/${preset}"/package/gravitas_*.deb
     ;;
   *)

@@ -4,10 +4,16 @@
 # default configuration), man pages written by help2man from each program's --help, bash
 # completion, the Debian copyright and changelog, and the maintainer scripts in debian/.
 #
-# Something new to ship (a shared library, a plugin module) needs only an install() rule with a
-# GNUInstallDirs destination, e.g. install(TARGETS gravitas_sim LIBRARY DESTINATION
-# ${CMAKE_INSTALL_LIBDIR}/gravitas); CPack packages every install() rule, dpkg-shlibdeps adds
-# the dependencies of what is linked, and tests/packaging/check_deb.sh lists the files expected.
+# Something new to ship needs only an install() rule with a GNUInstallDirs destination; CPack
+# packages every install() rule and dpkg-shlibdeps adds the Depends of every ELF file in it.
+# - A plugin module loaded with dlopen: add_library(gravitas_sim MODULE ...), then
+#   install(TARGETS gravitas_sim LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/gravitas), and give
+#   the daemon the directory as a compile definition from ${CMAKE_INSTALL_FULL_LIBDIR}/gravitas
+#   (as GRAVITAS_DEFAULT_CONFIG_PATH is made from the sysconfdir).
+# - A private shared library the executables link: the same destination, an INSTALL_RPATH of
+#   that directory on the executables, and CPACK_DEBIAN_PACKAGE_SHLIBDEPS_PRIVATE_DIRS naming it
+#   so that dpkg-shlibdeps finds it.
+# Then list the new paths in tests/packaging/check_deb.sh (expected files, allowed directories).
 
 # The conffile: the embedded text itself, written by a small tool linked with the service.
 add_executable(gravitas_print_embedded_config print_embedded_config.cpp)

@@ -49,6 +49,9 @@ for f in /usr/bin/gravitasd /usr/bin/gravitas /usr/bin/gravitas-harness \
          /usr/share/doc/gravitas/copyright /usr/share/doc/gravitas/changelog.gz; do
   grep -qx "${f}" "${work}/files" || fail "missing ${f}"
 done
+if ! command -v help2man >/dev/null; then
+  fail "help2man is not installed, so the build wrote no man pages (Debian package help2man; cmake/dev.sh installs it, then reconfigure)"
+fi
 check "nothing but the package's paths (no build or source tree, no /usr/local)" \
   sh -c "! grep -vE '^/(usr/(bin|lib/(systemd|sysusers\.d)|share/(man|bash-completion|doc))|etc/gravitas|lib/systemd)(/|\$)|^/(usr|usr/lib|usr/share|etc|lib)?/?\$' '${work}/files'"
 
