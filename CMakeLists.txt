@@ -27,7 +27,7 @@ add_subdirectory(plant)
 add_subdirectory(estimator)
 add_subdirectory(diagnostics)
 add_subdirectory(daemon)
-add_subdirectory(packaging)
+add_subdirectory(cmake/packaging)
 
 if(GRAVITAS_BUILD_TESTS)
   enable_testing()

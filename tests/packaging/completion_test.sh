@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The bash completion (packaging/gravitas.bash-completion) against the real executables: loaded as
+# The bash completion (cmake/packaging/gravitas.bash-completion) against the real executables: loaded as
 # bash-completion loads it (when that package is installed) and on its own.
 # Usage: completion_test.sh COMPLETION_FILE BIN_DIR
 set -uo pipefail
