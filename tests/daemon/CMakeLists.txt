@@ -9,6 +9,8 @@ add_executable(gravitas_daemon_unit_tests service_config_test.cpp dds_command_te
   maintenance_window_test.cpp)
 target_link_libraries(gravitas_daemon_unit_tests
   PRIVATE gravitas_service GTest::gtest_main gravitas_warnings)
+target_compile_definitions(gravitas_daemon_unit_tests PRIVATE
+  GRAVITAS_TEST_DEFAULT_CONFIG_PATH="${CMAKE_INSTALL_FULL_SYSCONFDIR}/gravitas/gravitasd.toml")
 gtest_discover_tests(gravitas_daemon_unit_tests)
 
 add_executable(gravitas_dds_tests dds_pubsub_test.cpp)
@@ -34,7 +36,8 @@ target_compile_definitions(gravitasd_tests PRIVATE
   SIMULATOR_DRIVER_PATH="$<TARGET_FILE:gravitas_simulator_driver>"
   BROKEN_VERSION_DRIVER_PATH="$<TARGET_FILE:broken_version_driver>"
   BROKEN_MISSING_CALL_DRIVER_PATH="$<TARGET_FILE:broken_missing_call_driver>"
-  BROKEN_NO_ENTRY_DRIVER_PATH="$<TARGET_FILE:broken_no_entry_driver>")
+  BROKEN_NO_ENTRY_DRIVER_PATH="$<TARGET_FILE:broken_no_entry_driver>"
+  GRAVITAS_TEST_DEFAULT_CONFIG_PATH="${CMAKE_INSTALL_FULL_SYSCONFDIR}/gravitas/gravitasd.toml")
 add_dependencies(gravitasd_tests gravitasd gravitas command_flooder gravitas_simulator_driver
   broken_version_driver broken_missing_call_driver broken_no_entry_driver)
 gtest_discover_tests(gravitasd_tests PROPERTIES TIMEOUT 120)
@@ -46,7 +49,8 @@ target_compile_definitions(gravitas_systemd_tests PRIVATE
   GRAVITASD_PATH="$<TARGET_FILE:gravitasd>"
   INSTALLED_UNIT_PATH="${PROJECT_BINARY_DIR}/systemd/gravitas.service"
   BUILD_TREE_UNIT_PATH="${PROJECT_BINARY_DIR}/systemd/build-tree/gravitas.service"
-  GRAVITAS_INSTALL_SBINDIR="${CMAKE_INSTALL_FULL_SBINDIR}")
+  SYSUSERS_PATH="${PROJECT_SOURCE_DIR}/systemd/gravitas.sysusers"
+  GRAVITAS_INSTALL_BINDIR="${CMAKE_INSTALL_FULL_BINDIR}")
 add_dependencies(gravitas_systemd_tests gravitasd)
 gtest_discover_tests(gravitas_systemd_tests)
 
