@@ -1,4 +1,5 @@
 # daemon/: the only place with I/O. One library target per subfolder.
+add_subdirectory(program)
 add_subdirectory(report)
 add_subdirectory(store)
 add_subdirectory(time)

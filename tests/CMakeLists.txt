@@ -3,6 +3,7 @@ include(GoogleTest)
 
 add_subdirectory(plant)
 add_subdirectory(store)
+add_subdirectory(cli)
 add_subdirectory(estimator)
 add_subdirectory(diagnostics)
 add_subdirectory(harness)

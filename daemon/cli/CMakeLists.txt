@@ -8,6 +8,7 @@ add_library(gravitas_cli
   faults_command.cpp
   gnuplot_runner.cpp
   history_command.cpp
+  joint_rows.cpp
   output_format.cpp
   plot_command.cpp
   record_json.cpp
@@ -16,6 +17,7 @@ add_library(gravitas_cli
 target_include_directories(gravitas_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_cli
   PUBLIC gravitas_store gravitas_time gravitas_report gravitas_estimator gravitas_plant CLI11::CLI11 nlohmann_json::nlohmann_json
+  gravitas_program
   PRIVATE gravitas_warnings)
 
 add_executable(gravitas main.cpp)

@@ -1,15 +1,21 @@
 #include "daemon/cli/calibrate_command.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "daemon/cli/joint_rows.hpp"
+#include "daemon/cli/output_format.hpp"
+#include "daemon/program/program.hpp"
 #include "daemon/report/calibration_json.hpp"
 #include "daemon/report/calibration_table.hpp"
+#include "daemon/report/trace_names.hpp"
 #include "daemon/report/trial_table.hpp"
 #include "estimator/calibration.hpp"
 #include "plant/device_loader.hpp"
@@ -33,15 +39,93 @@ void write_trace(const std::string& path, const std::vector<estimator::Calibrati
     throw std::invalid_argument("--trace: cannot open '" + path +
                                 "' for writing; check the directory exists and is writable");
   }
-  out << "trial,seed,phase,joint,time_s,parameters...\n";
+  // One column per parameter name: the names of every phase, in order of first appearance; a
+  // row fills its phase's columns and leaves the others empty.
+  std::vector<std::string> columns;
+  std::map<std::pair<std::string, std::size_t>, std::vector<std::size_t>> layout;
+  for (const auto& run : runs) {
+    for (const auto& p : run.trace) {
+      auto& slots = layout[{p.phase, p.parameters.size()}];
+      if (!slots.empty() || p.parameters.empty()) continue;
+      for (const auto& name :
+           report::trace_parameter_names(run.method, p.phase, p.parameters.size())) {
+        const std::string column = p.phase + "_" + name;
+        const auto at = std::find(columns.begin(), columns.end(), column);
+        slots.push_back(static_cast<std::size_t>(at - columns.begin()));
+        if (at == columns.end()) columns.push_back(column);
+      }
+    }
+  }
+  out << "trial,seed,phase,joint,time_s";
+  for (const auto& column : columns) out << ',' << column;
+  out << '\n';
   for (std::size_t t = 0; t < runs.size(); ++t) {
     for (const auto& p : runs[t].trace) {
-      out << t + 1 << ',' << runs[t].seed << ',' << p.phase << ',' << p.joint << ',' << p.time_s;
-      for (const double v : p.parameters) out << ',' << v;
+      std::vector<std::string> fields(columns.size());
+      const auto& slots = layout[{p.phase, p.parameters.size()}];
+      for (std::size_t i = 0; i < p.parameters.size(); ++i) {
+        fields[slots[i]] = csv_number(p.parameters[i]);
+      }
+      out << t + 1 << ',' << runs[t].seed << ',' << p.phase << ',' << p.joint << ','
+          << csv_number(p.time_s);
+      for (const auto& field : fields) out << ',' << field;
       out << '\n';
     }
   }
   if (!out) throw std::runtime_error("--trace: writing '" + path + "' failed");
+}
+
+// A trial's rows: one per joint, after the trial's context columns.
+const std::vector<std::string> kContextColumns{"trial", "seed", "device", "method", "cycle_status"};
+
+void print(const std::vector<estimator::CalibrationResult>& runs, OutputFormat format,
+           std::ostream& out) {
+  report::JsonOptions json;
+  json.include_trace = false;
+  switch (format) {
+    case OutputFormat::kJson:
+      out << (runs.size() == 1 ? report::to_json(runs.front(), json)
+                               : report::trials_to_json(runs, json))
+                 .dump()
+          << '\n';
+      break;
+    case OutputFormat::kJsonl: {
+      JsonRecordWriter writer(out, format);
+      for (std::size_t t = 0; t < runs.size(); ++t) {
+        for (const auto& joint : runs[t].joints) {
+          auto row = report::joint_to_json(joint);
+          row["trial"] = t + 1;
+          row["seed"] = runs[t].seed;
+          row["device"] = runs[t].device;
+          row["method"] = runs[t].method;
+          row["cycle_status"] = runs[t].status;
+          writer.write(row);
+        }
+      }
+      writer.finish();
+      break;
+    }
+    case OutputFormat::kCsv: {
+      auto header = kContextColumns;
+      header.insert(header.end(), joint_csv_header().begin(), joint_csv_header().end());
+      write_csv_row(out, header);
+      for (std::size_t t = 0; t < runs.size(); ++t) {
+        for (const auto& joint : runs[t].joints) {
+          std::vector<std::string> fields{std::to_string(t + 1), std::to_string(runs[t].seed),
+                                          csv_text(runs[t].device), csv_text(runs[t].method),
+                                          csv_text(runs[t].status)};
+          const auto columns = joint_csv_fields(joint);
+          fields.insert(fields.end(), columns.begin(), columns.end());
+          write_csv_row(out, fields);
+        }
+      }
+      break;
+    }
+    case OutputFormat::kTable:
+      out << (runs.size() == 1 ? report::render_calibration_table(runs.front())
+                               : report::render_trial_table(runs));
+      break;
+  }
 }
 
 void run(const CalibrateOptions& o) {
@@ -65,19 +149,7 @@ void run(const CalibrateOptions& o) {
     runs.push_back(std::move(r));
   }
   if (!o.trace.empty()) write_trace(o.trace, runs);
-  report::JsonOptions json;
-  json.include_trace = false;
-  if (o.format == "json") {
-    if (runs.size() == 1) {
-      std::cout << report::to_json(runs.front(), json).dump(2) << '\n';
-    } else {
-      std::cout << report::trials_to_json(runs, json).dump(2) << '\n';
-    }
-  } else if (runs.size() == 1) {
-    std::cout << report::render_calibration_table(runs.front());
-  } else {
-    std::cout << report::render_trial_table(runs);
-  }
+  print(runs, parse_output_format(o.format), std::cout);
 }
 
 }  // namespace
@@ -91,7 +163,7 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--seed", options->seed, "Seed of the simulated device (default 1)");
   cmd->add_option("--trials", options->trials,
                   "Seeded trials (seed, seed + 1, ...); more than one prints the paper's Table 1")
-      ->check(CLI::PositiveNumber);
+      ->check(program::at_least(1));
   // Checked against the names, then parsed once here: the rest sees estimator::Method.
   cmd->add_option_function<std::string>(
          "--method",
@@ -100,8 +172,7 @@ void add_calibrate_command(CLI::App& app) {
          },
          "paper (degree 2, no refinement) or default")
       ->check(CLI::IsMember({"paper", "default"}));
-  cmd->add_option("--format", options->format, "table or json")
-      ->check(CLI::IsMember({"table", "json"}));
+  add_format_option(*cmd, options->format, {"table", "csv", "json", "jsonl"});
   cmd->add_option("--trace", options->trace,
                   "Write the parameter evolution (the paper's Figure 1) to this CSV file");
   cmd->callback([options]() { run(*options); });

@@ -93,7 +93,7 @@ void run(const CheckOptions& o) {
     std::cout << nlohmann::json{{"calibration", report::to_json(calibration, json)},
                                 {"reference", report::to_json(reference)},
                                 {"check", report::to_json(result)}}
-                     .dump(2)
+                     .dump()
               << '\n';
   } else {
     std::cout << "calibration: status " << calibration.status << ", sim "

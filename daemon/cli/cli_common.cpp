@@ -5,6 +5,7 @@
 #include <string>
 
 #include "daemon/cli/time_parse.hpp"
+#include "daemon/program/program.hpp"
 #include "daemon/store/database_path.hpp"
 
 namespace gravitas::daemon::cli {
@@ -61,13 +62,13 @@ void require_known_device(const store::HistoryReader& store,
 int run_cli(CLI::App& app, int argc, char** argv) {
   // Large outputs (a year of history as JSON) are written through iostreams only.
   std::ios::sync_with_stdio(false);
+  if (const auto rejected = program::reject_unknown_subcommand(app, "gravitas", argc, argv)) {
+    return *rejected;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
-    const int code = app.exit(error);
-    // `gravitas rebaseline` is scripted by operators: its usage errors exit 2, like most tools.
-    const bool rebaseline = argc > 1 && std::string(argv[1]) == "rebaseline";
-    return rebaseline && code != 0 ? 2 : code;
+    return program::exit_for(app, error);
   } catch (const ExitStatus& status) {
     std::cout.flush();
     return status.code;

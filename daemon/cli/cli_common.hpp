@@ -34,7 +34,7 @@ struct ExitStatus {
 };
 
 /// Parses and runs the selected subcommand; prints errors as "gravitas: error: ..." and returns
-/// the exit code (0 success, 1 runtime error, CLI11's codes for usage errors, or an ExitStatus).
+/// the exit code (0 success, 1 runtime error, 2 usage error, or an ExitStatus).
 [[nodiscard]] int run_cli(CLI::App& app, int argc, char** argv);
 
 }  // namespace gravitas::daemon::cli

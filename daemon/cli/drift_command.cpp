@@ -7,6 +7,7 @@
 #include "daemon/cli/output_format.hpp"
 #include "daemon/cli/record_json.hpp"
 #include "daemon/cli/time_parse.hpp"
+#include "daemon/program/program.hpp"
 #include "daemon/report/text_table.hpp"
 
 namespace gravitas::daemon::cli {
@@ -89,14 +90,14 @@ void run_drift(const DriftOptions& options, std::ostream& out) {
         write_csv_row(
             out, {csv_text(t.device_id), std::to_string(t.joint),
                   std::string(store::drift_parameter_name(t.parameter)), std::to_string(t.count),
-                  t.count > 0 ? iso_utc(t.first_unix_s) : std::string(), csv_number(t.baseline),
+                  t.count > 0 ? iso_time(t.first_unix_s) : std::string(), csv_number(t.baseline),
                   csv_number(t.baseline_std), std::to_string(t.baseline_count),
                   csv_number(t.latest), csv_number(t.latest_ci95_half_width),
-                  t.count > 0 ? iso_utc(t.latest_unix_s) : std::string(), csv_number(t.change),
+                  t.count > 0 ? iso_time(t.latest_unix_s) : std::string(), csv_number(t.change),
                   csv_number(t.noise), csv_number(t.z), t.beyond_noise ? "true" : "false",
                   csv_number(t.slope_per_day), csv_number(t.slope_stderr_per_day),
                   t.drifting ? "true" : "false",
-                  t.drift_onset_unix_s ? iso_utc(*t.drift_onset_unix_s) : std::string()});
+                  t.drift_onset_unix_s ? iso_time(*t.drift_onset_unix_s) : std::string()});
       }
       break;
     case OutputFormat::kTable: {
@@ -125,7 +126,7 @@ void run_drift(const DriftOptions& options, std::ostream& out) {
                        significant(t.latest), significant(t.recent), significant(t.change),
                        report::format_fixed(t.z, 1), significant(t.slope_per_day),
                        t.beyond_noise ? "YES" : "no",
-                       t.drift_onset_unix_s ? iso_utc(*t.drift_onset_unix_s) : "-"});
+                       t.drift_onset_unix_s ? iso_time(*t.drift_onset_unix_s) : "-"});
       }
       out << table.render();
       if (trends.empty()) {
@@ -147,7 +148,7 @@ void add_drift_command(CLI::App& app) {
   add_database_option(*command, options->db);
   command->add_option("--device", options->device, "Only this device id");
   command->add_option("--joint", options->joint, "Only this joint (1-based)")
-      ->check(CLI::PositiveNumber);
+      ->check(program::at_least(1));
   command
       ->add_option("--param", options->parameters,
                    "Parameter(s): gain, offset, gravity_moment, inertia, coulomb, viscous, "
@@ -161,19 +162,20 @@ void add_drift_command(CLI::App& app) {
   command
       ->add_option("--baseline", options->baseline,
                    "Number of first converged cycles that define the baseline")
-      ->check(CLI::PositiveNumber)
+      ->check(program::at_least(1))
       ->capture_default_str();
   command
       ->add_option("--recent", options->recent,
                    "Number of last converged cycles whose mean is compared with the baseline")
-      ->check(CLI::PositiveNumber)
+      ->check(program::at_least(1))
       ->capture_default_str();
   command
       ->add_option("--threshold", options->threshold,
                    "Change beyond this many noise standard deviations is reported")
-      ->check(CLI::PositiveNumber)
+      ->check(program::greater_than_zero())
       ->capture_default_str();
   add_format_option(*command, options->format, {"table", "csv", "json", "jsonl"});
+  add_time_zone_options(*command);
   command->callback([options] { run_drift(*options, std::cout); });
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "daemon/cli/output_format.hpp"
 #include "daemon/dds/health_view.hpp"
 #include "daemon/dds/participant.hpp"
 #include "daemon/dds/security.hpp"
@@ -48,6 +49,7 @@ void run_health(const HealthOptions& options) {
   view.devices = options.devices;
   view.min_level = dds::parse_level(options.level);
   view.sort = options.sort == "level" ? dds::HealthSort::kLevel : dds::HealthSort::kDevice;
+  view.format_time = iso_time;
   if (options.follow) {
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
@@ -79,10 +81,10 @@ void add_health_command(CLI::App& app) {
                        "DDS domain id of the daemon (0..232; default $ROS_DOMAIN_ID, else 0)")
           ->check(CLI::Range(0, 232));
   command->add_flag("--follow,-f", options->follow,
-                    "keep printing every change (and STALE when the daemon dies) until Ctrl-C");
-  command
-      ->add_option("--format", options->format, "table or json (one object per line with --follow)")
-      ->check(CLI::IsMember({"table", "json"}));
+                    "keep printing every change, each with the time it was seen (and STALE once "
+                    "when the daemon dies), until Ctrl-C; json prints one object per line");
+  add_format_option(*command, options->format, {"table", "csv", "json", "jsonl"});
+  add_time_zone_options(*command);
   command->add_flag("--network", options->network,
                     "also look beyond localhost (for a daemon with dds.localhost_only = false)");
   command->add_option("--device", options->devices,

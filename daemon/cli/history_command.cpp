@@ -8,9 +8,11 @@
 #include <vector>
 
 #include "daemon/cli/cli_common.hpp"
+#include "daemon/cli/joint_rows.hpp"
 #include "daemon/cli/output_format.hpp"
 #include "daemon/cli/record_json.hpp"
 #include "daemon/cli/time_parse.hpp"
+#include "daemon/program/program.hpp"
 #include "daemon/report/calibration_table.hpp"
 #include "daemon/report/text_table.hpp"
 #include "daemon/store/rebaseline_marks.hpp"
@@ -31,85 +33,25 @@ struct HistoryOptions {
   std::string format;
 };
 
-const std::vector<std::string> kCsvHeader{"cycle",
-                                          "started_at",
-                                          "started_unix_s",
-                                          "device_id",
-                                          "device",
-                                          "method",
-                                          "cycle_status",
-                                          "joint",
-                                          "status",
-                                          "gain_deg_per_v",
-                                          "gain_ci95_low_deg_per_v",
-                                          "gain_ci95_high_deg_per_v",
-                                          "offset_deg",
-                                          "offset_ci95_low_deg",
-                                          "offset_ci95_high_deg",
-                                          "converged_after_s",
-                                          "gravity_moment_n_m",
-                                          "inertia_kg_m2",
-                                          "coulomb_friction_n_m",
-                                          "viscous_friction_n_m_s_per_rad",
-                                          "torque_residual_rms_n_m",
-                                          "max_current_fraction",
-                                          "reversal_distortion",
-                                          "true_gain_deg_per_v",
-                                          "true_offset_deg",
-                                          "polynomial",
-                                          "reason"};
+// The table streams with fixed column widths so that a long history needs no buffering; the
+// time column is as wide as a time in the chosen zone.
+constexpr const char* kTableRow = "%8s  %-*s  %-12s  %5s  %-13s  %12s  %9s  %12s  %9s  %8s  %10s\n";
 
-std::vector<std::string> csv_fields(const store::HistoryRow& row) {
-  const auto& r = row.result;
-  std::string polynomial;
-  for (const double coefficient : r.polynomial) {
-    polynomial += (polynomial.empty() ? "" : " ") + csv_number(coefficient);
-  }
-  return {std::to_string(row.cycle),
-          iso_utc(row.started_unix_s),
-          csv_number(row.started_unix_s),
-          csv_text(row.device_id),
-          csv_text(row.model),
-          csv_text(row.method),
-          csv_text(row.cycle_status),
-          std::to_string(r.joint),
-          std::string(estimator::joint_status_name(r.status)),
-          csv_number(r.gain_deg_per_v),
-          csv_number(r.gain_ci95_deg_per_v[0]),
-          csv_number(r.gain_ci95_deg_per_v[1]),
-          csv_number(r.offset_deg),
-          csv_number(r.offset_ci95_deg[0]),
-          csv_number(r.offset_ci95_deg[1]),
-          csv_number(r.converged_after_s),
-          csv_number(r.gravity_moment_n_m),
-          csv_number(r.inertia_kg_m2),
-          csv_number(r.coulomb_friction_n_m),
-          csv_number(r.viscous_friction_n_m_s_per_rad),
-          csv_number(r.torque_residual_rms_n_m),
-          csv_number(r.max_current_fraction),
-          csv_number(r.reversal_distortion),
-          csv_number(r.true_gain_deg_per_v),
-          csv_number(r.true_offset_deg),
-          csv_text(polynomial),
-          csv_text(r.reason)};
-}
-
-// The table streams with fixed column widths so that a long history needs no buffering.
-constexpr const char* kTableRow =
-    "%8s  %-20s  %-12s  %5s  %-13s  %12s  %9s  %12s  %9s  %8s  %10s\n";
+int time_width() { return static_cast<int>(iso_time(0.0).size()); }
 
 void print_table_header(std::ostream& out) {
   char line[256];
-  std::snprintf(line, sizeof line, kTableRow, "cycle", "started_at", "device_id", "joint", "status",
-                "gain[deg/V]", "+/-95%", "offset[deg]", "+/-95%", "conv[s]", "resid[Nm]");
+  std::snprintf(line, sizeof line, kTableRow, "cycle", time_width(), "started_at", "device_id",
+                "joint", "status", "gain[deg/V]", "+/-95%", "offset[deg]", "+/-95%", "conv[s]",
+                "resid[Nm]");
   out << line;
 }
 
 void print_table_row(std::ostream& out, const store::HistoryRow& row) {
   const auto& r = row.result;
   char line[512];
-  std::snprintf(line, sizeof line, kTableRow, std::to_string(row.cycle).c_str(),
-                iso_utc(row.started_unix_s).c_str(), row.device_id.c_str(),
+  std::snprintf(line, sizeof line, kTableRow, std::to_string(row.cycle).c_str(), time_width(),
+                iso_time(row.started_unix_s).c_str(), row.device_id.c_str(),
                 std::to_string(r.joint).c_str(),
                 std::string(estimator::joint_status_name(r.status)).c_str(),
                 report::format_fixed(r.gain_deg_per_v, 4).c_str(),
@@ -148,7 +90,7 @@ class MarkLines {
 
  private:
   static void print(std::ostream& out, const store::RebaselineMark& mark) {
-    out << "--- " << iso_utc(mark.time_unix_s) << ' ' << mark.device_id << ' '
+    out << "--- " << iso_time(mark.time_unix_s) << ' ' << mark.device_id << ' '
         << (mark.joint == 0 ? std::string("all joints") : "joint " + std::to_string(mark.joint))
         << " re-baselined: " << (mark.reason.empty() ? "(no reason given)" : mark.reason) << '\n';
   }
@@ -187,9 +129,9 @@ void run_history(const HistoryOptions& options, std::ostream& out) {
       break;
     }
     case OutputFormat::kCsv:
-      write_csv_row(out, kCsvHeader);
+      write_csv_row(out, history_csv_header());
       store.for_each_history_row(filter, [&](const store::HistoryRow& row) {
-        write_csv_row(out, csv_fields(row));
+        write_csv_row(out, history_csv_fields(row));
         ++rows;
       });
       break;
@@ -229,13 +171,14 @@ void add_history_command(CLI::App& app) {
   add_database_option(*command, options->db);
   command->add_option("--device", options->device, "Only this device id");
   command->add_option("--joint", options->joint, "Only this joint (1-based)")
-      ->check(CLI::PositiveNumber);
+      ->check(program::at_least(1));
   add_time_options(*command, options->since, options->until);
   command->add_option("--status", options->status, "Only results with this joint status")
       ->check(CLI::IsMember(joint_status_names()));
   command->add_option("--limit", options->limit, "Only the newest N results (printed oldest first)")
-      ->check(CLI::PositiveNumber);
+      ->check(program::at_least(1));
   add_format_option(*command, options->format, {"table", "csv", "json", "jsonl"});
+  add_time_zone_options(*command);
   command->callback([options] { run_history(*options, std::cout); });
 }
 

@@ -11,12 +11,14 @@
 #include "daemon/cli/plot_command.hpp"
 #include "daemon/cli/rebaseline_command.hpp"
 #include "daemon/cli/show_command.hpp"
+#include "daemon/program/program.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
       "gravitas: self-calibration and health of a tendon-driven hand-controller. Every command "
       "takes --help."};
   app.require_subcommand(1);
+  gravitas::daemon::program::add_version_flag(app, "gravitas");
   gravitas::daemon::cli::add_calibrate_command(app);
   gravitas::daemon::cli::add_check_command(app);
   gravitas::daemon::cli::add_history_command(app);

@@ -1,5 +1,6 @@
 #include "daemon/cli/output_format.hpp"
 
+#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <ctime>
@@ -27,6 +28,38 @@ OutputFormat parse_output_format(const std::string& name) {
   throw std::invalid_argument("unknown format '" + name + "' (expected table, csv, json or jsonl)");
 }
 
+namespace {
+std::atomic<TimeZone> output_zone{TimeZone::kUtc};
+}
+
+void set_output_time_zone(TimeZone zone) { output_zone.store(zone); }
+
+void add_time_zone_options(CLI::App& command) {
+  auto* utc = command.add_flag_callback(
+      "--utc", [] { set_output_time_zone(TimeZone::kUtc); },
+      "Print times in UTC, e.g. 2026-12-13T03:21:55Z (the default)");
+  auto* local = command.add_flag_callback(
+      "--local", [] { set_output_time_zone(TimeZone::kLocal); },
+      "Print times in the local time zone with its offset, e.g. 2026-12-13T04:21:55+01:00");
+  utc->excludes(local);
+}
+
+std::string iso_time(double unix_s) {
+  if (output_zone.load() == TimeZone::kUtc || !std::isfinite(unix_s)) {
+    return iso_utc(unix_s);
+  }
+  const auto seconds = static_cast<std::time_t>(std::floor(unix_s));
+  std::tm local{};
+  localtime_r(&seconds, &local);
+  char buffer[40];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%S%z", &local);
+  std::string text = buffer;  // ...+0100: ISO 8601's extended form wants +01:00
+  if (text.size() >= 5) {
+    text.insert(text.size() - 2, ":");
+  }
+  return text;
+}
+
 std::string iso_utc(double unix_s) {
   if (!std::isfinite(unix_s)) {
     return "-";
@@ -40,7 +73,7 @@ std::string iso_utc(double unix_s) {
 }
 
 nlohmann::json json_time(double unix_s) {
-  return std::isfinite(unix_s) ? nlohmann::json(iso_utc(unix_s)) : nlohmann::json(nullptr);
+  return std::isfinite(unix_s) ? nlohmann::json(iso_time(unix_s)) : nlohmann::json(nullptr);
 }
 
 nlohmann::json json_time(const std::optional<double>& unix_s) {

@@ -4,7 +4,9 @@
 //   jsonl  one JSON object per line, nothing else
 //   csv    RFC 4180 quoting, LF line ends: a header row, then one row per record; "not available"
 //   is an empty field table  aligned text for people (not a contract)
-// Times are printed as ISO 8601 UTC ("2026-12-13T03:21:55Z") next to the exact Unix seconds.
+// Times are printed as ISO 8601, in UTC by default ("2026-12-13T03:21:55Z") or, with --local, in
+// the local time zone with its offset ("2026-12-13T04:21:55+01:00"), in every format; next to
+// the exact Unix seconds where a format has them.
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -23,9 +25,18 @@ void add_format_option(CLI::App& command, std::string& target,
                        const std::vector<std::string>& choices);
 [[nodiscard]] OutputFormat parse_output_format(const std::string& name);
 
+/// The zone printed times are in (a process-wide choice made by --utc / --local).
+enum class TimeZone { kUtc, kLocal };
+void set_output_time_zone(TimeZone zone);
+/// Registers `--utc` (the default) and `--local` on a command that prints times.
+void add_time_zone_options(CLI::App& command);
+
 /// ISO 8601 UTC with second resolution; "-" for a non-finite time.
 [[nodiscard]] std::string iso_utc(double unix_s);
-/// JSON string of iso_utc, or null when not finite / absent.
+/// ISO 8601 in the chosen zone (iso_utc, or local time with a +HH:MM offset); "-" when not
+/// finite.
+[[nodiscard]] std::string iso_time(double unix_s);
+/// JSON string of iso_time, or null when not finite / absent.
 [[nodiscard]] nlohmann::json json_time(double unix_s);
 [[nodiscard]] nlohmann::json json_time(const std::optional<double>& unix_s);
 

@@ -13,6 +13,8 @@
 #include "daemon/cli/gnuplot_runner.hpp"
 #include "daemon/cli/output_format.hpp"
 #include "daemon/cli/time_parse.hpp"
+#include "daemon/program/program.hpp"
+#include "daemon/report/trace_names.hpp"
 
 namespace gravitas::daemon::cli {
 
@@ -63,6 +65,43 @@ std::string pick_device(const store::HistoryReader& store, const std::string& re
                                                     "): choose one with --device");
 }
 
+// The y axis of a drift plot: the parameter's name and unit.
+std::string axis_label(store::DriftParameter parameter) {
+  switch (parameter) {
+    case store::DriftParameter::kGain:
+      return "sensor gain [deg/V]";
+    case store::DriftParameter::kOffset:
+      return "sensor offset [deg]";
+    case store::DriftParameter::kGravityMoment:
+      return "gravity moment [N m]";
+    case store::DriftParameter::kInertia:
+      return "inertia [kg m^2]";
+    case store::DriftParameter::kCoulomb:
+      return "Coulomb friction [N m]";
+    case store::DriftParameter::kViscous:
+      return "viscous friction [N m s/rad]";
+    case store::DriftParameter::kResidual:
+      return "torque residual RMS [N m]";
+  }
+  return std::string(store::drift_parameter_field(parameter));
+}
+
+// The x axis of a drift plot: tic format and label for the span shown (gnuplot's time
+// specifiers; its times are UTC). Within a day the tics are times of day and the label names
+// the date; within a week day and time; beyond that dates.
+std::pair<std::string, std::string> time_axis(double first_unix_s, double last_unix_s) {
+  const double span_s = last_unix_s - first_unix_s;
+  if (span_s <= 86400.0) {
+    const std::string first = iso_utc(first_unix_s).substr(0, 10);
+    const std::string last = iso_utc(last_unix_s).substr(0, 10);
+    return {"%H:%M", "time of day, UTC (" + first + (last == first ? "" : " to " + last) + ")"};
+  }
+  if (span_s <= 7 * 86400.0) {
+    return {"%m-%d %H:%M", "date and time, UTC (" + iso_utc(first_unix_s).substr(0, 4) + ")"};
+  }
+  return {"%Y-%m-%d", "date, UTC"};
+}
+
 void run_drift_plot(const DriftPlotOptions& options) {
   (void)picture_format(options.out);
   const double now = now_unix_s();
@@ -80,10 +119,14 @@ void run_drift_plot(const DriftPlotOptions& options) {
   bool has_interval = false;
   double lowest = estimator::kNotAvailable;
   double highest = estimator::kNotAvailable;
+  double first_unix_s = estimator::kNotAvailable;
+  double last_unix_s = estimator::kNotAvailable;
   store.for_each_history_row(
       {.device_id = device, .joint = options.joint, .since_unix_s = since, .until_unix_s = until},
       [&](const store::HistoryRow& row) {
         const auto& r = row.result;
+        first_unix_s = std::isfinite(first_unix_s) ? first_unix_s : row.started_unix_s;
+        last_unix_s = row.started_unix_s;  // rows come oldest first
         if (r.status != estimator::JointStatus::kConverged) {
           failures << number(row.started_unix_s) << '\n';
           ++failure_count;
@@ -148,14 +191,17 @@ void run_drift_plot(const DriftPlotOptions& options) {
   const auto trends = store.drift(request);
   const auto faults = store.faults({.device_id = device, .joint = options.joint});
 
-  const std::string field(store::drift_parameter_field(parameter));
+  const std::string label = axis_label(parameter);
   std::ostringstream body;
   body << "set title "
-       << gnuplot_quote(device + " joint " + std::to_string(options.joint) + ": " + field +
+       << gnuplot_quote(device + " joint " + std::to_string(options.joint) + ": " + label +
                         " over time")
        << " noenhanced\n"
-       << "set ylabel " << gnuplot_quote(field) << " noenhanced\n"
-       << "set format x '%Y-%m-%d' timedate\nset xtics rotate by -30\nset rmargin 8\n"
+       << "set ylabel " << gnuplot_quote(label) << " noenhanced\n"
+       << "set xlabel " << gnuplot_quote(time_axis(first_unix_s, last_unix_s).second)
+       << " noenhanced\n"
+       << "set format x " << gnuplot_quote(time_axis(first_unix_s, last_unix_s).first)
+       << " timedate\nset xtics rotate by -30\nset rmargin 8\n"
        << "set grid\nset key outside bottom center horizontal noenhanced\n";
   for (const auto& fault : faults) {
     const std::string colour = fault.severity == store::Severity::kError ? "#d62728" : "#ff7f0e";
@@ -295,11 +341,12 @@ void run_convergence_plot(const ConvergencePlotOptions& options) {
   std::ostringstream body;
   body << "set title "
        << gnuplot_quote("cycle " + std::to_string(cycle->id) + " (" + cycle->result.device + ", " +
-                        iso_utc(cycle->started_unix_s) + "): joint " +
+                        iso_time(cycle->started_unix_s) + "): joint " +
                         std::to_string(chosen->first) + " " + chosen->second +
                         " phase, parameter estimates")
        << " noenhanced\n"
-       << "set xlabel 'simulated time [s]'\nset ylabel 'estimate'\nset grid\n"
+       << "set xlabel 'simulated time since the phase began [s]'\n"
+       << "set ylabel 'adaptive estimate (scaled units)'\nset grid\n"
        << "set key outside right top noenhanced\nset datafile missing 'NaN'\n";
   for (const auto& joint : cycle->result.joints) {
     if (joint.joint == chosen->first && chosen->second == "gain" &&
@@ -311,9 +358,13 @@ void run_convergence_plot(const ConvergencePlotOptions& options) {
            << ", graph 0.97 left offset 0.5,0 textcolor rgb '#2ca02c' front\n";
     }
   }
-  body << "cd " << gnuplot_quote(scratch.file("").string()) << "\n"
-       << "plot for [i=2:" << width + 1
-       << "] 'trace.dat' using 1:i with lines lw 1.5 title sprintf('p%d', i-1)\n";
+  const auto names = report::trace_parameter_names(cycle->result.method, chosen->second, width);
+  body << "cd " << gnuplot_quote(scratch.file("").string()) << "\nplot ";
+  for (std::size_t i = 0; i < width; ++i) {
+    body << (i == 0 ? "'trace.dat'" : ", \\\n     ''") << " using 1:" << i + 2
+         << " with lines lw 1.5 title " << gnuplot_quote(names[i]);
+  }
+  body << '\n';
   render_with_gnuplot(body.str(), std::filesystem::absolute(options.out), scratch);
   std::cerr << "gravitas plot: wrote " << options.out << " (" << points << " trace points)\n";
 }
@@ -336,7 +387,7 @@ void add_plot_command(CLI::App& app) {
                             "Device id (needed when several are stored)");
   drift_command->add_option("--joint", drift->joint, "Joint (1-based)")
       ->required()
-      ->check(CLI::PositiveNumber);
+      ->check(program::at_least(1));
   drift_command
       ->add_option("--param", drift->parameter,
                    "gain, offset, gravity_moment, inertia, coulomb, viscous or residual")
@@ -345,10 +396,10 @@ void add_plot_command(CLI::App& app) {
       ->capture_default_str();
   add_time_options(*drift_command, drift->since, drift->until);
   drift_command->add_option("--baseline", drift->baseline, "Cycles in the baseline")
-      ->check(CLI::PositiveNumber)
+      ->check(program::at_least(1))
       ->capture_default_str();
   drift_command->add_option("--threshold", drift->threshold, "Noise band, in standard deviations")
-      ->check(CLI::PositiveNumber)
+      ->check(program::greater_than_zero())
       ->capture_default_str();
   drift_command->add_option("--out", drift->out, "Picture to write: FILE.svg or FILE.png")
       ->required();
@@ -359,11 +410,11 @@ void add_plot_command(CLI::App& app) {
       "convergence", "The parameter estimates of one cycle over simulated time (Figure 1)");
   convergence_command->add_option("CYCLE", convergence->cycle, "Cycle number")
       ->required()
-      ->check(CLI::PositiveNumber);
+      ->check(program::at_least(1));
   add_database_option(*convergence_command, convergence->db);
   convergence_command
       ->add_option("--joint", convergence->joint, "Joint (default: the first with a trace)")
-      ->check(CLI::PositiveNumber);
+      ->check(program::at_least(1));
   convergence_command->add_option("--phase", convergence->phase,
                                   "friction, gain or offset (default: gain)");
   convergence_command->add_option("--out", convergence->out, "Picture: FILE.svg or FILE.png")

@@ -158,7 +158,7 @@ void append_history_row_json(std::string& out, const store::HistoryRow& row) {
   number_field(out, "reversal_distortion", r.reversal_distortion);
   append_key(out, "started_at");
   if (std::isfinite(row.started_unix_s)) {
-    append_string(out, iso_utc(row.started_unix_s));
+    append_string(out, iso_time(row.started_unix_s));
   } else {
     out += "null";
   }

@@ -5,8 +5,10 @@
 #include <memory>
 
 #include "daemon/cli/cli_common.hpp"
+#include "daemon/cli/joint_rows.hpp"
 #include "daemon/cli/output_format.hpp"
 #include "daemon/cli/record_json.hpp"
+#include "daemon/program/program.hpp"
 #include "daemon/report/calibration_table.hpp"
 #include "daemon/report/text_table.hpp"
 
@@ -74,7 +76,7 @@ void print_trace(const store::StoredCycle& cycle, bool with_trace, std::ostream&
 void print_table(const store::StoredCycle& cycle, const std::vector<store::HealthVerdict>& verdicts,
                  bool with_trace, std::ostream& out) {
   out << "cycle " << cycle.id << "  device_id " << cycle.device_id << "  started "
-      << iso_utc(cycle.started_unix_s) << "  ended " << iso_utc(cycle.ended_unix_s);
+      << iso_time(cycle.started_unix_s) << "  ended " << iso_time(cycle.ended_unix_s);
   if (cycle.run) {
     out << "  run " << *cycle.run;
   }
@@ -110,6 +112,42 @@ void print_table(const store::StoredCycle& cycle, const std::vector<store::Healt
   out << "verdicts:\n" << table.render();
 }
 
+// The rows of a cycle: a calibration's are its history rows (as `gravitas history` prints them);
+// a quick check's are its joints' outcomes.
+void print_rows_jsonl(const store::StoredCycle& cycle, std::ostream& out) {
+  JsonRecordWriter writer(out, OutputFormat::kJsonl);
+  for (const auto& row : history_rows(cycle)) {
+    writer.write(history_row_to_json(row));
+  }
+  if (cycle.kind == store::CycleKind::kCheck && cycle.check_joints.is_array()) {
+    for (auto joint : cycle.check_joints) {
+      joint["cycle"] = cycle.id;
+      joint["device_id"] = cycle.device_id;
+      writer.write(joint);
+    }
+  }
+  writer.finish();
+}
+
+void print_rows_csv(const store::StoredCycle& cycle, std::ostream& out) {
+  if (cycle.kind != store::CycleKind::kCheck) {
+    write_csv_row(out, history_csv_header());
+    for (const auto& row : history_rows(cycle)) {
+      write_csv_row(out, history_csv_fields(row));
+    }
+    return;
+  }
+  write_csv_row(out, {"cycle", "device_id", "joint", "checked", "passed", "cause", "reason"});
+  for (const auto& joint : cycle.check_joints) {
+    write_csv_row(
+        out,
+        {std::to_string(cycle.id), csv_text(cycle.device_id),
+         std::to_string(joint.value("joint", 0)), joint.value("checked", false) ? "true" : "false",
+         joint.value("passed", true) ? "true" : "false", csv_text(joint.value("cause", "none")),
+         csv_text(joint.value("reason", ""))});
+  }
+}
+
 void run_show(const ShowOptions& options, std::ostream& out) {
   const auto store = open_history(options.db);
   const auto cycle = store.cycle(options.cycle, true);
@@ -120,12 +158,21 @@ void run_show(const ShowOptions& options, std::ostream& out) {
                                 " cycles; `gravitas history` lists them)");
   }
   const auto verdicts = store.verdicts({.cycle = options.cycle});
-  if (parse_output_format(options.format) == OutputFormat::kJson) {
-    out << stored_cycle_to_json(*cycle, verdicts, options.trace)
-               .dump(2, ' ', false, nlohmann::json::error_handler_t::replace)
-        << '\n';
-  } else {
-    print_table(*cycle, verdicts, options.trace, out);
+  switch (parse_output_format(options.format)) {
+    case OutputFormat::kJson:
+      out << stored_cycle_to_json(*cycle, verdicts, options.trace)
+                 .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)
+          << '\n';
+      break;
+    case OutputFormat::kJsonl:
+      print_rows_jsonl(*cycle, out);
+      break;
+    case OutputFormat::kCsv:
+      print_rows_csv(*cycle, out);
+      break;
+    case OutputFormat::kTable:
+      print_table(*cycle, verdicts, options.trace, out);
+      break;
   }
 }
 
@@ -136,9 +183,10 @@ void add_show_command(CLI::App& app) {
   auto* command = app.add_subcommand("show", "One stored calibration cycle in full");
   command->add_option("CYCLE", options->cycle, "Cycle number (from `gravitas history`)")
       ->required()
-      ->check(CLI::PositiveNumber);
+      ->check(program::at_least(1));
   add_database_option(*command, options->db);
-  add_format_option(*command, options->format, {"table", "json"});
+  add_format_option(*command, options->format, {"table", "csv", "json", "jsonl"});
+  add_time_zone_options(*command);
   command->add_flag("--trace", options->trace,
                     "Include the parameter trace (the data of the paper's Figure 1)");
   command->callback([options] { run_show(*options, std::cout); });

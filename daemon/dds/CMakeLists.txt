@@ -22,7 +22,7 @@ target_link_libraries(gravitas_dds
 add_library(gravitas_health_command STATIC ${PROJECT_SOURCE_DIR}/daemon/cli/health_command.cpp)
 target_include_directories(gravitas_health_command PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_health_command
-  PUBLIC gravitas_dds CLI11::CLI11
+  PUBLIC gravitas_dds gravitas_cli CLI11::CLI11
   PRIVATE gravitas_warnings)
 
 # `gravitas rebaseline`: like `gravitas health`, a CLI file with its target here.

@@ -76,6 +76,43 @@ std::string estimate_text(const gravitas::msg::JointHealth& joint, const std::st
   return "-";
 }
 
+const gravitas::msg::Estimate* find_estimate(const gravitas::msg::JointHealth& joint,
+                                             const std::string& name) {
+  for (const auto& e : joint.estimates()) {
+    if (e.name() == name) return &e;
+  }
+  return nullptr;
+}
+
+// RFC 4180: quoted when it holds a comma, quote or line break.
+std::string csv_quoted(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (const char c : text) {
+    quoted += c;
+    if (c == '"') quoted += '"';
+  }
+  return quoted + "\"";
+}
+
+std::string csv_value(double value) {
+  if (!std::isfinite(value)) return {};
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", value);
+  return buffer;
+}
+
+// Without a formatter (callers other than the CLI): Unix seconds, as `--since @S` reads them.
+std::string default_time(double unix_s) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "@%.0f", std::floor(unix_s));
+  return buffer;
+}
+
+double wall_now_s() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
 gravitas::msg::JointHealth as_stale(gravitas::msg::JointHealth joint) {
   joint.level(3);
   joint.message("daemon not alive (liveliness lost); last verdict: " + joint.message());
@@ -130,13 +167,11 @@ diagnostics::Level parse_level(const std::string& name) {
 }
 
 HealthFormat parse_health_format(const std::string& name) {
-  if (name == "table") {
-    return HealthFormat::kTable;
-  }
-  if (name == "json") {
-    return HealthFormat::kJson;
-  }
-  throw std::invalid_argument("format '" + name + "' is none of table, json");
+  if (name == "table") return HealthFormat::kTable;
+  if (name == "csv") return HealthFormat::kCsv;
+  if (name == "json") return HealthFormat::kJson;
+  if (name == "jsonl") return HealthFormat::kJsonl;
+  throw std::invalid_argument("format '" + name + "' is none of table, csv, json, jsonl");
 }
 
 bool device_matches(const std::string& device_id, const std::vector<std::string>& patterns) {
@@ -160,6 +195,31 @@ std::string health_summary(const std::vector<gravitas::msg::JointHealth>& health
 }
 
 std::string health_json(const gravitas::msg::JointHealth& joint) { return to_json(joint).dump(); }
+
+std::string health_csv_header() {
+  return "device_id,joint,level,cycle,stamp_ns,calibration_status,gain_deg_per_v,"
+         "gain_ci95_low_deg_per_v,gain_ci95_high_deg_per_v,offset_deg,offset_ci95_low_deg,"
+         "offset_ci95_high_deg,message\n";
+}
+
+std::string health_csv_row(const gravitas::msg::JointHealth& joint) {
+  // Appended piece by piece: GCC 12 warns (-Wrestrict) on long "literal" + string chains.
+  std::string row = csv_quoted(joint.device_id());
+  for (const std::string& field :
+       {std::to_string(joint.joint()), std::string(level_name(joint.level())),
+        std::to_string(joint.cycle()), std::to_string(joint.stamp_ns()),
+        csv_quoted(joint.calibration_status())}) {
+    row.append(",").append(field);
+  }
+  for (const char* name : {"gain_deg_per_v", "offset_deg"}) {
+    const auto* e = find_estimate(joint, name);
+    for (const double value :
+         {e ? e->value() : NAN, e ? e->ci95_low() : NAN, e ? e->ci95_high() : NAN}) {
+      row.append(",").append(csv_value(value));
+    }
+  }
+  return row.append(",").append(csv_quoted(joint.message())).append("\n");
+}
 
 std::string health_table(const std::vector<gravitas::msg::JointHealth>& health) {
   std::ostringstream out;
@@ -231,51 +291,74 @@ int run_health_view(const HealthViewOptions& options, std::ostream& out, std::os
       everything.push_back(joint);
     }
     const auto shown = rows(state, options);
-    const auto counts = count(everything);
-    if (json) {
-      nlohmann::json array = nlohmann::json::array();
-      for (const auto& joint : shown) {
-        array.push_back(to_json(joint));
+    switch (options.format) {
+      case HealthFormat::kJson:
+      case HealthFormat::kJsonl: {
+        const bool array = options.format == HealthFormat::kJson;
+        out << (array ? "[" : "");
+        for (std::size_t i = 0; i < shown.size(); ++i) {
+          out << (array ? (i == 0 ? "\n" : ",\n") : "") << health_json(shown[i])
+              << (array ? "" : "\n");
+        }
+        out << (array ? (shown.empty() ? "]\n" : "\n]\n") : "");
+        break;
       }
-      const nlohmann::json summary = {{"devices", counts.devices}, {"joints", counts.joints},
-                                      {"ok", counts.levels[0]},    {"warn", counts.levels[1]},
-                                      {"error", counts.levels[2]}, {"stale", counts.levels[3]},
-                                      {"shown", shown.size()}};
-      out << nlohmann::json{{"health", array}, {"summary", summary}}.dump(2) << "\n";
-    } else {
-      out << health_table(shown) << health_summary(everything) << " (" << shown.size()
-          << " shown)\n";
+      case HealthFormat::kCsv:
+        out << health_csv_header();
+        for (const auto& joint : shown) out << health_csv_row(joint);
+        break;
+      case HealthFormat::kTable:
+        out << health_table(shown);
+        break;
     }
+    out << health_summary(everything) << " (" << shown.size() << " shown)\n";
     return 0;
   }
 
   bool header_printed = false;
+  const auto format_time = options.format_time ? options.format_time : default_time;
+  // Every follow line carries the wall-clock time the change was seen.
   const auto print = [&](const gravitas::msg::JointHealth& joint) {
-    if (json) {
-      out << health_json(joint) << "\n";
+    const std::string seen = format_time(wall_now_s());
+    if (json || options.format == HealthFormat::kJsonl) {
+      auto object = to_json(joint);
+      object["seen_at"] = seen;
+      out << object.dump() << "\n";
+    } else if (options.format == HealthFormat::kCsv) {
+      out << (header_printed ? "" : "seen_at," + health_csv_header()) << csv_quoted(seen) << ","
+          << health_csv_row(joint);
+      header_printed = true;
     } else {
       const std::string table = health_table({joint});
+      const std::string header = table.substr(0, table.find('\n') + 1);
+      const std::string line = table.substr(header.size());
       // The header once, then one line per change.
-      out << (header_printed ? table.substr(table.find('\n') + 1) : table);
+      if (!header_printed)
+        out << std::string(seen.size(), ' ').replace(0, 4, "TIME") << ' ' << header;
+      out << seen << ' ' << line;
       header_printed = true;
     }
     out.flush();
   };
+  std::set<Key> stale;  // shown as STALE since the daemon was lost, until it publishes again
   while (!stop.load()) {
     for (auto& joint : reader.wait_and_take(std::chrono::milliseconds(200))) {
       if (!device_matches(joint.device_id(), options.devices)) {
         continue;
       }
       state[{joint.device_id(), joint.joint()}] = joint;
+      stale.erase({joint.device_id(), joint.joint()});
       if (joint.level() >= static_cast<std::uint8_t>(options.min_level)) {
         print(joint);
       }
     }
     const auto events = reader.events();
     if (SampleReader<gravitas::msg::JointHealth>::writers_lost(events)) {
-      for (auto& [key, joint] : state) {
-        joint = as_stale(joint);
-        print(joint);  // STALE is at or above every level filter
+      // Once per joint: a second lost event (liveliness, then the unmatch) changes nothing.
+      for (const auto& [key, joint] : state) {
+        if (stale.insert(key).second) {
+          print(as_stale(joint));  // STALE is at or above every level filter
+        }
       }
     }
   }

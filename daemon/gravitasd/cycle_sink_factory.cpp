@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "daemon/gravitasd/estimator_cycle_runner.hpp"
+#include "daemon/program/program.hpp"
 #include "daemon/service/log.hpp"
 #include "daemon/service/synthetic_cycle_runner.hpp"
 #include "daemon/store/fault_tracker.hpp"
@@ -308,7 +309,7 @@ class StoreCycleSink final : public service::CycleSink {
     auto db = open(path_);
     store::RunInfo run;
     run.started_unix_s = now_unix_s();
-    run.software_version = GRAVITAS_VERSION;
+    run.software_version = std::string(program::project_version());
     run.hostname = hostname();
     run.pid = ::getpid();
     run.config = config_json_;

@@ -7,6 +7,7 @@
 
 #include "daemon/gravitasd/cycle_sink_factory.hpp"
 #include "daemon/gravitasd/options.hpp"
+#include "daemon/program/program.hpp"
 #include "daemon/service/log.hpp"
 #include "daemon/service/service.hpp"
 #include "daemon/service/signals.hpp"
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "gravitasd: periodic self-calibration and health of tendon-driven "
       "hand-controllers, published over DDS"};
+  program::add_version_flag(app, "gravitasd");
   DaemonOptions options;
   bool print_config = false;
   app.add_option("--config", options.config_file,
@@ -42,7 +44,11 @@ int main(int argc, char** argv) {
   app.add_option("--runner", options.runner, "cycle runner: estimator or synthetic");
   app.add_flag("-v,--verbose", options.verbose, "also log debug records");
   app.add_flag("--print-config", print_config, "print the embedded default configuration");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    return program::exit_for(app, error);
+  }
 
   if (print_config) {
     std::cout << service::embedded_config();

@@ -10,5 +10,6 @@ find_package(Threads REQUIRED)
 target_link_libraries(gravitas_harness PRIVATE Threads::Threads)
 
 add_executable(gravitas-harness main.cpp)
-target_link_libraries(gravitas-harness PRIVATE gravitas_harness CLI11::CLI11 gravitas_warnings)
+target_link_libraries(gravitas-harness PRIVATE gravitas_harness gravitas_program CLI11::CLI11
+  gravitas_warnings)
 install(TARGETS gravitas-harness RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

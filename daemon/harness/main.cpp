@@ -17,6 +17,7 @@
 #include "daemon/harness/live_run.hpp"
 #include "daemon/harness/scenario_sampler.hpp"
 #include "daemon/harness/signature_measurement.hpp"
+#include "daemon/program/program.hpp"
 #include "plant/device_loader.hpp"
 
 namespace {
@@ -26,7 +27,7 @@ extern "C" void request_stop(int /*signo*/) { stop_requested.store(true); }
 void print_report(const std::vector<gravitas::daemon::harness::ScenarioOutcome>& outcomes,
                   const std::string& format) {
   if (format == "json") {
-    std::cout << gravitas::daemon::harness::report_json(outcomes).dump(2) << "\n";
+    std::cout << gravitas::daemon::harness::report_json(outcomes).dump() << "\n";
   } else {
     std::cout << gravitas::daemon::harness::report_table(outcomes);
   }
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   using namespace gravitas::daemon::harness;
   CLI::App app{"gravitas-harness: fault injection and detection measurement"};
   app.require_subcommand(1);
+  gravitas::daemon::program::add_version_flag(app, "gravitas-harness");
   CLI::App* run = app.add_subcommand("run", "run scenario files in process and report");
   std::vector<std::string> files;
   std::string format = "table";
@@ -114,7 +116,15 @@ int main(int argc, char** argv) {
   sig->add_option("--seed", measurement.seed, "unit u is seeded SEED + u");
   sig->add_option("--output", output, "write the C++ source here (default: standard output)");
   sig->add_option("--jobs", jobs, "calibrations run in parallel")->check(CLI::Range(1, 64));
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rejected = gravitas::daemon::program::reject_unknown_subcommand(
+          app, "gravitas-harness", argc, argv)) {
+    return *rejected;
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    return gravitas::daemon::program::exit_for(app, error);
+  }
   try {
     if (sig->parsed()) {
       measurement.jobs = jobs;

@@ -4,6 +4,7 @@ add_library(gravitas_report
   calibration_table.cpp
   check_json.cpp
   text_table.cpp
+  trace_names.cpp
   trial_table.cpp)
 target_include_directories(gravitas_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_report

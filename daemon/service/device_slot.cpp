@@ -64,7 +64,10 @@ void log_changes(const DeviceSlot& slot, const diagnostics::DeviceHealth& health
     log(joint.level >= diagnostics::Level::kError ? Priority::kWarning : Priority::kNotice,
         slot.config.id + " joint " + std::to_string(joint.joint) + ": " +
             (before ? std::string(diagnostics::to_string(*before)) + " -> " : std::string()) +
-            std::string(diagnostics::to_string(joint.level)) + ": " + joint.message);
+            std::string(diagnostics::to_string(joint.level)) + ": " + joint.message,
+        {.device_id = slot.config.id,
+         .joint = joint.joint,
+         .level = std::string(diagnostics::to_string(joint.level))});
   }
 }
 

@@ -81,8 +81,10 @@ void Service::Impl::finish_cycles() {
       slot->running = false;
     }
     if (done.abandoned) {
-      log(Priority::kNotice, "cycle " + std::to_string(done.cycle) + " of " + done.device_id +
-                                 " ended after it was abandoned; nothing of it stored");
+      log(Priority::kNotice,
+          "cycle " + std::to_string(done.cycle) + " of " + done.device_id +
+              " ended after it was abandoned; nothing of it stored",
+          {.device_id = done.device_id, .cycle = done.cycle});
     } else if (slot != nullptr) {
       finish_cycle(*slot, done);
     }
@@ -105,8 +107,10 @@ void Service::Impl::finish_cycle(DeviceSlot& slot, FinishedCycle& w) {
   }
   if (!outcome.result) {
     ++cycles_abandoned;
-    log(Priority::kNotice, "cycle " + std::to_string(w.cycle) + " of " + slot.config.id +
-                               " abandoned (stop requested); nothing stored");
+    log(Priority::kNotice,
+        "cycle " + std::to_string(w.cycle) + " of " + slot.config.id +
+            " abandoned (stop requested); nothing stored",
+        {.device_id = slot.config.id, .cycle = w.cycle});
     return;
   }
   auto& result = *outcome.result;
@@ -149,7 +153,10 @@ void Service::Impl::finish_cycle(DeviceSlot& slot, FinishedCycle& w) {
       (stored ? ")"
               : "; not stored yet: store " + std::string(store_state_name(store_status.state)) +
                     ", " + std::to_string(store_status.queued) + " cycle(s) waiting)");
-  log(worst >= diagnostics::Level::kError ? Priority::kWarning : Priority::kInfo, line);
+  log(worst >= diagnostics::Level::kError ? Priority::kWarning : Priority::kInfo, line,
+      {.device_id = slot.config.id,
+       .cycle = w.cycle,
+       .level = std::string(diagnostics::to_string(worst))});
   notifier.status(line);
 }
 
@@ -211,7 +218,8 @@ void Service::Impl::fail_cycle(DeviceSlot& slot, std::uint64_t cycle,
   } catch (...) {
   }
   const std::string why = "cycle " + std::to_string(cycle) + " failed: " + what;
-  log(Priority::kError, device_name(slot.config) + ": " + why + "; nothing of it stored");
+  log(Priority::kError, device_name(slot.config) + ": " + why + "; nothing of it stored",
+      {.device_id = slot.config.id, .cycle = cycle, .level = "ERROR"});
   notifier.status(slot.config.id + ": " + why);
   auto health =
       device_error_record(slot.config, slot.last_health, slot.joints, cycle, why, wall_ns());

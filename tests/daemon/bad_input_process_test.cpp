@@ -40,9 +40,10 @@ TEST_F(GravitasdTest, UnboundedFilesAndOutOfRangeValuesEndTheStartWithTheirName)
     }
   };
   expect_exit_2({"--config", "/dev/zero"},
-                {"<3>gravitasd: config file '/dev/zero'", "is not a regular file"});
-  expect_exit_2({"--device", "/dev/zero"},
-                {"<3>gravitasd: device hand-1: device file '/dev/zero'", "is not a regular file"});
+                {"error: gravitasd: config file '/dev/zero'", "is not a regular file"});
+  expect_exit_2(
+      {"--device", "/dev/zero"},
+      {"error: gravitasd: device hand-1: device file '/dev/zero'", "is not a regular file"});
   expect_exit_2({"--interval", "200000h"}, {"--interval", "maximum of 168h (7 days)"});
   std::string sum;
   for (int i = 0; i < 1200; ++i) sum += "2147483647h";
@@ -113,7 +114,7 @@ TEST_F(GravitasdTest, ABadDeviceAddedBySighupIsThatDevicesErrorAndTheOtherGoesOn
   daemon->signal(SIGTERM);
   ASSERT_EQ(daemon->wait(milliseconds(3000)), 0) << daemon->stderr_text();
   const std::string log = daemon->stderr_text();
-  EXPECT_NE(log.find("<3>device c (model " + device_file + ") cannot be supervised: "),
+  EXPECT_NE(log.find("error: device c (model " + device_file + ") cannot be supervised: "),
             std::string::npos)
       << log;
   EXPECT_NE(log.find("now supervising c"), std::string::npos) << log;

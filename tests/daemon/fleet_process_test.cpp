@@ -46,7 +46,7 @@ TEST_F(GravitasdTest, AFleetOfMoreThanTenJointsRunsAndAReloadResizesTheWriters) 
     ASSERT_FALSE(daemon->wait(milliseconds(1)).has_value()) << daemon->stderr_text();
     daemon->signal(SIGTERM);
     ASSERT_EQ(daemon->wait(milliseconds(3000)), 0) << daemon->stderr_text();
-    EXPECT_EQ(daemon->stderr_text().find("<3>"), std::string::npos) << daemon->stderr_text();
+    EXPECT_EQ(daemon->stderr_text().find("error: "), std::string::npos) << daemon->stderr_text();
   }
 
   // 12 joints fit the writers' first capacity (16); a reload to 30 joints needs 32.
@@ -86,7 +86,7 @@ TEST_F(GravitasdTest, AFleetOfMoreThanTenJointsRunsAndAReloadResizesTheWriters) 
   daemon->signal(SIGTERM);
   ASSERT_EQ(daemon->wait(milliseconds(3000)), 0) << daemon->stderr_text();
   const std::string log = daemon->stderr_text();
-  EXPECT_EQ(log.find("<3>"), std::string::npos) << log;
+  EXPECT_EQ(log.find("error: "), std::string::npos) << log;
   EXPECT_NE(log.find("DDS: writers created again for 16 device(s) and 32 joint(s)"),
             std::string::npos)
       << log;
@@ -206,7 +206,7 @@ TEST_F(GravitasdTest, DiagnosticsAreRepublishedEverySecondAndAtOnceOnALevelChang
                    "health", "--format", "json"},
                   milliseconds(20000));
   ASSERT_EQ(code, 0) << shown;
-  EXPECT_EQ(nlohmann::json::parse(shown).at("summary").at("joints"), 2);
+  EXPECT_EQ(nlohmann::json::parse(shown).size(), 2U);
   daemon->signal(SIGTERM);
   ASSERT_EQ(daemon->wait(milliseconds(3000)), 0) << daemon->stderr_text();
 
@@ -263,7 +263,7 @@ model = ")" + slow_file + R"("
     }
     std::this_thread::sleep_for(milliseconds(100));
   }
-  const auto reported = log.find("<3>slow: cycle 1 abandoned after ");
+  const auto reported = log.find("error: slow: cycle 1 abandoned after ");
   ASSERT_NE(reported, std::string::npos) << log;
   EXPECT_NE(log.find("(schedule.cycle_timeout 1s500ms); nothing of it stored", reported),
             std::string::npos)
@@ -334,25 +334,34 @@ TEST_F(GravitasdTest, TwoFleetsThroughOneDiscoveryServerAreSeenByOneHealthComman
     return run_capture(argv, milliseconds(30000));
   };
   // Both fleets' first cycles and b-7's second may still be under way: retry (bounded).
-  nlohmann::json errors;
+  nlohmann::json all;
+  const auto at_level = [&](const std::string& level) {
+    return std::count_if(all.begin(), all.end(),
+                         [&](const nlohmann::json& joint) { return joint.at("level") == level; });
+  };
   for (int attempt = 0; attempt < 15; ++attempt) {
-    const auto [code, out] = health({"--level", "WARN", "--format", "json"});
+    const auto [code, out] = health({"--format", "json"});
     if (code == 0) {
-      errors = nlohmann::json::parse(out);
-      if (errors.at("summary").at("joints") == 300 && errors.at("summary").at("error") == 1) {
+      all = nlohmann::json::parse(out);
+      if (all.size() == 300 && at_level("ERROR") == 1) {
         break;
       }
     }
     std::this_thread::sleep_for(milliseconds(300));
   }
-  ASSERT_FALSE(errors.is_null()) << a->stderr_text() << b->stderr_text();
-  EXPECT_EQ(errors.at("summary").at("devices"), 150) << errors.dump(2);
-  EXPECT_EQ(errors.at("summary").at("joints"), 300);
-  EXPECT_EQ(errors.at("summary").at("ok"), 299);
-  EXPECT_EQ(errors.at("summary").at("error"), 1);
-  ASSERT_EQ(errors.at("health").size(), 1U);
-  EXPECT_EQ(errors.at("health")[0].at("device_id"), "b-7");
-  EXPECT_EQ(errors.at("health")[0].at("joint"), 2);
+  ASSERT_FALSE(all.is_null()) << a->stderr_text() << b->stderr_text();
+  std::set<std::string> devices;
+  for (const auto& joint : all) devices.insert(joint.at("device_id").get<std::string>());
+  EXPECT_EQ(devices.size(), 150U);
+  EXPECT_EQ(all.size(), 300U);
+  EXPECT_EQ(at_level("OK"), 299);
+  EXPECT_EQ(at_level("ERROR"), 1);
+  const auto [errors_code, errors_out] = health({"--level", "WARN", "--format", "json"});
+  ASSERT_EQ(errors_code, 0) << errors_out;
+  const auto errors = nlohmann::json::parse(errors_out);
+  ASSERT_EQ(errors.size(), 1U) << errors_out;
+  EXPECT_EQ(errors[0].at("device_id"), "b-7");
+  EXPECT_EQ(errors[0].at("joint"), 2);
 
   // A device filter and the table's summary line; worst first with --sort level.
   const auto [code, table] = health({"--device", "b-*", "--sort", "level"});

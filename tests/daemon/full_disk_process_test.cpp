@@ -128,7 +128,7 @@ TEST_F(GravitasdFullDisk, KeepsRunningLogsOnceReportsInHealthAndStoresAgainWhenS
   ASSERT_TRUE(health_says(health, "ok"));
 
   fill(disk);
-  ASSERT_TRUE(wait_for_log(*daemon, "<3>history: cannot store cycles (store_state full)"))
+  ASSERT_TRUE(wait_for_log(*daemon, "error: history: cannot store cycles (store_state full)"))
       << daemon->stderr_text();
   ASSERT_TRUE(wait_for_log(*daemon, "not stored yet: store full")) << daemon->stderr_text();
   EXPECT_TRUE(health_says(health, "full"));
@@ -139,7 +139,7 @@ TEST_F(GravitasdFullDisk, KeepsRunningLogsOnceReportsInHealthAndStoresAgainWhenS
       << daemon->stderr_text();
 
   fs::remove(disk / "filler");
-  ASSERT_TRUE(wait_for_log(*daemon, "<5>history: storing again", milliseconds(30000)))
+  ASSERT_TRUE(wait_for_log(*daemon, "notice: history: storing again", milliseconds(30000)))
       << daemon->stderr_text();
   EXPECT_TRUE(health_says(health, "ok"));
   ASSERT_TRUE(wait_for_log(*daemon, "cycles completed)")) << daemon->stderr_text();
@@ -153,7 +153,7 @@ TEST_F(GravitasdFullDisk, KeepsRunningLogsOnceReportsInHealthAndStoresAgainWhenS
 
   // A second episode is logged again; a stop on a full disk ends cleanly (it aborted).
   fill(disk);
-  const std::string episode = "<3>history: cannot store cycles";
+  const std::string episode = "error: history: cannot store cycles";
   const auto second_episode_queues = [&] {
     const std::string text = daemon->stderr_text();
     const auto first = text.find(episode);
@@ -170,7 +170,7 @@ TEST_F(GravitasdFullDisk, KeepsRunningLogsOnceReportsInHealthAndStoresAgainWhenS
   daemon->signal(SIGTERM);
   EXPECT_EQ(daemon->wait(milliseconds(5000)), 0) << daemon->stderr_text();
   EXPECT_EQ(daemon->killed_by(), 0);
-  EXPECT_NE(daemon->stderr_text().find("<3>history: stopping with"), std::string::npos)
+  EXPECT_NE(daemon->stderr_text().find("error: history: stopping with"), std::string::npos)
       << daemon->stderr_text();
   // Every cycle completed up to the recovery is stored, whole, none missing from the episode.
   EXPECT_GE(check_history(), logged);
@@ -185,7 +185,7 @@ TEST_F(GravitasdFullDisk, ARestartOnAFullDiskRunsReportsTheStoreAndOpensItOnceSp
                             path("first.log") + "\" 2>&1 || exit 91\n" +
                             "head -c 64M /dev/zero > \"$0/filler\" 2>/dev/null";
   auto daemon = start_on_tmpfs(first);
-  ASSERT_TRUE(wait_for_log(*daemon, "<3>history: cannot store cycles", milliseconds(20000)))
+  ASSERT_TRUE(wait_for_log(*daemon, "error: history: cannot store cycles", milliseconds(20000)))
       << daemon->stderr_text();
   EXPECT_TRUE(wait_for_log(*daemon, "gravitasd ready")) << daemon->stderr_text();
   EXPECT_TRUE(wait_for_log(*daemon, "not stored yet")) << daemon->stderr_text();
@@ -199,7 +199,7 @@ TEST_F(GravitasdFullDisk, ARestartOnAFullDiskRunsReportsTheStoreAndOpensItOnceSp
   EXPECT_NE(failing.back().store_state(), "ok");
 
   fs::remove(disk / "filler");
-  ASSERT_TRUE(wait_for_log(*daemon, "<5>history: storing again", milliseconds(30000)))
+  ASSERT_TRUE(wait_for_log(*daemon, "notice: history: storing again", milliseconds(30000)))
       << daemon->stderr_text();
   EXPECT_TRUE(wait_for_log(*daemon, "(run 2, 2 cycles stored before)")) << daemon->stderr_text();
   EXPECT_TRUE(health_says(health, "ok"));
@@ -214,7 +214,7 @@ TEST_F(GravitasdTest, AHistoryFileThatCannotBeUsedEndsTheStartWithItsReasonAndEx
   auto daemon = start({"--runner", "synthetic", "--domain", std::to_string(kDomain)});
   EXPECT_EQ(daemon->wait(milliseconds(15000)), 1) << daemon->stderr_text();
   EXPECT_EQ(daemon->killed_by(), 0);
-  EXPECT_NE(daemon->stderr_text().find("<3>gravitasd: history database"), std::string::npos)
+  EXPECT_NE(daemon->stderr_text().find("error: gravitasd: history database"), std::string::npos)
       << daemon->stderr_text();
   EXPECT_NE(daemon->stderr_text().find("not a SQLite database"), std::string::npos)
       << daemon->stderr_text();

@@ -82,7 +82,7 @@ TEST_F(GravitasdTest, RunsCyclesForAFleetAndServesLiveAndLateSubscribers) {
   view.format = gdds::HealthFormat::kJson;
   ASSERT_EQ(gdds::run_health_view(view, out, err, stop), 0) << err.str();
   const auto json = nlohmann::json::parse(out.str());
-  EXPECT_EQ(json["health"].size(), 8U);
+  EXPECT_EQ(json.size(), 8U);
 
   daemon->signal(SIGTERM);
   EXPECT_EQ(daemon->wait(milliseconds(3000)), 0) << daemon->stderr_text();
@@ -98,7 +98,7 @@ TEST_F(GravitasdTest, CyclesFlagRunsNCyclesStoresThemAndExitsZero) {
   const auto code = daemon->wait(milliseconds(20000));
   ASSERT_EQ(code, 0) << daemon->stderr_text();
   const std::string log = daemon->stderr_text();
-  EXPECT_NE(log.find("<6>completed 4 cycle(s) per device"), std::string::npos) << log;
+  EXPECT_NE(log.find("completed 4 cycle(s) per device"), std::string::npos) << log;
   EXPECT_NE(log.find("hand-1 cycle 4: ok"), std::string::npos) << log;
   EXPECT_EQ(log.find("hand-1 cycle 5"), std::string::npos) << log;
 
@@ -171,7 +171,7 @@ TEST_F(GravitasdTest, SighupReloadsTheDeviceList) {
   daemon->signal(SIGTERM);
   ASSERT_EQ(daemon->wait(milliseconds(3000)), 0);
   const std::string log = daemon->stderr_text();
-  EXPECT_NE(log.find("<3>SIGHUP: configuration not reloaded"), std::string::npos) << log;
+  EXPECT_NE(log.find("error: SIGHUP: configuration not reloaded"), std::string::npos) << log;
   EXPECT_NE(log.find("now supervising b"), std::string::npos) << log;
 }
 
@@ -250,7 +250,7 @@ cycle_time = "50ms"
     EXPECT_EQ(reply->state()[1].level(), 2);
     daemon->signal(SIGTERM);
     ASSERT_EQ(daemon->wait(milliseconds(3000)), 0);
-    EXPECT_NE(daemon->stderr_text().find("<4>TEST MODE"), std::string::npos);
+    EXPECT_NE(daemon->stderr_text().find("warning: TEST MODE"), std::string::npos);
   }
 }
 
@@ -429,7 +429,7 @@ TEST_F(GravitasdTest, BadConfigurationExitsNonZeroWithAMessage) {
   auto daemon = start({"--config", config});
   EXPECT_EQ(daemon->wait(milliseconds(5000)), 2);
   const std::string log = daemon->stderr_text();
-  EXPECT_NE(log.find("<3>gravitasd: "), std::string::npos) << log;
+  EXPECT_NE(log.find("error: gravitasd: "), std::string::npos) << log;
   EXPECT_NE(log.find("schedule.interval"), std::string::npos) << log;
 
   auto bad_domain = start({"--domain", "999"});
@@ -483,7 +483,7 @@ TEST_F(GravitasdTest, HealthCommandOfTheCliShowsEveryJoint) {
         milliseconds(20000));
   }
   ASSERT_EQ(shown.first, 0) << shown.second << daemon->stderr_text();
-  const auto health = nlohmann::json::parse(shown.second).at("health");
+  const auto health = nlohmann::json::parse(shown.second);
   ASSERT_EQ(health.size(), 2U) << shown.second;
   EXPECT_EQ(health[0].at("device_id"), "hand-1");
   const auto [bad_code, bad_output] =

@@ -200,8 +200,8 @@ cycle_time = "120ms"
     EXPECT_LT(std::chrono::duration_cast<milliseconds>(Clock::now() - t0).count(), 1000);
     const std::string log = daemon->stderr_text();
     std::size_t completed = 0;
-    for (auto at = log.find("<6>d cycle "); at != std::string::npos;
-         at = log.find("<6>d cycle ", at + 1)) {
+    for (auto at = log.find("d cycle "); at != std::string::npos;
+         at = log.find("d cycle ", at + 1)) {
       ++completed;
     }
     // Every cycle the log reports as completed is in the database, nothing else is.

@@ -110,7 +110,7 @@ TEST_F(GravitasdTest, RebaselineClosesTheFaultStartsANewBaselineAndSurvivesARest
       }
     }
     EXPECT_TRUE(seen) << daemon->stderr_text();
-    EXPECT_NE(daemon->stderr_text().find("<5>hand-1 joint 1 re-baselined (sensor replaced)"),
+    EXPECT_NE(daemon->stderr_text().find("notice: hand-1 joint 1 re-baselined (sensor replaced)"),
               std::string::npos)
         << daemon->stderr_text();
     EXPECT_TRUE(cli_faults(path("history.db"), true).empty());

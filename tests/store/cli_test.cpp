@@ -357,6 +357,10 @@ TEST_F(HistoryCli, PlotsAreValidSvgAndPng) {
   auto run = gravitas(with_db({"plot", "drift", "--joint", "2", "--out", svg.string()}));
   ASSERT_EQ(run.exit_code, 0) << run.err;
   expect_svg(svg);
+  // The axes say what and in which unit; 300 hourly cycles span dates.
+  EXPECT_NE(contents(svg).find("sensor gain [deg/V]"), std::string::npos);
+  EXPECT_EQ(contents(svg).find("gain_deg_per_v"), std::string::npos);
+  EXPECT_NE(contents(svg).find("date, UTC"), std::string::npos);
   const auto png = dir_->file("drift.png");
   run = gravitas(
       with_db({"plot", "drift", "--joint", "1", "--param", "offset", "--out", png.string()}));
@@ -372,6 +376,9 @@ TEST_F(HistoryCli, PlotsAreValidSvgAndPng) {
       with_db({"plot", "convergence", "300", "--joint", "2", "--out", convergence_svg.string()}));
   ASSERT_EQ(run.exit_code, 0) << run.err;
   expect_svg(convergence_svg);
+  // The legend names the estimates (daemon/report/trace_names.hpp), not p1, p2, ...
+  EXPECT_NE(contents(convergence_svg).find("inertia"), std::string::npos);
+  EXPECT_NE(contents(convergence_svg).find("poly_c0"), std::string::npos);
   const auto convergence_png = dir_->file("conv.png");
   run = gravitas(with_db(
       {"plot", "convergence", "300", "--phase", "offset", "--out", convergence_png.string()}));
