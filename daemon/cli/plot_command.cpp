@@ -202,7 +202,7 @@ void run_drift_plot(const DriftPlotOptions& options) {
        << " noenhanced\n"
        << "set format x " << gnuplot_quote(time_axis(first_unix_s, last_unix_s).first)
        << " timedate\nset xtics rotate by -30\nset rmargin 8\n"
-       << "set grid\nset key outside bottom center horizontal noenhanced\n";
+       << "set grid\nset key outside top center horizontal noenhanced\n";
   for (const auto& fault : faults) {
     const std::string colour = fault.severity == store::Severity::kError ? "#d62728" : "#ff7f0e";
     body << "set arrow from " << number(fault.opened_unix_s) << ", graph 0 to "

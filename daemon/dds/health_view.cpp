@@ -308,10 +308,11 @@ int run_health_view(const HealthViewOptions& options, std::ostream& out, std::os
         for (const auto& joint : shown) out << health_csv_row(joint);
         break;
       case HealthFormat::kTable:
-        out << health_table(shown);
+        // The summary line belongs to the table: machine formats hold only the joints.
+        out << health_table(shown) << health_summary(everything) << " (" << shown.size()
+            << " shown)\n";
         break;
     }
-    out << health_summary(everything) << " (" << shown.size() << " shown)\n";
     return 0;
   }
 

@@ -2,6 +2,8 @@
 
 #include <sys/stat.h>
 #include <sys/uio.h>
+// The records' CODE_FILE/CODE_LINE would all name this file: left out.
+#define SD_JOURNAL_SUPPRESS_LOCATION
 #include <systemd/sd-journal.h>
 #include <unistd.h>
 
@@ -17,9 +19,18 @@ namespace {
 
 std::atomic<int> threshold{static_cast<int>(Priority::kInfo)};
 
-bool stderr_is_journal() {
-  static const bool journal = is_journal_stream(std::getenv("JOURNAL_STREAM"), STDERR_FILENO);
-  return journal;
+// Where journald listens for sd_journal_send(3); libsystemd drops a record silently (returns
+// success) when it does not exist.
+constexpr const char* kJournalSocket = "/run/systemd/journal/socket";
+
+enum class Sink { kPlain, kJournal, kJournalStream };
+
+Sink sink() {
+  static const Sink chosen = [] {
+    if (!is_journal_stream(std::getenv("JOURNAL_STREAM"), STDERR_FILENO)) return Sink::kPlain;
+    return ::access(kJournalSocket, W_OK) == 0 ? Sink::kJournal : Sink::kJournalStream;
+  }();
+  return chosen;
 }
 
 std::string one_line(std::string_view message) {
@@ -101,12 +112,14 @@ void log(Priority priority, std::string_view message, const LogFields& fields) {
     return;
   }
   const std::string text = one_line(message);
-  if (stderr_is_journal()) {
-    if (!send_to_journal(priority, text, fields)) {
-      std::string line = "<";
-      line.append(std::to_string(static_cast<int>(priority))).append(">").append(text);
-      write_stderr(line.append("\n"));
-    }
+  const Sink where = sink();
+  if (where == Sink::kJournal && send_to_journal(priority, text, fields)) {
+    return;
+  }
+  if (where != Sink::kPlain) {
+    std::string line = "<";
+    line.append(std::to_string(static_cast<int>(priority))).append(">").append(text);
+    write_stderr(line.append("\n"));
     return;
   }
   std::string line = plain_prefix(priority);

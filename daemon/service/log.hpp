@@ -3,9 +3,9 @@
 // once, from stderr:
 //   * stderr is the journal (JOURNAL_STREAM names stderr's device and inode, as systemd sets it
 //     for StandardError=journal): the record is sent with sd_journal_send(3), with PRIORITY and
-//     the structured fields below, so `journalctl -u gravitas DEVICE_ID=hand-1` filters; if the
-//     journal socket refuses it, "<N>message" on stderr (sd-daemon(3)'s prefix, which journald
-//     parses).
+//     the structured fields below, so `journalctl -u gravitas DEVICE_ID=hand-1` filters; when
+//     the journal socket does not exist or refuses it, "<N>message" on stderr (sd-daemon(3)'s
+//     prefix, which journald parses).
 //   * otherwise (a terminal, a pipe, a file): the plain message, after "error: ", "warning: ",
 //     "notice: " or "debug: " (nothing for info).
 

@@ -1,5 +1,5 @@
 // `gravitas health -f` against the real daemon: every follow line carries the time it was seen,
-// and when the daemon stops each joint is reported STALE once, with its last real verdict.
+// and when the daemon dies each joint is reported STALE once, with its last real verdict.
 #include <signal.h>
 
 #include <regex>
@@ -37,12 +37,15 @@ TEST_F(GravitasdTest, HealthFollowReportsStaleOnceWithTimes) {
                       path("follow.txt"));
   ASSERT_TRUE(wait_for_count(follow, "hand-1", 2, milliseconds(30000)))
       << follow.stderr_text() << daemon->stderr_text();
-  daemon->signal(SIGTERM);
-  ASSERT_EQ(daemon->wait(milliseconds(5000)), 0) << daemon->stderr_text();
+  // A crash: liveliness is lost after its 3 s lease, and the writer unmatches when the
+  // participant's lease ends some 10 s later; each of these events used to mark the rows again.
+  daemon->signal(SIGKILL);
+  EXPECT_FALSE(daemon->wait(milliseconds(5000)).has_value());
+  EXPECT_EQ(daemon->killed_by(), SIGKILL);
   ASSERT_TRUE(wait_for_count(follow, "daemon not alive", 2, milliseconds(20000)))
       << follow.stderr_text();
-  // Every way the loss shows (liveliness lost, the writer unmatched) has had time to arrive.
-  std::this_thread::sleep_for(milliseconds(3000));
+  EXPECT_FALSE(wait_for_count(follow, "daemon not alive", 3, milliseconds(15000)))
+      << follow.stderr_text();
   follow.signal(SIGINT);
   ASSERT_EQ(follow.wait(milliseconds(5000)), 0) << follow.stderr_text();
 
@@ -57,7 +60,7 @@ TEST_F(GravitasdTest, HealthFollowReportsStaleOnceWithTimes) {
   std::size_t stale = 0;
   while (std::getline(lines, line)) {
     EXPECT_TRUE(std::regex_match(line, timed)) << line;
-    stale += line.find(" STALE ") != std::string::npos ? 1 : 0;
+    stale += line.find(" STALE ") != std::string::npos ? 1U : 0U;
   }
   EXPECT_EQ(stale, 2U) << text;
 }
