@@ -86,8 +86,8 @@ std::string axis_label(store::DriftParameter parameter) {
   return std::string(store::drift_parameter_field(parameter));
 }
 
-// The x axis of a drift plot: tic format and label for the span shown (gnuplot's time
-// specifiers; its times are UTC). Within a day the tics are times of day and the label names
+// The x axis of a drift plot: tic format and words for the span shown (gnuplot's time
+// specifiers; its times are UTC). Within a day the tics are times of day and the words name
 // the date; within a week day and time; beyond that dates.
 std::pair<std::string, std::string> time_axis(double first_unix_s, double last_unix_s) {
   const double span_s = last_unix_s - first_unix_s;
@@ -192,17 +192,17 @@ void run_drift_plot(const DriftPlotOptions& options) {
   const auto faults = store.faults({.device_id = device, .joint = options.joint});
 
   const std::string label = axis_label(parameter);
+  // The span's words go in the title: an x label would sit on the key below the plot.
+  const auto [tic_format, span] = time_axis(first_unix_s, last_unix_s);
   std::ostringstream body;
   body << "set title "
        << gnuplot_quote(device + " joint " + std::to_string(options.joint) + ": " + label +
-                        " over time")
+                        " over time; " + span)
        << " noenhanced\n"
        << "set ylabel " << gnuplot_quote(label) << " noenhanced\n"
-       << "set xlabel " << gnuplot_quote(time_axis(first_unix_s, last_unix_s).second)
-       << " noenhanced\n"
-       << "set format x " << gnuplot_quote(time_axis(first_unix_s, last_unix_s).first)
+       << "set format x " << gnuplot_quote(tic_format)
        << " timedate\nset xtics rotate by -30\nset rmargin 8\n"
-       << "set grid\nset key outside top center horizontal noenhanced\n";
+       << "set grid\nset key outside bottom center horizontal noenhanced\n";
   for (const auto& fault : faults) {
     const std::string colour = fault.severity == store::Severity::kError ? "#d62728" : "#ff7f0e";
     body << "set arrow from " << number(fault.opened_unix_s) << ", graph 0 to "
