@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -97,9 +98,9 @@ std::string csv_quoted(const std::string& text) {
 
 std::string csv_value(double value) {
   if (!std::isfinite(value)) return {};
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  return buffer;
+  char buffer[64];  // the shortest text that reads back as the same double, as the other csv
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return {buffer, result.ptr};
 }
 
 // Without a formatter (callers other than the CLI): Unix seconds, as `--since @S` reads them.

@@ -38,9 +38,10 @@ using CycleKey = std::tuple<std::int64_t, std::string, std::int64_t>;
 // run's own cycle number per device.
 std::pair<std::optional<std::int64_t>, std::vector<CycleKey>> committed_cycles(
     const std::string& log) {
-  static const std::regex run_line(R"(^<\d>history: .* \(run (\d+), )");
+  // Info records are plain; a cycle whose worst joint is ERROR is a warning.
+  static const std::regex run_line(R"(^history: .* \(run (\d+), )");
   static const std::regex cycle_line(
-      R"(^<\d>(\S+) cycle (\d+): \w+, worst joint \w+ \(\d+ cycles completed\)$)");
+      R"(^(?:warning: )?(\S+) cycle (\d+): \w+, worst joint \w+ \(\d+ cycles completed\)$)");
   std::optional<std::int64_t> run;
   std::vector<CycleKey> cycles;
   std::istringstream lines(log);
