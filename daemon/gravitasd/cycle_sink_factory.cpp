@@ -164,7 +164,7 @@ struct PendingCycle {
 // joint results, its trace, its per-joint verdicts and the fault events they open, escalate or
 // clear. Retention runs beside it on its own connection and thread. While the store fails
 // (full disk, I/O error; or it could not be opened at start) cycles wait in a bounded queue
-// and are retried with backoff; the episode is logged once at <3> and its end at <5>.
+// and are retried with backoff; the episode is logged once at error and its end at notice.
 class StoreCycleSink final : public service::CycleSink {
  public:
   explicit StoreCycleSink(const service::DaemonConfig& config)
