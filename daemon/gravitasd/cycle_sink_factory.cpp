@@ -11,6 +11,7 @@
 
 #include "daemon/driver/driver_cycle_runner.hpp"
 #include "daemon/gravitasd/estimator_cycle_runner.hpp"
+#include "daemon/program/program.hpp"
 #include "daemon/service/log.hpp"
 #include "daemon/service/synthetic_cycle_runner.hpp"
 #include "daemon/store/fault_tracker.hpp"
@@ -164,7 +165,7 @@ struct PendingCycle {
 // joint results, its trace, its per-joint verdicts and the fault events they open, escalate or
 // clear. Retention runs beside it on its own connection and thread. While the store fails
 // (full disk, I/O error; or it could not be opened at start) cycles wait in a bounded queue
-// and are retried with backoff; the episode is logged once at <3> and its end at <5>.
+// and are retried with backoff; the episode is logged once at error and its end at notice.
 class StoreCycleSink final : public service::CycleSink {
  public:
   explicit StoreCycleSink(const service::DaemonConfig& config)
@@ -309,7 +310,7 @@ class StoreCycleSink final : public service::CycleSink {
     auto db = open(path_);
     store::RunInfo run;
     run.started_unix_s = now_unix_s();
-    run.software_version = GRAVITAS_VERSION;
+    run.software_version = std::string(program::project_version());
     run.hostname = hostname();
     run.pid = ::getpid();
     run.config = config_json_;
