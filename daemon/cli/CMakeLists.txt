@@ -20,5 +20,5 @@ target_link_libraries(gravitas_cli
 
 add_executable(gravitas main.cpp)
 target_link_libraries(gravitas PRIVATE gravitas_cli gravitas_health_command gravitas_rebaseline_command
-  gravitas_warnings)
+  gravitas_daemon_command gravitas_warnings)
 install(TARGETS gravitas RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

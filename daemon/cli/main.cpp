@@ -4,6 +4,7 @@
 #include "daemon/cli/calibrate_command.hpp"
 #include "daemon/cli/check_command.hpp"
 #include "daemon/cli/cli_common.hpp"
+#include "daemon/cli/daemon_command.hpp"
 #include "daemon/cli/drift_command.hpp"
 #include "daemon/cli/faults_command.hpp"
 #include "daemon/cli/health_command.hpp"
@@ -26,5 +27,6 @@ int main(int argc, char** argv) {
   gravitas::daemon::cli::add_plot_command(app);
   gravitas::daemon::cli::add_health_command(app);
   gravitas::daemon::cli::add_rebaseline_command(app);
+  gravitas::daemon::cli::add_daemon_command(app);
   return gravitas::daemon::cli::run_cli(app, argc, argv);
 }

@@ -79,25 +79,16 @@ void add_rebaseline_command(CLI::App& app) {
       ->add_option("--reason", options->reason,
                    "what was done, e.g. \"sensor replaced\" (one line, at most " +
                        std::to_string(dds::kMaxRebaselineReason) + " bytes)")
-      ->check([](const std::string& text) -> std::string {
-        if (text.size() > dds::kMaxRebaselineReason) {
-          return "the reason is " + std::to_string(text.size()) + " bytes long (at most " +
-                 std::to_string(dds::kMaxRebaselineReason) + ")";
-        }
-        for (const char c : text) {
-          const auto byte = static_cast<unsigned char>(c);
-          if (byte < 0x20 || byte == 0x7f) {
-            return "the reason must be one line of printable text (no control characters)";
-          }
-        }
-        return {};
-      });
+      ->check([](const std::string& text) { return dds::rebaseline_reason_error(text); });
   auto* domain =
       command
           ->add_option("--domain", options->domain,
                        "DDS domain id of the daemon (0..232; default $ROS_DOMAIN_ID, else 0)")
           ->check(CLI::Range(0, 232));
-  command->add_option("--token", options->token, "the daemon's [commands] token, if it has one");
+  command
+      ->add_option("--token", options->token,
+                   "the daemon's [commands] token, if it has one (default $GRAVITAS_COMMAND_TOKEN)")
+      ->envname("GRAVITAS_COMMAND_TOKEN");
   command
       ->add_option("--timeout", options->timeout_s,
                    "seconds to wait for the daemon's reply (default 5)")

@@ -32,3 +32,10 @@ target_include_directories(gravitas_rebaseline_command PUBLIC ${PROJECT_SOURCE_D
 target_link_libraries(gravitas_rebaseline_command
   PUBLIC gravitas_dds CLI11::CLI11
   PRIVATE gravitas_warnings)
+
+# `gravitas daemon VERB`: like `gravitas health`, a CLI file with its target here.
+add_library(gravitas_daemon_command STATIC ${PROJECT_SOURCE_DIR}/daemon/cli/daemon_command.cpp)
+target_include_directories(gravitas_daemon_command PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gravitas_daemon_command
+  PUBLIC gravitas_dds CLI11::CLI11
+  PRIVATE gravitas_cli gravitas_warnings)

@@ -80,6 +80,20 @@ RebaselineCheck check_rebaseline(const std::map<std::string, std::string>& argum
 
 }  // namespace
 
+std::string rebaseline_reason_error(std::string_view text) {
+  if (text.size() > kMaxRebaselineReason) {
+    return "the reason is " + std::to_string(text.size()) + " bytes long (at most " +
+           std::to_string(kMaxRebaselineReason) + ")";
+  }
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte == 0x7f) {
+      return "the reason must be one line of printable text (no control characters)";
+    }
+  }
+  return {};
+}
+
 bool token_matches(std::string_view given, std::string_view expected) {
   // Every byte of the longer string is visited and differences are OR-ed together; the
   // accumulator is volatile so that the compiler cannot turn the loop back into an early exit.
@@ -134,6 +148,8 @@ const char* command_name(CommandKind kind) {
       return "calibrate";
     case CommandKind::kSelfTest:
       return "self_test";
+    case CommandKind::kCheck:
+      return "check";
     case CommandKind::kGetState:
       return "get_state";
     case CommandKind::kInjectFault:
@@ -155,15 +171,18 @@ CommandCheck check_command(const gravitas::msg::CommandRequest& request,
     return refuse("unauthorised: wrong or missing token (use the daemon's [commands] token)");
   }
 
-  static const std::map<std::string, CommandKind> kinds{
-      {"calibrate", CommandKind::kCalibrate},      {"self_test", CommandKind::kSelfTest},
-      {"get_state", CommandKind::kGetState},       {"inject_fault", CommandKind::kInjectFault},
-      {"clear_faults", CommandKind::kClearFaults}, {"rebaseline", CommandKind::kRebaseline}};
+  static const std::map<std::string, CommandKind> kinds{{"calibrate", CommandKind::kCalibrate},
+                                                        {"self_test", CommandKind::kSelfTest},
+                                                        {"check", CommandKind::kCheck},
+                                                        {"get_state", CommandKind::kGetState},
+                                                        {"inject_fault", CommandKind::kInjectFault},
+                                                        {"clear_faults", CommandKind::kClearFaults},
+                                                        {"rebaseline", CommandKind::kRebaseline}};
   const auto kind = kinds.find(request.command());
   if (kind == kinds.end()) {
-    return refuse(
-        "malformed request: unknown command '" + excerpt(request.command()) +
-        "' (known: calibrate, self_test, get_state, inject_fault, clear_faults, rebaseline)");
+    return refuse("malformed request: unknown command '" + excerpt(request.command()) +
+                  "' (known: calibrate, self_test, check, get_state, inject_fault, clear_faults, "
+                  "rebaseline)");
   }
 
   Command command;

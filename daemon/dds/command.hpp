@@ -19,6 +19,7 @@ namespace gravitas::daemon::dds {
 enum class CommandKind {
   kCalibrate,    ///< "calibrate": run a calibration cycle now
   kSelfTest,     ///< "self_test": run a cycle now and reply with its verdict when published
+  kCheck,        ///< "check": run a quick check now (a full calibration when none can be checked)
   kGetState,     ///< "get_state": reply with the latest health of the device(s)
   kInjectFault,  ///< "inject_fault": test mode only; arguments joint, kind, magnitude, ...
   kClearFaults,  ///< "clear_faults": test mode only
@@ -27,6 +28,10 @@ enum class CommandKind {
 
 /// Longest re-baseline reason accepted, in bytes.
 inline constexpr std::size_t kMaxRebaselineReason = 200;
+
+/// Why `text` cannot be a re-baseline reason (too long, or not one line of printable text), in
+/// words for the operator; empty when it can.
+[[nodiscard]] std::string rebaseline_reason_error(std::string_view text);
 
 /// What a re-baseline covers, as the command carries it.
 struct RebaselineArguments {

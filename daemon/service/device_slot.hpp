@@ -32,6 +32,9 @@ struct DeviceSlot {
   /// The next cycle must be a full calibration: none since the start, a check failed, or a
   /// calibrate command.
   bool calibration_due = true;
+  /// A check command: the next cycle is a quick check whatever the schedule, when one can be
+  /// (no calibration due, a converged one to check against).
+  bool check_requested = false;
   Clock::time_point last_completed;
   bool stale = false;
   HealthRecord last_health;  ///< the latest verdict, as published (before the store mark)

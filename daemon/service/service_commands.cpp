@@ -81,10 +81,13 @@ void Service::Impl::handle_commands() {
     switch (command.kind) {
       case dds::CommandKind::kCalibrate:
       case dds::CommandKind::kSelfTest:
+      case dds::CommandKind::kCheck:
         for (auto* slot : targets) {
           slot->next_due = Clock::now();
-          // calibrate asks for a full calibration; self_test for the cycle due (a check).
+          // calibrate asks for a full calibration; check for a quick check (a calibration when
+          // there is nothing to check against); self_test for the cycle due.
           slot->calibration_due |= command.kind == dds::CommandKind::kCalibrate;
+          slot->check_requested |= command.kind == dds::CommandKind::kCheck;
         }
         reply.reason(std::string(dds::command_name(command.kind)) + " queued for " +
                      std::to_string(targets.size()) + " device(s); verdicts follow on " +

@@ -27,10 +27,12 @@ void Service::Impl::start_cycle(DeviceSlot& slot, Clock::time_point now) {
   // while there is a converged calibration with its reference to check against. Intervals are
   // between cycle starts, moved by the jitter.
   const bool checks = config.check_interval.count() > 0;
+  const bool scheduled_check = checks && now < slot.next_calibration;
   const CycleKind kind =
-      checks && !slot.calibration_due && now < slot.next_calibration && slot.runner->can_check()
+      (scheduled_check || slot.check_requested) && !slot.calibration_due && slot.runner->can_check()
           ? CycleKind::kCheck
           : CycleKind::kCalibration;
+  slot.check_requested = false;
   if (kind == CycleKind::kCalibration) {
     slot.next_calibration =
         now + jittered_interval(config.interval, config.jitter, slot.config.id, stamp.cycle);

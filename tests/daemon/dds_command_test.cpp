@@ -39,10 +39,11 @@ CommandPolicy policy(bool test_mode, const std::string& token = "", bool secure 
 }
 
 TEST(Command, AcceptsTheWellFormedOnes) {
-  for (const char* name : {"calibrate", "self_test", "get_state"}) {
+  for (const char* name : {"calibrate", "self_test", "check", "get_state"}) {
     const auto check = check_command(request(name), policy(false));
     ASSERT_TRUE(check.command) << name << ": " << check.reason;
     EXPECT_TRUE(check.command->device_id.empty());
+    EXPECT_EQ(command_name(check.command->kind), std::string(name));
   }
   const auto check =
       check_command(request("inject_fault", "hand-2",
