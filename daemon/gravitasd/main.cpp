@@ -41,14 +41,24 @@ int main(int argc, char** argv) {
                "accept fault injection over the DDS command topic (tests and the harness only)");
   app.add_option("--runner", options.runner, "cycle runner: estimator or synthetic");
   app.add_flag("-v,--verbose", options.verbose, "also log debug records");
-  app.add_flag("--print-config", print_config, "print the embedded default configuration");
+  app.add_flag("--print-config", print_config,
+               "print the configuration in effect (the --config file or the embedded default, "
+               "with the flags applied) as TOML that --config reads back, and exit");
+  bool print_default_config = false;
+  app.add_flag("--print-default-config", print_default_config,
+               "print the embedded default configuration, a comment on every key, and exit");
   CLI11_PARSE(app, argc, argv);
 
-  if (print_config) {
+  if (print_default_config) {
     std::cout << service::embedded_config();
     return 0;
   }
+
   try {
+    if (print_config) {
+      std::cout << service::to_toml(resolve_config(options));
+      return 0;
+    }
     // Before any thread exists, so every thread (Fast DDS's too) inherits the blocked signals.
     service::SignalFd signals;
     if (options.verbose) {

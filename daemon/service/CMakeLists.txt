@@ -5,6 +5,7 @@ pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 add_library(gravitas_service STATIC
   command_admission.cpp
   config.cpp
+  config_toml.cpp
   cycle_pool.cpp
   cycle_worker.cpp
   device_slot.cpp

@@ -88,6 +88,10 @@ struct DaemonConfig {
 /// Parses a --device flag: "MODEL", "ID=MODEL" or "ID=MODEL:SEED". Throws std::invalid_argument.
 [[nodiscard]] DeviceConfig parse_device_flag(std::string_view text, std::size_t index);
 
+/// The configuration as TOML that parse_config reads back to the same values (every key, the
+/// [commands] token included; not `source`).
+[[nodiscard]] std::string to_toml(const DaemonConfig& config);
+
 /// Checks cross-field rules (unique ids, a device at all, ...). Throws std::invalid_argument.
 void validate(const DaemonConfig& config);
 
