@@ -89,7 +89,8 @@ CalibrationModel make_calibration_model(const plant::DeviceDescription& descript
 using namespace procedure;  // the phases of the procedure, one file each
 
 CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
-                            plant::HardwareInterface& hw, const std::stop_token& stop) {
+                            plant::HardwareInterface& hw, const std::stop_token& stop,
+                            CalibrationObserver* observer) {
   const CalibrationOptions& o = m.options;
   const int n = m.description.joint_count();
   const double dt = m.description.period_s;
@@ -107,7 +108,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
   data.trace_time.reserve(trace_capacity);
   data.trace_values.assign(trace_capacity,
                            std::vector<double>(static_cast<std::size_t>(kMaxParameters)));
-  Io io(m, hw, stop);
+  Io io(m, hw, stop, observer);
   io.lock_all();
   // After a stop: brake every joint and hand back a result that claims nothing.
   const auto interrupted = [&] {
@@ -148,6 +149,8 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     pj[static_cast<std::size_t>(j)].lock_v = m.scaling[static_cast<std::size_t>(j)].center_v;
 
   const std::vector<int> observable = observable_joints(m);
+  const int steps = static_cast<int>(observable.size()) + 1;
+  int step = 0;
   // Every joint rests at mid-range while the others are calibrated.
   {
     MaskGuard g;
@@ -165,6 +168,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     prepare_segment(data.friction, n, {j}, static_cast<std::size_t>(friction_s / dt) + 4);
     data.friction.first = static_cast<std::size_t>(o.friction.soft_start_s / dt);
     bool ok = true;
+    if (o.friction.periods > 0) io.set_phase(j + 1, "friction", step, steps);
     for (int speed = 0; speed < 2 && ok && o.friction.periods > 0; ++speed) {
       TriangleExcitation ex;
       ex.low = -o.excitation.range_fraction;
@@ -198,6 +202,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
     // Every gain run (the first and a repeat alike) starts at rest at mid-range, so the runs of
     // successive cycles start alike. A joint that was locked there is at rest already; after a
     // friction phase it arrives at full speed.
+    io.set_phase(j + 1, "gain", step, steps);
     if (ok && o.gain.start_from_rest &&
         (o.friction.periods > 0 || std::abs(io.scaled(j)) > kAtRestTolerance)) {
       ok = rest_at_mid_range(Eigen::VectorXd::Zero(1));
@@ -245,12 +250,14 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       // stops the joint) and ends at rest at mid-range, where the antagonism test holds it: one
       // move fewer than the other order.
       if (ok && o.backlash.load_ratio > 0.0) {
+        io.set_phase(j + 1, "backlash", step, steps);
         J.reversal_distortion =
             reversal_probe(m, io, j, poly, J.gain.visited_min, J.gain.visited_max);
       } else {
         (void)move_to(m, io, j, 0.0, poly);
       }
       if (ok && o.antagonism.current_a > 0.0) {
+        io.set_phase(j + 1, "antagonism", step, steps);
         J.tendon_failure = antagonism_test(m, io, j, poly);
         // A tendon that cannot pull makes the reversal statistic meaningless.
         if (!J.tendon_failure.empty()) J.reversal_distortion = kNan;
@@ -258,6 +265,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       io.stats(j) = saved;
     }
     io.lock(j);
+    ++step;
     {
       MaskGuard g;
       io.read(g.mask);
@@ -292,6 +300,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
   }
 
   if (io.stopped()) return interrupted();
+  io.set_phase(0, "offset", step, steps);
   // Offsets together.
   std::vector<int> moving;
   for (int j : observable) {
@@ -494,14 +503,15 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
   }
   result.status = all_ok ? "ok" : "failed";
   result.sim_time_s = io.sim_time_s;
+  io.set_phase(0, "done", steps, steps);
   return result;
 }
 
 CalibrationResult calibrate(plant::HardwareInterface& hardware, const CalibrationOptions& options,
-                            const std::stop_token& stop) {
+                            const std::stop_token& stop, CalibrationObserver* observer) {
   const CalibrationModel model = make_calibration_model(hardware.description(), options);
   CalibrationData data;
-  return calibrate(model, data, hardware, stop);
+  return calibrate(model, data, hardware, stop, observer);
 }
 
 }  // namespace gravitas::estimator

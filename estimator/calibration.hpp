@@ -246,6 +246,29 @@ struct CalibrationData {
   std::vector<double> trace_time;
 };
 
+/// Where a running calibration is, for a progress display.
+struct CalibrationProgress {
+  double time_s = 0.0;  ///< simulated seconds since calibrate() started
+  int joint = 0;        ///< 1-based joint of the phase; 0: every joint (offset phase, done)
+  /// "friction", "gain", "backlash", "antagonism" (per joint), "offset", then "done"; a static
+  /// string.
+  std::string_view phase;
+  int step = 0;   ///< 0-based: the observable joints in calibration order, then the offset phase
+  int steps = 0;  ///< observable joints + 1 (the offset phase); step == steps when done
+  bool phase_changed = false;  ///< the first report of a phase (else a periodic one)
+};
+
+/// Told where calibrate() is: at every phase change and every period_s() simulated seconds in
+/// between. Called on calibrate()'s thread between two samples (the device waits meanwhile), so
+/// it should return quickly; it must not throw. It cannot change the result.
+class CalibrationObserver {
+ public:
+  virtual ~CalibrationObserver() = default;
+  virtual void on_progress(const CalibrationProgress& progress) = 0;
+  /// Simulated seconds between periodic reports (> 0).
+  [[nodiscard]] virtual double period_s() const { return 1.0; }
+};
+
 /// Runs the whole procedure on `hardware` (which must describe the same device). Never throws on
 /// bad samples or faults: they end in a non-converged verdict with the reason.
 ///
@@ -253,13 +276,18 @@ struct CalibrationData {
 /// further command moves a joint, every joint is locked, and the result comes back with
 /// `interrupted` set after at most a few more samples (no phase, probe or fit runs after it).
 /// A default `std::stop_token` never stops.
+///
+/// `observer` (optional, not owned) hears the progress; without one nothing is reported, at the
+/// cost of one pointer test per sample.
 [[nodiscard]] CalibrationResult calibrate(const CalibrationModel& model, CalibrationData& data,
                                           plant::HardwareInterface& hardware,
-                                          const std::stop_token& stop = {});
+                                          const std::stop_token& stop = {},
+                                          CalibrationObserver* observer = nullptr);
 
 /// Convenience: builds the model and data, then runs.
 [[nodiscard]] CalibrationResult calibrate(plant::HardwareInterface& hardware,
                                           const CalibrationOptions& options,
-                                          const std::stop_token& stop = {});
+                                          const std::stop_token& stop = {},
+                                          CalibrationObserver* observer = nullptr);
 
 }  // namespace gravitas::estimator

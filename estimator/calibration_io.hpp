@@ -52,8 +52,9 @@ struct JointStats {
 // Sensor reading, command and per-joint statistics: the plumbing every phase shares.
 class Io {
  public:
-  Io(const CalibrationModel& m, plant::HardwareInterface& hw, const std::stop_token& stop)
-      : m_(m), hw_(hw), stop_(stop) {
+  Io(const CalibrationModel& m, plant::HardwareInterface& hw, const std::stop_token& stop,
+     CalibrationObserver* observer = nullptr)
+      : m_(m), hw_(hw), stop_(stop), observer_(observer) {
     const int n = m.description.joint_count();
     reading_.position_v = plant::JointVector::Zero(n);
     reading_.velocity_v_per_s = plant::JointVector::Zero(n);
@@ -106,6 +107,7 @@ class Io {
       stopped_ = true;
       return false;
     }
+    if (observer_ != nullptr && sim_time_s >= next_report_s_) report(false);
     const int n = m_.description.joint_count();
     for (int j = 0; j < n; ++j) {
       const auto u = static_cast<std::size_t>(j);
@@ -195,13 +197,33 @@ class Io {
   }
   double sim_time_s = 0.0;
 
+  /// A phase starts (`phase` a static string, `joint` 1-based or 0, `step` of `steps`): told to
+  /// the observer at once, then every period_s() of simulated time while samples are written.
+  void set_phase(int joint, std::string_view phase, int step, int steps) {
+    progress_.joint = joint;
+    progress_.phase = phase;
+    progress_.step = step;
+    progress_.steps = steps;
+    if (observer_ != nullptr) report(true);
+  }
+
  private:
+  void report(bool changed) {
+    progress_.time_s = sim_time_s;
+    progress_.phase_changed = changed;
+    observer_->on_progress(progress_);
+    next_report_s_ = sim_time_s + observer_->period_s();
+  }
+
   const CalibrationModel& m_;
   plant::HardwareInterface& hw_;
   std::stop_token stop_;
   bool stopped_ = false;
   bool refused_ = false;
   std::array<std::string, plant::kMaxJoints> refusals_{};
+  CalibrationObserver* observer_;  ///< null: no progress reports
+  CalibrationProgress progress_;
+  double next_report_s_ = 0.0;
 
   void note_refusal(int j, const char* what) {
     std::string& r = refusals_[static_cast<std::size_t>(j)];

@@ -2,6 +2,7 @@
 # Add a subcommand: put its file here and one add_*_command call in main.cpp.
 add_library(gravitas_cli
   calibrate_command.cpp
+  calibration_progress.cpp
   check_command.cpp
   cli_common.cpp
   drift_command.cpp

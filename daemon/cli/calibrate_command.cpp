@@ -4,10 +4,12 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "daemon/cli/calibration_progress.hpp"
 #include "daemon/report/calibration_json.hpp"
 #include "daemon/report/calibration_table.hpp"
 #include "daemon/report/trial_table.hpp"
@@ -25,6 +27,7 @@ struct CalibrateOptions {
   estimator::Method method = estimator::Method::kDefault;
   std::string format = "table";
   std::string trace;
+  bool quiet = false;
 };
 
 void write_trace(const std::string& path, const std::vector<estimator::CalibrationResult>& runs) {
@@ -51,11 +54,19 @@ void run(const CalibrateOptions& o) {
       estimator::make_calibration_model(device.description, estimator::options_for(o.method));
   estimator::CalibrationData data;
   std::vector<estimator::CalibrationResult> runs;
+  std::optional<TerminalProgress> progress;
+  if (progress_wanted(o.quiet)) {
+    progress.emplace(std::cerr, o.trials);
+  }
   for (int t = 0; t < o.trials; ++t) {
     const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(t);
     plant::SimulatedHand hand(device, seed);
     const auto start = std::chrono::steady_clock::now();
-    estimator::CalibrationResult r = estimator::calibrate(model, data, hand);
+    if (progress) {
+      progress->start_trial(t + 1);
+    }
+    estimator::CalibrationResult r =
+        estimator::calibrate(model, data, hand, {}, progress ? &*progress : nullptr);
     r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     r.seed = seed;
     for (auto& j : r.joints) {
@@ -63,6 +74,9 @@ void run(const CalibrateOptions& o) {
       j.true_offset_deg = hand.true_offset_deg(j.joint - 1);
     }
     runs.push_back(std::move(r));
+  }
+  if (progress) {
+    progress->clear();
   }
   if (!o.trace.empty()) write_trace(o.trace, runs);
   report::JsonOptions json;
@@ -104,6 +118,8 @@ void add_calibrate_command(CLI::App& app) {
       ->check(CLI::IsMember({"table", "json"}));
   cmd->add_option("--trace", options->trace,
                   "Write the parameter evolution (the paper's Figure 1) to this CSV file");
+  cmd->add_flag("--quiet,-q", options->quiet,
+                "No progress line on stderr (shown only when stderr is a terminal)");
   cmd->callback([options]() { run(*options); });
 }
 

@@ -31,9 +31,10 @@ plant::SimulatedHand faulted_hand(const plant::DeviceModel& device, std::uint64_
 
 estimator::CalibrationResult calibrate_on(plant::SimulatedHand& hand, std::uint64_t seed,
                                           const estimator::CalibrationOptions& options,
-                                          const std::stop_token& stop) {
+                                          const std::stop_token& stop,
+                                          estimator::CalibrationObserver* observer) {
   const auto start = std::chrono::steady_clock::now();
-  estimator::CalibrationResult result = estimator::calibrate(hand, options, stop);
+  estimator::CalibrationResult result = estimator::calibrate(hand, options, stop, observer);
   result.seed = seed;
   result.wall_time_s = seconds_since(start);
   return result;
@@ -61,18 +62,20 @@ estimator::CalibrationResult run_simulated_cycle(const plant::DeviceModel& devic
                                                  std::uint64_t seed,
                                                  const std::vector<plant::FaultSpec>& faults,
                                                  const estimator::CalibrationOptions& options,
-                                                 const std::stop_token& stop) {
+                                                 const std::stop_token& stop,
+                                                 estimator::CalibrationObserver* observer) {
   plant::SimulatedHand hand = faulted_hand(device, seed, faults);
-  return calibrate_on(hand, seed, options, stop);
+  return calibrate_on(hand, seed, options, stop, observer);
 }
 
 CalibrationWithReference run_simulated_calibration(const plant::DeviceModel& device,
                                                    std::uint64_t seed,
                                                    const std::vector<plant::FaultSpec>& faults,
                                                    const estimator::CalibrationOptions& options,
-                                                   const std::stop_token& stop) {
+                                                   const std::stop_token& stop,
+                                                   estimator::CalibrationObserver* observer) {
   plant::SimulatedHand hand = faulted_hand(device, seed, faults);
-  CalibrationWithReference out{calibrate_on(hand, seed, options, stop), std::nullopt};
+  CalibrationWithReference out{calibrate_on(hand, seed, options, stop, observer), std::nullopt};
   if (out.result.interrupted || stop.stop_requested()) {
     return out;
   }

@@ -34,11 +34,12 @@ namespace gravitas::daemon::cycle {
 /// daemon and the harness pass steps from t = 0, in effect for the whole cycle). Throws
 /// std::invalid_argument only for a fault that does not fit the device; everything that goes wrong
 /// physically ends up in the result's verdicts. A requested `stop` ends the calibration within a
-/// sample; the result is then `interrupted`.
+/// sample; the result is then `interrupted`. `observer` (optional) hears the calibration's
+/// progress (estimator/calibration.hpp).
 [[nodiscard]] estimator::CalibrationResult run_simulated_cycle(
     const plant::DeviceModel& device, std::uint64_t seed,
     const std::vector<plant::FaultSpec>& faults, const estimator::CalibrationOptions& options,
-    const std::stop_token& stop = {});
+    const std::stop_token& stop = {}, estimator::CalibrationObserver* observer = nullptr);
 
 /// A full calibration with the reference sweep of the quick check taken on the same plant right
 /// after it (estimator/quick_check.hpp).
@@ -53,7 +54,7 @@ struct CalibrationWithReference {
 [[nodiscard]] CalibrationWithReference run_simulated_calibration(
     const plant::DeviceModel& device, std::uint64_t seed,
     const std::vector<plant::FaultSpec>& faults, const estimator::CalibrationOptions& options,
-    const std::stop_token& stop = {});
+    const std::stop_token& stop = {}, estimator::CalibrationObserver* observer = nullptr);
 
 /// The quick check of `last` (a calibration by `options` of this device) against `reference`,
 /// on a fresh plant of the device seeded `seed` with `faults` injected, as a later cycle finds

@@ -9,6 +9,7 @@ add_library(gravitas_dds STATIC
   health_msg.cpp
   health_view.cpp
   participant.cpp
+  progress_view.cpp
   qos.cpp
   security.cpp)
 target_include_directories(gravitas_dds PUBLIC ${PROJECT_SOURCE_DIR})

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -14,6 +15,7 @@
 
 #include "daemon/dds/conversions.hpp"
 #include "daemon/dds/health_msg.hpp"
+#include "daemon/dds/progress_view.hpp"
 #include "daemon/dds/sample_reader.hpp"
 
 namespace gravitas::daemon::dds {
@@ -261,7 +263,19 @@ int run_health_view(const HealthViewOptions& options, std::ostream& out, std::os
     }
     out.flush();
   };
+  // A running cycle's phases between the verdicts (not with a level filter: they have none).
+  std::optional<SampleReader<gravitas::msg::Progress>> progress;
+  if (options.min_level == diagnostics::Level::kOk) {
+    progress.emplace(participant, Channel::kProgress);
+  }
+  ProgressChanges changes;
   while (!stop.load()) {
+    for (auto& sample : progress ? progress->take() : std::vector<gravitas::msg::Progress>{}) {
+      if (device_matches(sample.device_id(), options.devices) && changes.changed(sample)) {
+        out << (json ? progress_json(sample) : progress_line(sample)) << "\n";
+        out.flush();
+      }
+    }
     for (auto& joint : reader.wait_and_take(std::chrono::milliseconds(200))) {
       if (!device_matches(joint.device_id(), options.devices)) {
         continue;

@@ -15,6 +15,23 @@ namespace gravitas::daemon {
 
 namespace {
 
+// The estimator's progress as the progress stream's samples, while the cycle runs: one at each
+// phase change and every simulated second (no parameters: the trace is stored with the result).
+class ProgressForwarder final : public estimator::CalibrationObserver {
+ public:
+  explicit ProgressForwarder(const service::ProgressFn& progress) : progress_(progress) {}
+  void on_progress(const estimator::CalibrationProgress& progress) override {
+    point_.time_s = progress.time_s;
+    point_.joint = progress.joint;
+    point_.phase.assign(progress.phase);
+    progress_(point_);
+  }
+
+ private:
+  const service::ProgressFn& progress_;
+  estimator::TracePoint point_;
+};
+
 class EstimatorCycleRunner final : public service::CycleRunner {
  public:
   EstimatorCycleRunner(const service::DeviceConfig& device)
@@ -33,20 +50,13 @@ class EstimatorCycleRunner final : public service::CycleRunner {
     }
     // The estimator polls `stop` every sample: a stop ends the calibration within one sample
     // period of device time, joints locked.
+    ProgressForwarder forwarder(progress);
     auto done = cycle::run_simulated_calibration(
         model_, cycle::cycle_seed(device_.seed, static_cast<std::int64_t>(cycle)), faults, options_,
-        stop);
+        stop, &forwarder);
     auto& result = done.result;
     if (result.interrupted || stop.stop_requested()) {
       return std::nullopt;
-    }
-    // The estimator reports its parameter evolution with the result, so the stream follows the
-    // calibration instead of accompanying it.
-    for (const auto& point : result.trace) {
-      if (stop.stop_requested()) {
-        return std::nullopt;
-      }
-      progress(point);
     }
     if (done.reference) {
       std::lock_guard lock(mutex_);

@@ -21,3 +21,8 @@ add_executable(estimator_tests
 )
 target_link_libraries(estimator_tests PRIVATE gravitas_estimator gravitas_warnings GTest::gtest_main)
 gtest_discover_tests(estimator_tests DISCOVERY_TIMEOUT 60)
+
+# The progress observer's test on its own: it needs only the estimator's public header.
+add_executable(estimator_progress_tests progress_observer_test.cpp)
+target_link_libraries(estimator_progress_tests PRIVATE gravitas_estimator gravitas_plant gravitas_warnings GTest::gtest_main)
+gtest_discover_tests(estimator_progress_tests DISCOVERY_TIMEOUT 60)

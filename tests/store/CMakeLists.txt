@@ -22,6 +22,11 @@ add_executable(time_parse_test time_parse_test.cpp duration_grammar_test.cpp)
 target_link_libraries(time_parse_test PRIVATE gravitas_cli gravitas_warnings GTest::gtest_main)
 gtest_discover_tests(time_parse_test)
 
+add_executable(calibration_progress_test calibration_progress_test.cpp)
+target_link_libraries(calibration_progress_test PRIVATE gravitas_cli gravitas_warnings
+  GTest::gtest_main)
+gtest_discover_tests(calibration_progress_test)
+
 find_package(SQLite3 REQUIRED)
 add_executable(store_open_test open_test.cpp)
 target_link_libraries(store_open_test PRIVATE
