@@ -48,14 +48,6 @@ CLI::Validator printable_line() {
                         "TEXT");
 }
 
-std::string fault_kinds() {
-  std::string out;
-  for (const auto& name : dds::fault_kind_names()) {
-    out += (out.empty() ? "" : ", ") + name;
-  }
-  return out;
-}
-
 const std::vector<Verb>& verbs() {
   static const std::vector<Verb> table{
       {"calibrate", "calibrate", "Run a full calibration of DEVICE now", true, {}},
@@ -79,7 +71,7 @@ const std::vector<Verb>& verbs() {
        "Inject a fault into DEVICE's simulated plant from its next cycle (gravitasd --test-mode "
        "only)",
        true,
-       {{"KIND", "kind", "", true},
+       {{"KIND", "kind", "the plant fault (docs/PLANT.md)", true},
         {"--joint", "joint", "the faulty joint (1-based)", true, CLI::Range(1, 1024)},
         {"--magnitude", "magnitude", "the fault's size, in the kind's unit (docs/PLANT.md)", false,
          CLI::Number},
@@ -222,9 +214,7 @@ void add_daemon_command(CLI::App& app) {
     }
     for (const auto& option : verb.options) {
       const std::string key = option.key;
-      const std::string help =
-          key == "kind" ? "the fault: " + fault_kinds() : std::string(option.help);
-      auto* added = command->add_option(option.name, request->given[key], help);
+      auto* added = command->add_option(option.name, request->given[key], option.help);
       if (key == "kind") {
         added->check(CLI::IsMember(dds::fault_kind_names()));
       }

@@ -1,6 +1,7 @@
-#include <toml++/toml.h>
-
+#include <charconv>
+#include <cstdio>
 #include <sstream>
+#include <string_view>
 
 #include "daemon/service/config.hpp"
 #include "daemon/time/duration.hpp"
@@ -9,74 +10,96 @@ namespace gravitas::daemon::service {
 
 namespace {
 
-toml::array strings(const std::vector<std::string>& values) {
-  toml::array out;
-  for (const auto& value : values) {
-    out.push_back(value);
+// A TOML basic string: quotes, backslashes and control characters escaped.
+std::string quoted(std::string_view text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (byte < 0x20 || byte == 0x7f) {
+      char escape[8];
+      std::snprintf(escape, sizeof escape, "\\u%04x", static_cast<unsigned>(byte));
+      out += escape;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+// The shortest text that reads back as the same double, always a TOML float.
+std::string number(double value) {
+  char text[64];
+  const auto [end, error] = std::to_chars(text, text + sizeof text, value);
+  std::string out(text, error == std::errc{} ? end : text);
+  if (out.find_first_of(".eEn") == std::string::npos) {
+    out += ".0";
   }
   return out;
 }
 
-std::string duration(std::chrono::milliseconds value) { return time::format_duration(value); }
+std::string duration(std::chrono::milliseconds value) {
+  return quoted(time::format_duration(value));
+}
+
+std::string strings(const std::vector<std::string>& values) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    out += (i == 0 ? "" : ", ") + quoted(values[i]);
+  }
+  return out + "]";
+}
+
+const char* boolean(bool value) { return value ? "true" : "false"; }
 
 }  // namespace
 
 std::string to_toml(const DaemonConfig& config) {
-  toml::table daemon{{"runner", std::string(to_string(config.runner))},
-                     {"test_mode", config.test_mode},
-                     {"cycles", static_cast<std::int64_t>(config.cycles)},
-                     {"workers", static_cast<std::int64_t>(config.workers)}};
-  toml::table schedule{{"interval", duration(config.interval)},
-                       {"check_interval", duration(config.check_interval)},
-                       {"jitter", config.jitter},
-                       {"cycle_timeout", duration(config.cycle_timeout)}};
-  toml::array devices;
+  std::ostringstream out;
+  out << "# gravitasd configuration in effect (file or embedded default, flags applied);\n"
+         "# gravitasd --config reads it back.\n\n";
+  out << "[daemon]\nrunner = " << quoted(to_string(config.runner))
+      << "\ntest_mode = " << boolean(config.test_mode) << "\ncycles = " << config.cycles
+      << "\nworkers = " << config.workers << "\n\n";
+  out << "[schedule]\ninterval = " << duration(config.interval)
+      << "\ncheck_interval = " << duration(config.check_interval)
+      << "\njitter = " << number(config.jitter)
+      << "\ncycle_timeout = " << duration(config.cycle_timeout) << "\n\n";
   for (const auto& device : config.devices) {
-    devices.push_back(toml::table{{"id", device.id},
-                                  {"model", device.model},
-                                  {"seed", static_cast<std::int64_t>(device.seed)},
-                                  {"method", std::string(estimator::to_string(device.method))}});
+    out << "[[device]]\nid = " << quoted(device.id) << "\nmodel = " << quoted(device.model)
+        << "\nseed = " << device.seed
+        << "\nmethod = " << quoted(estimator::to_string(device.method)) << "\n\n";
   }
   const auto& t = config.thresholds;
-  toml::table thresholds{
-      {"max_current_fraction_warn", t.cycle.max_current_fraction_warn},
-      {"gain_ci95_halfwidth_warn_percent", t.cycle.gain_ci95_halfwidth_warn_percent},
-      {"offset_ci95_halfwidth_warn_deg", t.cycle.offset_ci95_halfwidth_warn_deg},
-      {"stale_after_intervals", static_cast<std::int64_t>(t.stale_after_intervals)}};
+  out << "[thresholds]\nmax_current_fraction_warn = " << number(t.cycle.max_current_fraction_warn)
+      << "\ngain_ci95_halfwidth_warn_percent = " << number(t.cycle.gain_ci95_halfwidth_warn_percent)
+      << "\noffset_ci95_halfwidth_warn_deg = " << number(t.cycle.offset_ci95_halfwidth_warn_deg)
+      << "\nstale_after_intervals = " << t.stale_after_intervals << "\n\n";
   const auto& r = config.retention;
-  toml::table storage{{"path", config.storage_path},
-                      {"retention_interval", duration(r.interval)},
-                      {"trace_max_age_days", r.trace_max_age_days},
-                      {"verdict_max_age_days", r.verdict_max_age_days},
-                      {"cycle_max_age_days", r.cycle_max_age_days}};
-  toml::table dds{{"domain", static_cast<std::int64_t>(config.domain_id)},
-                  {"localhost_only", config.network.localhost_only},
-                  {"interfaces", strings(config.network.interfaces)},
-                  {"peers", strings(config.network.peers)},
-                  {"liveliness_lease", duration(config.liveliness_lease)},
-                  {"diagnostics_period", duration(config.diagnostics_period)},
-                  {"discovery_servers", strings(config.network.discovery_servers)}};
-  if (const auto& s = config.network.security) {
-    dds.insert("security", toml::table{{"identity_ca", s->identity_ca},
-                                       {"certificate", s->certificate},
-                                       {"private_key", s->private_key},
-                                       {"permissions_ca", s->permissions_ca},
-                                       {"governance", s->governance},
-                                       {"permissions", s->permissions}});
+  out << "[storage]\npath = " << quoted(config.storage_path)
+      << "\nretention_interval = " << duration(r.interval)
+      << "\ntrace_max_age_days = " << number(r.trace_max_age_days)
+      << "\nverdict_max_age_days = " << number(r.verdict_max_age_days)
+      << "\ncycle_max_age_days = " << number(r.cycle_max_age_days) << "\n\n";
+  const auto& n = config.network;
+  out << "[dds]\ndomain = " << config.domain_id
+      << "\nlocalhost_only = " << boolean(n.localhost_only)
+      << "\ninterfaces = " << strings(n.interfaces) << "\npeers = " << strings(n.peers)
+      << "\nliveliness_lease = " << duration(config.liveliness_lease)
+      << "\ndiagnostics_period = " << duration(config.diagnostics_period)
+      << "\ndiscovery_servers = " << strings(n.discovery_servers) << "\n\n";
+  if (const auto& s = n.security) {
+    out << "[dds.security]\nidentity_ca = " << quoted(s->identity_ca)
+        << "\ncertificate = " << quoted(s->certificate)
+        << "\nprivate_key = " << quoted(s->private_key)
+        << "\npermissions_ca = " << quoted(s->permissions_ca)
+        << "\ngovernance = " << quoted(s->governance)
+        << "\npermissions = " << quoted(s->permissions) << "\n\n";
   }
-  toml::table root{
-      {"daemon", std::move(daemon)},
-      {"schedule", std::move(schedule)},
-      {"device", std::move(devices)},
-      {"thresholds", std::move(thresholds)},
-      {"storage", std::move(storage)},
-      {"dds", std::move(dds)},
-      {"commands", toml::table{{"token", config.command_token}}},
-      {"synthetic", toml::table{{"cycle_time", duration(config.synthetic_cycle_time)}}}};
-  std::ostringstream out;
-  out << "# gravitasd configuration in effect (file or embedded default, flags applied); "
-         "gravitasd --config reads it back.\n"
-      << toml::toml_formatter(root) << '\n';
+  out << "[commands]\ntoken = " << quoted(config.command_token) << "\n\n";
+  out << "[synthetic]\ncycle_time = " << duration(config.synthetic_cycle_time) << "\n";
   return out.str();
 }
 

@@ -33,14 +33,15 @@ TEST_F(GravitasdTest, PrintConfigPrintsTheMergedConfigurationWhichReadsBackTheSa
                                             "17", "--test-mode", "--db", path("flag.db")});
   ASSERT_EQ(code, 0) << merged;
   // The flags' values, not the file's; the file's values the flags leave alone.
-  for (const std::string line :
-       {"interval = \"2h\"", "check_interval = \"5m", "domain = 17", "test_mode = true",
-        "path = \"" + path("flag.db") + "\"", "runner = \"synthetic\"", "workers = 3",
-        "jitter = 0.25", "method = \"paper\"", "id = \"right\"", "trace_max_age_days = 12.5",
-        "liveliness_lease = \"1.5s\"", "offset_ci95_halfwidth_warn_deg = 0.3", "127.0.0.1:11811"}) {
+  for (const std::string& line : std::vector<std::string>{
+           "interval = \"2h\"", "check_interval = \"5m", "domain = 17", "test_mode = true",
+           "path = \"" + path("flag.db") + "\"", "runner = \"synthetic\"", "workers = 3",
+           "jitter = 0.25", "method = \"paper\"", "id = \"right\"", "trace_max_age_days = 12.5",
+           "liveliness_lease = \"1s500ms\"", "offset_ci95_halfwidth_warn_deg = 0.3",
+           "127.0.0.1:11811"}) {
     EXPECT_NE(merged.find(line), std::string::npos) << line << " in\n" << merged;
   }
-  EXPECT_EQ(merged.find("interval = \"1h\""), std::string::npos) << merged;
+  EXPECT_EQ(merged.find("\ninterval = \"1h\""), std::string::npos) << merged;
 
   const auto printed = write_config("printed.toml", merged);
   const auto [again_code, again] = print_config({"--config", printed});

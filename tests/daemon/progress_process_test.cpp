@@ -71,8 +71,8 @@ TEST_F(GravitasdTest, ACyclePublishesItsProgressWhileItRunsAndHealthFollowShowsI
   // The first sample came at the start of the cycle, not with its end: after the cycle's
   // result less than half its wall time earlier would mean a replay after the cycle.
   const double lead_s = std::chrono::duration<double>(result_at - arrivals.front().at).count();
-  EXPECT_GT(lead_s, 0.5 * result->wall_time_s)
-      << "first progress " << lead_s << " s before the result of a " << result->wall_time_s
+  EXPECT_GT(lead_s, 0.5 * result->wall_time_s())
+      << "first progress " << lead_s << " s before the result of a " << result->wall_time_s()
       << " s cycle";
   std::set<std::string> phases;
   double last_time = -1.0;
