@@ -263,16 +263,17 @@ int run_health_view(const HealthViewOptions& options, std::ostream& out, std::os
     }
     out.flush();
   };
-  // A running cycle's phases between the verdicts (not with a level filter: they have none).
+  // A running cycle's phases between the verdicts, in the table only (the JSON stream stays one
+  // health object per line) and not with a level filter (phases have no level).
   std::optional<SampleReader<gravitas::msg::Progress>> progress;
-  if (options.min_level == diagnostics::Level::kOk) {
+  if (!json && options.min_level == diagnostics::Level::kOk) {
     progress.emplace(participant, Channel::kProgress);
   }
   ProgressChanges changes;
   while (!stop.load()) {
     for (auto& sample : progress ? progress->take() : std::vector<gravitas::msg::Progress>{}) {
       if (device_matches(sample.device_id(), options.devices) && changes.changed(sample)) {
-        out << (json ? progress_json(sample) : progress_line(sample)) << "\n";
+        out << progress_line(sample) << "\n";
         out.flush();
       }
     }

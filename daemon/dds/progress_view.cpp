@@ -1,7 +1,6 @@
 #include "daemon/dds/progress_view.hpp"
 
 #include <cstdio>
-#include <nlohmann/json.hpp>
 
 namespace gravitas::daemon::dds {
 
@@ -16,16 +15,6 @@ std::string progress_line(const gravitas::msg::Progress& progress) {
   const std::string where =
       progress.joint() > 0 ? "joint " + std::to_string(progress.joint()) + " " : std::string();
   return head + "calibrating " + where + progress.phase() + " phase " + seconds;
-}
-
-std::string progress_json(const gravitas::msg::Progress& progress) {
-  return nlohmann::json{{"progress",
-                         {{"device_id", progress.device_id()},
-                          {"cycle", progress.cycle()},
-                          {"joint", progress.joint()},
-                          {"phase", progress.phase()},
-                          {"time_s", progress.time_s()}}}}
-      .dump();
 }
 
 bool ProgressChanges::changed(const gravitas::msg::Progress& progress) {

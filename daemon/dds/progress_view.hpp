@@ -16,9 +16,6 @@ namespace gravitas::daemon::dds {
 /// "calibration done" at the end); time_s is the cycle's simulated time.
 [[nodiscard]] std::string progress_line(const gravitas::msg::Progress& progress);
 
-/// {"progress": {device_id, cycle, joint, phase, time_s}} as one compact JSON line.
-[[nodiscard]] std::string progress_json(const gravitas::msg::Progress& progress);
-
 /// Remembers each device's last (cycle, joint, phase) to tell a change from a periodic sample.
 class ProgressChanges {
  public:
