@@ -2,6 +2,7 @@
 # Add a subcommand: put its file here and one add_*_command call in main.cpp.
 add_library(gravitas_cli
   calibrate_command.cpp
+  calibration_progress.cpp
   check_command.cpp
   cli_common.cpp
   drift_command.cpp
@@ -22,5 +23,5 @@ target_link_libraries(gravitas_cli
 
 add_executable(gravitas main.cpp)
 target_link_libraries(gravitas PRIVATE gravitas_cli gravitas_health_command gravitas_rebaseline_command
-  gravitas_warnings)
+  gravitas_daemon_command gravitas_warnings)
 install(TARGETS gravitas RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -34,9 +34,10 @@ plant::SimulatedHand faulted_hand(const plant::DeviceModel& device, std::uint64_
 estimator::CalibrationResult calibrate_hardware(plant::HardwareInterface& hardware,
                                                 std::uint64_t seed,
                                                 const estimator::CalibrationOptions& options,
-                                                const std::stop_token& stop) {
+                                                const std::stop_token& stop,
+                                                estimator::CalibrationObserver* observer) {
   const auto start = std::chrono::steady_clock::now();
-  estimator::CalibrationResult result = estimator::calibrate(hardware, options, stop);
+  estimator::CalibrationResult result = estimator::calibrate(hardware, options, stop, observer);
   result.seed = seed;
   result.wall_time_s = seconds_since(start);
   return result;
@@ -61,8 +62,10 @@ estimator::CheckResult check_hardware(plant::HardwareInterface& hardware, std::u
 CalibrationWithReference calibrate_with_reference(plant::HardwareInterface& hardware,
                                                   std::uint64_t seed,
                                                   const estimator::CalibrationOptions& options,
-                                                  const std::stop_token& stop) {
-  CalibrationWithReference out{calibrate_hardware(hardware, seed, options, stop), std::nullopt};
+                                                  const std::stop_token& stop,
+                                                  estimator::CalibrationObserver* observer) {
+  CalibrationWithReference out{calibrate_hardware(hardware, seed, options, stop, observer),
+                               std::nullopt};
   if (out.result.interrupted || stop.stop_requested()) {
     return out;
   }
@@ -79,18 +82,20 @@ estimator::CalibrationResult run_simulated_cycle(const plant::DeviceModel& devic
                                                  std::uint64_t seed,
                                                  const std::vector<plant::FaultSpec>& faults,
                                                  const estimator::CalibrationOptions& options,
-                                                 const std::stop_token& stop) {
+                                                 const std::stop_token& stop,
+                                                 estimator::CalibrationObserver* observer) {
   plant::SimulatedHand hand = faulted_hand(device, seed, faults);
-  return calibrate_hardware(hand, seed, options, stop);
+  return calibrate_hardware(hand, seed, options, stop, observer);
 }
 
 CalibrationWithReference run_simulated_calibration(const plant::DeviceModel& device,
                                                    std::uint64_t seed,
                                                    const std::vector<plant::FaultSpec>& faults,
                                                    const estimator::CalibrationOptions& options,
-                                                   const std::stop_token& stop) {
+                                                   const std::stop_token& stop,
+                                                   estimator::CalibrationObserver* observer) {
   plant::SimulatedHand hand = faulted_hand(device, seed, faults);
-  return calibrate_with_reference(hand, seed, options, stop);
+  return calibrate_with_reference(hand, seed, options, stop, observer);
 }
 
 estimator::CheckResult run_simulated_check(const plant::DeviceModel& device, std::uint64_t seed,

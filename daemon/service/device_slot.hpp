@@ -36,6 +36,9 @@ struct DeviceSlot {
   bool calibration_commanded = false;
   bool waiting_for_window = false;  ///< logged once per wait for schedule.window
   Clock::time_point next_check;     ///< when the next quick check is due
+  /// A check command: the next cycle is a quick check whatever the schedule, when one can be
+  /// (no calibration due, a converged one to check against).
+  bool check_requested = false;
   Clock::time_point last_completed;
   bool stale = false;
   HealthRecord last_health;  ///< the latest verdict, as published (before the store mark)

@@ -41,8 +41,9 @@ void Service::Impl::start_cycle(DeviceSlot& slot, Clock::time_point now) {
   // while there is a converged calibration with its reference to check against. Intervals are
   // between cycle starts, moved by the jitter.
   const bool checks = config.check_interval.count() > 0;
+  const bool scheduled_check = checks && now < slot.next_calibration;
   CycleKind kind =
-      checks && !slot.calibration_due && now < slot.next_calibration && slot.runner->can_check()
+      (scheduled_check || slot.check_requested) && !slot.calibration_due && slot.runner->can_check()
           ? CycleKind::kCheck
           : CycleKind::kCalibration;
   // Outside the maintenance window a full calibration waits for it, unless a command asked for
@@ -70,6 +71,7 @@ void Service::Impl::start_cycle(DeviceSlot& slot, Clock::time_point now) {
   }
   slot.waiting_for_window = false;
   slot.calibration_commanded = false;
+  slot.check_requested = false;
   if (kind == CycleKind::kCalibration) {
     slot.next_calibration =
         now + jittered_interval(config.interval, config.jitter, slot.config.id, stamp.cycle);

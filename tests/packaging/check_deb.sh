@@ -62,8 +62,8 @@ check "Depends on systemd (sysusers) and, through dpkg-shlibdeps, Fast DDS" \
          grep '^Depends:' '${work}/control/control' | grep -q 'libfastrtps'"
 check "conffiles lists /etc/gravitas/gravitasd.toml" \
   grep -qx /etc/gravitas/gravitasd.toml "${work}/control/conffiles"
-check "the conffile is the embedded default (gravitasd --print-config)" \
-  sh -c "'${build}/bin/gravitasd' --print-config | cmp - '${root}/etc/gravitas/gravitasd.toml'"
+check "the conffile is the embedded default (gravitasd --print-default-config)" \
+  sh -c "'${build}/bin/gravitasd' --print-default-config | cmp - '${root}/etc/gravitas/gravitasd.toml'"
 check "the packaged gravitasd reads /etc/gravitas/gravitasd.toml without --config" \
   sh -c "'${root}/usr/bin/gravitasd' --help | grep -q /etc/gravitas/gravitasd.toml"
 
