@@ -5,6 +5,7 @@ add_subdirectory(time)
 # DDS types, DDS and the service. idl/ and systemd/ sit at the top level but are only
 # used by the daemon.
 add_subdirectory(${PROJECT_SOURCE_DIR}/idl ${PROJECT_BINARY_DIR}/idl)
+add_subdirectory(pace)
 add_subdirectory(dds)
 add_subdirectory(service)
 add_subdirectory(cli)

@@ -29,7 +29,16 @@ plant::SimulatedHand faulted_hand(const plant::DeviceModel& device, std::uint64_
   return hand;
 }
 
-estimator::CalibrationResult calibrate_on(plant::SimulatedHand& hand, std::uint64_t seed,
+void in_scope(const HardwareScope& scope, plant::HardwareInterface& device,
+              const std::function<void(plant::HardwareInterface&)>& body) {
+  if (scope) {
+    scope(device, body);
+  } else {
+    body(device);
+  }
+}
+
+estimator::CalibrationResult calibrate_on(plant::HardwareInterface& hand, std::uint64_t seed,
                                           const estimator::CalibrationOptions& options,
                                           const std::stop_token& stop) {
   const auto start = std::chrono::steady_clock::now();
@@ -39,7 +48,7 @@ estimator::CalibrationResult calibrate_on(plant::SimulatedHand& hand, std::uint6
   return result;
 }
 
-estimator::CheckResult check_on(const plant::DeviceModel& device, plant::SimulatedHand& hand,
+estimator::CheckResult check_on(const plant::DeviceModel& device, plant::HardwareInterface& hand,
                                 std::uint64_t seed, const estimator::CalibrationOptions& options,
                                 const estimator::CalibrationResult& last,
                                 const estimator::CheckResult* reference,
@@ -70,18 +79,22 @@ CalibrationWithReference run_simulated_calibration(const plant::DeviceModel& dev
                                                    std::uint64_t seed,
                                                    const std::vector<plant::FaultSpec>& faults,
                                                    const estimator::CalibrationOptions& options,
-                                                   const std::stop_token& stop) {
+                                                   const std::stop_token& stop,
+                                                   const HardwareScope& scope) {
   plant::SimulatedHand hand = faulted_hand(device, seed, faults);
-  CalibrationWithReference out{calibrate_on(hand, seed, options, stop), std::nullopt};
-  if (out.result.interrupted || stop.stop_requested()) {
-    return out;
-  }
-  // The reference belongs to the calibration: taken at once, on the plant it calibrated.
-  estimator::CheckResult reference =
-      check_on(device, hand, seed, options, out.result, nullptr, stop);
-  if (reference.status == "ok") {
-    out.reference = std::move(reference);
-  }
+  CalibrationWithReference out;
+  in_scope(scope, hand, [&](plant::HardwareInterface& hardware) {
+    out.result = calibrate_on(hardware, seed, options, stop);
+    if (out.result.interrupted || stop.stop_requested()) {
+      return;
+    }
+    // The reference belongs to the calibration: taken at once, on the plant it calibrated.
+    estimator::CheckResult reference =
+        check_on(device, hardware, seed, options, out.result, nullptr, stop);
+    if (reference.status == "ok") {
+      out.reference = std::move(reference);
+    }
+  });
   return out;
 }
 
@@ -90,9 +103,14 @@ estimator::CheckResult run_simulated_check(const plant::DeviceModel& device, std
                                            const estimator::CalibrationOptions& options,
                                            const estimator::CalibrationResult& last,
                                            const estimator::CheckResult& reference,
-                                           const std::stop_token& stop) {
+                                           const std::stop_token& stop,
+                                           const HardwareScope& scope) {
   plant::SimulatedHand hand = faulted_hand(device, seed, faults);
-  return check_on(device, hand, seed, options, last, &reference, stop);
+  estimator::CheckResult result;
+  in_scope(scope, hand, [&](plant::HardwareInterface& hardware) {
+    result = check_on(device, hardware, seed, options, last, &reference, stop);
+  });
+  return result;
 }
 
 }  // namespace gravitas::daemon::cycle

@@ -4,6 +4,7 @@
 // so the harness measures exactly what the daemon does.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <stop_token>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "estimator/quick_check.hpp"
 #include "plant/device_model.hpp"
 #include "plant/fault.hpp"
+#include "plant/hardware_interface.hpp"
 
 namespace gravitas::daemon::cycle {
 
@@ -25,6 +27,12 @@ namespace gravitas::daemon::cycle {
   fault.magnitude = magnitude;
   return fault;
 }
+
+/// How a cycle uses its device: calls `body` once with the device it is to use. A runner's
+/// decorator (the daemon's pacing, daemon/pace) wraps `device` and may run `body` on a thread
+/// of its own; an empty scope calls body(device) in the calling thread.
+using HardwareScope = std::function<void(
+    plant::HardwareInterface& device, const std::function<void(plant::HardwareInterface&)>& body)>;
 
 /// Plant noise seed of cycle `cycle` of a device seeded `device_seed`: distinct per cycle and
 /// per device, reproducible.
@@ -49,20 +57,22 @@ struct CalibrationWithReference {
   std::optional<estimator::CheckResult> reference;
 };
 
-/// run_simulated_cycle(), then the reference sweep on the same plant unless interrupted.
+/// run_simulated_cycle(), then the reference sweep on the same plant unless interrupted, both
+/// inside one `scope`.
 [[nodiscard]] CalibrationWithReference run_simulated_calibration(
     const plant::DeviceModel& device, std::uint64_t seed,
     const std::vector<plant::FaultSpec>& faults, const estimator::CalibrationOptions& options,
-    const std::stop_token& stop = {});
+    const std::stop_token& stop = {}, const HardwareScope& scope = {});
 
 /// The quick check of `last` (a calibration by `options` of this device) against `reference`,
 /// on a fresh plant of the device seeded `seed` with `faults` injected, as a later cycle finds
 /// it. Throws std::invalid_argument only for a fault that does not fit the device. A requested
-/// `stop` ends it within a sample; the result is then `interrupted`.
+/// `stop` ends it within a sample; the result is then `interrupted`. The plant is used inside
+/// `scope`.
 [[nodiscard]] estimator::CheckResult run_simulated_check(
     const plant::DeviceModel& device, std::uint64_t seed,
     const std::vector<plant::FaultSpec>& faults, const estimator::CalibrationOptions& options,
     const estimator::CalibrationResult& last, const estimator::CheckResult& reference,
-    const std::stop_token& stop = {});
+    const std::stop_token& stop = {}, const HardwareScope& scope = {});
 
 }  // namespace gravitas::daemon::cycle

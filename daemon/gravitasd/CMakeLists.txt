@@ -2,6 +2,6 @@
 # CMAKE_RUNTIME_OUTPUT_DIRECTORY); cmake/dev.sh runs it there.
 add_executable(gravitasd cycle_sink_factory.cpp estimator_cycle_runner.cpp main.cpp options.cpp)
 target_link_libraries(gravitasd
-  PRIVATE gravitas_service gravitas_store gravitas_time gravitas_cycle gravitas_plant CLI11::CLI11 gravitas_warnings)
+  PRIVATE gravitas_service gravitas_store gravitas_time gravitas_cycle gravitas_pace gravitas_plant CLI11::CLI11 gravitas_warnings)
 target_compile_definitions(gravitasd PRIVATE GRAVITAS_VERSION="${PROJECT_VERSION}")
 install(TARGETS gravitasd RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR})

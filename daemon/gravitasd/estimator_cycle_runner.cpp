@@ -1,5 +1,6 @@
 #include "daemon/gravitasd/estimator_cycle_runner.hpp"
 
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
@@ -7,6 +8,8 @@
 #include <vector>
 
 #include "daemon/cycle/simulated_cycle.hpp"
+#include "daemon/pace/paced_run.hpp"
+#include "daemon/service/log.hpp"
 #include "estimator/calibration.hpp"
 #include "plant/device_loader.hpp"
 #include "plant/unit_variation.hpp"
@@ -17,8 +20,9 @@ namespace {
 
 class EstimatorCycleRunner final : public service::CycleRunner {
  public:
-  EstimatorCycleRunner(const service::DeviceConfig& device)
+  EstimatorCycleRunner(const service::DaemonConfig& config, const service::DeviceConfig& device)
       : device_(device),
+        pace_(service::pace_for(config, device)),
         // The device's seed is its unit (manufacturing variation) and seeds its cycles' noise.
         model_(plant::manufacture_unit(plant::load_device(device.model), device.seed)),
         options_(estimator::options_for(device.method)) {}
@@ -33,13 +37,15 @@ class EstimatorCycleRunner final : public service::CycleRunner {
     }
     // The estimator polls `stop` every sample: a stop ends the calibration within one sample
     // period of device time, joints locked.
+    std::optional<pace::PacedRun> paced;
     auto done = cycle::run_simulated_calibration(
         model_, cycle::cycle_seed(device_.seed, static_cast<std::int64_t>(cycle)), faults, options_,
-        stop);
+        stop, pace_scope(paced));
     auto& result = done.result;
     if (result.interrupted || stop.stop_requested()) {
       return std::nullopt;
     }
+    settle_pace(cycle, paced);
     // The estimator reports its parameter evolution with the result, so the stream follows the
     // calibration instead of accompanying it.
     for (const auto& point : result.trace) {
@@ -71,12 +77,14 @@ class EstimatorCycleRunner final : public service::CycleRunner {
     if (!last) {
       throw std::logic_error("a quick check of " + device_.id + " without a calibration");
     }
+    std::optional<pace::PacedRun> paced;
     auto result = cycle::run_simulated_check(
         model_, cycle::cycle_seed(device_.seed, static_cast<std::int64_t>(cycle)), faults, options_,
-        last->result, last->reference, stop);
+        last->result, last->reference, stop, pace_scope(paced));
     if (result.interrupted || stop.stop_requested()) {
       return std::nullopt;
     }
+    settle_pace(cycle, paced);
     result.device = device_.model;
     return result;
   }
@@ -108,12 +116,47 @@ class EstimatorCycleRunner final : public service::CycleRunner {
     estimator::CheckResult reference;
   };
 
+  // With pace = "realtime" the cycle's plant is paced on a real-time thread (daemon/pace), its
+  // figures landing in `out`; else the cycle runs as fast as it can on the calling thread.
+  cycle::HardwareScope pace_scope(std::optional<pace::PacedRun>& out) const {
+    if (pace_.mode != pace::PaceMode::kRealtime) {
+      return {};
+    }
+    return [this, &out](plant::HardwareInterface& device,
+                        const std::function<void(plant::HardwareInterface&)>& body) {
+      out = pace::run_paced(device, pace_, body);
+    };
+  }
+
+  // Logs a paced cycle's figures; throws (the service then records the cycle as failed, ERROR
+  // with the reason, nothing stored or diagnosed) when it missed too many deadlines.
+  void settle_pace(std::uint64_t cycle, const std::optional<pace::PacedRun>& paced) const {
+    if (!paced) {
+      return;
+    }
+    if (!paced->grant.warning.empty()) {
+      static std::once_flag warned;
+      std::call_once(warned, [&] {
+        service::log(
+            service::Priority::kWarning,
+            "gravitasd: paced mode without full real-time rights: " + paced->grant.warning);
+      });
+    }
+    const std::string figures = pace::describe(*paced);
+    service::log(service::Priority::kInfo,
+                 device_.id + " cycle " + std::to_string(cycle) + " paced: " + figures);
+    if (const auto why = pace::abandon_reason(paced->figures, pace_)) {
+      throw std::runtime_error(*why + " (" + figures + ")");
+    }
+  }
+
   std::vector<plant::FaultSpec> current_faults() const {
     std::lock_guard lock(mutex_);
     return faults_;
   }
 
   service::DeviceConfig device_;
+  pace::PaceSettings pace_;
   plant::DeviceModel model_;
   estimator::CalibrationOptions options_;
   mutable std::mutex mutex_;
@@ -123,10 +166,10 @@ class EstimatorCycleRunner final : public service::CycleRunner {
 
 }  // namespace
 
-std::unique_ptr<service::CycleRunner> make_estimator_runner(const service::DaemonConfig& /*config*/,
+std::unique_ptr<service::CycleRunner> make_estimator_runner(const service::DaemonConfig& config,
                                                             const service::DeviceConfig& device) {
   try {
-    return std::make_unique<EstimatorCycleRunner>(device);
+    return std::make_unique<EstimatorCycleRunner>(config, device);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("device " + device.id + ": " + e.what());
   }

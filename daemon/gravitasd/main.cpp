@@ -40,6 +40,9 @@ int main(int argc, char** argv) {
   app.add_flag("--test-mode", options.test_mode,
                "accept fault injection over the DDS command topic (tests and the harness only)");
   app.add_option("--runner", options.runner, "cycle runner: estimator or synthetic");
+  app.add_option("--pace", options.pace,
+                 "pacing of the 1 kHz loop: none or realtime (daemon.pace; a device's own "
+                 "pace wins)");
   app.add_flag("-v,--verbose", options.verbose, "also log debug records");
   app.add_flag("--print-config", print_config, "print the embedded default configuration");
   CLI11_PARSE(app, argc, argv);

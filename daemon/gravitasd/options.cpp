@@ -50,6 +50,9 @@ service::DaemonConfig resolve_config(const DaemonOptions& options) {
   if (options.runner) {
     config.runner = service::parse_runner(*options.runner, config.source);
   }
+  if (options.pace) {
+    config.pace.mode = service::parse_pace(*options.pace, "command line", "--pace");
+  }
   // --db, else storage.path, else $GRAVITAS_DB, $STATE_DIRECTORY/history.db, /var/lib/gravitas.
   config.storage_path =
       store::resolve_database_path(config.storage_path.empty()

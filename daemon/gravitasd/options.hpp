@@ -18,6 +18,7 @@ struct DaemonOptions {
   std::vector<std::string> devices;
   bool test_mode = false;
   std::optional<std::string> runner;
+  std::optional<std::string> pace;
   bool verbose = false;
 };
 

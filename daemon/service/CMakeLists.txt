@@ -19,5 +19,5 @@ add_library(gravitas_service STATIC
   synthetic_cycle_runner.cpp)
 target_include_directories(gravitas_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_service
-  PUBLIC gravitas_dds gravitas_time gravitas_estimator gravitas_plant gravitas_diagnostics tomlplusplus::tomlplusplus
+  PUBLIC gravitas_dds gravitas_pace gravitas_time gravitas_estimator gravitas_plant gravitas_diagnostics tomlplusplus::tomlplusplus
   PRIVATE gravitas_warnings PkgConfig::LIBSYSTEMD)

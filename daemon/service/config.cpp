@@ -33,6 +33,18 @@ test_mode = false
 cycles = 0
 # Cycles that run at once, each on its own thread (0: one per core the machine has).
 workers = 0
+# Pacing of the 1 kHz loop of every device that does not set its own `pace` (a [[device]]'s
+# `pace` wins over this and over --pace, which sets this). "none": as fast as the CPU allows
+# (simulated devices). "realtime": one period of wall time per sample against absolute
+# deadlines, on a SCHED_FIFO thread with memory locked where permitted (docs/REALTIME.md; a
+# warning says what is missing where not, and pacing goes on at normal priority).
+pace = "none"
+# SCHED_FIFO priority of a paced loop's thread, 1..99.
+pace_priority = 80
+# A paced cycle that missed more than this fraction of its deadlines (woke over 200 us late,
+# or its work overran the period) is abandoned: logged as an error with its figures, the
+# device's health says so, nothing of it is stored or diagnosed. 0..1.
+pace_max_miss_fraction = 0.01
 
 [schedule]
 # Time between the starts of two full calibrations of a device: "0" (back to back), "500ms",
@@ -56,6 +68,7 @@ id = "hand-1"       # unique in this daemon: the DDS key and the store's device 
 model = "two-link"  # embedded model ("two-link", "six-dof") or a device TOML file
 seed = 1            # simulator seed of this instance
 method = "default"  # calibration method: "default" or "paper"
+# pace = "realtime" # this device's pacing, "none" or "realtime" (default: daemon.pace)
 
 [thresholds]
 # Limits on each converged cycle's own figures (WARN past one), applied by diagnostics beside drift.
@@ -244,7 +257,9 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
 
   const auto* daemon = subtable(root, source, "daemon");
   if (daemon != nullptr) {
-    check_keys(*daemon, source, "daemon", {"runner", "test_mode", "cycles", "workers"});
+    check_keys(*daemon, source, "daemon",
+               {"runner", "test_mode", "cycles", "workers", "pace", "pace_priority",
+                "pace_max_miss_fraction"});
   }
   std::string runner(to_string(config.runner));
   read_value(daemon, source, "daemon.", "runner", runner, "string");
@@ -259,6 +274,20 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
     fail(source, "daemon.workers", "must be 0..1024 (0: one per core)");
   }
   config.workers = static_cast<unsigned>(workers);
+  std::string pace(pace::to_string(config.pace.mode));
+  read_value(daemon, source, "daemon.", "pace", pace, "string");
+  config.pace.mode = parse_pace(pace, source, "daemon.pace");
+  std::int64_t priority = config.pace.priority;
+  read_value(daemon, source, "daemon.", "pace_priority", priority, "integer");
+  if (priority < 1 || priority > 99) {
+    fail(source, "daemon.pace_priority", "must be a SCHED_FIFO priority, 1..99");
+  }
+  config.pace.priority = static_cast<int>(priority);
+  read_value(daemon, source, "daemon.", "pace_max_miss_fraction", config.pace.max_miss_fraction,
+             "number");
+  if (!(config.pace.max_miss_fraction >= 0.0 && config.pace.max_miss_fraction <= 1.0)) {
+    fail(source, "daemon.pace_max_miss_fraction", "must be a fraction of the deadlines, 0..1");
+  }
 
   const auto* schedule = subtable(root, source, "schedule");
   if (schedule != nullptr) {
@@ -294,7 +323,7 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
         fail(source, "device[" + std::to_string(index) + "]", "must be a table");
       }
       check_keys(*table, source, "device[" + std::to_string(index) + "]",
-                 {"id", "model", "seed", "method"});
+                 {"id", "model", "seed", "method", "pace"});
       DeviceConfig device;
       read_value(table, source, prefix, "id", device.id, "string");
       read_value(table, source, prefix, "model", device.model, "string");
@@ -315,6 +344,11 @@ DaemonConfig parse_config(std::string_view toml_text, std::string_view source) {
              "must be \"default\" or \"paper\", not \"" + method + "\"");
       }
       device.method = *parsed_method;
+      if (table->contains("pace")) {
+        std::string device_pace;
+        read_value(table, source, prefix, "pace", device_pace, "string");
+        device.pace = parse_pace(device_pace, source, "device " + device.id + ".pace");
+      }
       config.devices.push_back(device);
       ++index;
     }
@@ -494,6 +528,21 @@ RunnerKind parse_runner(std::string_view text, std::string_view source) {
   }
   fail(source, "daemon.runner",
        "must be \"estimator\" or \"synthetic\", not \"" + std::string(text) + "\"");
+}
+
+pace::PaceMode parse_pace(std::string_view text, std::string_view source, std::string_view key) {
+  const auto mode = pace::pace_mode_from_string(text);
+  if (!mode) {
+    fail(source, std::string(key),
+         "must be \"none\" or \"realtime\", not \"" + std::string(text) + "\"");
+  }
+  return *mode;
+}
+
+pace::PaceSettings pace_for(const DaemonConfig& config, const DeviceConfig& device) {
+  pace::PaceSettings settings = config.pace;
+  settings.mode = device.pace.value_or(config.pace.mode);
+  return settings;
 }
 
 void validate(const DaemonConfig& config) {

@@ -4,11 +4,13 @@
 
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "daemon/dds/network_settings.hpp"
+#include "daemon/pace/pace_settings.hpp"
 #include "diagnostics/cycle_limits.hpp"
 #include "estimator/calibration.hpp"
 
@@ -19,6 +21,8 @@ struct DeviceConfig {
   std::string model;  ///< embedded model name ("two-link", "six-dof") or a device TOML file
   std::uint64_t seed = 1;
   estimator::Method method = estimator::Method::kDefault;  ///< parsed from "default" or "paper"
+  /// [[device]] pace: overrides the daemon's (daemon.pace, --pace); nullopt: the daemon's.
+  std::optional<pace::PaceMode> pace;
 };
 
 /// What runs the devices' cycles (daemon.runner, --runner; see embedded_config()).
@@ -71,8 +75,18 @@ struct DaemonConfig {
   std::chrono::milliseconds diagnostics_period{1000};  ///< rt/diagnostics republished; 0: never
   std::string command_token;
   std::chrono::milliseconds synthetic_cycle_time{200};
+  /// daemon.pace (--pace), pace_priority, pace_max_miss_fraction: the devices' default pacing.
+  pace::PaceSettings pace;
   std::string source;  ///< where it came from, for messages
 };
+
+/// The pacing of `device`'s cycles: the daemon's settings with the device's own mode, if any.
+[[nodiscard]] pace::PaceSettings pace_for(const DaemonConfig& config, const DeviceConfig& device);
+
+/// Reads a pace mode's spelling. Throws std::invalid_argument "<source>: <key>: must be "none"
+/// or "realtime", not "<text>"".
+[[nodiscard]] pace::PaceMode parse_pace(std::string_view text, std::string_view source,
+                                        std::string_view key);
 
 /// The embedded default configuration (TOML, with a comment on every key).
 [[nodiscard]] std::string_view embedded_config();

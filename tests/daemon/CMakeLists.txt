@@ -39,6 +39,7 @@ target_compile_definitions(gravitas_systemd_tests PRIVATE
   GRAVITASD_PATH="$<TARGET_FILE:gravitasd>"
   INSTALLED_UNIT_PATH="${PROJECT_BINARY_DIR}/systemd/gravitas.service"
   BUILD_TREE_UNIT_PATH="${PROJECT_BINARY_DIR}/systemd/build-tree/gravitas.service"
+  REALTIME_DROPIN_PATH="${PROJECT_SOURCE_DIR}/systemd/realtime.conf.example"
   GRAVITAS_INSTALL_SBINDIR="${CMAKE_INSTALL_FULL_SBINDIR}")
 add_dependencies(gravitas_systemd_tests gravitasd)
 gtest_discover_tests(gravitas_systemd_tests)
@@ -54,3 +55,10 @@ target_compile_definitions(gravitasd_soak_tests PRIVATE GRAVITASD_PATH="$<TARGET
   GRAVITAS_CLI_PATH="$<TARGET_FILE:gravitas>")
 add_dependencies(gravitasd_soak_tests gravitasd)
 gtest_discover_tests(gravitasd_soak_tests PROPERTIES TIMEOUT 600)
+
+# The paced loop: its statistics on synthetic timings, and the simulator paced for 2 s of wall
+# time (correctness of the pacing, not performance; it prints the figures it measured).
+add_executable(gravitas_pace_tests pace/pace_statistics_test.cpp pace/paced_simulator_test.cpp)
+target_link_libraries(gravitas_pace_tests
+  PRIVATE gravitas_pace gravitas_plant GTest::gtest_main gravitas_warnings)
+gtest_discover_tests(gravitas_pace_tests PROPERTIES TIMEOUT 120)

@@ -135,7 +135,7 @@ TEST(HealthSamples, CarryTheHypothesesAndTrendOfTheVerdict) {
 }
 
 TEST(HealthSamples, ADeviceThatCannotBeCalibratedIsOneErrorRecordUntilItsJointsAreKnown) {
-  service::DeviceConfig config{"d", "two-link", 1, estimator::Method::kDefault};
+  service::DeviceConfig config{"d", "two-link", 1, estimator::Method::kDefault, std::nullopt};
   const auto fresh = service::device_error_record(config, {}, 0, 0, "model did not load", 5);
   auto health = service::to_samples(fresh, service::StoreStatus{});
   ASSERT_EQ(health.size(), 1U);

@@ -302,6 +302,42 @@ TEST(Config, RunnerAndMethodAreParsedWhenRead) {
   }
 }
 
+TEST(Config, PaceIsTheDaemonsDefaultUnlessTheDeviceSetsItsOwn) {
+  const auto embedded = parse_config(embedded_config(), "embedded");
+  EXPECT_EQ(embedded.pace, pace::PaceSettings{});
+  EXPECT_EQ(pace_for(embedded, embedded.devices[0]).mode, pace::PaceMode::kNone);
+
+  const auto config = parse_config(
+      "[daemon]\npace = \"realtime\"\npace_priority = 50\npace_max_miss_fraction = 0.05\n"
+      "[[device]]\nid = \"a\"\nmodel = \"two-link\"\n"
+      "[[device]]\nid = \"b\"\nmodel = \"two-link\"\npace = \"none\"\n",
+      "pace.toml");
+  EXPECT_EQ(config.pace.mode, pace::PaceMode::kRealtime);
+  EXPECT_FALSE(config.devices[0].pace.has_value());
+  const auto a = pace_for(config, config.devices[0]);
+  EXPECT_EQ(a.mode, pace::PaceMode::kRealtime);
+  EXPECT_EQ(a.priority, 50);
+  EXPECT_DOUBLE_EQ(a.max_miss_fraction, 0.05);
+  EXPECT_EQ(pace_for(config, config.devices[1]).mode, pace::PaceMode::kNone);
+
+  for (const auto& [text, message] : std::map<std::string, std::string>{
+           {"[daemon]\npace = \"fast\"\n",
+            "bad.toml: daemon.pace: must be \"none\" or \"realtime\", not \"fast\""},
+           {"[daemon]\npace_priority = 0\n",
+            "bad.toml: daemon.pace_priority: must be a SCHED_FIFO priority, 1..99"},
+           {"[daemon]\npace_max_miss_fraction = 1.5\n",
+            "bad.toml: daemon.pace_max_miss_fraction: must be a fraction of the deadlines, 0..1"},
+           {"[[device]]\nid = \"a\"\nmodel = \"two-link\"\npace = \"RealTime\"\n",
+            "bad.toml: device a.pace: must be \"none\" or \"realtime\", not \"RealTime\""}}) {
+    try {
+      (void)parse_config(text, "bad.toml");
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(e.what(), message);
+    }
+  }
+}
+
 TEST(Config, FleetKeysHaveDefaultsAndChecks) {
   const auto embedded = parse_config(embedded_config(), "embedded");
   EXPECT_EQ(embedded.workers, 0U);

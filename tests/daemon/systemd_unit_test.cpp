@@ -1,5 +1,6 @@
 // The installed unit passes `systemd-analyze verify` and scores an exposure <= 2.0 in
-// `systemd-analyze security --offline=yes`.
+// `systemd-analyze security --offline=yes`; so does it with the real-time drop-in, which
+// systemd then reads as allowing realtime scheduling.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -60,9 +61,38 @@ TEST(SystemdUnit, DeclaresTheServiceContract) {
         "DynamicUser=yes", "ProtectSystem=strict", "NoNewPrivileges=yes", "PrivateTmp=yes",
         "PrivateDevices=yes", "ProtectKernelTunables=yes", "ProtectKernelModules=yes",
         "RestrictAddressFamilies=", "SystemCallFilter=", "MemoryDenyWriteExecute=yes",
-        "ExecStart=" GRAVITAS_INSTALL_SBINDIR "/gravitasd"}) {
+        "RestrictRealtime=yes", "ExecStart=" GRAVITAS_INSTALL_SBINDIR "/gravitasd"}) {
     EXPECT_NE(text.str().find(line), std::string::npos) << line;
   }
+}
+
+TEST(SystemdUnit, RealtimeDropInVerifiesAndAllowsRealtime) {
+  const char* tool = systemd_analyze();
+  if (tool == nullptr) {
+    GTEST_SKIP() << "systemd-analyze is not installed (Debian package systemd)";
+  }
+  ASSERT_TRUE(std::filesystem::exists(GRAVITASD_PATH)) << "build gravitasd first";
+  // systemd-analyze reads drop-ins from <unit's directory>/gravitas.service.d/.
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("gravitas-dropin-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "gravitas.service.d");
+  std::filesystem::copy_file(BUILD_TREE_UNIT_PATH, dir / "gravitas.service",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::copy_file(REALTIME_DROPIN_PATH, dir / "gravitas.service.d" / "realtime.conf",
+                             std::filesystem::copy_options::overwrite_existing);
+  const std::string unit = (dir / "gravitas.service").string();
+  const auto [code, output] = run_capture({tool, "verify", unit}, std::chrono::seconds(60));
+  EXPECT_EQ(code, 0) << output;
+  EXPECT_EQ(output.find("realtime.conf"), std::string::npos) << output;  // no complaints
+  const auto [security_code, report] = run_capture(
+      {tool, "security", "--offline=yes", "--no-pager", unit}, std::chrono::seconds(60));
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(security_code, 0) << report;
+  EXPECT_NE(report.find("Service may acquire realtime scheduling"), std::string::npos) << report;
+  std::smatch match;
+  const std::regex overall(R"(Overall exposure level for gravitas\.service: ([0-9.]+))");
+  ASSERT_TRUE(std::regex_search(report, match, overall)) << report;
+  EXPECT_LE(std::stod(match[1].str()), 2.0) << report;
 }
 
 }  // namespace
