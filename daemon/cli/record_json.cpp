@@ -270,6 +270,9 @@ json stored_cycle_to_json(const store::StoredCycle& cycle,
   if (cycle.kind == store::CycleKind::kCheck) {
     object["check"] = cycle.check_joints;
   }
+  if (cycle.pace.is_object()) {
+    object["pace"] = cycle.pace;  // as stored: the paced loop's figures (docs/REALTIME.md)
+  }
   json list = json::array();
   for (const auto& verdict : verdicts) {
     list.push_back(verdict_to_json(verdict));

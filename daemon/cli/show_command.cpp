@@ -71,6 +71,25 @@ void print_trace(const store::StoredCycle& cycle, bool with_trace, std::ostream&
   }
 }
 
+// A paced cycle's figures (cycles.pace_json), one line; nothing for a cycle not paced.
+void print_pace(const store::StoredCycle& cycle, std::ostream& out) {
+  if (!cycle.pace.is_object()) {
+    return;
+  }
+  const auto us = [&](const char* key) {
+    return report::format_fixed(cycle.pace.value(key, 0.0) * 1e6, 1) + " us";
+  };
+  out << "paced: " << cycle.pace.value("misses", 0) << " of " << cycle.pace.value("periods", 0)
+      << " deadlines missed (" << cycle.pace.value("braked_misses", 0)
+      << " more while braked), jitter p50 " << us("jitter_p50_s") << " p99 " << us("jitter_p99_s")
+      << " max " << us("jitter_max_s") << ", worst read-to-write " << us("worst_read_to_write_s")
+      << ", "
+      << (cycle.pace.value("sched_fifo", false)
+              ? "SCHED_FIFO " + std::to_string(cycle.pace.value("priority", 0))
+              : std::string("normal priority"))
+      << (cycle.pace.value("memory_locked", false) ? ", memory locked" : "") << "\n";
+}
+
 void print_table(const store::StoredCycle& cycle, const std::vector<store::HealthVerdict>& verdicts,
                  bool with_trace, std::ostream& out) {
   out << "cycle " << cycle.id << "  device_id " << cycle.device_id << "  started "
@@ -80,6 +99,7 @@ void print_table(const store::StoredCycle& cycle, const std::vector<store::Healt
   }
   out << "  kind " << store::cycle_kind_name(cycle.kind);
   out << "\nsettings " << cycle.settings.dump() << "\n";
+  print_pace(cycle, out);
   if (cycle.kind == store::CycleKind::kCheck) {
     print_check(cycle, out);  // a check records no trace
   } else {

@@ -343,6 +343,26 @@ class StoreCycleSink final : public service::CycleSink {
     retention_ = std::move(retention);
   }
 
+  // cycles.pace_json: what `gravitas show` prints of a paced cycle (docs/REALTIME.md).
+  static nlohmann::json pace_json(const pace::PacedRun& run) {
+    const pace::PaceFigures& f = run.figures;
+    return {{"periods", f.periods},
+            {"writes", f.writes},
+            {"misses", f.misses},
+            {"braked_misses", f.braked_misses},
+            {"miss_fraction", f.miss_fraction()},
+            {"jitter_p50_s", f.jitter_p50_s},
+            {"jitter_p99_s", f.jitter_p99_s},
+            {"jitter_max_s", f.jitter_max_s},
+            {"worst_read_to_write_s", f.worst_latency_s},
+            {"elapsed_s", f.elapsed_s},
+            {"period_s", f.period_s},
+            {"tolerance_s", f.tolerance_s},
+            {"sched_fifo", run.grant.fifo},
+            {"priority", run.grant.priority},
+            {"memory_locked", run.grant.memory_locked}};
+  }
+
   PendingCycle pending(const service::CompletedCycle& cycle) const {
     PendingCycle p;
     p.device_id = cycle.device->id;
@@ -355,6 +375,9 @@ class StoreCycleSink final : public service::CycleSink {
                          {"runner", runner_},
                          {"seed", cycle.device->seed},
                          {"daemon_cycle", cycle.cycle}};
+    if (cycle.pace != nullptr) {
+      p.record.pace = pace_json(*cycle.pace);
+    }
     if (cycle.check != nullptr) {
       return pending_check(cycle, std::move(p));
     }

@@ -46,6 +46,7 @@ class EstimatorCycleRunner final : public service::CycleRunner {
       return std::nullopt;
     }
     settle_pace(cycle, paced);
+    last_pace_ = paced;
     // The estimator reports its parameter evolution with the result, so the stream follows the
     // calibration instead of accompanying it.
     for (const auto& point : result.trace) {
@@ -85,6 +86,7 @@ class EstimatorCycleRunner final : public service::CycleRunner {
       return std::nullopt;
     }
     settle_pace(cycle, paced);
+    last_pace_ = paced;
     result.device = device_.model;
     return result;
   }
@@ -104,6 +106,8 @@ class EstimatorCycleRunner final : public service::CycleRunner {
     faults_.push_back(fault);
     return {};
   }
+
+  std::optional<pace::PacedRun> take_pace() override { return std::exchange(last_pace_, {}); }
 
   void clear_faults() override {
     std::lock_guard lock(mutex_);
@@ -162,6 +166,8 @@ class EstimatorCycleRunner final : public service::CycleRunner {
   mutable std::mutex mutex_;
   std::vector<plant::FaultSpec> faults_;
   std::optional<LastCalibration> last_;  ///< what checks compare with; empty: calibrate next
+  /// The figures of the cycle that just ended, for take_pace(); only the cycle's thread uses it.
+  std::optional<pace::PacedRun> last_pace_;
 };
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "daemon/dds/command.hpp"
+#include "daemon/pace/paced_run.hpp"
 #include "daemon/service/config.hpp"
 #include "estimator/calibration_result.hpp"
 #include "estimator/quick_check.hpp"
@@ -48,6 +49,10 @@ class CycleRunner {
   /// Called only while can_check() (a runner without checks throws std::logic_error).
   virtual std::optional<estimator::CheckResult> run_check(std::uint64_t cycle,
                                                           const std::stop_token& stop);
+
+  /// What the paced loop measured in the run() or run_check() that just returned on this
+  /// thread (called right after it, by the same thread); nullopt when it was not paced.
+  virtual std::optional<pace::PacedRun> take_pace() { return std::nullopt; }
 
   /// Queues a fault for the device (joint 0-based, as dds::check_command made it), applied at
   /// the start of the next cycle. Thread-safe. Returns an empty string when accepted, else why

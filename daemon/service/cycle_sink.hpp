@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "daemon/pace/paced_run.hpp"
 #include "daemon/service/config.hpp"
 #include "diagnostics/health.hpp"
 #include "estimator/calibration_result.hpp"
@@ -31,6 +32,7 @@ struct CompletedCycle {
   const estimator::CalibrationResult* result = nullptr;
   const estimator::CheckResult* check = nullptr;
   const diagnostics::DeviceHealth* health = nullptr;  ///< the verdict after the cycle
+  const pace::PacedRun* pace = nullptr;  ///< the paced loop's figures; nullptr: not paced
 };
 
 /// A stored cycle's joint results with the cycle's start (wall time, s since the Unix epoch).

@@ -51,6 +51,7 @@ CycleWorker::CycleWorker(std::uint64_t cycle, CycleRunner& runner, ProgressFn pr
           } else {
             outcome.result = runner.run(cycle_, stop, progress);
           }
+          outcome.pace = runner.take_pace();
         } catch (...) {
           outcome.error = std::current_exception();
         }

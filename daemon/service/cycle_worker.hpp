@@ -21,6 +21,7 @@ struct CycleOutcome {
   std::optional<estimator::CalibrationResult> result;
   std::optional<estimator::CheckResult> check;  ///< of a check; nullopt: abandoned, or not one
   std::exception_ptr error;                     ///< the runner threw
+  std::optional<pace::PacedRun> pace;           ///< the cycle's pace figures, when paced
 };
 
 class CycleWorker {

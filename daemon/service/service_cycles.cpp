@@ -68,6 +68,7 @@ CompletedCycle completed_cycle(const DeviceSlot& slot, const FinishedCycle& w,
   completed.started_ns = w.started_ns;
   completed.finished_ns = finished_ns;
   completed.health = &health.verdict;
+  completed.pace = w.outcome.pace ? &*w.outcome.pace : nullptr;
   return completed;
 }
 

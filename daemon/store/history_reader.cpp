@@ -23,6 +23,7 @@ constexpr int kDiagnosticsVersion = 2;    // health_verdicts and fault_events
 constexpr int kGravityModelVersion = 5;   // cycles.gravity_model_json
 constexpr int kClearedReasonVersion = 6;  // fault_events.cleared_reason
 constexpr int kCycleKindVersion = 7;      // cycles.kind, cycles.check_json
+constexpr int kPaceVersion = 8;           // cycles.pace_json
 
 Severity read_severity(const std::string& text, const Connection& connection) {
   try {
@@ -138,6 +139,7 @@ std::optional<StoredCycle> HistoryReader::cycle(CycleId id, bool with_trace) con
           std::string(schema_version_ >= kGravityModelVersion ? "c.gravity_model_json" : "'[]'") +
           (schema_version_ >= kCycleKindVersion ? ", c.kind, c.check_json"
                                                 : ", 'calibration', NULL") +
+          (schema_version_ >= kPaceVersion ? ", c.pace_json" : ", NULL") +
           " FROM cycles c JOIN devices d ON d.id = c.device_ref WHERE c.id = ?1");
   select.bind(1, id);
   if (!select.step()) {
@@ -178,6 +180,11 @@ std::optional<StoredCycle> HistoryReader::cycle(CycleId id, bool with_trace) con
                          std::to_string(id) + " has kind '" + kind +
                          "' (the file was edited or is corrupt)",
                      SQLITE_CORRUPT);
+  }
+
+  if (!select.column_is_null(15)) {
+    cycle.pace = parse_json_column(select.column_text(15), connection_,
+                                   "pace figures of cycle " + std::to_string(id));
   }
 
   Statement joints(connection_, "SELECT joint, " + joint_select_list(schema_version_, "") +

@@ -220,8 +220,8 @@ CycleId HistoryWriter::insert_cycle(const CycleRecord& record) {
     Statement cycle(connection_,
                     "INSERT INTO cycles(device_ref, run_ref, started_unix_s, ended_unix_s, seed, "
                     "method, status, sim_time_s, wall_time_s, settings_json, joint_count, "
-                    "trace_point_count, gravity_model_json, kind, check_json) VALUES (?1, ?2, "
-                    "?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, 0, ?12, ?13, ?14)");
+                    "trace_point_count, gravity_model_json, kind, check_json, pace_json) VALUES "
+                    "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, 0, ?12, ?13, ?14, ?15)");
     cycle.bind(1, device)
         .bind(2, record.run)
         .bind(3, record.started_unix_s)
@@ -241,6 +241,11 @@ CycleId HistoryWriter::insert_cycle(const CycleRecord& record) {
       cycle.bind(14, report::to_json(*record.check).at("joints").dump());
     } else {
       cycle.bind_null(14);
+    }
+    if (record.pace.is_object()) {
+      cycle.bind(15, record.pace.dump());
+    } else {
+      cycle.bind_null(15);
     }
     cycle.run();
     const CycleId id = connection_.last_insert_rowid();

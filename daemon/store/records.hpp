@@ -44,6 +44,8 @@ struct CycleRecord {
   estimator::CalibrationResult result{};
   /// Set for a quick check (kind "check"): its per-joint outcome.
   std::optional<estimator::CheckResult> check{};
+  /// A paced cycle's figures (an object, stored verbatim); null for a cycle not paced.
+  nlohmann::json pace = nullptr;
 };
 
 struct DeviceRecord {
@@ -74,6 +76,8 @@ struct StoredCycle {
   estimator::CalibrationResult result{};
   /// Of a check: its per-joint outcome, the "joints" array of report::to_json(CheckResult).
   nlohmann::json check_joints = nullptr;
+  /// A paced cycle's figures (CycleRecord::pace); null when it was not paced.
+  nlohmann::json pace = nullptr;
 };
 
 /// A candidate explanation of a verdict.

@@ -179,8 +179,17 @@ ALTER TABLE cycles ADD COLUMN kind TEXT NOT NULL DEFAULT 'calibration'
 ALTER TABLE cycles ADD COLUMN check_json TEXT;
 )sql";
 
-constexpr std::array<const char*, kSchemaVersion> kMigrations{
-    kMigration1, kMigration2, kMigration3, kMigration4, kMigration5, kMigration6, kMigration7};
+// Version 8: the paced loop's figures of a cycle run against the wall clock (daemon/pace:
+// deadline misses, period jitter percentiles, worst read-to-write latency, whether it ran
+// under SCHED_FIFO), as a JSON object; NULL for a cycle that was not paced, as every cycle
+// written before it.
+constexpr const char* kMigration8 = R"sql(
+ALTER TABLE cycles ADD COLUMN pace_json TEXT;
+)sql";
+
+constexpr std::array<const char*, kSchemaVersion> kMigrations{kMigration1, kMigration2, kMigration3,
+                                                              kMigration4, kMigration5, kMigration6,
+                                                              kMigration7, kMigration8};
 
 }  // namespace
 

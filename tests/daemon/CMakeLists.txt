@@ -21,7 +21,8 @@ target_link_libraries(command_flooder PRIVATE gravitas_dds gravitas_warnings)
 
 add_executable(gravitasd_tests gravitasd_process_test.cpp lifecycle_process_test.cpp fleet_process_test.cpp
   command_process_test.cpp rebaseline_process_test.cpp secure_process_test.cpp
-  full_disk_process_test.cpp bad_input_process_test.cpp check_schedule_process_test.cpp)
+  full_disk_process_test.cpp bad_input_process_test.cpp check_schedule_process_test.cpp
+  pace_process_test.cpp)
 target_link_libraries(gravitasd_tests
   PRIVATE gravitas_dds gravitas_store gravitas_test_process GTest::gtest_main gravitas_warnings)
 target_compile_definitions(gravitasd_tests PRIVATE

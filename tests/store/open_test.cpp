@@ -158,6 +158,8 @@ TEST_P(StoreMigration, FromAnOlderVersionKeepsItsData) {
   // Written before version 7: every cycle was a full calibration.
   EXPECT_EQ(cycle->kind, CycleKind::kCalibration);
   EXPECT_TRUE(cycle->check_joints.is_null());
+  // Written before version 8: no cycle was paced.
+  EXPECT_TRUE(cycle->pace.is_null());
   // A quick check after the migration: stored with its kind and outcome, outside the trends.
   CycleRecord check_cycle;
   check_cycle.device_id = "old";
@@ -179,6 +181,15 @@ TEST_P(StoreMigration, FromAnOlderVersionKeepsItsData) {
   EXPECT_EQ(stored_check->kind, CycleKind::kCheck);
   ASSERT_EQ(stored_check->check_joints.size(), 1U) << stored_check->check_joints.dump();
   EXPECT_EQ(stored_check->check_joints[0].at("cause"), "offset_changed");
+  EXPECT_TRUE(stored_check->pace.is_null());
+  // A paced cycle after the migration: its figures are stored and read back verbatim.
+  CycleRecord paced_cycle = check_cycle;
+  paced_cycle.started_unix_s = 1e9 + 300;
+  paced_cycle.ended_unix_s = 1e9 + 310;
+  paced_cycle.pace = {{"misses", 3}, {"periods", 10000}, {"jitter_p99_s", 8.5e-5}};
+  const auto stored_paced = store.cycle(store.insert_cycle(paced_cycle));
+  ASSERT_TRUE(stored_paced.has_value());
+  EXPECT_EQ(stored_paced->pace, paced_cycle.pace);
   EXPECT_EQ(store.history({}).size(), 1U);
   const auto fault = store.open_fault(
       {.device_id = "old", .joint = 1, .kind = "sensor_gain", .opened_unix_s = 1e9 + 100});

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "daemon/pace/paced_hardware.hpp"
+#include "daemon/pace/paced_run.hpp"
 #include "daemon/pace/realtime_thread.hpp"
 #include "plant/device_loader.hpp"
 #include "plant/simulated_hand.hpp"
@@ -71,6 +72,27 @@ TEST(PacedSimulator, FollowsTheWallClockGridWithoutDrift) {
   EXPECT_LE(f.jitter_p99_s, f.jitter_max_s);
   EXPECT_GT(f.worst_latency_s, 0.0);
   EXPECT_LT(f.worst_latency_s, f.elapsed_s);
+}
+
+TEST(PacedRun, TooManyMissesAbandonTheCycleWithItsFigures) {
+  PaceSettings settings;
+  settings.max_miss_fraction = 0.01;
+  PaceFigures f;
+  f.periods = 1000;
+  f.misses = 10;
+  f.braked_misses = 500;  // braked stalls do not count towards the limit
+  EXPECT_FALSE(abandon_reason(f, settings).has_value());
+  f.misses = 11;
+  const auto why = abandon_reason(f, settings);
+  ASSERT_TRUE(why.has_value());
+  EXPECT_NE(why->find("missed 11 of 1000 deadlines (1.1 %"), std::string::npos) << *why;
+  EXPECT_NE(why->find("daemon.pace_max_miss_fraction 1 %"), std::string::npos) << *why;
+  PacedRun run{f, RealtimeGrant{}};
+  run.figures.jitter_p99_s = 85e-6;
+  run.figures.jitter_max_s = 1.3e-3;
+  EXPECT_EQ(describe(run),
+            "misses 11 of 1000 periods (1.1 %) and 500 braked, jitter p50 0.0 us p99 85.0 us max "
+            "1.30 ms, worst read-to-write 0.0 us, normal priority");
 }
 
 TEST(PacedSimulator, ExceptionsOfTheLoopReachTheCaller) {
