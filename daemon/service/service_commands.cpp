@@ -196,9 +196,11 @@ void Service::Impl::apply_pending_config() {
   }
   std::vector<DeviceSlot> kept;
   for (const auto& device : fresh.devices) {
-    // A device that did not load is tried again: its file may have been fixed.
+    // A device that did not load is tried again: its file may have been fixed. One whose
+    // pacing changed (its own or the daemon's) gets a new runner, which reads it.
     auto it = std::find_if(devices.begin(), devices.end(), [&](const DeviceSlot& slot) {
-      return slot.runner && same_device(slot.config, device);
+      return slot.runner && same_device(slot.config, device) &&
+             pace_for(config, slot.config) == pace_for(fresh, device);
     });
     if (it != devices.end()) {
       kept.push_back(std::move(*it));
