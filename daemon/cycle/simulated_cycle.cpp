@@ -29,6 +29,15 @@ plant::SimulatedHand faulted_hand(const plant::DeviceModel& device, std::uint64_
   return hand;
 }
 
+void in_scope(const HardwareScope& scope, plant::HardwareInterface& device,
+              const std::function<void(plant::HardwareInterface&)>& body) {
+  if (scope) {
+    scope(device, body);
+  } else {
+    body(device);
+  }
+}
+
 }  // namespace
 
 estimator::CalibrationResult calibrate_hardware(plant::HardwareInterface& hardware,
@@ -93,9 +102,14 @@ CalibrationWithReference run_simulated_calibration(const plant::DeviceModel& dev
                                                    const std::vector<plant::FaultSpec>& faults,
                                                    const estimator::CalibrationOptions& options,
                                                    const std::stop_token& stop,
-                                                   estimator::CalibrationObserver* observer) {
+                                                   estimator::CalibrationObserver* observer,
+                                                   const HardwareScope& scope) {
   plant::SimulatedHand hand = faulted_hand(device, seed, faults);
-  return calibrate_with_reference(hand, seed, options, stop, observer);
+  CalibrationWithReference out;
+  in_scope(scope, hand, [&](plant::HardwareInterface& hardware) {
+    out = calibrate_with_reference(hardware, seed, options, stop, observer);
+  });
+  return out;
 }
 
 estimator::CheckResult run_simulated_check(const plant::DeviceModel& device, std::uint64_t seed,
@@ -103,9 +117,14 @@ estimator::CheckResult run_simulated_check(const plant::DeviceModel& device, std
                                            const estimator::CalibrationOptions& options,
                                            const estimator::CalibrationResult& last,
                                            const estimator::CheckResult& reference,
-                                           const std::stop_token& stop) {
+                                           const std::stop_token& stop,
+                                           const HardwareScope& scope) {
   plant::SimulatedHand hand = faulted_hand(device, seed, faults);
-  return check_hardware(hand, seed, options, last, &reference, stop);
+  estimator::CheckResult result;
+  in_scope(scope, hand, [&](plant::HardwareInterface& hardware) {
+    result = check_hardware(hardware, seed, options, last, &reference, stop);
+  });
+  return result;
 }
 
 }  // namespace gravitas::daemon::cycle

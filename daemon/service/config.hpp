@@ -12,6 +12,7 @@
 
 #include "daemon/dds/network_settings.hpp"
 #include "daemon/service/maintenance_window.hpp"
+#include "daemon/pace/pace_settings.hpp"
 #include "diagnostics/cycle_limits.hpp"
 #include "estimator/calibration.hpp"
 
@@ -29,6 +30,8 @@ struct DeviceConfig {
   std::string driver_config;  ///< handed to the driver's open(), as written
   /// Device file giving the description when the driver does not describe the device.
   std::string description;
+  /// [[device]] pace: overrides the daemon's (daemon.pace, --pace); nullopt: the daemon's.
+  std::optional<pace::PaceMode> pace;
 };
 
 /// What runs the devices' cycles (daemon.runner, --runner; see embedded_config()).
@@ -84,8 +87,18 @@ struct DaemonConfig {
   std::chrono::milliseconds diagnostics_period{1000};  ///< rt/diagnostics republished; 0: never
   std::string command_token;
   std::chrono::milliseconds synthetic_cycle_time{200};
+  /// daemon.pace (--pace), pace_priority, pace_max_miss_fraction: the devices' default pacing.
+  pace::PaceSettings pace;
   std::string source;  ///< where it came from, for messages
 };
+
+/// The pacing of `device`'s cycles: the daemon's settings with the device's own mode, if any.
+[[nodiscard]] pace::PaceSettings pace_for(const DaemonConfig& config, const DeviceConfig& device);
+
+/// Reads a pace mode's spelling. Throws std::invalid_argument "<source>: <key>: must be "none"
+/// or "realtime", not "<text>"".
+[[nodiscard]] pace::PaceMode parse_pace(std::string_view text, std::string_view source,
+                                        std::string_view key);
 
 /// The embedded default configuration (TOML, with a comment on every key).
 [[nodiscard]] std::string_view embedded_config();

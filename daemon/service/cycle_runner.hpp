@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "daemon/dds/command.hpp"
+#include "daemon/pace/paced_run.hpp"
 #include "daemon/service/config.hpp"
 #include "estimator/calibration_result.hpp"
 #include "estimator/quick_check.hpp"
@@ -53,6 +54,10 @@ class CycleRunner {
   /// The device's joints as the runner knows them (a driver describes its device); 0: ask the
   /// device's model file (JointCountFn).
   [[nodiscard]] virtual int joint_count() const { return 0; }
+
+  /// What the paced loop measured in the run() or run_check() that just returned on this
+  /// thread (called right after it, by the same thread); nullopt when it was not paced.
+  virtual std::optional<pace::PacedRun> take_pace() { return std::nullopt; }
 
   /// Queues a fault for the device (joint 0-based, as dds::check_command made it), applied at
   /// the start of the next cycle. Thread-safe. Returns an empty string when accepted, else why

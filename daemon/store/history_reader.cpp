@@ -23,7 +23,8 @@ constexpr int kDiagnosticsVersion = 2;    // health_verdicts and fault_events
 constexpr int kGravityModelVersion = 5;   // cycles.gravity_model_json
 constexpr int kClearedReasonVersion = 6;  // fault_events.cleared_reason
 constexpr int kCycleKindVersion = 7;      // cycles.kind, cycles.check_json
-constexpr int kInterruptionVersion = 8;   // cycles.interruption, _reason, interrupted_at_s
+constexpr int kPaceVersion = 8;           // cycles.pace_json
+constexpr int kInterruptionVersion = 9;   // cycles.interruption, _reason, interrupted_at_s
 
 Severity read_severity(const std::string& text, const Connection& connection) {
   try {
@@ -139,6 +140,7 @@ std::optional<StoredCycle> HistoryReader::cycle(CycleId id, bool with_trace) con
           std::string(schema_version_ >= kGravityModelVersion ? "c.gravity_model_json" : "'[]'") +
           (schema_version_ >= kCycleKindVersion ? ", c.kind, c.check_json"
                                                 : ", 'calibration', NULL") +
+          (schema_version_ >= kPaceVersion ? ", c.pace_json" : ", NULL") +
           (schema_version_ >= kInterruptionVersion
                ? ", c.interruption, c.interruption_reason, c.interrupted_at_s"
                : ", NULL, NULL, NULL") +
@@ -185,7 +187,11 @@ std::optional<StoredCycle> HistoryReader::cycle(CycleId id, bool with_trace) con
   }
 
   if (!select.column_is_null(15)) {
-    const std::string interruption = select.column_text(15);
+    cycle.pace = parse_json_column(select.column_text(15), connection_,
+                                   "pace figures of cycle " + std::to_string(id));
+  }
+  if (!select.column_is_null(16)) {
+    const std::string interruption = select.column_text(16);
     const auto parsed = estimator::parse_interruption(interruption);
     if (!parsed || *parsed == estimator::Interruption::kNone) {
       throw StoreError("history database " + connection_.path().string() + ": cycle " +
@@ -195,8 +201,8 @@ std::optional<StoredCycle> HistoryReader::cycle(CycleId id, bool with_trace) con
     }
     cycle.result.interrupted = true;
     cycle.result.interruption = *parsed;
-    cycle.result.interruption_reason = select.column_text(16);
-    cycle.result.interrupted_at_s = select.column_double(17);
+    cycle.result.interruption_reason = select.column_text(17);
+    cycle.result.interrupted_at_s = select.column_double(18);
   }
 
   Statement joints(connection_, "SELECT joint, " + joint_select_list(schema_version_, "") +

@@ -179,10 +179,18 @@ ALTER TABLE cycles ADD COLUMN kind TEXT NOT NULL DEFAULT 'calibration'
 ALTER TABLE cycles ADD COLUMN check_json TEXT;
 )sql";
 
-// Version 8: why a calibration was interrupted (estimator/interruption.hpp: an abort, motion not
+// Version 8: the paced loop's figures of a cycle run against the wall clock (daemon/pace:
+// deadline misses, period jitter percentiles, worst read-to-write latency, whether it ran
+// under SCHED_FIFO), as a JSON object; NULL for a cycle that was not paced, as every cycle
+// written before it.
+constexpr const char* kMigration8 = R"sql(
+ALTER TABLE cycles ADD COLUMN pace_json TEXT;
+)sql";
+
+// Version 9: why a calibration was interrupted (estimator/interruption.hpp: an abort, motion not
 // permitted, the device taken over), for people, and at which device time. NULL for a cycle that
 // completed; an interrupted cycle has no joint_results rows, so trends and drift never see it.
-constexpr const char* kMigration8 = R"sql(
+constexpr const char* kMigration9 = R"sql(
 ALTER TABLE cycles ADD COLUMN interruption TEXT
   CHECK (interruption IS NULL OR
          interruption IN ('stop_requested', 'motion_not_permitted', 'taken_over'));
@@ -192,7 +200,7 @@ ALTER TABLE cycles ADD COLUMN interrupted_at_s REAL;
 
 constexpr std::array<const char*, kSchemaVersion> kMigrations{kMigration1, kMigration2, kMigration3,
                                                               kMigration4, kMigration5, kMigration6,
-                                                              kMigration7, kMigration8};
+                                                              kMigration7, kMigration8, kMigration9};
 
 }  // namespace
 

@@ -26,7 +26,8 @@ add_executable(gravitasd_tests gravitasd_process_test.cpp lifecycle_process_test
   command_process_test.cpp rebaseline_process_test.cpp secure_process_test.cpp
   full_disk_process_test.cpp bad_input_process_test.cpp check_schedule_process_test.cpp
   driver_process_test.cpp health_follow_process_test.cpp journal_log_process_test.cpp
-  daemon_cli_process_test.cpp print_config_process_test.cpp progress_process_test.cpp)
+  daemon_cli_process_test.cpp print_config_process_test.cpp progress_process_test.cpp
+  pace_process_test.cpp)
 target_link_libraries(gravitasd_tests
   PRIVATE gravitas_dds gravitas_store gravitas_test_process GTest::gtest_main gravitas_warnings)
 target_compile_definitions(gravitasd_tests PRIVATE
@@ -51,6 +52,7 @@ target_compile_definitions(gravitas_systemd_tests PRIVATE
   INSTALLED_UNIT_PATH="${PROJECT_BINARY_DIR}/systemd/gravitas.service"
   BUILD_TREE_UNIT_PATH="${PROJECT_BINARY_DIR}/systemd/build-tree/gravitas.service"
   SYSUSERS_PATH="${PROJECT_SOURCE_DIR}/systemd/gravitas.sysusers"
+  REALTIME_DROPIN_PATH="${PROJECT_SOURCE_DIR}/systemd/realtime.conf.example"
   GRAVITAS_INSTALL_BINDIR="${CMAKE_INSTALL_FULL_BINDIR}")
 add_dependencies(gravitas_systemd_tests gravitasd)
 gtest_discover_tests(gravitas_systemd_tests)
@@ -87,3 +89,10 @@ target_compile_definitions(gravitas_driver_tests PRIVATE
 add_dependencies(gravitas_driver_tests gravitas_simulator_driver broken_version_driver
   broken_missing_call_driver broken_no_entry_driver)
 gtest_discover_tests(gravitas_driver_tests PROPERTIES TIMEOUT 120)
+
+# The paced loop: its statistics on synthetic timings, and the simulator paced for 2 s of wall
+# time (correctness of the pacing, not performance; it prints the figures it measured).
+add_executable(gravitas_pace_tests pace/pace_statistics_test.cpp pace/paced_simulator_test.cpp)
+target_link_libraries(gravitas_pace_tests
+  PRIVATE gravitas_pace gravitas_plant GTest::gtest_main gravitas_warnings)
+gtest_discover_tests(gravitas_pace_tests PROPERTIES TIMEOUT 120)
