@@ -22,3 +22,7 @@ install(CODE "
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/install/gravitas.service
         DESTINATION ${GRAVITAS_SYSTEMD_UNIT_DIR})
 install(FILES gravitas.sysusers DESTINATION ${GRAVITAS_SYSUSERS_DIR} RENAME gravitas.conf)
+# The drop-in that lets paced mode run SCHED_FIFO on a real device (docs/REALTIME.md): an example
+# for the operator to copy into /etc/systemd/system/gravitas.service.d/, never active by itself.
+install(FILES realtime.conf.example DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples
+        RENAME realtime.conf)

@@ -348,14 +348,21 @@ int run_health_view(const HealthViewOptions& options, std::ostream& out, std::os
   // A running cycle's phases between the verdicts, in the table only (the JSON stream stays one
   // health object per line) and not with a level filter (phases have no level).
   std::optional<SampleReader<gravitas::msg::Progress>> progress;
-  if (!json && options.min_level == diagnostics::Level::kOk) {
+  if (options.format == HealthFormat::kTable && options.min_level == diagnostics::Level::kOk) {
     progress.emplace(participant, Channel::kProgress);
   }
   ProgressChanges changes;
   while (!stop.load()) {
     for (auto& sample : progress ? progress->take() : std::vector<gravitas::msg::Progress>{}) {
       if (device_matches(sample.device_id(), options.devices) && changes.changed(sample)) {
-        out << progress_line(sample) << "\n";
+        const std::string seen = format_time(wall_now_s());
+        if (!header_printed) {
+          const std::string table = health_table({});
+          out << std::string(seen.size(), ' ').replace(0, 4, "TIME") << ' '
+              << table.substr(0, table.find('\n') + 1);
+          header_printed = true;
+        }
+        out << seen << ' ' << progress_line(sample) << "\n";
         out.flush();
       }
     }

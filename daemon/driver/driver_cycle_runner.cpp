@@ -1,11 +1,14 @@
 #include "daemon/driver/driver_cycle_runner.hpp"
 
+#include <functional>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
 #include "daemon/cycle/last_calibration.hpp"
 #include "daemon/cycle/simulated_cycle.hpp"
 #include "daemon/driver/driver_hardware.hpp"
+#include "daemon/service/runner_support.hpp"
 #include "estimator/calibration.hpp"
 
 namespace gravitas::daemon::driver {
@@ -14,31 +17,32 @@ namespace {
 
 class DriverCycleRunner final : public service::CycleRunner {
  public:
-  explicit DriverCycleRunner(const service::DeviceConfig& device)
+  DriverCycleRunner(const service::DaemonConfig& config, const service::DeviceConfig& device)
       : device_(device),
+        pace_(service::pace_for(config, device)),
         hardware_(DriverLibrary::load(device.driver), device.driver_config, device.description),
         options_(estimator::options_for(device.method)) {}
 
-  std::optional<estimator::CalibrationResult> run(std::uint64_t /*cycle*/,
-                                                  const std::stop_token& stop,
+  std::optional<estimator::CalibrationResult> run(std::uint64_t cycle, const std::stop_token& stop,
                                                   const service::ProgressFn& progress) override {
     last_.reset();
     // A real device has no seed: 0 is recorded. The estimator polls `stop` every sample and
-    // asks the driver before it moves each joint.
-    auto done = cycle::calibrate_with_reference(hardware_, 0, options_, stop);
+    // asks the driver before it moves each joint; progress streams while it runs.
+    service::ProgressForwarder forwarder(progress);
+    std::optional<pace::PacedRun> paced;
+    cycle::CalibrationWithReference done;
+    in_pace(paced, [&](plant::HardwareInterface& hardware) {
+      done = cycle::calibrate_with_reference(hardware, 0, options_, stop, &forwarder);
+    });
     auto& result = done.result;
     if (result.interrupted) {
-      return std::move(result);
+      return std::move(result);  // the service records it, or drops it at shutdown
     }
     if (stop.stop_requested()) {
       return std::nullopt;
     }
-    for (const auto& point : result.trace) {
-      if (stop.stop_requested()) {
-        return std::nullopt;
-      }
-      progress(point);
-    }
+    service::settle_pace(device_.id, cycle, paced, pace_);
+    last_pace_ = paced;
     if (done.reference) {
       last_.set(result, std::move(*done.reference));
     }
@@ -48,20 +52,27 @@ class DriverCycleRunner final : public service::CycleRunner {
 
   [[nodiscard]] bool can_check() const override { return last_.has(); }
 
-  std::optional<estimator::CheckResult> run_check(std::uint64_t /*cycle*/,
+  std::optional<estimator::CheckResult> run_check(std::uint64_t cycle,
                                                   const std::stop_token& stop) override {
     const auto last = last_.get();
     if (!last) {
       throw std::logic_error("a quick check of " + device_.id + " without a calibration");
     }
-    auto result =
-        cycle::check_hardware(hardware_, 0, options_, last->result, &last->reference, stop);
+    std::optional<pace::PacedRun> paced;
+    estimator::CheckResult result;
+    in_pace(paced, [&](plant::HardwareInterface& hardware) {
+      result = cycle::check_hardware(hardware, 0, options_, last->result, &last->reference, stop);
+    });
     if (result.interrupted || stop.stop_requested()) {
       return std::nullopt;
     }
+    service::settle_pace(device_.id, cycle, paced, pace_);
+    last_pace_ = paced;
     result.device = device_.model;
     return result;
   }
+
+  std::optional<pace::PacedRun> take_pace() override { return std::exchange(last_pace_, {}); }
 
   [[nodiscard]] int joint_count() const override { return hardware_.joint_count(); }
 
@@ -73,17 +84,31 @@ class DriverCycleRunner final : public service::CycleRunner {
   void clear_faults() override {}
 
  private:
+  // The device itself, or paced on a real-time thread when the device's pace is "realtime".
+  void in_pace(std::optional<pace::PacedRun>& paced,
+               const std::function<void(plant::HardwareInterface&)>& body) {
+    if (const auto scope = service::pace_scope(pace_, paced)) {
+      scope(hardware_, body);
+    } else {
+      body(hardware_);
+    }
+  }
+
   service::DeviceConfig device_;
+  pace::PaceSettings pace_;
   DriverHardware hardware_;
   estimator::CalibrationOptions options_;
   cycle::LastCalibration last_;
+  /// The figures of the cycle that just ended, for take_pace(); only the cycle's thread uses it.
+  std::optional<pace::PacedRun> last_pace_;
 };
 
 }  // namespace
 
-std::unique_ptr<service::CycleRunner> make_driver_runner(const service::DeviceConfig& device) {
+std::unique_ptr<service::CycleRunner> make_driver_runner(const service::DaemonConfig& config,
+                                                         const service::DeviceConfig& device) {
   try {
-    return std::make_unique<DriverCycleRunner>(device);
+    return std::make_unique<DriverCycleRunner>(config, device);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("device " + device.id + ": " + e.what());
   }

@@ -12,7 +12,8 @@ namespace gravitas::daemon::driver {
 
 /// Loads `device.driver`, opens the device with `device.driver_config` and describes it. Throws
 /// std::invalid_argument naming the device and the driver when any of it fails.
+/// Its pace is the device's (service::pace_for).
 [[nodiscard]] std::unique_ptr<service::CycleRunner> make_driver_runner(
-    const service::DeviceConfig& device);
+    const service::DaemonConfig& config, const service::DeviceConfig& device);
 
 }  // namespace gravitas::daemon::driver

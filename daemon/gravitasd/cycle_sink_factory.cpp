@@ -548,7 +548,7 @@ std::unique_ptr<service::CycleRunner> make_cycle_runner(const service::DaemonCon
                                                         const service::DeviceConfig& device) {
   if (!device.driver.empty()) {
     // A device behind a driver is calibrated through it whatever daemon.runner says.
-    return driver::make_driver_runner(device);
+    return driver::make_driver_runner(config, device);
   }
   if (config.runner == service::RunnerKind::kSynthetic) {
     return service::make_synthetic_runner(config, device);

@@ -10,7 +10,7 @@
 #include "daemon/cycle/last_calibration.hpp"
 #include "daemon/cycle/simulated_cycle.hpp"
 #include "daemon/pace/paced_run.hpp"
-#include "daemon/service/log.hpp"
+#include "daemon/service/runner_support.hpp"
 #include "estimator/calibration.hpp"
 #include "plant/device_loader.hpp"
 #include "plant/unit_variation.hpp"
@@ -18,23 +18,6 @@
 namespace gravitas::daemon {
 
 namespace {
-
-// The estimator's progress as the progress stream's samples, while the cycle runs: one at each
-// phase change and every simulated second (no parameters: the trace is stored with the result).
-class ProgressForwarder final : public estimator::CalibrationObserver {
- public:
-  explicit ProgressForwarder(const service::ProgressFn& progress) : progress_(progress) {}
-  void on_progress(const estimator::CalibrationProgress& progress) override {
-    point_.time_s = progress.time_s;
-    point_.joint = progress.joint;
-    point_.phase.assign(progress.phase);
-    progress_(point_);
-  }
-
- private:
-  const service::ProgressFn& progress_;
-  estimator::TracePoint point_;
-};
 
 class EstimatorCycleRunner final : public service::CycleRunner {
  public:
@@ -51,11 +34,11 @@ class EstimatorCycleRunner final : public service::CycleRunner {
     last_.reset();
     // The estimator polls `stop` every sample: a stop ends the calibration within one sample
     // period of device time, joints locked.
-    ProgressForwarder forwarder(progress);
+    service::ProgressForwarder forwarder(progress);
     std::optional<pace::PacedRun> paced;
     auto done = cycle::run_simulated_calibration(
         model_, cycle::cycle_seed(device_.seed, static_cast<std::int64_t>(cycle)), faults, options_,
-        stop, &forwarder, pace_scope(paced));
+        stop, &forwarder, service::pace_scope(pace_, paced));
     auto& result = done.result;
     if (result.interrupted) {
       return std::move(result);  // the service records it, or drops it at shutdown
@@ -63,7 +46,7 @@ class EstimatorCycleRunner final : public service::CycleRunner {
     if (stop.stop_requested()) {
       return std::nullopt;
     }
-    settle_pace(cycle, paced);
+    service::settle_pace(device_.id, cycle, paced, pace_);
     last_pace_ = paced;
     if (done.reference) {
       last_.set(result, std::move(*done.reference));
@@ -83,11 +66,11 @@ class EstimatorCycleRunner final : public service::CycleRunner {
     std::optional<pace::PacedRun> paced;
     auto result = cycle::run_simulated_check(
         model_, cycle::cycle_seed(device_.seed, static_cast<std::int64_t>(cycle)), faults, options_,
-        last->result, last->reference, stop, pace_scope(paced));
+        last->result, last->reference, stop, service::pace_scope(pace_, paced));
     if (result.interrupted || stop.stop_requested()) {
       return std::nullopt;
     }
-    settle_pace(cycle, paced);
+    service::settle_pace(device_.id, cycle, paced, pace_);
     last_pace_ = paced;
     result.device = device_.model;
     return result;
@@ -117,40 +100,6 @@ class EstimatorCycleRunner final : public service::CycleRunner {
   }
 
  private:
-  // With pace = "realtime" the cycle's plant is paced on a real-time thread (daemon/pace), its
-  // figures landing in `out`; else the cycle runs as fast as it can on the calling thread.
-  cycle::HardwareScope pace_scope(std::optional<pace::PacedRun>& out) const {
-    if (pace_.mode != pace::PaceMode::kRealtime) {
-      return {};
-    }
-    return [this, &out](plant::HardwareInterface& device,
-                        const std::function<void(plant::HardwareInterface&)>& body) {
-      out = pace::run_paced(device, pace_, body);
-    };
-  }
-
-  // Logs a paced cycle's figures; throws (the service then records the cycle as failed, ERROR
-  // with the reason, nothing stored or diagnosed) when it missed too many deadlines.
-  void settle_pace(std::uint64_t cycle, const std::optional<pace::PacedRun>& paced) const {
-    if (!paced) {
-      return;
-    }
-    if (!paced->grant.warning.empty()) {
-      static std::once_flag warned;
-      std::call_once(warned, [&] {
-        service::log(
-            service::Priority::kWarning,
-            "gravitasd: paced mode without full real-time rights: " + paced->grant.warning);
-      });
-    }
-    const std::string figures = pace::describe(*paced);
-    service::log(service::Priority::kInfo,
-                 device_.id + " cycle " + std::to_string(cycle) + " paced: " + figures);
-    if (const auto why = pace::abandon_reason(paced->figures, pace_)) {
-      throw std::runtime_error(*why + " (" + figures + ")");
-    }
-  }
-
   std::vector<plant::FaultSpec> current_faults() const {
     std::lock_guard lock(mutex_);
     return faults_;

@@ -5,6 +5,7 @@ pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 add_library(gravitas_service STATIC
   command_admission.cpp
   config.cpp
+  config_embedded.cpp
   config_toml.cpp
   cycle_pool.cpp
   cycle_worker.cpp
@@ -13,6 +14,7 @@ add_library(gravitas_service STATIC
   maintenance_window.cpp
   log.cpp
   rebaseline.cpp
+  runner_support.cpp
   notifier.cpp
   service.cpp
   service_commands.cpp

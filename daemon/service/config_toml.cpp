@@ -11,7 +11,7 @@ namespace gravitas::daemon::service {
 namespace {
 
 // A TOML basic string: quotes, backslashes and control characters escaped.
-std::string quoted(std::string_view text) {
+std::string toml_quoted(std::string_view text) {
   std::string out = "\"";
   for (const char c : text) {
     const auto byte = static_cast<unsigned char>(c);
@@ -41,13 +41,13 @@ std::string number(double value) {
 }
 
 std::string duration(std::chrono::milliseconds value) {
-  return quoted(time::format_duration(value));
+  return toml_quoted(time::format_duration(value));
 }
 
 std::string strings(const std::vector<std::string>& values) {
   std::string out = "[";
   for (std::size_t i = 0; i < values.size(); ++i) {
-    out += (i == 0 ? "" : ", ") + quoted(values[i]);
+    out += (i == 0 ? "" : ", ") + toml_quoted(values[i]);
   }
   return out + "]";
 }
@@ -60,17 +60,35 @@ std::string to_toml(const DaemonConfig& config) {
   std::ostringstream out;
   out << "# gravitasd configuration in effect (file or embedded default, flags applied);\n"
          "# gravitasd --config reads it back.\n\n";
-  out << "[daemon]\nrunner = " << quoted(to_string(config.runner))
+  out << "[daemon]\nrunner = " << toml_quoted(to_string(config.runner))
       << "\ntest_mode = " << boolean(config.test_mode) << "\ncycles = " << config.cycles
-      << "\nworkers = " << config.workers << "\n\n";
+      << "\nworkers = " << config.workers
+      << "\npace = " << toml_quoted(pace::to_string(config.pace.mode))
+      << "\npace_priority = " << config.pace.priority
+      << "\npace_max_miss_fraction = " << number(config.pace.max_miss_fraction) << "\n\n";
   out << "[schedule]\ninterval = " << duration(config.interval)
       << "\ncheck_interval = " << duration(config.check_interval)
       << "\njitter = " << number(config.jitter)
-      << "\ncycle_timeout = " << duration(config.cycle_timeout) << "\n\n";
+      << "\ncycle_timeout = " << duration(config.cycle_timeout) << "\n";
+  if (config.window) {
+    out << "window = " << toml_quoted(config.window->to_string()) << "\n";
+  }
+  out << "\n";
   for (const auto& device : config.devices) {
-    out << "[[device]]\nid = " << quoted(device.id) << "\nmodel = " << quoted(device.model)
-        << "\nseed = " << device.seed
-        << "\nmethod = " << quoted(estimator::to_string(device.method)) << "\n\n";
+    out << "[[device]]\nid = " << toml_quoted(device.id)
+        << "\nmodel = " << toml_quoted(device.model) << "\nseed = " << device.seed
+        << "\nmethod = " << toml_quoted(estimator::to_string(device.method)) << "\n";
+    if (device.pace) {
+      out << "pace = " << toml_quoted(pace::to_string(*device.pace)) << "\n";
+    }
+    if (!device.driver.empty()) {
+      out << "driver = " << toml_quoted(device.driver)
+          << "\ndriver_config = " << toml_quoted(device.driver_config) << "\n";
+    }
+    if (!device.description.empty()) {
+      out << "description = " << toml_quoted(device.description) << "\n";
+    }
+    out << "\n";
   }
   const auto& t = config.thresholds;
   out << "[thresholds]\nmax_current_fraction_warn = " << number(t.cycle.max_current_fraction_warn)
@@ -78,7 +96,7 @@ std::string to_toml(const DaemonConfig& config) {
       << "\noffset_ci95_halfwidth_warn_deg = " << number(t.cycle.offset_ci95_halfwidth_warn_deg)
       << "\nstale_after_intervals = " << t.stale_after_intervals << "\n\n";
   const auto& r = config.retention;
-  out << "[storage]\npath = " << quoted(config.storage_path)
+  out << "[storage]\npath = " << toml_quoted(config.storage_path)
       << "\nretention_interval = " << duration(r.interval)
       << "\ntrace_max_age_days = " << number(r.trace_max_age_days)
       << "\nverdict_max_age_days = " << number(r.verdict_max_age_days)
@@ -91,14 +109,14 @@ std::string to_toml(const DaemonConfig& config) {
       << "\ndiagnostics_period = " << duration(config.diagnostics_period)
       << "\ndiscovery_servers = " << strings(n.discovery_servers) << "\n\n";
   if (const auto& s = n.security) {
-    out << "[dds.security]\nidentity_ca = " << quoted(s->identity_ca)
-        << "\ncertificate = " << quoted(s->certificate)
-        << "\nprivate_key = " << quoted(s->private_key)
-        << "\npermissions_ca = " << quoted(s->permissions_ca)
-        << "\ngovernance = " << quoted(s->governance)
-        << "\npermissions = " << quoted(s->permissions) << "\n\n";
+    out << "[dds.security]\nidentity_ca = " << toml_quoted(s->identity_ca)
+        << "\ncertificate = " << toml_quoted(s->certificate)
+        << "\nprivate_key = " << toml_quoted(s->private_key)
+        << "\npermissions_ca = " << toml_quoted(s->permissions_ca)
+        << "\ngovernance = " << toml_quoted(s->governance)
+        << "\npermissions = " << toml_quoted(s->permissions) << "\n\n";
   }
-  out << "[commands]\ntoken = " << quoted(config.command_token) << "\n\n";
+  out << "[commands]\ntoken = " << toml_quoted(config.command_token) << "\n\n";
   out << "[synthetic]\ncycle_time = " << duration(config.synthetic_cycle_time) << "\n";
   return out.str();
 }

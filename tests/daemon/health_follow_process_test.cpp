@@ -35,7 +35,8 @@ TEST_F(GravitasdTest, HealthFollowReportsStaleOnceWithTimes) {
   // The follower's stdout and stderr go to one file.
   ChildProcess follow({GRAVITAS_CLI_PATH, "health", "-f", "--domain", std::to_string(kDomain)}, {},
                       path("follow.txt"));
-  ASSERT_TRUE(wait_for_count(follow, "hand-1", 2, milliseconds(30000)))
+  // Both joints' verdicts (progress lines of the running cycle come before them).
+  ASSERT_TRUE(wait_for_count(follow, " OK ", 2, milliseconds(30000)))
       << follow.stderr_text() << daemon->stderr_text();
   // A crash: liveliness is lost after its 3 s lease, and the writer unmatches when the
   // participant's lease ends some 10 s later; each of these events used to mark the rows again.

@@ -22,10 +22,10 @@ TEST_F(GravitasdTest, PacedCalibrationRunsOnTheWallClockAndStoresItsFigures) {
   const auto code = daemon->wait(milliseconds(110000));
   ASSERT_EQ(code, 0) << daemon->stderr_text();
   const std::string log = daemon->stderr_text();
-  const auto paced_line = log.find("<6>hand-1 cycle 1 paced: misses ");
+  const auto paced_line = log.find("hand-1 cycle 1 paced: misses ");
   ASSERT_NE(paced_line, std::string::npos) << log;
   // Either SCHED_FIFO was granted or one warning says what is missing.
-  const std::string warning = "<4>gravitasd: paced mode without full real-time rights: ";
+  const std::string warning = "warning: gravitasd: paced mode without full real-time rights: ";
   if (log.find("SCHED_FIFO 80", paced_line) == std::string::npos) {
     const auto first = log.find(warning);
     ASSERT_NE(first, std::string::npos) << log;

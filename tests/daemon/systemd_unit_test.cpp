@@ -104,7 +104,8 @@ TEST(SystemdUnit, RealtimeDropInVerifiesAndAllowsRealtime) {
   std::filesystem::copy_file(REALTIME_DROPIN_PATH, dir / "gravitas.service.d" / "realtime.conf",
                              std::filesystem::copy_options::overwrite_existing);
   const std::string unit = (dir / "gravitas.service").string();
-  const auto [code, output] = run_capture({tool, "verify", unit}, std::chrono::seconds(60));
+  const auto [code, output] =
+      run_capture({tool, "verify", "--man=no", unit}, std::chrono::seconds(60));
   EXPECT_EQ(code, 0) << output;
   EXPECT_EQ(output.find("realtime.conf"), std::string::npos) << output;  // no complaints
   const auto [security_code, report] = run_capture(

@@ -46,14 +46,18 @@ for f in /usr/bin/gravitasd /usr/bin/gravitas /usr/bin/gravitas-harness \
          /usr/share/bash-completion/completions/gravitas \
          /usr/share/bash-completion/completions/gravitasd \
          /usr/share/bash-completion/completions/gravitas-harness \
-         /usr/share/doc/gravitas/copyright /usr/share/doc/gravitas/changelog.gz; do
+         /usr/share/doc/gravitas/copyright /usr/share/doc/gravitas/changelog.gz \
+         /usr/include/gravitas/driver.h /usr/share/doc/gravitas/examples/realtime.conf; do
   grep -qx "${f}" "${work}/files" || fail "missing ${f}"
 done
+# The simulator as a driver plugin, under the multiarch library directory.
+grep -qE '^/usr/lib/[^/]+/gravitas/libgravitas-simulator\.so$' "${work}/files" ||
+  fail "missing the simulator plugin /usr/lib/<multiarch>/gravitas/libgravitas-simulator.so"
 if ! command -v help2man >/dev/null; then
   fail "help2man is not installed, so the build wrote no man pages (Debian package help2man; cmake/dev.sh installs it, then reconfigure)"
 fi
 check "nothing but the package's paths (no build or source tree, no /usr/local)" \
-  sh -c "! grep -vE '^/(usr/(bin|lib/(systemd|sysusers\.d)|share/(man|bash-completion|doc))|etc/gravitas|lib/systemd)(/|\$)|^/(usr|usr/lib|usr/share|etc|lib)?/?\$' '${work}/files'"
+  sh -c "! grep -vE '^/(usr/(bin|include/gravitas|lib/(systemd|sysusers\.d|[^/]+/gravitas)|share/(man|bash-completion|doc))|etc/gravitas|lib/systemd)(/|\$)|^/(usr|usr/lib|usr/lib/[^/]+|usr/include|usr/share|etc|lib)?/?\$' '${work}/files'"
 
 # Control fields and the conffile.
 check "Package: gravitas" grep -qx 'Package: gravitas' "${work}/control/control"
