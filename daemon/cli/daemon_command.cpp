@@ -86,6 +86,12 @@ const std::vector<Verb>& verbs() {
        true,
        {}},
       {"state", "get_state", "The daemon's latest health of DEVICE, or of every device", false, {}},
+      {"abort",
+       "abort",
+       "Stop the running cycle of DEVICE (of every device when left out) now: every joint braked, "
+       "the calibration recorded as interrupted",
+       false,
+       {}},
   };
   return table;
 }

@@ -95,6 +95,12 @@ TEST_F(GravitasdTest, DaemonVerbsDriveARunningGravitasd) {
   std::tie(code, out) = verb({"state"});
   EXPECT_EQ(code, 0) << out;
   EXPECT_NE(out.find("hand-1"), std::string::npos) << out;
+
+  // Between cycles there is nothing to abort: the daemon says so (an abort mid-calibration is
+  // AnAbortMidCalibrationBrakesAtOnceAndIsRecordedAsInterrupted).
+  std::tie(code, out) = verb({"abort", "hand-1"});
+  EXPECT_EQ(code, kRefused) << out;
+  EXPECT_NE(out.find("hand-1 runs no cycle now: nothing to abort"), std::string::npos) << out;
 }
 
 TEST_F(GravitasdTest, DaemonVerbsNeedTheTokenAndTestModeAndSayWhenNoDaemonAnswers) {
