@@ -6,8 +6,10 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "daemon/cli/cli_common.hpp"
+#include "daemon/cli/output_format.hpp"
 #include "daemon/report/calibration_json.hpp"
 #include "daemon/report/check_json.hpp"
 #include "daemon/report/text_table.hpp"
@@ -41,6 +43,46 @@ estimator::CheckResult timed_check(const estimator::CalibrationModel& model,
       estimator::check(model, estimator::QuickCheckOptions{}, data, hand, calibration, reference);
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
+}
+
+// One row per joint of each sweep: the reference, then the check, each row the joint object of
+// the check JSON after a "sweep" field (csv: sweep, joint, then the other keys in name order).
+void print_rows(const estimator::CheckResult& reference, const estimator::CheckResult& check,
+                OutputFormat format, std::ostream& out) {
+  std::vector<nlohmann::json> rows;
+  for (const auto& [sweep, result] :
+       {std::pair<const char*, const estimator::CheckResult*>{"reference", &reference},
+        {"check", &check}}) {
+    const nlohmann::json sweep_json = report::to_json(*result);
+    for (const auto& joint : sweep_json.at("joints")) {
+      nlohmann::json row = nlohmann::json::object();
+      row["sweep"] = sweep;
+      row.update(joint);
+      rows.push_back(std::move(row));
+    }
+  }
+  if (format == OutputFormat::kJsonl) {
+    for (const auto& row : rows) out << row.dump() << '\n';
+    return;
+  }
+  if (rows.empty()) return;
+  std::vector<std::string> header{"sweep", "joint"};
+  for (const auto& [key, value] : rows.front().items()) {
+    if (key != "sweep" && key != "joint") header.push_back(key);
+  }
+  write_csv_row(out, header);
+  for (const auto& row : rows) {
+    std::vector<std::string> fields;
+    for (const auto& key : header) {
+      const auto& v = row.contains(key) ? row.at(key) : nlohmann::json();
+      fields.push_back(v.is_null()      ? std::string()
+                       : v.is_string()  ? csv_text(v.get<std::string>())
+                       : v.is_boolean() ? std::string(v.get<bool>() ? "true" : "false")
+                       : v.is_number()  ? csv_number(v.get<double>())
+                                        : csv_text(v.dump()));
+    }
+    write_csv_row(out, fields);
+  }
 }
 
 void run(const CheckOptions& o) {
@@ -87,7 +129,10 @@ void run(const CheckOptions& o) {
                                               reference.status == "ok" ? &reference : nullptr);
   result.seed = o.seed;
   if (reference.status != "ok") result.needs_calibration = true;
-  if (o.format == "json") {
+  const OutputFormat format = parse_output_format(o.format);
+  if (format == OutputFormat::kCsv || format == OutputFormat::kJsonl) {
+    print_rows(reference, result, format, std::cout);
+  } else if (format == OutputFormat::kJson) {
     report::JsonOptions json;
     json.include_trace = false;
     std::cout << nlohmann::json{{"calibration", report::to_json(calibration, json)},
@@ -136,8 +181,7 @@ void add_check_command(CLI::App& app) {
       "--magnitude", [options](double m) { options->magnitude = m; },
       "Magnitude of the fault, in its kind's unit (docs/PLANT.md)");
   cmd->add_option("--joint", options->joint, "1-based joint of the fault (default 1)");
-  cmd->add_option("--format", options->format, "table or json")
-      ->check(CLI::IsMember({"table", "json"}));
+  add_format_option(*cmd, options->format, {"table", "csv", "json", "jsonl"});
   cmd->callback([options]() { run(*options); });
 }
 
