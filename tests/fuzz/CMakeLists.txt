@@ -24,10 +24,15 @@ function(gravitas_fuzz_target name)
 endfunction()
 
 gravitas_fuzz_target(config ${PROJECT_SOURCE_DIR}/daemon/service/config.cpp
+                     ${PROJECT_SOURCE_DIR}/daemon/service/config_embedded.cpp
+                     ${PROJECT_SOURCE_DIR}/daemon/service/maintenance_window.cpp
                      ${PROJECT_SOURCE_DIR}/daemon/time/duration.cpp
                      ${PROJECT_SOURCE_DIR}/daemon/dds/security.cpp)
-target_link_libraries(fuzz_config PRIVATE gravitas_estimator gravitas_plant tomlplusplus::tomlplusplus
-                                          gravitas_warnings)
+# As gravitas_service compiles config.cpp (daemon/service/CMakeLists.txt).
+target_compile_definitions(fuzz_config PRIVATE
+  GRAVITAS_DEFAULT_CONFIG_PATH="${CMAKE_INSTALL_FULL_SYSCONFDIR}/gravitas/gravitasd.toml")
+target_link_libraries(fuzz_config PRIVATE gravitas_pace gravitas_estimator gravitas_plant
+                                          tomlplusplus::tomlplusplus gravitas_warnings)
 
 gravitas_fuzz_target(device)
 target_link_libraries(fuzz_device PRIVATE gravitas_plant gravitas_warnings)
