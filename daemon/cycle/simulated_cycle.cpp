@@ -29,6 +29,8 @@ plant::SimulatedHand faulted_hand(const plant::DeviceModel& device, std::uint64_
   return hand;
 }
 
+}  // namespace
+
 void in_scope(const HardwareScope& scope, plant::HardwareInterface& device,
               const std::function<void(plant::HardwareInterface&)>& body) {
   if (scope) {
@@ -37,8 +39,6 @@ void in_scope(const HardwareScope& scope, plant::HardwareInterface& device,
     body(device);
   }
 }
-
-}  // namespace
 
 estimator::CalibrationResult calibrate_hardware(plant::HardwareInterface& hardware,
                                                 std::uint64_t seed,

@@ -34,6 +34,10 @@ namespace gravitas::daemon::cycle {
 using HardwareScope = std::function<void(
     plant::HardwareInterface& device, const std::function<void(plant::HardwareInterface&)>& body)>;
 
+/// Calls `body` with `device` inside `scope` (directly when the scope is empty).
+void in_scope(const HardwareScope& scope, plant::HardwareInterface& device,
+              const std::function<void(plant::HardwareInterface&)>& body);
+
 /// Plant noise seed of cycle `cycle` of a device seeded `device_seed`: distinct per cycle and
 /// per device, reproducible.
 [[nodiscard]] std::uint64_t cycle_seed(std::uint64_t device_seed, std::int64_t cycle);

@@ -31,9 +31,10 @@ class DriverCycleRunner final : public service::CycleRunner {
     service::ProgressForwarder forwarder(progress);
     std::optional<pace::PacedRun> paced;
     cycle::CalibrationWithReference done;
-    in_pace(paced, [&](plant::HardwareInterface& hardware) {
-      done = cycle::calibrate_with_reference(hardware, 0, options_, stop, &forwarder);
-    });
+    cycle::in_scope(
+        service::pace_scope(pace_, paced), hardware_, [&](plant::HardwareInterface& hardware) {
+          done = cycle::calibrate_with_reference(hardware, 0, options_, stop, &forwarder);
+        });
     auto& result = done.result;
     if (result.interrupted) {
       return std::move(result);  // the service records it, or drops it at shutdown
@@ -60,9 +61,11 @@ class DriverCycleRunner final : public service::CycleRunner {
     }
     std::optional<pace::PacedRun> paced;
     estimator::CheckResult result;
-    in_pace(paced, [&](plant::HardwareInterface& hardware) {
-      result = cycle::check_hardware(hardware, 0, options_, last->result, &last->reference, stop);
-    });
+    cycle::in_scope(
+        service::pace_scope(pace_, paced), hardware_, [&](plant::HardwareInterface& hardware) {
+          result =
+              cycle::check_hardware(hardware, 0, options_, last->result, &last->reference, stop);
+        });
     if (result.interrupted || stop.stop_requested()) {
       return std::nullopt;
     }
@@ -84,16 +87,6 @@ class DriverCycleRunner final : public service::CycleRunner {
   void clear_faults() override {}
 
  private:
-  // The device itself, or paced on a real-time thread when the device's pace is "realtime".
-  void in_pace(std::optional<pace::PacedRun>& paced,
-               const std::function<void(plant::HardwareInterface&)>& body) {
-    if (const auto scope = service::pace_scope(pace_, paced)) {
-      scope(hardware_, body);
-    } else {
-      body(hardware_);
-    }
-  }
-
   service::DeviceConfig device_;
   pace::PaceSettings pace_;
   DriverHardware hardware_;

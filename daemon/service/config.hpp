@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "daemon/dds/network_settings.hpp"
-#include "daemon/service/maintenance_window.hpp"
 #include "daemon/pace/pace_settings.hpp"
+#include "daemon/service/maintenance_window.hpp"
 #include "diagnostics/cycle_limits.hpp"
 #include "estimator/calibration.hpp"
 

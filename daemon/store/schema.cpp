@@ -198,9 +198,9 @@ ALTER TABLE cycles ADD COLUMN interruption_reason TEXT;
 ALTER TABLE cycles ADD COLUMN interrupted_at_s REAL;
 )sql";
 
-constexpr std::array<const char*, kSchemaVersion> kMigrations{kMigration1, kMigration2, kMigration3,
-                                                              kMigration4, kMigration5, kMigration6,
-                                                              kMigration7, kMigration8, kMigration9};
+constexpr std::array<const char*, kSchemaVersion> kMigrations{
+    kMigration1, kMigration2, kMigration3, kMigration4, kMigration5,
+    kMigration6, kMigration7, kMigration8, kMigration9};
 
 }  // namespace
 
