@@ -1,6 +1,7 @@
 # daemon/: the only place with I/O. One library target per subfolder.
 add_subdirectory(program)
 add_subdirectory(report)
+add_subdirectory(calibration)
 add_subdirectory(store)
 add_subdirectory(time)
 # DDS types, DDS and the service. idl/ and systemd/ sit at the top level but are only

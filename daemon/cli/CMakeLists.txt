@@ -14,7 +14,8 @@ add_library(gravitas_cli
   plot_command.cpp
   record_json.cpp
   show_command.cpp
-  time_parse.cpp)
+  time_parse.cpp
+  versions_command.cpp)
 target_include_directories(gravitas_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_cli
   PUBLIC gravitas_store gravitas_time gravitas_report gravitas_estimator gravitas_plant CLI11::CLI11 nlohmann_json::nlohmann_json

@@ -86,6 +86,15 @@ const std::vector<Verb>& verbs() {
        true,
        {}},
       {"state", "get_state", "The daemon's latest health of DEVICE, or of every device", false, {}},
+      {"rollback",
+       "rollback",
+       "Give DEVICE an earlier calibration version again (the one before the version in effect, "
+       "or --version): handed to its driver, recorded, published on gravitas/active_calibration",
+       true,
+       {{"--version", "version", "the version to restore (default: the one before the active one)",
+         false, CLI::PositiveNumber},
+        {"--reason", "reason", "why, e.g. \"gain drifted after the update\" (one line)", false,
+         printable_line()}}},
       {"abort",
        "abort",
        "Stop the running cycle of DEVICE (of every device when left out) now: every joint braked, "

@@ -12,6 +12,7 @@
 #include "daemon/cli/plot_command.hpp"
 #include "daemon/cli/rebaseline_command.hpp"
 #include "daemon/cli/show_command.hpp"
+#include "daemon/cli/versions_command.hpp"
 #include "daemon/program/program.hpp"
 
 int main(int argc, char** argv) {
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
   gravitas::daemon::cli::add_show_command(app);
   gravitas::daemon::cli::add_drift_command(app);
   gravitas::daemon::cli::add_faults_command(app);
+  gravitas::daemon::cli::add_versions_command(app);
   gravitas::daemon::cli::add_plot_command(app);
   gravitas::daemon::cli::add_health_command(app);
   gravitas::daemon::cli::add_rebaseline_command(app);

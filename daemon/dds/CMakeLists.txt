@@ -14,7 +14,8 @@ add_library(gravitas_dds STATIC
   security.cpp)
 target_include_directories(gravitas_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_dds
-  PUBLIC gravitas_idl gravitas_diagnostics gravitas_estimator gravitas_plant gravitas_report
+  PUBLIC gravitas_idl gravitas_calibration gravitas_diagnostics gravitas_estimator gravitas_plant
+    gravitas_report
     nlohmann_json::nlohmann_json
   PRIVATE gravitas_warnings)
 

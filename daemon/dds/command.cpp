@@ -78,6 +78,42 @@ RebaselineCheck check_rebaseline(const std::map<std::string, std::string>& argum
   return check;
 }
 
+struct RollbackCheck {
+  RollbackArguments arguments;
+  std::string error;
+  explicit operator bool() const { return error.empty(); }
+};
+
+// version (optional, a positive integer; absent: the one before the active one) and reason
+// (optional, as a re-baseline's).
+RollbackCheck check_rollback(const std::map<std::string, std::string>& arguments) {
+  RollbackCheck check;
+  for (const auto& [key, value] : arguments) {
+    if (key == "version") {
+      std::uint64_t version = 0;
+      const auto [ptr, error] = std::from_chars(value.data(), value.data() + value.size(), version);
+      if (error != std::errc{} || ptr != value.data() + value.size() || version == 0) {
+        check.error = "malformed request: version '" + excerpt(value) +
+                      "' is not a calibration version (a positive integer; leave it out for the "
+                      "one before the active one)";
+        return check;
+      }
+      check.arguments.version = version;
+    } else if (key == "reason") {
+      if (const auto error = rebaseline_reason_error(value); !error.empty()) {
+        check.error = "malformed request: " + error;
+        return check;
+      }
+      check.arguments.reason = value;
+    } else {
+      check.error = "malformed request: rollback has no argument '" + excerpt(key) +
+                    "' (allowed: version, reason)";
+      return check;
+    }
+  }
+  return check;
+}
+
 }  // namespace
 
 std::string rebaseline_reason_error(std::string_view text) {
@@ -160,6 +196,8 @@ const char* command_name(CommandKind kind) {
       return "rebaseline";
     case CommandKind::kAbort:
       return "abort";
+    case CommandKind::kRollback:
+      return "rollback";
   }
   return "unknown";
 }
@@ -180,12 +218,13 @@ CommandCheck check_command(const gravitas::msg::CommandRequest& request,
                                                         {"inject_fault", CommandKind::kInjectFault},
                                                         {"clear_faults", CommandKind::kClearFaults},
                                                         {"rebaseline", CommandKind::kRebaseline},
-                                                        {"abort", CommandKind::kAbort}};
+                                                        {"abort", CommandKind::kAbort},
+                                                        {"rollback", CommandKind::kRollback}};
   const auto kind = kinds.find(request.command());
   if (kind == kinds.end()) {
     return refuse("malformed request: unknown command '" + excerpt(request.command()) +
                   "' (known: calibrate, self_test, check, get_state, inject_fault, clear_faults, "
-                  "rebaseline, abort)");
+                  "rebaseline, abort, rollback)");
   }
 
   Command command;
@@ -236,6 +275,18 @@ CommandCheck check_command(const gravitas::msg::CommandRequest& request,
       return refuse(std::move(rebaseline.error));
     }
     command.rebaseline = std::move(rebaseline.arguments);
+    return CommandCheck{command, ""};
+  }
+
+  if (command.kind == CommandKind::kRollback) {
+    if (command.device_id.empty()) {
+      return refuse("malformed request: rollback needs a device_id (the device to roll back)");
+    }
+    auto rollback = check_rollback(arguments);
+    if (!rollback) {
+      return refuse(std::move(rollback.error));
+    }
+    command.rollback = std::move(rollback.arguments);
     return CommandCheck{command, ""};
   }
 

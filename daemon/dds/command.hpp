@@ -6,6 +6,7 @@
 // permissions grant publishing on the command topic can send), or --test-mode.
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -25,6 +26,7 @@ enum class CommandKind {
   kClearFaults,  ///< "clear_faults": test mode only
   kRebaseline,   ///< "rebaseline": a device (or joint) was repaired; arguments joint, reason
   kAbort,        ///< "abort": stop the running cycle of the device (every device: no device_id) now
+  kRollback,     ///< "rollback": give the device an earlier calibration version; version, reason
 };
 
 /// Longest re-baseline reason accepted, in bytes.
@@ -40,6 +42,12 @@ struct RebaselineArguments {
   std::string reason;  ///< the operator's words: printable, at most kMaxRebaselineReason bytes
 };
 
+/// What a rollback asks for, as the command carries it.
+struct RollbackArguments {
+  std::uint64_t version = 0;  ///< the version to restore; 0: the one before the active one
+  std::string reason;  ///< the operator's words: printable, at most kMaxRebaselineReason bytes
+};
+
 struct Command {
   CommandKind kind = CommandKind::kGetState;
   std::string device_id;  ///< empty: every device
@@ -48,6 +56,7 @@ struct Command {
   /// for the kind (plant::magnitude_error), times device time from the start of the next cycle.
   std::optional<plant::FaultSpec> fault;
   std::optional<RebaselineArguments> rebaseline;
+  std::optional<RollbackArguments> rollback;
 };
 
 struct CommandPolicy {

@@ -123,4 +123,40 @@ diagnostic_msgs::msg::dds_::DiagnosticArray_ to_diagnostics(
   return array;
 }
 
+gravitas::msg::ActiveCalibration to_msg(const calibration::Active& active) {
+  const auto& version = active.calibration;
+  gravitas::msg::ActiveCalibration msg;
+  msg.device_id(version.device_id);
+  msg.version(version.version);
+  msg.model(version.model);
+  msg.cycle(version.cycle);
+  msg.calibrated_ns(version.calibrated_ns);
+  msg.activated_ns(active.handover.handed_ns);
+  msg.activation(std::string(calibration::to_string(active.handover.activation)));
+  msg.applied(std::string(calibration::to_string(active.handover.applied)));
+  msg.reason(active.handover.reason);
+  for (const auto& joint : version.values.joints) {
+    gravitas::msg::CalibratedJoint j;
+    j.joint(static_cast<std::uint16_t>(joint.joint));
+    j.status(std::string(estimator::joint_status_name(joint.status)));
+    j.gain_deg_per_v(joint.gain_deg_per_v);
+    j.offset_deg(joint.offset_deg);
+    j.gain_ci95_low_deg_per_v(joint.gain_ci95_deg_per_v[0]);
+    j.gain_ci95_high_deg_per_v(joint.gain_ci95_deg_per_v[1]);
+    j.offset_ci95_low_deg(joint.offset_ci95_deg[0]);
+    j.offset_ci95_high_deg(joint.offset_ci95_deg[1]);
+    msg.joints().push_back(std::move(j));
+  }
+  for (const auto& term : version.values.gravity_model) {
+    gravitas::msg::GravityModelTerm t;
+    t.joint(static_cast<std::uint16_t>(term.joint));
+    t.direction_x(term.direction[0]);
+    t.direction_y(term.direction[1]);
+    t.direction_z(term.direction[2]);
+    t.first_moment_kg_m(term.first_moment_kg_m);
+    msg.gravity_model().push_back(std::move(t));
+  }
+  return msg;
+}
+
 }  // namespace gravitas::daemon::dds

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "daemon/calibration/calibration_version.hpp"
 #include "estimator/calibration_result.hpp"
 #include "idl/gravitas.h"
 #include "idl/ros2_diagnostics.h"
@@ -21,6 +22,9 @@ struct CycleStamp {
 /// The calibration-result sample of a completed cycle.
 [[nodiscard]] gravitas::msg::CalibrationResult to_msg(const estimator::CalibrationResult& result,
                                                       const CycleStamp& stamp);
+
+/// The active-calibration sample of a device: the version in effect and its hand-over.
+[[nodiscard]] gravitas::msg::ActiveCalibration to_msg(const calibration::Active& active);
 
 /// One progress sample: a point of the parameter evolution of a running cycle.
 [[nodiscard]] gravitas::msg::Progress to_msg(const estimator::TracePoint& point,

@@ -32,11 +32,12 @@ DaemonPublisher::DaemonPublisher(Participant& participant, const TopicSettings& 
       diagnostics_on_change_only_(settings.diagnostics_period.count() > 0),
       health_(&participant.create_writer(Channel::kHealth, settings)),
       result_(&participant.create_writer(Channel::kCalibrationResult, settings)),
+      active_(&participant.create_writer(Channel::kActiveCalibration, settings)),
       progress_(&participant.create_writer(Channel::kProgress, settings)),
       diagnostics_(&participant.create_writer(Channel::kDiagnostics, settings)) {}
 
 DaemonPublisher::~DaemonPublisher() {
-  for (auto* writer : {health_, result_, progress_, diagnostics_}) {
+  for (auto* writer : {health_, result_, active_, progress_, diagnostics_}) {
     participant_->delete_writer(*writer);
   }
 }
@@ -80,6 +81,11 @@ std::string DaemonPublisher::publish_diagnostics(std::int64_t stamp_ns) {
 std::string DaemonPublisher::publish_result(const gravitas::msg::CalibrationResult& result) {
   gravitas::msg::CalibrationResult sample = result;
   return write_status(*result_, &sample, "calibration result");
+}
+
+std::string DaemonPublisher::publish_active(const gravitas::msg::ActiveCalibration& active) {
+  gravitas::msg::ActiveCalibration sample = active;
+  return write_status(*active_, &sample, "active calibration");
 }
 
 void DaemonPublisher::publish_progress(const gravitas::msg::Progress& progress) {

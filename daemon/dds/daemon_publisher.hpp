@@ -1,5 +1,6 @@
 #pragma once
-// The daemon's writers: health (and its ROS 2 diagnostics twin), calibration results, progress.
+// The daemon's writers: health (and its ROS 2 diagnostics twin), calibration results, the active
+// calibration of each device, progress.
 // Used from the daemon's main thread only (progress also from cycle threads). A write that Fast
 // DDS refuses is reported to the caller with its cause, never thrown: it is that device's error.
 
@@ -34,6 +35,9 @@ class DaemonPublisher {
   /// stamped with the newest verdict published since; several cycles' changes make one array.
   [[nodiscard]] std::string publish_level_changes();
   [[nodiscard]] std::string publish_result(const gravitas::msg::CalibrationResult& result);
+  /// The version in effect on a device (one instance per device, the latest kept for late
+  /// readers).
+  [[nodiscard]] std::string publish_active(const gravitas::msg::ActiveCalibration& active);
   /// Best effort: a lost progress sample is not an error.
   void publish_progress(const gravitas::msg::Progress& progress);
 
@@ -50,6 +54,7 @@ class DaemonPublisher {
   std::int64_t changed_stamp_ns_ = 0;
   eprosima::fastdds::dds::DataWriter* health_;
   eprosima::fastdds::dds::DataWriter* result_;
+  eprosima::fastdds::dds::DataWriter* active_;
   eprosima::fastdds::dds::DataWriter* progress_;
   eprosima::fastdds::dds::DataWriter* diagnostics_;
   std::map<std::pair<std::string, int>, gravitas::msg::JointHealth> latest_;

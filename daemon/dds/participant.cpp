@@ -93,6 +93,7 @@ Participant::Participant(int domain_id, const NetworkSettings& network, const st
   try {
     register_type<gravitas::msg::JointHealthPubSubType>(*participant_);
     register_type<gravitas::msg::CalibrationResultPubSubType>(*participant_);
+    register_type<gravitas::msg::ActiveCalibrationPubSubType>(*participant_);
     register_type<gravitas::msg::ProgressPubSubType>(*participant_);
     register_type<gravitas::msg::CommandRequestPubSubType>(*participant_);
     register_type<gravitas::msg::CommandReplyPubSubType>(*participant_);

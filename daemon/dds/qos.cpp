@@ -124,6 +124,7 @@ std::uint32_t instances(Channel channel, const FleetSize& fleet) {
     case Channel::kHealth:
       return fleet.joints;
     case Channel::kCalibrationResult:
+    case Channel::kActiveCalibration:
     case Channel::kProgress:
       return fleet.devices;
     default:
@@ -162,6 +163,8 @@ const char* topic_name(Channel channel) {
       return kHealthTopic;
     case Channel::kCalibrationResult:
       return kCalibrationResultTopic;
+    case Channel::kActiveCalibration:
+      return kActiveCalibrationTopic;
     case Channel::kProgress:
       return kProgressTopic;
     case Channel::kCommandRequest:
@@ -180,6 +183,8 @@ const char* type_name(Channel channel) {
       return "gravitas::msg::JointHealth";
     case Channel::kCalibrationResult:
       return "gravitas::msg::CalibrationResult";
+    case Channel::kActiveCalibration:
+      return "gravitas::msg::ActiveCalibration";
     case Channel::kProgress:
       return "gravitas::msg::Progress";
     case Channel::kCommandRequest:
@@ -264,6 +269,7 @@ fdds::DataWriterQos writer_qos(Channel channel, const TopicSettings& settings) {
       qos.liveliness().announcement_period = to_duration(settings.liveliness_lease / 3);
       break;
     case Channel::kCalibrationResult:
+    case Channel::kActiveCalibration:
     case Channel::kDiagnostics:
       qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
       break;
@@ -298,6 +304,7 @@ fdds::DataReaderQos reader_qos(Channel channel, const TopicSettings& settings) {
   switch (channel) {
     case Channel::kHealth:
     case Channel::kCalibrationResult:
+    case Channel::kActiveCalibration:
     case Channel::kDiagnostics:
       qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
       // Keep every instance's latest sample until it is taken, so a slow reader sees each cycle.

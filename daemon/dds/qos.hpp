@@ -15,6 +15,7 @@ namespace gravitas::daemon::dds {
 enum class Channel {
   kHealth,             ///< keyed (device, joint); RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1
   kCalibrationResult,  ///< keyed (device); one sample per cycle; RELIABLE, TRANSIENT_LOCAL
+  kActiveCalibration,  ///< keyed (device); the version in effect; RELIABLE, TRANSIENT_LOCAL
   kProgress,           ///< keyed (device); BEST_EFFORT, VOLATILE stream during a cycle
   kCommandRequest,     ///< keyless; RELIABLE, VOLATILE, KEEP_ALL
   kCommandReply,       ///< keyless; RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 32

@@ -6,6 +6,8 @@ namespace gravitas::daemon::dds {
 
 inline constexpr const char* kHealthTopic = "gravitas/health";
 inline constexpr const char* kCalibrationResultTopic = "gravitas/calibration_result";
+/// The calibration each device uses now, with its version (keyed by device, TRANSIENT_LOCAL).
+inline constexpr const char* kActiveCalibrationTopic = "gravitas/active_calibration";
 inline constexpr const char* kProgressTopic = "gravitas/progress";
 inline constexpr const char* kCommandRequestTopic = "gravitas/command/request";
 inline constexpr const char* kCommandReplyTopic = "gravitas/command/reply";

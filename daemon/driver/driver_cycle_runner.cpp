@@ -79,6 +79,11 @@ class DriverCycleRunner final : public service::CycleRunner {
 
   [[nodiscard]] int joint_count() const override { return hardware_.joint_count(); }
 
+  calibration::ApplyStatus apply_calibration(const estimator::CalibrationResult& values,
+                                             std::uint64_t version) override {
+    return hardware_.apply_calibration(values, version);
+  }
+
   std::string inject_fault(const plant::FaultSpec& /*fault*/) override {
     return device_.id + " is driven by the driver " + hardware_.library().path() +
            ": faults are injected into the built-in simulator only (leave out driver)";

@@ -120,8 +120,8 @@ plant::MotionPermission DriverHardware::is_motion_permitted() {
   return {permitted != 0, permitted != 0 ? std::string() : std::string(reason.data())};
 }
 
-ApplyStatus DriverHardware::apply_calibration(const estimator::CalibrationResult& result,
-                                              std::uint64_t version) {
+calibration::ApplyStatus DriverHardware::apply_calibration(
+    const estimator::CalibrationResult& result, std::uint64_t version) {
   gravitas_calibration c{};
   c.version = version;
   c.joint_count = joint_count();
@@ -131,7 +131,7 @@ ApplyStatus DriverHardware::apply_calibration(const estimator::CalibrationResult
     c.offset_deg[joint.joint - 1] = joint.offset_deg;
   }
   if (result.gravity_model.size() > GRAVITAS_DRIVER_MAX_GRAVITY_TERMS) {
-    return ApplyStatus::kFailed;  // the ABI cannot carry it whole; never half a model
+    return calibration::ApplyStatus::kFailed;  // the ABI cannot carry it whole; never half a model
   }
   for (const auto& term : result.gravity_model) {
     gravitas_gravity_term& t = c.gravity_terms[c.gravity_term_count++];
@@ -140,8 +140,9 @@ ApplyStatus DriverHardware::apply_calibration(const estimator::CalibrationResult
     t.first_moment_kg_m = term.first_moment_kg_m;
   }
   const gravitas_status status = api_.apply_calibration(handle_, &c);
-  if (status == GRAVITAS_OK) return ApplyStatus::kApplied;
-  return status == GRAVITAS_NOT_SUPPORTED ? ApplyStatus::kNotSupported : ApplyStatus::kFailed;
+  if (status == GRAVITAS_OK) return calibration::ApplyStatus::kApplied;
+  return status == GRAVITAS_NOT_SUPPORTED ? calibration::ApplyStatus::kNotSupported
+                                          : calibration::ApplyStatus::kFailed;
 }
 
 }  // namespace gravitas::daemon::driver

@@ -8,18 +8,12 @@
 #include <memory>
 #include <string>
 
+#include "daemon/calibration/calibration_version.hpp"
 #include "daemon/driver/driver_library.hpp"
 #include "estimator/calibration_result.hpp"
 #include "plant/hardware_interface.hpp"
 
 namespace gravitas::daemon::driver {
-
-/// What a driver did with an accepted calibration.
-enum class ApplyStatus : std::uint8_t {
-  kApplied,       ///< the device stored it
-  kNotSupported,  ///< the driver keeps no calibration (GRAVITAS_NOT_SUPPORTED)
-  kFailed,        ///< the device refused or failed
-};
 
 class DriverHardware final : public plant::HardwareInterface {
  public:
@@ -45,9 +39,10 @@ class DriverHardware final : public plant::HardwareInterface {
   [[nodiscard]] bool is_locked(int joint) const override;
   [[nodiscard]] plant::MotionPermission is_motion_permitted() override;
 
-  /// Hands an accepted calibration (`version`, increasing per device) to the device.
-  [[nodiscard]] ApplyStatus apply_calibration(const estimator::CalibrationResult& result,
-                                              std::uint64_t version);
+  /// Hands an accepted calibration (`version`, increasing per device) to the device; a gravity
+  /// model of more terms than the ABI carries is never sent in part (kFailed).
+  [[nodiscard]] calibration::ApplyStatus apply_calibration(
+      const estimator::CalibrationResult& result, std::uint64_t version);
 
   [[nodiscard]] const DriverLibrary& library() const { return *library_; }
   /// Commands whose currents were clipped to the description's limits (a caller's bug or a

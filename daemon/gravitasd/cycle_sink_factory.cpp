@@ -9,11 +9,9 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "daemon/driver/driver_cycle_runner.hpp"
-#include "daemon/gravitasd/estimator_cycle_runner.hpp"
 #include "daemon/program/program.hpp"
 #include "daemon/service/log.hpp"
-#include "daemon/service/synthetic_cycle_runner.hpp"
+#include "daemon/store/calibration_versions.hpp"
 #include "daemon/store/fault_tracker.hpp"
 #include "daemon/store/history_writer.hpp"
 #include "daemon/store/rebaseline_marks.hpp"
@@ -291,8 +289,56 @@ class StoreCycleSink final : public service::CycleSink {
     return closed;
   }
 
+  std::optional<calibration::Active> active_calibration(
+      const std::string& device_id) const override {
+    require_working("the calibration version in effect cannot be read");
+    return store::active_calibration(*store_, device_id);
+  }
+
+  std::uint64_t last_calibration_version(const std::string& device_id) const override {
+    require_working("calibration versions cannot be numbered");
+    return store::last_version(*store_, device_id);
+  }
+
+  std::optional<calibration::Version> calibration_version(const std::string& device_id,
+                                                          std::uint64_t version,
+                                                          std::uint64_t before) const override {
+    require_working("calibration versions cannot be read");
+    return store::calibration_version(*store_, device_id, version, before);
+  }
+
+  void record_version(const calibration::Version& version,
+                      const calibration::Handover& handover) override {
+    require_working("the calibration version cannot be recorded");
+    write([&] { store::record_version(*store_, version, handover); });
+  }
+
+  void record_handover(const calibration::Handover& handover) override {
+    require_working("the hand-over cannot be recorded");
+    write([&] { store::record_handover(*store_, handover); });
+  }
+
  private:
   std::string status_name() const { return std::string(service::store_state_name(status().state)); }
+
+  // Versions are numbered and recorded only while nothing waits: a number handed to a device
+  // must be the store's.
+  void require_working(const std::string& what) const {
+    if (!store_ || queue_.trouble() || !queue_.empty()) {
+      throw std::runtime_error("the history store is failing (" + status_name() + "), so " + what +
+                               "; retry when storing works again");
+    }
+  }
+
+  template <class Body>
+  void write(Body&& body) {
+    try {
+      queue_.attempt(Clock::now(), std::forward<Body>(body));
+    } catch (const store::StoreError&) {
+      log_trouble();
+      throw;
+    }
+  }
 
   static store::HistoryWriter open(const std::string& path) {
     const std::filesystem::path parent = std::filesystem::path(path).parent_path();
@@ -542,22 +588,6 @@ class StoreCycleSink final : public service::CycleSink {
 
 std::unique_ptr<service::CycleSink> make_cycle_sink(const service::DaemonConfig& config) {
   return std::make_unique<StoreCycleSink>(config);
-}
-
-std::unique_ptr<service::CycleRunner> make_cycle_runner(const service::DaemonConfig& config,
-                                                        const service::DeviceConfig& device) {
-  if (!device.driver.empty()) {
-    // A device behind a driver is calibrated through it whatever daemon.runner says.
-    return driver::make_driver_runner(config, device);
-  }
-  if (config.runner == service::RunnerKind::kSynthetic) {
-    return service::make_synthetic_runner(config, device);
-  }
-  return make_estimator_runner(config, device);
-}
-
-int device_joint_count(const service::DeviceConfig& device) {
-  return service::synthetic_joint_count(device);
 }
 
 }  // namespace gravitas::daemon

@@ -18,12 +18,13 @@ add_library(gravitas_service STATIC
   notifier.cpp
   service.cpp
   service_commands.cpp
+  service_calibrations.cpp
   service_cycles.cpp
   signals.cpp
   synthetic_cycle_runner.cpp)
 target_include_directories(gravitas_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_service
-  PUBLIC gravitas_dds gravitas_pace gravitas_time gravitas_estimator gravitas_plant gravitas_diagnostics tomlplusplus::tomlplusplus
+  PUBLIC gravitas_calibration gravitas_dds gravitas_pace gravitas_time gravitas_estimator gravitas_plant gravitas_diagnostics tomlplusplus::tomlplusplus
   PRIVATE gravitas_warnings PkgConfig::LIBSYSTEMD)
 # Where gravitasd looks for its configuration without --config (the package's conffile).
 set_source_files_properties(config.cpp PROPERTIES COMPILE_DEFINITIONS

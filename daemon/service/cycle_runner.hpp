@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "daemon/calibration/calibration_version.hpp"
 #include "daemon/dds/command.hpp"
 #include "daemon/pace/paced_run.hpp"
 #include "daemon/service/config.hpp"
@@ -58,6 +59,12 @@ class CycleRunner {
   /// What the paced loop measured in the run() or run_check() that just returned on this
   /// thread (called right after it, by the same thread); nullopt when it was not paced.
   virtual std::optional<pace::PacedRun> take_pace() { return std::nullopt; }
+
+  /// Hands an accepted calibration (calibration::values_of a result) to the device as `version`.
+  /// Called from the main thread while no cycle of the device runs. A runner whose device keeps
+  /// no calibration (the built-in simulator) answers kNotSupported.
+  virtual calibration::ApplyStatus apply_calibration(const estimator::CalibrationResult& values,
+                                                     std::uint64_t version);
 
   /// Queues a fault for the device (joint 0-based, as dds::check_command made it), applied at
   /// the start of the next cycle. Thread-safe. Returns an empty string when accepted, else why

@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "daemon/calibration/calibration_version.hpp"
 #include "daemon/pace/paced_run.hpp"
 #include "daemon/service/config.hpp"
 #include "diagnostics/health.hpp"
@@ -104,6 +105,25 @@ class CycleSink {
   /// one transaction; returns how many it closed. Throws std::invalid_argument when the device
   /// has no stored history yet, std::runtime_error while the store fails or cycles wait.
   virtual int rebaseline(const RebaselinePoint& mark) = 0;
+
+  // Calibration versions (daemon/calibration): a version is handed to its device only once the
+  // store can record it, so its number is never given twice. Each call throws
+  // std::runtime_error while the store fails or cycles wait, std::invalid_argument for a device
+  // or version it does not know; a sink that keeps no versions refuses every call.
+
+  /// The version in effect on the device; nullopt when none was ever handed over.
+  [[nodiscard]] virtual std::optional<calibration::Active> active_calibration(
+      const std::string& device_id) const;
+  /// The highest version number of the device, 0 when it has none.
+  [[nodiscard]] virtual std::uint64_t last_calibration_version(const std::string& device_id) const;
+  /// Version `version` of the device (0: the highest below `before`); nullopt when none is.
+  [[nodiscard]] virtual std::optional<calibration::Version> calibration_version(
+      const std::string& device_id, std::uint64_t version, std::uint64_t before = 0) const;
+  /// Records a new version with its first hand-over, in one transaction.
+  virtual void record_version(const calibration::Version& version,
+                              const calibration::Handover& handover);
+  /// Records a later hand-over of a recorded version (a rollback).
+  virtual void record_handover(const calibration::Handover& handover);
 
  protected:
   CycleSink() = default;

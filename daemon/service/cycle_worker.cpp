@@ -31,6 +31,11 @@ std::optional<estimator::CheckResult> CycleRunner::run_check(std::uint64_t /*cyc
   throw std::logic_error("this cycle runner has no quick check");
 }
 
+calibration::ApplyStatus CycleRunner::apply_calibration(
+    const estimator::CalibrationResult& /*values*/, std::uint64_t /*version*/) {
+  return calibration::ApplyStatus::kNotSupported;
+}
+
 std::int64_t wall_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::system_clock::now().time_since_epoch())

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,9 @@ struct DeviceSlot {
   diagnostics::DiagnosticsData diagnostics_data;  ///< this run's history of the device
   /// Why its running cycle was asked to stop by an abort command (empty: it was not).
   std::string abort_reason;
+  /// The calibration version in effect on the device, as published on
+  /// gravitas/active_calibration; nullopt: none yet (or the store could not say at the start).
+  std::optional<calibration::Active> active;
   /// Joints (0: all) re-baselined while a cycle of the device ran: reset again when it ends.
   std::vector<int> rebaselined_while_running;
 };

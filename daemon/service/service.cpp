@@ -105,6 +105,7 @@ void Service::Impl::update_publisher() {
     if (!slot.last_health.empty()) {
       publish_health(slot.config.id, slot.last_health);
     }
+    publish_active(slot);
   }
 }
 
@@ -120,6 +121,7 @@ void Service::Impl::start() {
   store_status = sink->status();
   for (auto& slot : devices) {
     warm_up(slot, *sink);
+    load_active(slot);
   }
   const std::string summary = std::to_string(devices.size()) + " device(s), DDS domain " +
                               std::to_string(config.domain_id) + ", interval " +

@@ -71,7 +71,8 @@ void Service::Impl::handle_commands() {
     }
     const bool for_one = command.kind == dds::CommandKind::kInjectFault ||
                          command.kind == dds::CommandKind::kClearFaults ||
-                         command.kind == dds::CommandKind::kRebaseline;
+                         command.kind == dds::CommandKind::kRebaseline ||
+                         command.kind == dds::CommandKind::kRollback;
     if (for_one && !targets.front()->runner) {
       reply.accepted(false);
       reply.reason(command.device_id + " is not supervised: " + targets.front()->load_error);
@@ -127,6 +128,9 @@ void Service::Impl::handle_commands() {
         break;
       case dds::CommandKind::kAbort:
         abort_cycles(targets, dds::excerpt(request.client_id()), reply);
+        break;
+      case dds::CommandKind::kRollback:
+        rollback(*targets.front(), *command.rollback, dds::excerpt(request.client_id()), reply);
         break;
     }
     // Read-only answers are as frequent as their senders like; what changes state is always
@@ -239,6 +243,7 @@ void Service::Impl::apply_pending_config() {
     kept.push_back(make_slot_or_error(device));
     if (kept.back().runner) {
       warm_up(kept.back(), *sink);
+      load_active(kept.back());
       log(Priority::kInfo, "SIGHUP: now supervising " + device.id + " (" + device.model + ")");
     }
   }

@@ -184,6 +184,14 @@ void Service::Impl::finish_cycle(DeviceSlot& slot, FinishedCycle& w) {
   log_publish_error(what, publisher->publish_result(dds::to_msg(
                               result, dds::CycleStamp{slot.config.id, w.cycle, finished_ns})));
   publish_health(what, health);
+  if (stored) {
+    hand_over(slot, w.cycle, w.started_ns, result, health.verdict);
+  } else {
+    log(Priority::kNotice,
+        what + ": calibration not given to the device: it is not stored yet (store " +
+            std::string(store_state_name(store_status.state)) + ")",
+        {.device_id = slot.config.id, .cycle = w.cycle});
+  }
 
   log_changes(slot, health.verdict);
   slot.cycles_done = w.cycle;

@@ -122,6 +122,21 @@ struct Service::Impl {
   void rebaseline(DeviceSlot& slot, const dds::RebaselineArguments& arguments,
                   gravitas::msg::CommandReply& reply);
 
+  // Calibration versions (service_calibrations.cpp). After a calibration was stored: accepted
+  // ones become the device's next version, handed to its driver and published; the others are
+  // never given to the device.
+  void hand_over(DeviceSlot& slot, std::uint64_t cycle, std::int64_t started_ns,
+                 const estimator::CalibrationResult& result,
+                 const diagnostics::DeviceHealth& verdict);
+  // The rollback command: the version before the active one (or the one asked for) is handed to
+  // the device again, recorded and published; refused while a cycle of the device runs.
+  void rollback(DeviceSlot& slot, const dds::RollbackArguments& arguments,
+                const std::string& client, gravitas::msg::CommandReply& reply);
+  // The version in effect on the device as the store has it, published (at the start and for a
+  // device a reload adds).
+  void load_active(DeviceSlot& slot);
+  void publish_active(const DeviceSlot& slot);
+
   void request_reload();
 
   void apply_pending_config();

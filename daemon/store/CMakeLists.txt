@@ -3,6 +3,7 @@ find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
 
 add_library(gravitas_store
+  calibration_versions.cpp
   connection.cpp
   database_path.cpp
   drift.cpp
@@ -22,5 +23,5 @@ add_library(gravitas_store
   where_clause.cpp)
 target_include_directories(gravitas_store PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_store
-  PUBLIC gravitas_diagnostics gravitas_estimator gravitas_report nlohmann_json::nlohmann_json
+  PUBLIC gravitas_calibration gravitas_diagnostics gravitas_estimator gravitas_report nlohmann_json::nlohmann_json
   PRIVATE SQLite::SQLite3 Threads::Threads gravitas_warnings)

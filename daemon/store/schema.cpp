@@ -198,9 +198,38 @@ ALTER TABLE cycles ADD COLUMN interruption_reason TEXT;
 ALTER TABLE cycles ADD COLUMN interrupted_at_s REAL;
 )sql";
 
+// Version 10: the versions of each device's calibration (daemon/calibration): the values of
+// every accepted calibration as the device was given them (the JSON object of
+// calibration_versions.hpp), numbered per device; and every hand-over of a version to the
+// device, after its calibration or by a rollback, with what the driver did. The version in effect
+// at a time is the latest hand-over before it that the driver did not refuse.
+constexpr const char* kMigration10 = R"sql(
+CREATE TABLE calibration_versions (
+  device_ref INTEGER NOT NULL REFERENCES devices(id),
+  version INTEGER NOT NULL CHECK (version >= 1),
+  cycle_ref INTEGER REFERENCES cycles(id) ON DELETE SET NULL,
+  cycle INTEGER NOT NULL,
+  calibrated_unix_s REAL NOT NULL,
+  model TEXT NOT NULL,
+  values_json TEXT NOT NULL,
+  PRIMARY KEY (device_ref, version)
+) STRICT;
+CREATE TABLE calibration_handovers (
+  id INTEGER PRIMARY KEY,
+  device_ref INTEGER NOT NULL,
+  version INTEGER NOT NULL,
+  handed_unix_s REAL NOT NULL,
+  activation TEXT NOT NULL CHECK (activation IN ('calibration', 'rollback')),
+  applied TEXT NOT NULL CHECK (applied IN ('applied', 'not_supported', 'failed')),
+  reason TEXT NOT NULL DEFAULT '',
+  FOREIGN KEY (device_ref, version) REFERENCES calibration_versions(device_ref, version)
+) STRICT;
+CREATE INDEX calibration_handovers_by_device ON calibration_handovers(device_ref, handed_unix_s);
+)sql";
+
 constexpr std::array<const char*, kSchemaVersion> kMigrations{
     kMigration1, kMigration2, kMigration3, kMigration4, kMigration5,
-    kMigration6, kMigration7, kMigration8, kMigration9};
+    kMigration6, kMigration7, kMigration8, kMigration9, kMigration10};
 
 }  // namespace
 

@@ -8,7 +8,7 @@
 namespace gravitas::daemon::store {
 
 /// The schema version this binary writes and reads.
-inline constexpr int kSchemaVersion = 9;
+inline constexpr int kSchemaVersion = 10;
 /// PRAGMA application_id of a gravitas history database ("GRVT"), so that a foreign SQLite file
 /// is recognised and refused rather than modified.
 inline constexpr int kApplicationId = 0x47525654;

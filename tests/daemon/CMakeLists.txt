@@ -6,7 +6,7 @@ target_link_libraries(gravitas_test_process PRIVATE gravitas_warnings)
 
 add_executable(gravitas_daemon_unit_tests service_config_test.cpp dds_command_test.cpp
   command_gate_test.cpp cycle_pool_test.cpp store_state_test.cpp service_cycle_failure_test.cpp
-  maintenance_window_test.cpp)
+  maintenance_window_test.cpp calibration_acceptance_test.cpp)
 target_link_libraries(gravitas_daemon_unit_tests
   PRIVATE gravitas_service GTest::gtest_main gravitas_warnings)
 target_compile_definitions(gravitas_daemon_unit_tests PRIVATE
@@ -27,7 +27,7 @@ add_executable(gravitasd_tests gravitasd_process_test.cpp lifecycle_process_test
   full_disk_process_test.cpp bad_input_process_test.cpp check_schedule_process_test.cpp
   driver_process_test.cpp health_follow_process_test.cpp journal_log_process_test.cpp
   daemon_cli_process_test.cpp print_config_process_test.cpp progress_process_test.cpp
-  pace_process_test.cpp)
+  pace_process_test.cpp active_calibration_process_test.cpp)
 target_link_libraries(gravitasd_tests
   PRIVATE gravitas_dds gravitas_store gravitas_test_process GTest::gtest_main gravitas_warnings)
 target_compile_definitions(gravitasd_tests PRIVATE

@@ -140,27 +140,18 @@ TEST_F(GravitasdTest, SyntheticChecksFailOnANewFaultAndPassOnceCalibrated) {
 // schedule.window restricts scheduled full calibrations to the maintenance window; a calibrate
 // command runs one at once all the same. The window is placed two hours from now (local time).
 TEST_F(GravitasdTest, OutsideTheMaintenanceWindowOnlyACommandCalibrates) {
-  const std::time_t now = std::time(nullptr);
-  std::tm local{};
-  ::localtime_r(&now, &local);
-  const int opens = (local.tm_hour * 60 + local.tm_min + 120) % (24 * 60);
-  const int closes = (opens + 60) % (24 * 60);
-  char window[16];
-  std::snprintf(window, sizeof window, "%02d:%02d-%02d:%02d", opens / 60, opens % 60, closes / 60,
-                closes % 60);
+  const std::string window = window_in_two_hours();
   gdds::Participant p(195, gdds::NetworkSettings{}, "test-window");
   gdds::CommandClient client(p, "tester-" + std::to_string(::getpid()));
   const auto config =
       write_config("window.toml",
                    "[daemon]\nrunner = \"synthetic\"\n[schedule]\ninterval = \"1h\"\n"
                    "window = \"" +
-                       std::string(window) +
+                       window +
                        "\"\n[[device]]\nid = \"hand-1\"\nmodel = \"two-link\"\n"
                        "[synthetic]\ncycle_time = \"50ms\"\n[commands]\ntoken = \"t0ken\"\n");
   auto daemon = start({"--config", config, "--domain", std::to_string(195)});
-  ASSERT_TRUE(wait_for_log(*daemon, std::string("full calibration waits for the maintenance "
-                                                "window ") +
-                                        window))
+  ASSERT_TRUE(wait_for_log(*daemon, "full calibration waits for the maintenance window " + window))
       << daemon->stderr_text();
   ASSERT_TRUE(client.wait_for_server(milliseconds(10000))) << daemon->stderr_text();
   std::this_thread::sleep_for(milliseconds(500));

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -101,6 +102,26 @@ TEST_F(GravitasdTest, DaemonVerbsDriveARunningGravitasd) {
   std::tie(code, out) = verb({"abort", "hand-1"});
   EXPECT_EQ(code, kRefused) << out;
   EXPECT_NE(out.find("hand-1 runs no cycle now: nothing to abort"), std::string::npos) << out;
+
+  // Every full calibration above was accepted: versions 1..N of hand-1's calibration, N in
+  // effect. A rollback gives it N - 1; from version 1 there is nothing to roll back to.
+  std::tie(code, out) = verb({"rollback", "hand-1", "--reason", "try the one before"});
+  EXPECT_EQ(code, 0) << out;
+  std::smatch numbers;
+  ASSERT_TRUE(std::regex_search(out, numbers,
+                                std::regex("hand-1: calibration version ([0-9]+) in effect \\(was "
+                                           "([0-9]+); not_supported\\)")))
+      << out;
+  EXPECT_EQ(std::stoi(numbers[1]) + 1, std::stoi(numbers[2])) << out;
+  std::tie(code, out) = verb({"rollback", "hand-1", "--version", "1"});
+  EXPECT_EQ(code, 0) << out;
+  std::tie(code, out) = verb({"rollback", "hand-1"});
+  EXPECT_EQ(code, kRefused) << out;
+  EXPECT_NE(out.find("version 1 is in effect and there is none before it"), std::string::npos)
+      << out;
+  std::tie(code, out) = verb({"rollback", "hand-1", "--version", "2", "--format", "json"});
+  ASSERT_EQ(code, 0) << out;
+  EXPECT_EQ(nlohmann::json::parse(out)["accepted"], true) << out;
 }
 
 TEST_F(GravitasdTest, DaemonVerbsNeedTheTokenAndTestModeAndSayWhenNoDaemonAnswers) {

@@ -285,5 +285,41 @@ TEST(Command, RebaselineRefusalsSayWhatIsWrong) {
   EXPECT_TRUE(check_command(with_token, policy(false, "secret")).command);
 }
 
+TEST(Command, RollbackTakesAnOptionalVersionAndReason) {
+  const auto before = check_command(request("rollback", "hand-1"), policy(false));
+  ASSERT_TRUE(before.command) << before.reason;
+  EXPECT_EQ(before.command->kind, CommandKind::kRollback);
+  ASSERT_TRUE(before.command->rollback);
+  EXPECT_EQ(before.command->rollback->version, 0U) << "the one before the active one";
+  const auto chosen = check_command(
+      request("rollback", "hand-2", {{"version", "18446744073709551615"}, {"reason", "bad gain"}}),
+      policy(false));
+  ASSERT_TRUE(chosen.command) << chosen.reason;
+  EXPECT_EQ(chosen.command->rollback->version, 18446744073709551615ULL);
+  EXPECT_EQ(chosen.command->rollback->reason, "bad gain");
+  EXPECT_STREQ(command_name(CommandKind::kRollback), "rollback");
+  EXPECT_TRUE(changes_state(CommandKind::kRollback));
+
+  const auto refused = [](const gravitas::msg::CommandRequest& r) {
+    const auto check = check_command(r, policy(false));
+    EXPECT_FALSE(check.command) << "accepted: " << r.command() << " " << r.device_id();
+    return check.reason;
+  };
+  EXPECT_NE(refused(request("rollback")).find("rollback needs a device_id"), std::string::npos);
+  for (const char* version : {"0", "-1", "1.5", "", "two", "18446744073709551616", " 3"}) {
+    const auto why = refused(request("rollback", "hand-1", {{"version", version}}));
+    EXPECT_NE(why.find("version '" + std::string(version) + "' is not a calibration version"),
+              std::string::npos)
+        << why;
+  }
+  EXPECT_NE(refused(request("rollback", "hand-1", {{"reason", "two\nlines"}})).find("printable"),
+            std::string::npos);
+  EXPECT_NE(refused(request("rollback", "hand-1", {{"joint", "1"}}))
+                .find("rollback has no argument 'joint' (allowed: version, reason)"),
+            std::string::npos);
+  const auto open = check_command(request("rollback", "hand-1"), policy(false, "", false));
+  EXPECT_FALSE(open.command) << "a rollback needs an authority";
+}
+
 }  // namespace
 }  // namespace gravitas::daemon::dds

@@ -170,7 +170,7 @@ TEST(DriverHardware, AnAppliedCalibrationReachesTheDevice) {
   result.joints[1].joint = 2;
   result.joints[1].gain_deg_per_v = 7.0;
   result.joints[1].offset_deg = -3.5;
-  ASSERT_EQ(hw.apply_calibration(result, 4), ApplyStatus::kApplied);
+  ASSERT_EQ(hw.apply_calibration(result, 4), calibration::ApplyStatus::kApplied);
   std::ifstream in(file);
   std::stringstream text;
   text << in.rdbuf();

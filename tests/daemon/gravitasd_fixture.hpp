@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -70,6 +72,20 @@ class GravitasdTest : public ::testing::Test {
 
   fs::path dir_;
 };
+
+/// A maintenance window (schedule.window) that opens two hours from now, local time, for an
+/// hour: no scheduled full calibration runs while a test lasts.
+inline std::string window_in_two_hours() {
+  const std::time_t now = std::time(nullptr);
+  std::tm local{};
+  ::localtime_r(&now, &local);
+  const int opens = (local.tm_hour * 60 + local.tm_min + 120) % (24 * 60);
+  const int closes = (opens + 60) % (24 * 60);
+  char window[16];
+  std::snprintf(window, sizeof window, "%02d:%02d-%02d:%02d", opens / 60, opens % 60, closes / 60,
+                closes % 60);
+  return window;
+}
 
 template <typename Sample, typename Done>
 inline std::vector<Sample> collect(gdds::SampleReader<Sample>& reader, Done done,

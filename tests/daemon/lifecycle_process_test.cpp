@@ -199,9 +199,10 @@ cycle_time = "120ms"
     ASSERT_EQ(daemon->wait(milliseconds(3000)), 0) << "seed " << seed << " run " << run;
     EXPECT_LT(std::chrono::duration_cast<milliseconds>(Clock::now() - t0).count(), 1000);
     const std::string log = daemon->stderr_text();
+    // One line per completed cycle: "d cycle <n>: <status>, worst joint ...".
     std::size_t completed = 0;
-    for (auto at = log.find("d cycle "); at != std::string::npos;
-         at = log.find("d cycle ", at + 1)) {
+    for (auto at = log.find(", worst joint "); at != std::string::npos;
+         at = log.find(", worst joint ", at + 1)) {
       ++completed;
     }
     // Every cycle the log reports as completed is in the database, nothing else is.

@@ -13,7 +13,8 @@ target_link_libraries(report_test PRIVATE
   gravitas_report gravitas_store_test_support gravitas_warnings GTest::gtest_main)
 gtest_discover_tests(report_test)
 
-add_executable(store_test history_test.cpp fault_tracker_test.cpp rebaseline_marks_test.cpp)
+add_executable(store_test history_test.cpp fault_tracker_test.cpp rebaseline_marks_test.cpp
+  calibration_versions_test.cpp)
 target_link_libraries(store_test PRIVATE
   gravitas_store gravitas_store_test_support gravitas_warnings GTest::gtest_main)
 gtest_discover_tests(store_test)

@@ -49,9 +49,9 @@ TEST(StoreOpen, CreatesAndMigratesAMissingFile) {
                   "SELECT count(*) FROM sqlite_schema WHERE name = 'joint_results_trend'", "t"),
               1);
     EXPECT_EQ(table_names(store.connection()),
-              (std::vector<std::string>{"cycles", "daemon_runs", "devices", "fault_events",
-                                        "health_verdicts", "joint_results", "rebaseline_marks",
-                                        "trace_points"}));
+              (std::vector<std::string>{"calibration_handovers", "calibration_versions", "cycles",
+                                        "daemon_runs", "devices", "fault_events", "health_verdicts",
+                                        "joint_results", "rebaseline_marks", "trace_points"}));
   }
   auto again = HistoryWriter::open_writer(path);
   EXPECT_EQ(again.schema_version(), kSchemaVersion);

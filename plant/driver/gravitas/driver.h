@@ -11,16 +11,16 @@
  * Units are in the names: volts (sensor), amperes (motor current), seconds (device time),
  * radians per volt (sensor gain). Joint indices are 0-based and < joint_count.
  *
- * Threading: a handle is used by one thread at a time. gravitasd calls open/describe/close from
- * its main thread while no cycle runs, and read/write/lock/unlock/is_locked/is_motion_permitted
- * and apply_calibration from the thread that runs the device's cycle; it never calls two
+ * Threading: a handle is used by one thread at a time. gravitasd calls open/describe/
+ * apply_calibration/close from its main thread while no cycle runs, and read/write/lock/unlock/
+ * is_locked/is_motion_permitted from the thread that runs the device's cycle; it never calls two
  * functions on one handle concurrently. Handles of different devices may be used from different
  * threads at the same time, so a driver keeps no unsynchronised state outside its handle.
  *
  * Timing: read() returns the latest sample and write() latches the currents for the next period
  * (zero-order hold). A driver of real hardware returns from write() once the command is latched;
  * gravitasd paces the loop itself (--pace realtime). No call may block for longer than a period
- * except open and close.
+ * except open, apply_calibration (it may write non-volatile memory; under a second) and close.
  *
  * Safety: is_motion_permitted() is asked before a calibration moves a joint; a driver answers
  * from its operator-present or handle sensor. When the device is taken over during a cycle,

@@ -129,7 +129,7 @@ openssl smime -sign -in governance.xml -text -out governance.p7s \
   -signer permissions_ca.pem -inkey ca/permissions_key.pem
 
 health=gravitas/health
-results="gravitas/calibration_result gravitas/progress rt/diagnostics"
+results="gravitas/calibration_result gravitas/active_calibration gravitas/progress rt/diagnostics"
 request=gravitas/command/request
 reply=gravitas/command/reply
 make_identity daemon "$health $results $reply" "$request"
