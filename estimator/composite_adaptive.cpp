@@ -40,7 +40,8 @@ namespace {
 // matrix-vector kernels for these small run-time sizes cost several times the arithmetic, and
 // this runs at 1 kHz. Each product is formed once and written to both triangles, so P stays
 // exactly symmetric. N > 0 fixes the parameter count at compile time (the loops unroll: the
-// degree-4 and degree-2 gain phases); N = 0 takes it from the data.
+// degree-4 and degree-2 gain phases, with and without the Coulomb column); N = 0 takes it from
+// the data. Every N computes the same numbers: only the loop bounds differ.
 template <int N>
 bool update_one_row(const CompositeAdaptiveModel& model, CompositeAdaptiveData& data, double lambda,
                     const RegressorMatrix& y, double sliding, const RegressorMatrix& w,
@@ -122,8 +123,12 @@ bool update(const CompositeAdaptiveModel& model, CompositeAdaptiveData& data,
     switch (data.estimate.size()) {
       case 5:
         return update_one_row<5>(model, data, lambda, y, sliding(0), w, filtered_torque(0));
+      case 6:
+        return update_one_row<6>(model, data, lambda, y, sliding(0), w, filtered_torque(0));
       case 7:
         return update_one_row<7>(model, data, lambda, y, sliding(0), w, filtered_torque(0));
+      case 8:  // the default: degree 4 with the Coulomb column
+        return update_one_row<8>(model, data, lambda, y, sliding(0), w, filtered_torque(0));
       default:
         return update_one_row<0>(model, data, lambda, y, sliding(0), w, filtered_torque(0));
     }

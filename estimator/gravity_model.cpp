@@ -7,8 +7,20 @@
 namespace gravitas::estimator {
 namespace {
 
-Eigen::Matrix3d rot_z(double angle) {
-  return Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+/// r Rz(angle), with Rz's entries as Eigen::AngleAxisd(angle, UnitZ).toRotationMatrix() forms
+/// them (cos, -sin, sin, cos, and (1 - cos) + cos, not 1) and the zeros of Rz left out of the
+/// sums: the same numbers as the general 3x3 product (at most the sign of an exact zero
+/// differs), at a third of its cost and without AngleAxis's general-axis formula. The quick
+/// check runs this every period.
+Eigen::Matrix3d times_rot_z(const Eigen::Matrix3d& r, double angle) {
+  const double c = std::cos(angle);
+  const double s = std::sin(angle);
+  const double last = (1.0 - c) + c;
+  Eigen::Matrix3d out;
+  out.col(0) = r.col(0) * c + r.col(1) * s;
+  out.col(1) = r.col(0) * -s + r.col(1) * c;
+  out.col(2) = r.col(2) * last;
+  return out;
 }
 
 // Poses probed for structural unobservability: enough that a joint gravity loads in any pose
@@ -66,7 +78,7 @@ void forward_kinematics(const ChainModel& model, ChainData& data,
     const auto u = static_cast<std::size_t>(i);
     r = r * model.rotation[u];
     data.axis[u] = r.col(2);
-    r = r * rot_z(theta_rad(i));
+    r = times_rot_z(r, theta_rad(i));
     data.frame[u] = r;
   }
 }
