@@ -7,14 +7,12 @@
 namespace gravitas::estimator {
 namespace {
 
-/// r Rz(angle), with Rz's entries as Eigen::AngleAxisd(angle, UnitZ).toRotationMatrix() forms
-/// them (cos, -sin, sin, cos, and (1 - cos) + cos, not 1) and the zeros of Rz left out of the
-/// sums: the same numbers as the general 3x3 product (at most the sign of an exact zero
-/// differs), at a third of its cost and without AngleAxis's general-axis formula. The quick
-/// check runs this every period.
-Eigen::Matrix3d times_rot_z(const Eigen::Matrix3d& r, double angle) {
-  const double c = std::cos(angle);
-  const double s = std::sin(angle);
+/// r Rz(angle) for c = cos(angle), s = sin(angle), with Rz's entries as
+/// Eigen::AngleAxisd(angle, UnitZ).toRotationMatrix() forms them (c, -s, s, c, and (1 - c) + c,
+/// not 1) and the zeros of Rz left out of the sums: the same numbers as the general 3x3 product
+/// (at most the sign of an exact zero differs), at a third of its cost and without AngleAxis's
+/// general-axis formula. The quick check runs this every period.
+Eigen::Matrix3d times_rot_z(const Eigen::Matrix3d& r, double c, double s) {
   const double last = (1.0 - c) + c;
   Eigen::Matrix3d out;
   out.col(0) = r.col(0) * c + r.col(1) * s;
@@ -32,6 +30,28 @@ constexpr double kZeroTorqueFraction = 1e-6;
 constexpr double kZeroOriginM = 1e-9;
 // An origin direction within this (sine of the angle) of the centre of mass direction is along it.
 constexpr double kParallelTolerance = 1e-6;
+
+/// Marks joint i's placement as a signed permutation if it is one (see ChainModel).
+void set_permutation(ChainModel& m, int i) {
+  const auto u = static_cast<std::size_t>(i);
+  const Eigen::Matrix3d& r = m.rotation[u];
+  for (int c = 0; c < 3; ++c) {
+    int unit_row = -1;
+    for (int k = 0; k < 3; ++k) {
+      const double v = r(k, c);
+      if (v == 1.0 || v == -1.0) {
+        if (unit_row >= 0) return;
+        unit_row = k;
+      } else if (!(v == 0.0)) {
+        return;
+      }
+    }
+    if (unit_row < 0) return;
+    m.permutation_column[u][static_cast<std::size_t>(c)] = unit_row;
+    m.permutation_sign[u][static_cast<std::size_t>(c)] = r(unit_row, c);
+  }
+  m.placement_permutation[u] = true;
+}
 }  // namespace
 
 ChainModel make_chain_model(const plant::DeviceDescription& description) {
@@ -47,6 +67,7 @@ ChainModel make_chain_model(const plant::DeviceDescription& description) {
   for (int i = 0; i < m.joints; ++i) {
     const auto& j = description.joints[static_cast<std::size_t>(i)];
     m.rotation[static_cast<std::size_t>(i)] = j.placement.rotation;
+    set_permutation(m, i);
     const double norm = j.com_direction.norm();
     if (!(norm > 0.0) || !j.com_direction.allFinite()) {
       throw std::invalid_argument("joint '" + j.name +
@@ -76,9 +97,25 @@ void forward_kinematics(const ChainModel& model, ChainData& data,
   Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
   for (int i = 0; i < model.joints; ++i) {
     const auto u = static_cast<std::size_t>(i);
-    r = r * model.rotation[u];
+    if (i == 0) {
+      r = model.rotation[u];  // the identity times it: the same numbers
+    } else if (model.placement_permutation[u]) {
+      const Eigen::Matrix3d parent = r;
+      for (int c = 0; c < 3; ++c) {
+        const auto uc = static_cast<std::size_t>(c);
+        r.col(c) = parent.col(model.permutation_column[u][uc]) * model.permutation_sign[u][uc];
+      }
+    } else {
+      r = r * model.rotation[u];
+    }
     data.axis[u] = r.col(2);
-    r = times_rot_z(r, theta_rad(i));
+    const double theta = theta_rad(i);
+    if (!(theta == data.trig_theta_rad[u])) {
+      data.trig_theta_rad[u] = theta;
+      data.cos_theta[u] = std::cos(theta);
+      data.sin_theta[u] = std::sin(theta);
+    }
+    r = times_rot_z(r, data.cos_theta[u], data.sin_theta[u]);
     data.frame[u] = r;
   }
 }

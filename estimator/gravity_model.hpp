@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -31,6 +32,13 @@ struct ChainModel {
   int terms = 0;
   std::array<int, kMaxGravityTerms> term_joint{};                  ///< 0-based joint of each term
   std::array<Eigen::Vector3d, kMaxGravityTerms> term_direction{};  ///< unit, in that joint's frame
+  /// Placements whose rotation is a signed permutation (entries 0 and +-1 only, as the devices'
+  /// right-angle placements are): forward_kinematics() moves r's columns instead of multiplying
+  /// by it, r R's column c being permutation_sign[c] times r's column permutation_column[c]
+  /// (the same numbers). make_chain_model() sets them; left false, the product is formed.
+  std::array<bool, plant::kMaxJoints> placement_permutation{};
+  std::array<std::array<int, 3>, plant::kMaxJoints> permutation_column{};
+  std::array<std::array<double, 3>, plant::kMaxJoints> permutation_sign{};
 };
 
 /// Builds the chain and its gravity terms (a child origin parallel to the centre of mass
@@ -42,6 +50,16 @@ struct ChainModel {
 struct ChainData {
   std::array<Eigen::Matrix3d, plant::kMaxJoints> frame{};  ///< base-from-joint rotation
   std::array<Eigen::Vector3d, plant::kMaxJoints> axis{};   ///< joint axis in the base frame
+  /// The last angle of each joint forward_kinematics() took the cosine and sine of, and those:
+  /// angles from ADC readings repeat from one period to the next, and the library call is most
+  /// of a two-joint evaluation. NaN: none yet.
+  std::array<double, plant::kMaxJoints> trig_theta_rad = [] {
+    std::array<double, plant::kMaxJoints> none{};
+    none.fill(std::numeric_limits<double>::quiet_NaN());
+    return none;
+  }();
+  std::array<double, plant::kMaxJoints> cos_theta{};
+  std::array<double, plant::kMaxJoints> sin_theta{};
 };
 
 using GravityRegressor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
