@@ -20,8 +20,7 @@ NormalEquations::NormalEquations(int columns, int blocks)
       block_xtx_(static_cast<std::size_t>(std::max(blocks, 1)),
                  Eigen::MatrixXd::Zero(columns, columns)),
       block_xty_(static_cast<std::size_t>(std::max(blocks, 1)), Eigen::VectorXd::Zero(columns)),
-      block_rows_(static_cast<std::size_t>(std::max(blocks, 1)), 0),
-      nonzero_(static_cast<std::size_t>(std::max(columns, 1))) {
+      block_rows_(static_cast<std::size_t>(std::max(blocks, 1)), 0) {
   if (columns < 1 || blocks < 1) {
     throw std::invalid_argument("least squares: need at least one column and one block");
   }
@@ -34,39 +33,15 @@ void NormalEquations::add(const Eigen::Ref<const Eigen::VectorXd>& x, double y, 
   const auto b = static_cast<std::size_t>(block);
   // Only the block's lower triangle, with no temporary: this runs once per recorded sample (a
   // heap vector and two generic rank updates per row were a tenth of a calibration's wall time).
-  // The totals are the sums of the blocks, formed in solve(). Zero entries are skipped, in
-  // columns and in rows: the offset fit's rows carry the nuisance columns of every other sweep
-  // as zeros. Skipping a zero product changes no sum: every entry starts at +0 and so is never
-  // -0, and x + (+-0) is x. A product that is not finite is not skipped (the full loop runs).
+  // The totals are the sums of the blocks, formed in solve(). Zero entries are skipped: the
+  // offset fit's rows carry the nuisance columns of every other sweep as zeros.
   Eigen::MatrixXd& block_xtx = block_xtx_[b];
   Eigen::VectorXd& block_xty = block_xty_[b];
-  const auto add_column = [&](Eigen::Index j, double wxj) {
+  for (Eigen::Index j = 0; j < columns_; ++j) {
+    const double wxj = weight * x(j);
+    if (wxj == 0.0) continue;
     for (Eigen::Index i = j; i < columns_; ++i) block_xtx(i, j) += wxj * x(i);
-  };
-  if (!std::isfinite(weight)) {
-    for (Eigen::Index j = 0; j < columns_; ++j) {
-      const double wxj = weight * x(j);
-      if (wxj == 0.0) continue;
-      add_column(j, wxj);
-      block_xty(j) += wxj * y;
-    }
-  } else {
-    std::size_t nonzeros = 0;
-    for (Eigen::Index i = 0; i < columns_; ++i) {
-      if (x(i) != 0.0) nonzero_[nonzeros++] = i;  // NaN included
-    }
-    for (std::size_t kj = 0; kj < nonzeros; ++kj) {
-      const Eigen::Index j = nonzero_[kj];
-      const double wxj = weight * x(j);
-      if (wxj == 0.0) continue;
-      if (std::isfinite(wxj)) {
-        for (std::size_t k = kj; k < nonzeros; ++k)
-          block_xtx(nonzero_[k], j) += wxj * x(nonzero_[k]);
-      } else {
-        add_column(j, wxj);
-      }
-      block_xty(j) += wxj * y;
-    }
+    block_xty(j) += wxj * y;
   }
   yy_ += weight * y * y;
   ++block_rows_[b];

@@ -41,7 +41,6 @@ class NormalEquations {
   std::vector<Eigen::MatrixXd> block_xtx_;
   std::vector<Eigen::VectorXd> block_xty_;
   std::vector<long> block_rows_;
-  std::vector<Eigen::Index> nonzero_;  ///< add()'s scratch: the indices of x's nonzero entries
 };
 
 /// Two-sided 97.5 % quantile of Student's t with `dof` degrees of freedom (dof >= 1).
