@@ -103,11 +103,13 @@ bool update(const CompositeAdaptiveModel& model, CompositeAdaptiveData& data,
   const bool one_row = w.rows() == 1 && y.rows() == 1;
   bool finite = true;
   if (one_row) {
-    // Element by element: Eigen's allFinite on these run-time sizes cost a fifth of the step.
-    for (Eigen::Index i = 0; i < w.cols(); ++i) {
-      finite = finite && std::isfinite(y(0, i)) && std::isfinite(w(0, i));
-    }
-    finite = finite && std::isfinite(sliding(0)) && std::isfinite(filtered_torque(0));
+    // Eigen's allFinite on these run-time sizes cost a fifth of the step, a test and branch per
+    // entry a tenth: x * 0 is 0 for finite x and NaN otherwise, so one sum tests them all.
+    const double* const yr = y.data();  // one row: consecutive entries
+    const double* const wr = w.data();
+    double check = sliding(0) * 0.0 + filtered_torque(0) * 0.0;
+    for (Eigen::Index i = 0; i < w.cols(); ++i) check += yr[i] * 0.0 + wr[i] * 0.0;
+    finite = check == 0.0;
   } else {
     finite = y.allFinite() && sliding.allFinite() && w.allFinite() && filtered_torque.allFinite();
   }
