@@ -40,7 +40,8 @@ namespace {
 // matrix-vector kernels for these small run-time sizes cost several times the arithmetic, and
 // this runs at 1 kHz. Each product is formed once and written to both triangles, so P stays
 // exactly symmetric. N > 0 fixes the parameter count at compile time (the loops unroll: the
-// degree-4 and degree-2 gain phases); N = 0 takes it from the data.
+// degree-4 and degree-2 gain phases, with and without the Coulomb column); N = 0 takes it from
+// the data. Every N computes the same numbers: only the loop bounds differ.
 template <int N>
 bool update_one_row(const CompositeAdaptiveModel& model, CompositeAdaptiveData& data, double lambda,
                     const RegressorMatrix& y, double sliding, const RegressorMatrix& w,
@@ -102,11 +103,13 @@ bool update(const CompositeAdaptiveModel& model, CompositeAdaptiveData& data,
   const bool one_row = w.rows() == 1 && y.rows() == 1;
   bool finite = true;
   if (one_row) {
-    // Element by element: Eigen's allFinite on these run-time sizes cost a fifth of the step.
-    for (Eigen::Index i = 0; i < w.cols(); ++i) {
-      finite = finite && std::isfinite(y(0, i)) && std::isfinite(w(0, i));
-    }
-    finite = finite && std::isfinite(sliding(0)) && std::isfinite(filtered_torque(0));
+    // Eigen's allFinite on these run-time sizes cost a fifth of the step, a test and branch per
+    // entry a tenth: x * 0 is 0 for finite x and NaN otherwise, so one sum tests them all.
+    const double* const yr = y.data();  // one row: consecutive entries
+    const double* const wr = w.data();
+    double check = sliding(0) * 0.0 + filtered_torque(0) * 0.0;
+    for (Eigen::Index i = 0; i < w.cols(); ++i) check += yr[i] * 0.0 + wr[i] * 0.0;
+    finite = check == 0.0;
   } else {
     finite = y.allFinite() && sliding.allFinite() && w.allFinite() && filtered_torque.allFinite();
   }
@@ -122,8 +125,12 @@ bool update(const CompositeAdaptiveModel& model, CompositeAdaptiveData& data,
     switch (data.estimate.size()) {
       case 5:
         return update_one_row<5>(model, data, lambda, y, sliding(0), w, filtered_torque(0));
+      case 6:
+        return update_one_row<6>(model, data, lambda, y, sliding(0), w, filtered_torque(0));
       case 7:
         return update_one_row<7>(model, data, lambda, y, sliding(0), w, filtered_torque(0));
+      case 8:  // the default: degree 4 with the Coulomb column
+        return update_one_row<8>(model, data, lambda, y, sliding(0), w, filtered_torque(0));
       default:
         return update_one_row<0>(model, data, lambda, y, sliding(0), w, filtered_torque(0));
     }
