@@ -70,6 +70,11 @@ constexpr CauseHypotheses kCauseTable[] = {
        ranked(FaultKind::kMotorTorque, 0.05)}}},
     // The device or its driver said no: nothing is known about the joint's mechanics.
     {estimator::FailureCause::kHardwareRefused, {{std::nullopt, std::nullopt, std::nullopt}}},
+    // Faster than the datasheet allows: a joint that fell (a tendon that stopped holding), a
+    // drive that overpowered its model, or a sensor whose gain reads motion too large.
+    {estimator::FailureCause::kVelocityLimit,
+     {{ranked(FaultKind::kTendonBreak, 0.5), ranked(FaultKind::kMotorTorque, 0.3),
+       ranked(FaultKind::kSensorGain, 0.2)}}},
 };
 
 /// Any other cause: a joint that does not calibrate, most often for a mechanical reason.

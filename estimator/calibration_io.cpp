@@ -28,6 +28,22 @@ void prepare_segment(RecordedSegment& seg, int joints, const std::vector<int>& m
 bool check_joint(const CalibrationModel& m, Io& io, int j, double error, double ref_velocity,
                  double dt) {
   JointStats& s = io.stats(j);
+  // The velocity limit (0: none stated). The brake stops the joint: withholding the drive torque
+  // above the limit would also withhold gravity support, and the joint would fall through it.
+  const double limit_v_per_s =
+      m.description.joints[static_cast<std::size_t>(j)].velocity_limit_v_per_s;
+  if (limit_v_per_s > 0.0 && io.valid(j) && std::abs(io.rate_v_per_s(j)) > limit_v_per_s) {
+    s.stuck = true;
+    s.abort_cause = FailureCause::kVelocityLimit;
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "the joint moved at %.3f V/s, faster than its velocity limit of %.3f V/s: "
+                  "braked at %.3f V",
+                  io.rate_v_per_s(j), limit_v_per_s, io.volts(j));
+    s.abort_reason = text;
+    io.lock(j);
+    return false;
+  }
   // Where the reference was when the reading entered its band: a stiction hold during a slow
   // soft start also keeps the reading in its band, but the reference has hardly moved then.
   const double reference = io.scaled(j) - error;

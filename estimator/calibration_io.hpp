@@ -178,6 +178,8 @@ class Io {
     return qd_(j) / m_.scaling[static_cast<std::size_t>(j)].half_range_v;
   }
   [[nodiscard]] double volts(int j) const { return q_(j); }
+  /// The last valid velocity reading of joint j, sensor volts per second.
+  [[nodiscard]] double rate_v_per_s(int j) const { return qd_(j); }
   [[nodiscard]] bool valid(int j) const { return valid_[static_cast<std::size_t>(j)]; }
   plant::JointVector& torque() { return torque_; }
   [[nodiscard]] const plant::JointVector& position() const { return q_; }
@@ -275,7 +277,9 @@ class Io {
 void prepare_segment(RecordedSegment& seg, int joints, const std::vector<int>& moving,
                      std::size_t capacity);
 
-// Safety and fault checks shared by every moving phase; returns false to abort the phase.
+// Safety and fault checks shared by every moving phase; returns false to abort the phase. A joint
+// faster than its description's velocity limit is braked here, at the sample it is seen, and
+// moves no more in the cycle (stats' `stuck`, cause kVelocityLimit).
 bool check_joint(const CalibrationModel& m, Io& io, int j, double error, double ref_velocity,
                  double dt);
 

@@ -42,6 +42,8 @@ std::string_view to_string(FailureCause cause) {
       return "structurally_unobservable";
     case FailureCause::kHardwareRefused:
       return "hardware_refused";
+    case FailureCause::kVelocityLimit:
+      return "velocity_limit";
   }
   return "unknown";
 }

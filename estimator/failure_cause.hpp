@@ -29,6 +29,7 @@ enum class FailureCause : std::uint8_t {
   kOffsetNotIdentifiable,     ///< "offset_not_identifiable": unobservable offset
   kStructurallyUnobservable,  ///< "structurally_unobservable": no pose lets gravity load it
   kHardwareRefused,           ///< "hardware_refused": the device refused a lock, unlock or command
+  kVelocityLimit,  ///< "velocity_limit": the joint moved faster than its stated limit; braked
 };
 
 inline constexpr FailureCause kAllFailureCauses[] = {
@@ -51,6 +52,7 @@ inline constexpr FailureCause kAllFailureCauses[] = {
     FailureCause::kOffsetNotIdentifiable,
     FailureCause::kStructurallyUnobservable,
     FailureCause::kHardwareRefused,
+    FailureCause::kVelocityLimit,
 };
 
 [[nodiscard]] std::string_view to_string(FailureCause cause);

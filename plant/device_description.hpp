@@ -49,7 +49,7 @@ struct JointDescription {
   /// Differentiator output volts per (sensor volt per second); read() already divides by it.
   double differentiator_gain_s = 0.1;
   /// Fastest the joint may be driven, sensor volts per second (0: not stated), as the datasheet
-  /// or a driver states it. Carried, not yet enforced by the calibration: a driver enforces it.
+  /// or a driver states it. The calibration brakes a joint read faster than this.
   double velocity_limit_v_per_s = 0.0;
   TransmissionDatasheet transmission;
 };

@@ -5,6 +5,7 @@ add_executable(estimator_tests
   stop_request_test.cpp
   joint_verdict_test.cpp
   hardware_refusal_test.cpp
+  velocity_limit_test.cpp
   batch_signals_test.cpp
   ideal_two_link.cpp
   composite_adaptive_test.cpp
