@@ -5,7 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "plant/device_loader.hpp"
+#include "plant/driver/description_file.hpp"
 #include "plant/driver/driver_abi.hpp"
 
 namespace gravitas::daemon::driver {
@@ -45,11 +45,11 @@ DriverHardware::DriverHardware(std::shared_ptr<const DriverLibrary> library,
     if (status == GRAVITAS_OK) {
       description_ = abi::from_abi(described);
     } else if (status == GRAVITAS_NOT_SUPPORTED && !description_file.empty()) {
-      description_ = plant::load_device(description_file).description;
+      description_ = plant::driver_abi::load_description_file(description_file);
     } else if (status == GRAVITAS_NOT_SUPPORTED) {
       throw std::invalid_argument(
-          "it does not describe the device: give its device file as `description` in the "
-          "[[device]] table");
+          "it does not describe the device: give its description file (or a device model) as "
+          "`description` in the [[device]] table (docs/DRIVERS.md, \"A description file\")");
     } else {
       throw std::invalid_argument("describe failed with status " + std::to_string(status));
     }

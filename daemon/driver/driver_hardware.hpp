@@ -18,9 +18,9 @@ namespace gravitas::daemon::driver {
 class DriverHardware final : public plant::HardwareInterface {
  public:
   /// Opens the device with `config` (the [[device]] table's driver_config). The description is
-  /// the driver's (describe()); when the driver answers GRAVITAS_NOT_SUPPORTED, the device file
-  /// `description_file` (a model TOML, of which only the description is used) gives it. Throws
-  /// std::invalid_argument when the device cannot be opened or described, naming the driver.
+  /// the driver's (describe()); when the driver answers GRAVITAS_NOT_SUPPORTED, the file
+  /// `description_file` gives it (plant/driver/description_file.hpp: a description, or a model).
+  /// Throws std::invalid_argument when the device cannot be opened or described, naming the driver.
   DriverHardware(std::shared_ptr<const DriverLibrary> library, const std::string& config,
                  const std::string& description_file);
   ~DriverHardware() override;

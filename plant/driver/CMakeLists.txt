@@ -2,9 +2,9 @@
 # plant's types. gravitas_simulator_driver: the simulated hand-controller as such a plugin
 # (libgravitas-simulator.so), exporting only gravitas_driver_entry.
 
-add_library(gravitas_driver_abi driver_abi.cpp)
+add_library(gravitas_driver_abi driver_abi.cpp description_file.cpp)
 target_include_directories(gravitas_driver_abi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gravitas_driver_abi PUBLIC gravitas_plant PRIVATE gravitas_warnings)
+target_link_libraries(gravitas_driver_abi PUBLIC gravitas_plant PRIVATE gravitas_warnings tomlplusplus::tomlplusplus)
 set_target_properties(gravitas_driver_abi PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(gravitas_simulator_driver MODULE simulator_driver.cpp simulator_driver_config.cpp)
@@ -21,3 +21,4 @@ target_link_options(gravitas_simulator_driver PRIVATE
 
 install(FILES gravitas/driver.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gravitas)
 install(TARGETS gravitas_simulator_driver LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/gravitas)
+install(FILES examples/two-link-description.toml DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)

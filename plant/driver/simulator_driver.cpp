@@ -79,6 +79,7 @@ gravitas_status sim_open(const char* config, gravitas_driver** handle, char* err
 
 gravitas_status sim_describe(gravitas_driver* d, gravitas_device_description* out) {
   if (d == nullptr || out == nullptr) return GRAVITAS_INVALID_ARGUMENT;
+  if (!d->config.describe) return GRAVITAS_NOT_SUPPORTED;
   *out = abi::to_abi(d->hand.description());
   return GRAVITAS_OK;
 }

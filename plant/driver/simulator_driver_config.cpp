@@ -68,13 +68,16 @@ Config parse_config(std::string_view text) {
       config.take_over_after_s = seconds(key, value);
     } else if (key == "take_over_for_s") {
       config.take_over_for_s = seconds(key, value);
+    } else if (key == "describe") {
+      if (value != "true" && value != "false") bad(key, "must be true or false");
+      config.describe = value == "true";
     } else if (key == "applied_file") {
       if (value.empty()) bad(key, "needs a path");
       config.applied_file = value;
     } else {
       bad(key,
           "is not a key of the simulator driver (model, seed, unit_variation, "
-          "refuse_motion, take_over_after_s, take_over_for_s, applied_file)");
+          "refuse_motion, take_over_after_s, take_over_for_s, applied_file, describe)");
     }
   }
   if (config.model.empty()) {

@@ -10,6 +10,8 @@
 //                      answers GRAVITAS_NOT_PERMITTED and motion stays refused
 //   take_over_for_s    how long a take-over lasts (default: for good)
 //   applied_file       apply_calibration() writes the calibration it got to this file
+//   describe           "true" (default) or "false": describe() answers GRAVITAS_NOT_SUPPORTED,
+//                      as a driver that leaves its description to a file beside it
 // The test hooks (refuse_motion, take_over_*) let the daemon's safety paths be exercised
 // through the same code path a real driver takes.
 
@@ -28,6 +30,7 @@ struct Config {
   double take_over_after_s = std::numeric_limits<double>::infinity();
   double take_over_for_s = std::numeric_limits<double>::infinity();
   std::string applied_file;
+  bool describe = true;
 };
 
 /// Throws std::invalid_argument naming the key and what is wrong with it.

@@ -77,11 +77,12 @@ foreach(_broken VERSION MISSING_CALL NO_ENTRY)
   target_link_libraries(broken_${_name}_driver PRIVATE gravitas_driver_abi gravitas_warnings)
   set_target_properties(broken_${_name}_driver PROPERTIES CXX_VISIBILITY_PRESET hidden)
 endforeach()
-add_executable(gravitas_driver_tests driver_test.cpp)
+add_executable(gravitas_driver_tests driver_test.cpp description_file_test.cpp)
 target_link_libraries(gravitas_driver_tests
   PRIVATE gravitas_driver gravitas_cycle gravitas_estimator GTest::gmock GTest::gtest_main
   gravitas_warnings)
 target_compile_definitions(gravitas_driver_tests PRIVATE
+  GRAVITAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SIMULATOR_DRIVER_PATH="$<TARGET_FILE:gravitas_simulator_driver>"
   BROKEN_VERSION_DRIVER_PATH="$<TARGET_FILE:broken_version_driver>"
   BROKEN_MISSING_CALL_DRIVER_PATH="$<TARGET_FILE:broken_missing_call_driver>"

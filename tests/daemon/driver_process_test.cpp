@@ -47,6 +47,21 @@ TEST_F(GravitasdTest, ADeviceBehindTheSimulatorPluginIsCalibratedThroughIt) {
   EXPECT_FALSE(cycle->result.interrupted);
 }
 
+// A driver that leaves its description to a file beside it (the simulator told not to describe
+// itself), with the shipped description-only example: the same calibration path.
+TEST_F(GravitasdTest, ADriverDescribedByAFileBesideItIsCalibrated) {
+  const auto config = write_config(
+      "described.toml",
+      "[schedule]\ninterval = \"1h\"\n" +
+          driver_device(SIMULATOR_DRIVER_PATH, "model=two-link; seed=4; describe=false") +
+          "description = \"" + GRAVITAS_SOURCE_DIR +
+          "/plant/driver/examples/two-link-description.toml\"\n");
+  auto daemon = start({"--config", config, "--domain", std::to_string(kDomain), "--cycles", "1"});
+  ASSERT_EQ(daemon->wait(milliseconds(60000)), 0) << daemon->stderr_text();
+  EXPECT_NE(daemon->stderr_text().find("hand-1 cycle 1: ok"), std::string::npos)
+      << daemon->stderr_text();
+}
+
 TEST_F(GravitasdTest, ABrokenDriverIsRefusedAtStartWithTheLoadersMessage) {
   const struct {
     const char* path;

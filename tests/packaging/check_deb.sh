@@ -47,7 +47,8 @@ for f in /usr/bin/gravitasd /usr/bin/gravitas /usr/bin/gravitas-harness \
          /usr/share/bash-completion/completions/gravitasd \
          /usr/share/bash-completion/completions/gravitas-harness \
          /usr/share/doc/gravitas/copyright /usr/share/doc/gravitas/changelog.gz \
-         /usr/include/gravitas/driver.h /usr/share/doc/gravitas/examples/realtime.conf; do
+         /usr/include/gravitas/driver.h /usr/share/doc/gravitas/examples/realtime.conf \
+         /usr/share/doc/gravitas/examples/two-link-description.toml; do
   grep -qx "${f}" "${work}/files" || fail "missing ${f}"
 done
 # The simulator as a driver plugin, under the multiarch library directory.
