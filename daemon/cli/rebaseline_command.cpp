@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "daemon/cli/cli_common.hpp"
+#include "daemon/cli/daemon_command.hpp"
 #include "daemon/dds/command.hpp"
 #include "daemon/dds/command_client.hpp"
 #include "daemon/dds/participant.hpp"
@@ -52,14 +54,16 @@ void run_rebaseline(const RebaselineOptions& options) {
   }
   const auto timeout = std::chrono::milliseconds(std::lround(options.timeout_s * 1000.0));
   const auto reply = client.call("rebaseline", options.device, arguments, options.token, timeout);
+  // The exit statuses of `gravitas daemon`: 5 when no daemon answered, 4 when it refused.
   if (!reply) {
-    throw std::runtime_error(
-        "no gravitasd answered on DDS domain " + std::to_string(domain) + " within " +
-        std::to_string(options.timeout_s) +
-        " s (is it running? same --domain, --network, --discovery-server, --security?)");
+    std::cerr << "gravitas: error: no gravitasd answered on DDS domain " << domain << " within "
+              << options.timeout_s
+              << " s (is it running? same --domain, --network, --discovery-server, --security?)\n";
+    throw ExitStatus{kExitNoDaemon};
   }
   if (!reply->accepted()) {
-    throw std::runtime_error("rebaseline refused by gravitasd: " + reply->reason());
+    std::cerr << "gravitas: error: rebaseline refused by gravitasd: " << reply->reason() << '\n';
+    throw ExitStatus{kExitRefused};
   }
   std::cout << reply->reason() << '\n';
 }

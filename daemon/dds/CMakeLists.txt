@@ -33,7 +33,7 @@ add_library(gravitas_rebaseline_command STATIC
 target_include_directories(gravitas_rebaseline_command PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_rebaseline_command
   PUBLIC gravitas_dds CLI11::CLI11
-  PRIVATE gravitas_warnings)
+  PRIVATE gravitas_cli gravitas_warnings)
 
 # `gravitas daemon VERB`: like `gravitas health`, a CLI file with its target here.
 add_library(gravitas_daemon_command STATIC ${PROJECT_SOURCE_DIR}/daemon/cli/daemon_command.cpp)

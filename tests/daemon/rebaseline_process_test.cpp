@@ -75,8 +75,8 @@ TEST_F(GravitasdTest, RebaselineClosesTheFaultStartsANewBaselineAndSurvivesARest
 
     command("clear_faults");
     // Refusals first: the daemon's (not a joint of hand-1, unknown device), the CLI's usage.
-    EXPECT_EQ(cli({"rebaseline", "hand-1", "--joint", "3", "--domain", domain}).first, 1);
-    EXPECT_EQ(cli({"rebaseline", "hand-9", "--domain", domain}).first, 1);
+    EXPECT_EQ(cli({"rebaseline", "hand-1", "--joint", "3", "--domain", domain}).first, 4);
+    EXPECT_EQ(cli({"rebaseline", "hand-9", "--domain", domain}).first, 4);
     EXPECT_EQ(cli({"rebaseline", "hand-1", "--joint", "0", "--domain", domain}).first, 2);
     EXPECT_EQ(cli({"rebaseline", "--domain", domain}).first, 2);
     EXPECT_EQ(cli({"rebaseline", "hand-1", "--reason", "two\nlines", "--domain", domain}).first, 2);
@@ -84,7 +84,7 @@ TEST_F(GravitasdTest, RebaselineClosesTheFaultStartsANewBaselineAndSurvivesARest
     EXPECT_EQ(
         cli({"rebaseline", "hand-1", "--domain", std::to_string(kSilentDomain), "--timeout", "1"})
             .first,
-        1);
+        5);
 
     (void)health.wait_and_take(milliseconds(10));  // drop what came before
     const auto [code, output] = cli({"rebaseline", "hand-1", "--joint", "1", "--reason",
