@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
-#include "daemon/cycle/last_calibration.hpp"
 #include "daemon/cycle/simulated_cycle.hpp"
 #include "daemon/pace/paced_run.hpp"
+#include "daemon/service/calibrating_runner.hpp"
 #include "daemon/service/runner_support.hpp"
 #include "estimator/calibration.hpp"
 #include "plant/device_loader.hpp"
@@ -19,11 +19,11 @@ namespace gravitas::daemon {
 
 namespace {
 
-class EstimatorCycleRunner final : public service::CycleRunner {
+class EstimatorCycleRunner final : public service::CalibratingRunner {
  public:
   EstimatorCycleRunner(const service::DaemonConfig& config, const service::DeviceConfig& device)
-      : device_(device),
-        pace_(service::pace_for(config, device)),
+      : CalibratingRunner(device.id, service::pace_for(config, device)),
+        device_(device),
         // The device's seed is its unit (manufacturing variation) and seeds its cycles' noise.
         model_(plant::manufacture_unit(plant::load_device(device.model), device.seed)),
         options_(estimator::options_for(device.method)) {}
@@ -31,49 +31,28 @@ class EstimatorCycleRunner final : public service::CycleRunner {
   std::optional<estimator::CalibrationResult> run(std::uint64_t cycle, const std::stop_token& stop,
                                                   const service::ProgressFn& progress) override {
     const std::vector<plant::FaultSpec> faults = current_faults();
-    last_.reset();
+    start_calibration();
     // The estimator polls `stop` every sample: a stop ends the calibration within one sample
     // period of device time, joints locked.
     service::ProgressForwarder forwarder(progress);
     std::optional<pace::PacedRun> paced;
     auto done = cycle::run_simulated_calibration(
         model_, cycle::cycle_seed(device_.seed, static_cast<std::int64_t>(cycle)), faults, options_,
-        stop, &forwarder, service::pace_scope(pace_, paced));
-    auto& result = done.result;
-    if (result.interrupted) {
-      return std::move(result);  // the service records it, or drops it at shutdown
-    }
-    if (stop.stop_requested()) {
-      return std::nullopt;
-    }
-    service::settle_pace(device_.id, cycle, paced, pace_);
-    last_pace_ = paced;
-    if (done.reference) {
-      last_.set(result, std::move(*done.reference));
-    }
-    return std::move(result);
+        stop, &forwarder, service::pace_scope(pace(), paced));
+    return finish_calibration(cycle, stop, std::move(done.result), std::move(done.reference),
+                              paced);
   }
-
-  [[nodiscard]] bool can_check() const override { return last_.has(); }
 
   std::optional<estimator::CheckResult> run_check(std::uint64_t cycle,
                                                   const std::stop_token& stop) override {
     const std::vector<plant::FaultSpec> faults = current_faults();
-    const auto last = last_.get();
-    if (!last) {
-      throw std::logic_error("a quick check of " + device_.id + " without a calibration");
-    }
+    const auto last = last_calibration();
     std::optional<pace::PacedRun> paced;
     auto result = cycle::run_simulated_check(
         model_, cycle::cycle_seed(device_.seed, static_cast<std::int64_t>(cycle)), faults, options_,
-        last->result, last->reference, stop, service::pace_scope(pace_, paced));
-    if (result.interrupted || stop.stop_requested()) {
-      return std::nullopt;
-    }
-    service::settle_pace(device_.id, cycle, paced, pace_);
-    last_pace_ = paced;
+        last.result, last.reference, stop, service::pace_scope(pace(), paced));
     result.device = device_.model;
-    return result;
+    return finish_check(cycle, stop, std::move(result), paced);
   }
 
   std::string inject_fault(const plant::FaultSpec& fault) override {
@@ -92,8 +71,6 @@ class EstimatorCycleRunner final : public service::CycleRunner {
     return {};
   }
 
-  std::optional<pace::PacedRun> take_pace() override { return std::exchange(last_pace_, {}); }
-
   void clear_faults() override {
     std::lock_guard lock(mutex_);
     faults_.clear();
@@ -106,14 +83,10 @@ class EstimatorCycleRunner final : public service::CycleRunner {
   }
 
   service::DeviceConfig device_;
-  pace::PaceSettings pace_;
   plant::DeviceModel model_;
   estimator::CalibrationOptions options_;
   mutable std::mutex mutex_;
   std::vector<plant::FaultSpec> faults_;
-  cycle::LastCalibration last_;
-  /// The figures of the cycle that just ended, for take_pace(); only the cycle's thread uses it.
-  std::optional<pace::PacedRun> last_pace_;
 };
 
 }  // namespace

@@ -3,6 +3,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
 add_library(gravitas_service STATIC
+  calibrating_runner.cpp
   command_admission.cpp
   config.cpp
   config_embedded.cpp

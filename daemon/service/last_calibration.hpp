@@ -1,6 +1,6 @@
 #pragma once
 // What a device's quick checks compare with: its last converged calibration and the reference
-// sweep taken right after it. Shared by the cycle runners; written by the cycle's thread, read
+// sweep taken right after it. Kept by CalibratingRunner; written by the cycle's thread, read
 // by the main loop (can_check), hence the mutex.
 
 #include <mutex>
@@ -10,7 +10,7 @@
 #include "estimator/calibration_result.hpp"
 #include "estimator/quick_check.hpp"
 
-namespace gravitas::daemon::cycle {
+namespace gravitas::daemon::service {
 
 class LastCalibration {
  public:
@@ -42,4 +42,4 @@ class LastCalibration {
   std::optional<Entry> entry_;  ///< empty: calibrate next
 };
 
-}  // namespace gravitas::daemon::cycle
+}  // namespace gravitas::daemon::service
