@@ -140,7 +140,7 @@ void append_history_row_json(std::string& out, const store::HistoryRow& row) {
   number_field(out, "inertia_kg_m2", r.inertia_kg_m2);
   append_key(out, "joint");
   out += std::to_string(r.joint);
-  string_field(out, "kind", store::cycle_kind_name(row.kind));
+  string_field(out, "kind", estimator::to_string(row.kind));
   number_field(out, "max_current_fraction", r.max_current_fraction);
   string_field(out, "method", row.method);
   interval_field(out, "offset_ci95_deg", r.offset_ci95_deg);
@@ -178,7 +178,7 @@ json history_row_to_json(const store::HistoryRow& row) {
   object["device"] = row.model;
   object["method"] = row.method;
   object["cycle_status"] = row.cycle_status;
-  object["kind"] = store::cycle_kind_name(row.kind);
+  object["kind"] = estimator::to_string(row.kind);
   object["started_at"] = json_time(row.started_unix_s);
   object["started_unix_s"] = number_or_null(row.started_unix_s);
   return object;
@@ -266,7 +266,7 @@ json stored_cycle_to_json(const store::StoredCycle& cycle,
   object["run"] = optional_id(cycle.run);
   object["settings"] = cycle.settings;
   object["trace_dropped"] = cycle.trace_dropped;
-  object["kind"] = store::cycle_kind_name(cycle.kind);
+  object["kind"] = estimator::to_string(cycle.kind);
   if (cycle.kind == store::CycleKind::kCheck) {
     object["check"] = cycle.check_joints;
   }

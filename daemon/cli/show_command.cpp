@@ -99,7 +99,7 @@ void print_table(const store::StoredCycle& cycle, const std::vector<store::Healt
   if (cycle.run) {
     out << "  run " << *cycle.run;
   }
-  out << "  kind " << store::cycle_kind_name(cycle.kind);
+  out << "  kind " << estimator::to_string(cycle.kind);
   out << "\nsettings " << cycle.settings.dump() << "\n";
   print_pace(cycle, out);
   if (cycle.result.interrupted) {

@@ -14,16 +14,14 @@
 #include "daemon/pace/paced_run.hpp"
 #include "daemon/service/config.hpp"
 #include "estimator/calibration_result.hpp"
+#include "estimator/cycle_kind.hpp"
 #include "estimator/quick_check.hpp"
 #include "plant/fault.hpp"
 
 namespace gravitas::daemon::service {
 
-/// What a cycle does: a full calibration, or the quick check of the last one
-/// (estimator/quick_check.hpp). The store and the CLI spell them "calibration" and "check".
-enum class CycleKind : std::uint8_t { kCalibration, kCheck };
-
-[[nodiscard]] std::string_view to_string(CycleKind kind);
+/// What a cycle does: a full calibration, or the quick check of the last one.
+using estimator::CycleKind;
 
 /// Called from the cycle's thread with points of the parameter evolution.
 using ProgressFn = std::function<void(const estimator::TracePoint&)>;

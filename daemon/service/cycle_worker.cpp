@@ -22,10 +22,6 @@ void lower_this_thread_priority() {
 
 }  // namespace
 
-std::string_view to_string(CycleKind kind) {
-  return kind == CycleKind::kCheck ? "check" : "calibration";
-}
-
 std::optional<estimator::CheckResult> CycleRunner::run_check(std::uint64_t /*cycle*/,
                                                              const std::stop_token& /*stop*/) {
   throw std::logic_error("this cycle runner has no quick check");

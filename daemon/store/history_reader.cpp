@@ -175,11 +175,11 @@ std::optional<StoredCycle> HistoryReader::cycle(CycleId id, bool with_trace) con
   }
 
   const std::string kind = select.column_text(13);
-  if (kind == cycle_kind_name(CycleKind::kCheck)) {
+  if (kind == estimator::to_string(CycleKind::kCheck)) {
     cycle.kind = CycleKind::kCheck;
     cycle.check_joints = parse_json_column(select.column_text(14), connection_,
                                            "check of cycle " + std::to_string(id));
-  } else if (kind != cycle_kind_name(CycleKind::kCalibration)) {
+  } else if (kind != estimator::to_string(CycleKind::kCalibration)) {
     throw StoreError("history database " + connection_.path().string() + ": cycle " +
                          std::to_string(id) + " has kind '" + kind +
                          "' (the file was edited or is corrupt)",

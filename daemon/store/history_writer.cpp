@@ -237,7 +237,7 @@ CycleId HistoryWriter::insert_cycle(const CycleRecord& record) {
         .bind(11, static_cast<std::int64_t>(record.check ? record.check->joints.size()
                                                          : result.joints.size()))
         .bind(12, report::gravity_model_to_json(result.gravity_model).dump())
-        .bind(13, cycle_kind_name(record.check ? CycleKind::kCheck : CycleKind::kCalibration));
+        .bind(13, estimator::to_string(record.check ? CycleKind::kCheck : CycleKind::kCalibration));
     if (record.check) {
       cycle.bind(14, report::to_json(*record.check).at("joints").dump());
     } else {

@@ -11,6 +11,7 @@
 
 #include "daemon/store/severity.hpp"
 #include "estimator/calibration_result.hpp"
+#include "estimator/cycle_kind.hpp"
 #include "estimator/quick_check.hpp"
 
 namespace gravitas::daemon::store {
@@ -54,12 +55,8 @@ struct DeviceRecord {
   double first_seen_unix_s = 0.0;
 };
 
-/// What a stored cycle was; the store spells them "calibration" and "check".
-enum class CycleKind : std::uint8_t { kCalibration, kCheck };
-
-[[nodiscard]] inline std::string_view cycle_kind_name(CycleKind kind) {
-  return kind == CycleKind::kCheck ? "check" : "calibration";
-}
+/// What a stored cycle was (estimator/cycle_kind.hpp names them).
+using estimator::CycleKind;
 
 /// A stored cycle, read back in full.
 struct StoredCycle {
