@@ -40,7 +40,8 @@ struct JointResult {
   Interval offset_ci95_deg{kNotAvailable, kNotAvailable};
   double converged_after_s = kNotAvailable;  ///< simulated time from phase start to settling
   /// Offset fitted on the up-sweeps alone minus on the down-sweeps alone, degrees: model error the
-  /// statistical spread does not see; it widens offset_ci95_deg.
+  /// statistical spread does not see (offset_ci95_deg is widened by the share of it the joint
+  /// fit keeps, see estimator/offset_fit.hpp, not by the split itself).
   double offset_split_deg = kNotAvailable;
 
   // Dynamic parameters of the single-joint equivalent (other joints locked), in joint units.

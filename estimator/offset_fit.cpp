@@ -266,14 +266,26 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
   // alone (one Gauss-Newton step from the joint solution). Friction or drive dynamics the model
   // lacks act differently in the two directions and pull the two apart.
   fit.offset_split_deg.assign(static_cast<std::size_t>(n), 0.0);
+  // Their mean cancels model error that acts oppositely in the two directions; the joint fit,
+  // weighting the directions by their unequal time and information, keeps a share of it.
+  fit.offset_balance_shift_deg.assign(static_cast<std::size_t>(n),
+                                      std::numeric_limits<double>::quiet_NaN());
   {
     const LinearFit up = build(true, 1).solve();
     const LinearFit down = build(true, -1).solve();
+    const auto separates = [](const LinearFit& f, int c) {
+      return std::find(f.unidentifiable.begin(), f.unidentifiable.end(), c) ==
+             f.unidentifiable.end();
+    };
     if (up.ok && down.ok) {
       for (int f = 0; f < nf; ++f) {
         const int c = ng + nn + f;
         const auto j = static_cast<std::size_t>(free[static_cast<std::size_t>(f)]);
         fit.offset_split_deg[j] = (up.parameters(c) - down.parameters(c)) / kRadPerDeg;
+        if (separates(up, c) && separates(down, c)) {
+          fit.offset_balance_shift_deg[j] =
+              -0.5 * (up.parameters(c) + down.parameters(c)) / kRadPerDeg;
+        }
       }
     }
   }

@@ -43,6 +43,11 @@ struct OffsetFit {
   /// Offset from the up-sweeps minus offset from the down-sweeps, each fitted alone: a measure of
   /// the model error the statistical spread does not see.
   std::vector<double> offset_split_deg;
+  /// Offset minus the mean of the up-sweep and down-sweep offsets (each one Gauss-Newton step
+  /// from the joint solution): the share of the direction-dependent model error that unequal up
+  /// and down weight leaves in the offset, degrees. NaN where either direction alone does not
+  /// separate the offset; 0 for fixed offsets.
+  std::vector<double> offset_balance_shift_deg;
   std::vector<double> first_moment_kg_m;  ///< one per chain gravity term
   std::vector<double> residual_rms_n_m;   ///< per joint, over the rows of that joint
   std::vector<bool> offset_identifiable;
