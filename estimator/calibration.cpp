@@ -451,15 +451,16 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
         jr.offset_split_deg = final_fit.offset_split_deg[u];
       if (o.batch.refine && final_fit.blocks > 1) {
         const double t = student_t_975(std::max(1, final_fit.blocks - 1));
-        // The statistical half-width plus the model error the data estimate: the offset's
-        // distance from the mean of its up-sweep and down-sweep fits (the share of
-        // direction-dependent model error the unequal up and down weight leaves in it), added
-        // linearly as a bias bound. Two-link seeds 101-600: statistical part alone covered beta1
-        // in 74 % and beta2 in 90 %; with half the up/down split in quadrature 100 % at 8.1 and
-        // 11.8 times the RMS error; this 94.6 % and 99.0 % at 2.8 and 2.5 times.
-        // Without that estimate there is no honest interval: it stays not available.
+        // The statistical half-width plus a model-error bound the data estimate: twice the
+        // offset's distance from the mean of its up-sweep and down-sweep fits (the share of
+        // direction-dependent model error the unequal up and down weight leaves in the joint
+        // fit), added linearly as a bias. Without that estimate there is no honest interval.
+        // Measured (docs/ESTIMATOR.md): once the distance covered two-link beta1 in 94.6 % of
+        // seeds 101-600 but six-dof joint 4 in 62 % of 40; twice it covers every joint in at
+        // least 95 %. Half the up/down split in quadrature covered all at 8 to 34 times the
+        // RMS error.
         const double shift = u < final_fit.offset_balance_shift_deg.size()
-                                 ? std::abs(final_fit.offset_balance_shift_deg[u])
+                                 ? 2.0 * std::abs(final_fit.offset_balance_shift_deg[u])
                                  : kNan;
         const double half = t * final_fit.offset_sd_deg[u] + shift;
         if (std::isfinite(half)) jr.offset_ci95_deg = {jr.offset_deg - half, jr.offset_deg + half};
