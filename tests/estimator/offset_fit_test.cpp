@@ -48,7 +48,7 @@ BatchOptions unsmoothed() {
 
 // One sweep of joint j (two incommensurate sines of the scaled value), the other joint at rest.
 RecordedSegment sweep(const Problem& p, int j, std::mt19937_64& rng, double noise_sd,
-                      const BatchOptions& o) {
+                      const BatchOptions& o, double load_friction = 0.0) {
   std::uniform_real_distribution<double> phase(0.0, 2.0 * std::numbers::pi);
   const double p1 = phase(rng), p2 = phase(rng);
   std::normal_distribution<double> noise(0.0, noise_sd > 0.0 ? noise_sd : 1.0);
@@ -88,7 +88,8 @@ RecordedSegment sweep(const Problem& p, int j, std::mt19937_64& rng, double nois
     gravity_regressor(p.chain, cd, a);
     const double gravity = sign * a.row(j).dot(p.truth.first_moment);
     seg.torque_n_m[0][i] = gravity + p.truth.inertia * acceleration[i] + p.truth.viscous * rate[i] +
-                           p.truth.coulomb * std::tanh(rate[i] / o.coulomb_velocity_scale) +
+                           (p.truth.coulomb + load_friction * std::abs(gravity)) *
+                               std::tanh(rate[i] / o.coulomb_velocity_scale) +
                            (noise_sd > 0.0 ? noise(rng) : 0.0);
   }
   seg.valid.assign(n, 1);
@@ -96,7 +97,8 @@ RecordedSegment sweep(const Problem& p, int j, std::mt19937_64& rng, double nois
 }
 
 // Filled in place: the input points at the chain and the pointers at the segments.
-void make_problem(Problem& p, std::uint64_t seed, double noise_sd, const BatchOptions& o) {
+void make_problem(Problem& p, std::uint64_t seed, double noise_sd, const BatchOptions& o,
+                  double load_friction = 0.0) {
   const plant::DeviceModel device = plant::load_device("two-link");
   p.chain = make_chain_model(device.description);
   std::mt19937_64 rng(seed);
@@ -116,7 +118,9 @@ void make_problem(Problem& p, std::uint64_t seed, double noise_sd, const BatchOp
     p.input.estimate_offset.push_back(true);
   }
   p.input.dt_s = kDt;
-  for (int j = 0; j < kJoints; ++j) p.segments.push_back(sweep(p, j, rng, noise_sd, o));
+  for (int j = 0; j < kJoints; ++j) {
+    p.segments.push_back(sweep(p, j, rng, noise_sd, o, load_friction));
+  }
   for (const RecordedSegment& s : p.segments) p.pointers.push_back(&s);
 }
 
@@ -132,12 +136,36 @@ TEST(OffsetFit, RecoversExactOffsetsAndMomentsWithoutNoise) {
       EXPECT_TRUE(fit.offset_identifiable[u]) << "seed " << seed << " joint " << j + 1;
       // Gauss-Newton stops after a step below 1e-5 rad; what is left is of its square.
       EXPECT_NEAR(fit.offset_deg[u], p.truth.offset_deg[j], 1e-8) << "seed " << seed;
+      // No model error: the up-sweep and down-sweep fits agree with the joint one.
+      EXPECT_NEAR(fit.offset_balance_shift_deg[u], 0.0, 1e-6) << "seed " << seed;
     }
     ASSERT_EQ(fit.first_moment_kg_m.size(), static_cast<std::size_t>(p.chain.terms));
     for (int c = 0; c < p.chain.terms; ++c) {
       EXPECT_NEAR(fit.first_moment_kg_m[static_cast<std::size_t>(c)], p.truth.first_moment(c),
                   1e-8 * p.truth.first_moment(c))
           << "seed " << seed << " term " << c;
+    }
+  }
+}
+
+// Friction that grows with the gravity load (not in the model) acts oppositely in the two sweep
+// directions. The up-sweep and down-sweep fits then disagree, and the offset's distance from
+// their mean (the balance shift the calibration's interval uses) is the offset's error, since
+// this model error has no part common to both directions.
+TEST(OffsetFit, BalanceShiftTracksDirectionalModelError) {
+  const BatchOptions o = unsmoothed();
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    Problem p;
+    make_problem(p, seed, 0.0, o, 0.3);
+    const OffsetFit fit = fit_offsets(p.input, p.pointers, o);
+    ASSERT_TRUE(fit.ok) << "seed " << seed << ": " << fit.reason;
+    for (std::size_t u = 0; u < kJoints; ++u) {
+      const double error = fit.offset_deg[u] - p.truth.offset_deg[u];
+      // Measured: within 2.3 % of the error (0.01-1.2 deg) on seeds 1-10, while the split is
+      // 20-80 times the error; a shift of the wrong sign or scale misses by its whole size.
+      EXPECT_NEAR(fit.offset_balance_shift_deg[u], error, 0.05 * std::abs(error) + 1e-4)
+          << "seed " << seed << " joint " << u + 1 << " (split " << fit.offset_split_deg[u]
+          << " deg)";
     }
   }
 }
@@ -163,7 +191,8 @@ TEST(OffsetFit, IntervalsCoverTheTruthAtTheNominalRate) {
   // 100 seeds: the binomial standard deviation of a 95 % rate is 2.2 %. The statistical
   // interval alone covers a little below nominal (400 seeds: 352 and 358, 88-90 %: 20 blocks
   // for 10 parameters, where the cluster-robust covariance runs low); the calibration widens it
-  // by the up/down split. At least 86 still catches a covariance off by a factor of two (68 %).
+  // by twice the up/down balance shift. At least 86 still catches a covariance off by a factor of
+  // two (68 %).
   std::printf("%d seeds: offset 1 covered %d, offset 2 %d\n", kSeeds, covered[0], covered[1]);
   for (int j = 0; j < kJoints; ++j) {
     EXPECT_GE(covered[j], 86) << "joint " << j + 1 << ": " << covered[j] << " of " << kSeeds;
