@@ -45,8 +45,8 @@ struct OffsetFit {
   std::vector<double> offset_split_deg;
   /// Offset minus the mean of the up-sweep and down-sweep offsets (each one Gauss-Newton step
   /// from the joint solution): the share of the direction-dependent model error that unequal up
-  /// and down weight leaves in the offset, degrees. NaN where either direction alone does not
-  /// separate the offset; 0 for fixed offsets.
+  /// and down weight leaves in the offset, degrees. NaN for fixed offsets and where either
+  /// direction alone does not separate the offset.
   std::vector<double> offset_balance_shift_deg;
   std::vector<double> first_moment_kg_m;  ///< one per chain gravity term
   std::vector<double> residual_rms_n_m;   ///< per joint, over the rows of that joint
