@@ -69,7 +69,7 @@ TEST_F(GravitasdTest, AcceptedCalibrationsGoToTheDriverAndARollbackRestoresTheVe
   const std::string eeprom = path("eeprom.txt");
   const auto device = [&](const std::string& applied_file) {
     return "[[device]]\nid = \"hand-1\"\nmodel = \"two-link\"\ndriver = \"" +
-           std::string(SIMULATOR_DRIVER_PATH) + "\"\ndriver_config = \"model=two-link; seed=11; " +
+           simulator_driver_path() + "\"\ndriver_config = \"model=two-link; seed=11; " +
            "applied_file=" + applied_file + "\"\n";
   };
   const auto config =
@@ -144,8 +144,8 @@ TEST_F(GravitasdTest, AcceptedCalibrationsGoToTheDriverAndARollbackRestoresTheVe
   // The operator's view of the same: `gravitas versions`, every hand-over and the one in effect
   // at a time (just before the first rollback: version 2).
   const auto versions = [&](std::vector<std::string> extra) {
-    std::vector<std::string> argv{GRAVITAS_CLI_PATH,  "versions", "--db",
-                                  path("history.db"), "--format", "json"};
+    std::vector<std::string> argv{gravitas_cli_path(), "versions", "--db",
+                                  path("history.db"),  "--format", "json"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     const auto [code, output] = run_capture(argv, milliseconds(20000));
     EXPECT_EQ(code, 0) << output;

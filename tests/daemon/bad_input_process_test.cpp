@@ -123,7 +123,7 @@ TEST_F(GravitasdTest, ABadDeviceAddedBySighupIsThatDevicesErrorAndTheOtherGoesOn
 // Without --config gravitasd reads the build's default file when it exists (the package's
 // /etc/gravitas/gravitasd.toml); --help names it, and a --config file is read instead of it.
 TEST_F(GravitasdTest, HelpNamesTheDefaultConfigFileAndConfigIsReadInsteadOfIt) {
-  const auto [code, help] = run_capture({GRAVITASD_PATH, "--help"}, milliseconds(10000));
+  const auto [code, help] = run_capture({gravitasd_path(), "--help"}, milliseconds(10000));
   EXPECT_EQ(code, 0) << help;
   EXPECT_NE(help.find(GRAVITAS_TEST_DEFAULT_CONFIG_PATH), std::string::npos) << help;
   const std::string broken = path("broken.toml");

@@ -28,7 +28,7 @@ constexpr int kNoDaemon = 5;        // kExitNoDaemon
 // {exit code, stdout and stderr} of `gravitas ARGS` with `env` added.
 std::pair<int, std::string> gravitas(std::vector<std::string> args,
                                      const std::map<std::string, std::string>& env = {}) {
-  args.insert(args.begin(), GRAVITAS_CLI_PATH);
+  args.insert(args.begin(), gravitas_cli_path());
   const std::string out =
       "/tmp/gravitas-daemon-cli-" + std::to_string(::getpid()) + "-" + args[2] + ".txt";
   ChildProcess child(args, env, out);

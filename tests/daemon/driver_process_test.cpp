@@ -31,7 +31,7 @@ std::string driver_device(const std::string& driver, const std::string& driver_c
 TEST_F(GravitasdTest, ADeviceBehindTheSimulatorPluginIsCalibratedThroughIt) {
   const auto config = write_config(
       "plugin.toml", "[schedule]\ninterval = \"1h\"\n" +
-                         driver_device(SIMULATOR_DRIVER_PATH, "model=two-link; seed=7"));
+                         driver_device(simulator_driver_path(), "model=two-link; seed=7"));
   auto daemon = start({"--config", config, "--domain", std::to_string(kDomain), "--cycles", "1"});
   ASSERT_EQ(daemon->wait(milliseconds(60000)), 0) << daemon->stderr_text();
   EXPECT_NE(daemon->stderr_text().find("hand-1 cycle 1: ok"), std::string::npos)
@@ -53,7 +53,7 @@ TEST_F(GravitasdTest, ADriverDescribedByAFileBesideItIsCalibrated) {
   const auto config = write_config(
       "described.toml",
       "[schedule]\ninterval = \"1h\"\n" +
-          driver_device(SIMULATOR_DRIVER_PATH, "model=two-link; seed=4; describe=false") +
+          driver_device(simulator_driver_path(), "model=two-link; seed=4; describe=false") +
           "description = \"" + GRAVITAS_SOURCE_DIR +
           "/plant/driver/examples/two-link-description.toml\"\n");
   auto daemon = start({"--config", config, "--domain", std::to_string(kDomain), "--cycles", "1"});
@@ -87,7 +87,7 @@ TEST_F(GravitasdTest, ADeviceThatRefusesMotionIsNotMovedAndItsHealthSaysWhy) {
   gdds::SampleReader<gravitas::msg::JointHealth> health(p, gdds::Channel::kHealth);
   const auto config = write_config(
       "refuse.toml", "[schedule]\ninterval = \"1h\"\n" +
-                         driver_device(SIMULATOR_DRIVER_PATH,
+                         driver_device(simulator_driver_path(),
                                        "model=two-link; refuse_motion=an operator holds it"));
   auto daemon = start({"--config", config, "--domain", std::to_string(kDomain + 1)});
   const auto samples = collect(
@@ -121,7 +121,7 @@ TEST_F(GravitasdTest, AnAbortMidCalibrationBrakesAtOnceAndIsRecordedAsInterrupte
   // Six-dof: a calibration takes seconds of wall time, so the abort lands inside one.
   const auto config = write_config(
       "abort.toml", "[schedule]\ninterval = \"1h\"\n" +
-                        driver_device(SIMULATOR_DRIVER_PATH, "model=six-dof; seed=3", "six-dof"));
+                        driver_device(simulator_driver_path(), "model=six-dof; seed=3", "six-dof"));
   auto daemon = start({"--config", config, "--domain", std::to_string(kDomain + 2), "--test-mode"});
   ASSERT_TRUE(client.wait_for_server(milliseconds(10000))) << daemon->stderr_text();
   ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 1: ", milliseconds(120000)))

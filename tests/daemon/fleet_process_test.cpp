@@ -202,7 +202,7 @@ TEST_F(GravitasdTest, DiagnosticsAreRepublishedEverySecondAndAtOnceOnALevelChang
   EXPECT_EQ(at_once->status()[1].level(), 2);
   // `gravitas health` without --domain follows ROS_DOMAIN_ID too.
   const auto [code, shown] =
-      run_capture({"/usr/bin/env", "ROS_DOMAIN_ID=" + std::to_string(kDomain), GRAVITAS_CLI_PATH,
+      run_capture({"/usr/bin/env", "ROS_DOMAIN_ID=" + std::to_string(kDomain), gravitas_cli_path(),
                    "health", "--format", "json"},
                   milliseconds(20000));
   ASSERT_EQ(code, 0) << shown;
@@ -301,7 +301,7 @@ TEST_F(GravitasdTest, TwoFleetsThroughOneDiscoveryServerAreSeenByOneHealthComman
   };
   auto a = start({"--config", fleet("a-", 100)}, {}, "a.log");
   auto b = std::make_unique<ChildProcess>(
-      std::vector<std::string>{GRAVITASD_PATH, "--config", fleet("b-", 50), "--test-mode", "--db",
+      std::vector<std::string>{gravitasd_path(), "--config", fleet("b-", 50), "--test-mode", "--db",
                                path("b.db")},
       std::map<std::string, std::string>{}, path("b.log"));
 
@@ -327,7 +327,7 @@ TEST_F(GravitasdTest, TwoFleetsThroughOneDiscoveryServerAreSeenByOneHealthComman
   ASSERT_TRUE(command_b("calibrate", {}));
 
   const auto health = [&](std::vector<std::string> extra) {
-    std::vector<std::string> argv{GRAVITAS_CLI_PATH,    "health",
+    std::vector<std::string> argv{gravitas_cli_path(),  "health",
                                   "--domain",           std::to_string(kDomain),
                                   "--discovery-server", server};
     argv.insert(argv.end(), extra.begin(), extra.end());
@@ -375,7 +375,7 @@ TEST_F(GravitasdTest, TwoFleetsThroughOneDiscoveryServerAreSeenByOneHealthComman
 
   // Without the discovery server the daemons are not found.
   const auto [alone, alone_out] = run_capture(
-      {GRAVITAS_CLI_PATH, "health", "--domain", std::to_string(kDomain)}, milliseconds(30000));
+      {gravitas_cli_path(), "health", "--domain", std::to_string(kDomain)}, milliseconds(30000));
   EXPECT_EQ(alone, 1) << alone_out;
 
   for (auto* daemon : {a.get(), b.get()}) {

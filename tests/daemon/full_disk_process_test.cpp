@@ -57,7 +57,7 @@ class GravitasdFullDisk : public GravitasdTest {
         (dir_ / "out").string() + "/\"; done\nexit $rc";
     return std::make_unique<ChildProcess>(
         std::vector<std::string>{"/usr/bin/unshare", "-Urm", "/bin/sh", "-c", script,
-                                 (dir_ / "disk").string(), GRAVITASD_PATH, "--config", config_,
+                                 (dir_ / "disk").string(), gravitasd_path(), "--config", config_,
                                  "--domain", std::to_string(kDomain), "--db", db_inside()},
         std::map<std::string, std::string>{}, path("gravitasd.log"));
   }

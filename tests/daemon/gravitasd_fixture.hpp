@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -30,6 +31,19 @@ using std::chrono::milliseconds;
 using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
 namespace gdds = gravitas::daemon::dds;
+
+/// An executable or plugin of this build, or, when GRAVITAS_TEST_BUILD_DIR names another build
+/// directory, that build's: CI's sanitizer steps run these tests, built once in release, against
+/// their instrumented gravitasd, gravitas and simulator plugin (.ci/run).
+inline std::string built(const char* this_build, const char* in_build_dir) {
+  const char* dir = std::getenv("GRAVITAS_TEST_BUILD_DIR");
+  return dir != nullptr && *dir != '\0' ? std::string(dir) + "/" + in_build_dir : this_build;
+}
+inline std::string gravitasd_path() { return built(GRAVITASD_PATH, "bin/gravitasd"); }
+inline std::string gravitas_cli_path() { return built(GRAVITAS_CLI_PATH, "bin/gravitas"); }
+inline std::string simulator_driver_path() {
+  return built(SIMULATOR_DRIVER_PATH, "lib/libgravitas-simulator.so");
+}
 
 class GravitasdTest : public ::testing::Test {
  protected:
@@ -64,7 +78,7 @@ class GravitasdTest : public ::testing::Test {
   std::unique_ptr<ChildProcess> start(std::vector<std::string> args,
                                       std::map<std::string, std::string> env = {},
                                       const std::string& log_name = "gravitasd.log") {
-    args.insert(args.begin(), GRAVITASD_PATH);
+    args.insert(args.begin(), gravitasd_path());
     args.push_back("--db");
     args.push_back(path("history.db"));
     return std::make_unique<ChildProcess>(args, env, path(log_name));
@@ -124,7 +138,7 @@ inline void expect_accepted(gdds::CommandClient& client, const std::string& name
 
 /// `gravitas faults --format json` on the test's database, parsed.
 inline nlohmann::json cli_faults(const std::string& db, bool open_only) {
-  std::vector<std::string> argv{GRAVITAS_CLI_PATH, "faults", "--db", db, "--format", "json"};
+  std::vector<std::string> argv{gravitas_cli_path(), "faults", "--db", db, "--format", "json"};
   if (open_only) {
     argv.emplace_back("--open");
   }

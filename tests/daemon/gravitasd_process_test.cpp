@@ -117,7 +117,7 @@ TEST_F(GravitasdTest, CyclesFlagRunsNCyclesStoresThemAndExitsZero) {
 
   // `gravitas history` shows them: 4 cycles x 2 joints.
   const auto [cli_code, output] =
-      run_capture({GRAVITAS_CLI_PATH, "history", "--db", path("history.db"), "--format", "jsonl"},
+      run_capture({gravitas_cli_path(), "history", "--db", path("history.db"), "--format", "jsonl"},
                   milliseconds(20000));
   ASSERT_EQ(cli_code, 0) << output;
   std::set<std::int64_t> cycles;
@@ -479,7 +479,7 @@ TEST_F(GravitasdTest, HealthCommandOfTheCliShowsEveryJoint) {
   // The first cycle may still run: retry until it published (bounded).
   for (int attempt = 0; attempt < 10 && shown.first != 0; ++attempt) {
     shown = run_capture(
-        {GRAVITAS_CLI_PATH, "health", "--domain", std::to_string(kDomain), "--format", "json"},
+        {gravitas_cli_path(), "health", "--domain", std::to_string(kDomain), "--format", "json"},
         milliseconds(20000));
   }
   ASSERT_EQ(shown.first, 0) << shown.second << daemon->stderr_text();
@@ -487,7 +487,7 @@ TEST_F(GravitasdTest, HealthCommandOfTheCliShowsEveryJoint) {
   ASSERT_EQ(health.size(), 2U) << shown.second;
   EXPECT_EQ(health[0].at("device_id"), "hand-1");
   const auto [bad_code, bad_output] =
-      run_capture({GRAVITAS_CLI_PATH, "health", "--format", "yaml"}, milliseconds(20000));
+      run_capture({gravitas_cli_path(), "health", "--format", "yaml"}, milliseconds(20000));
   EXPECT_NE(bad_code, 0) << bad_output;
   daemon->signal(SIGTERM);
   EXPECT_EQ(daemon->wait(milliseconds(3000)), 0);

@@ -33,8 +33,8 @@ TEST_F(GravitasdTest, HealthFollowReportsStaleOnceWithTimes) {
   auto daemon = start(
       {"--config", one_synthetic_device("one.toml", "100ms"), "--domain", std::to_string(kDomain)});
   // The follower's stdout and stderr go to one file.
-  ChildProcess follow({GRAVITAS_CLI_PATH, "health", "-f", "--domain", std::to_string(kDomain)}, {},
-                      path("follow.txt"));
+  ChildProcess follow({gravitas_cli_path(), "health", "-f", "--domain", std::to_string(kDomain)},
+                      {}, path("follow.txt"));
   // Both joints' verdicts (progress lines of the running cycle come before them).
   ASSERT_TRUE(wait_for_count(follow, " OK ", 2, milliseconds(30000)))
       << follow.stderr_text() << daemon->stderr_text();

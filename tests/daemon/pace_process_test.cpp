@@ -60,7 +60,7 @@ TEST_F(GravitasdTest, PacedCalibrationRunsOnTheWallClockAndStoresItsFigures) {
   EXPECT_GT(pace.at("worst_read_to_write_s").get<double>(), 0.0);
 
   const auto [cli_code, output] = run_capture(
-      {GRAVITAS_CLI_PATH, "show", "1", "--db", path("history.db")}, milliseconds(20000));
+      {gravitas_cli_path(), "show", "1", "--db", path("history.db")}, milliseconds(20000));
   ASSERT_EQ(cli_code, 0) << output;
   EXPECT_NE(output.find("paced: "), std::string::npos) << output;
   EXPECT_NE(output.find(" deadlines missed ("), std::string::npos) << output;

@@ -13,7 +13,7 @@ namespace gravitas::test {
 namespace {
 
 std::pair<int, std::string> print_config(std::vector<std::string> args) {
-  args.insert(args.begin(), GRAVITASD_PATH);
+  args.insert(args.begin(), gravitasd_path());
   args.emplace_back("--print-config");
   return run_capture(args, milliseconds(20000));
 }
@@ -55,7 +55,7 @@ TEST_F(GravitasdTest, PrintConfigPrintsTheMergedConfigurationWhichReadsBackTheSa
   ASSERT_EQ(reread_code, 0) << reread;
   EXPECT_EQ(reread, defaults);
   const auto [commented_code, commented] =
-      run_capture({GRAVITASD_PATH, "--print-default-config"}, milliseconds(20000));
+      run_capture({gravitasd_path(), "--print-default-config"}, milliseconds(20000));
   EXPECT_EQ(commented_code, 0);
   EXPECT_NE(commented.find("# gravitasd configuration. Every key is optional"), std::string::npos)
       << commented;

@@ -39,7 +39,7 @@ TEST_F(GravitasdTest, ACyclePublishesItsProgressWhileItRunsAndHealthFollowShowsI
   ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 1: ", milliseconds(120000)))
       << daemon->stderr_text();
   auto follow = std::make_unique<ChildProcess>(
-      std::vector<std::string>{GRAVITAS_CLI_PATH, "health", "-f", "--domain", domain},
+      std::vector<std::string>{gravitas_cli_path(), "health", "-f", "--domain", domain},
       std::map<std::string, std::string>{}, path("follow.txt"));
   (void)progress.take();
   (void)results.take();
@@ -103,7 +103,7 @@ TEST_F(GravitasdTest, ACyclePublishesItsProgressWhileItRunsAndHealthFollowShowsI
 
 TEST_F(GravitasdTest, CalibrateWritesNoProgressWhenStderrIsNotATerminal) {
   const auto [code, output] =
-      run_capture({GRAVITAS_CLI_PATH, "calibrate", "--device", "two-link", "--seed", "2"},
+      run_capture({gravitas_cli_path(), "calibrate", "--device", "two-link", "--seed", "2"},
                   milliseconds(120000));
   ASSERT_EQ(code, 0) << output;
   EXPECT_NE(output.find("converged"), std::string::npos) << output;

@@ -49,7 +49,7 @@ TEST_F(GravitasdTest, RebaselineClosesTheFaultStartsANewBaselineAndSurvivesARest
     return wait_for_log(daemon, "hand-1 cycle " + std::to_string(n) + ": ok, worst joint");
   };
   const auto cli = [&](std::vector<std::string> args) {
-    args.insert(args.begin(), GRAVITAS_CLI_PATH);
+    args.insert(args.begin(), gravitas_cli_path());
     return run_capture(args, milliseconds(20000));
   };
   const std::string domain = std::to_string(kDomain);

@@ -95,20 +95,20 @@ TEST_F(SecureGravitasdTest, OnlyPermittedIdentitiesReadHealthAndSendCommands) {
   // The CLI: health as the monitor, rebaseline as the operator; not rebaseline as the monitor.
   const std::string domain = std::to_string(kDomain);
   const auto [health_code, health_output] =
-      run_capture({GRAVITAS_CLI_PATH, "health", "--domain", domain, "--security",
+      run_capture({gravitas_cli_path(), "health", "--domain", domain, "--security",
                    path("pki/monitor"), "--format", "json"},
                   milliseconds(30000));
   EXPECT_EQ(health_code, 0) << health_output;
   EXPECT_NE(health_output.find("\"hand-1\""), std::string::npos) << health_output;
   const auto [refused_code, refused_output] =
-      run_capture({GRAVITAS_CLI_PATH, "rebaseline", "hand-1", "--domain", domain, "--security",
+      run_capture({gravitas_cli_path(), "rebaseline", "hand-1", "--domain", domain, "--security",
                    path("pki/monitor")},
                   milliseconds(30000));
   EXPECT_EQ(refused_code, 1) << refused_output;
   EXPECT_NE(refused_output.find("permissions do not grant publishing"), std::string::npos)
       << refused_output;
   const auto [rebaseline_code, rebaseline_output] =
-      run_capture({GRAVITAS_CLI_PATH, "rebaseline", "hand-1", "--domain", domain, "--security",
+      run_capture({gravitas_cli_path(), "rebaseline", "hand-1", "--domain", domain, "--security",
                    path("pki/operator"), "--reason", "secure test", "--timeout", "20"},
                   milliseconds(30000));
   EXPECT_EQ(rebaseline_code, 0) << rebaseline_output << daemon->stderr_text();
