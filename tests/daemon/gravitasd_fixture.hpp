@@ -41,9 +41,11 @@ inline std::string built(const char* this_build, const char* in_build_dir) {
 }
 inline std::string gravitasd_path() { return built(GRAVITASD_PATH, "bin/gravitasd"); }
 inline std::string gravitas_cli_path() { return built(GRAVITAS_CLI_PATH, "bin/gravitas"); }
+#ifdef SIMULATOR_DRIVER_PATH  // the executables that load the plugin define it
 inline std::string simulator_driver_path() {
   return built(SIMULATOR_DRIVER_PATH, "lib/libgravitas-simulator.so");
 }
+#endif
 
 class GravitasdTest : public ::testing::Test {
  protected:
