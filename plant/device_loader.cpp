@@ -12,21 +12,13 @@
 namespace gravitas::plant {
 namespace {
 
-using toml_reader::rotation_from_rpy_deg;
 using toml_reader::TableReader;
 
 void read_joint(const TableReader& jr, JointDescription& jd, JointTruth& jt) {
   jr.allow_only({"name", "origin_m", "rpy_deg", "limit_min_v", "limit_max_v",
                  "velocity_limit_v_per_s", "link", "sensor", "tendon", "motor", "friction",
                  "end_stop"});
-  jd.name = jr.text("name");
-  jd.placement.origin_m = jr.vector3("origin_m");
-  jd.placement.rotation = rotation_from_rpy_deg(jr.vector3("rpy_deg"));
-  jd.limit_min_v = jr.number("limit_min_v");
-  jd.limit_max_v = jr.number("limit_max_v");
-  if (jr.has("velocity_limit_v_per_s")) {
-    jd.velocity_limit_v_per_s = jr.number("velocity_limit_v_per_s");
-  }
+  toml_reader::read_joint_frame(jr, jd);
 
   const TableReader link = jr.sub("link");
   link.allow_only({"mass_kg", "com_m", "inertia_kg_m2"});

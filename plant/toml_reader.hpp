@@ -16,6 +16,8 @@
 #include <string>
 #include <string_view>
 
+#include "plant/device_description.hpp"
+
 namespace gravitas::plant::toml_reader {
 
 /// One TOML table; `prefix` is its dotted path in the file ("joint[2].").
@@ -120,6 +122,19 @@ inline Eigen::Matrix3d rotation_from_rpy_deg(const Eigen::Vector3d& rpy_deg) {
     if (std::abs(v) < 1e-15) v = 0.0;
   }
   return m;
+}
+
+/// What a model and a description file both say of a joint: its name, its placement in the
+/// parent's frame and its sensor limits (the velocity limit optional).
+inline void read_joint_frame(const TableReader& jr, JointDescription& jd) {
+  jd.name = jr.text("name");
+  jd.placement.origin_m = jr.vector3("origin_m");
+  jd.placement.rotation = rotation_from_rpy_deg(jr.vector3("rpy_deg"));
+  jd.limit_min_v = jr.number("limit_min_v");
+  jd.limit_max_v = jr.number("limit_max_v");
+  if (jr.has("velocity_limit_v_per_s")) {
+    jd.velocity_limit_v_per_s = jr.number("velocity_limit_v_per_s");
+  }
 }
 
 }  // namespace gravitas::plant::toml_reader

@@ -14,6 +14,7 @@
 #include "daemon/report/calibration_json.hpp"
 #include "daemon/report/text_table.hpp"
 #include "daemon/store/calibration_versions.hpp"
+#include "daemon/time/unix_time.hpp"
 #include "estimator/joint_status.hpp"
 
 namespace gravitas::daemon::cli {
@@ -27,7 +28,7 @@ struct VersionsOptions {
   std::string format;
 };
 
-double unix_s(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
+using time::unix_seconds;
 
 // One hand-over with its version and until when it was in effect.
 struct Row {
@@ -51,7 +52,7 @@ std::vector<Row> rows_of(
     row.version = v == versions.end() ? nullptr : &v->second;
     if (h.applied != calibration::ApplyStatus::kFailed) {
       if (const auto it = current.find(h.device_id); it != current.end()) {
-        rows[it->second].until_unix_s = unix_s(h.handed_ns);
+        rows[it->second].until_unix_s = unix_seconds(h.handed_ns);
       }
       current[h.device_id] = rows.size();
     }
@@ -78,15 +79,15 @@ nlohmann::json row_json(const Row& row) {
   const auto& h = row.handover;
   nlohmann::json out{{"device_id", h.device_id},
                      {"version", h.version},
-                     {"handed_at", json_time(unix_s(h.handed_ns))},
-                     {"handed_unix_s", unix_s(h.handed_ns)},
+                     {"handed_at", json_time(unix_seconds(h.handed_ns))},
+                     {"handed_unix_s", unix_seconds(h.handed_ns)},
                      {"activation", calibration::to_string(h.activation)},
                      {"applied", calibration::to_string(h.applied)},
                      {"reason", h.reason},
                      {"in_effect", row.in_effect},
                      {"in_effect_until", json_time(row.until_unix_s)}};
   if (row.version != nullptr) {
-    out["calibrated_at"] = json_time(unix_s(row.version->calibrated_ns));
+    out["calibrated_at"] = json_time(unix_seconds(row.version->calibrated_ns));
     out["cycle"] = row.version->cycle;
     out["model"] = row.version->model;
     auto& joints = out["joints"] = nlohmann::json::array();
@@ -110,13 +111,13 @@ std::vector<std::string> fields(const Row& row, bool csv) {
   const auto text = [csv](const std::string& s) { return csv ? csv_text(s) : s; };
   return {text(h.device_id),
           std::to_string(h.version),
-          iso_time(unix_s(h.handed_ns)),
+          iso_time(unix_seconds(h.handed_ns)),
           std::string(calibration::to_string(h.activation)),
           std::string(calibration::to_string(h.applied)),
           text(h.reason),
           row.in_effect ? "yes" : "",
           row.until_unix_s ? iso_time(*row.until_unix_s) : "",
-          row.version ? iso_time(unix_s(row.version->calibrated_ns)) : "",
+          row.version ? iso_time(unix_seconds(row.version->calibrated_ns)) : "",
           row.version ? std::to_string(row.version->cycle) : "",
           text(gains_text(row.version))};
 }
@@ -142,7 +143,7 @@ void run_versions(const VersionsOptions& options, std::ostream& out) {
   // --at T: the hand-overs up to T, and of them only the one in effect at T per device.
   const std::optional<double> at = optional_time(options.at, now_unix_s());
   if (at) {
-    std::erase_if(handovers, [&](const auto& h) { return unix_s(h.handed_ns) > *at; });
+    std::erase_if(handovers, [&](const auto& h) { return unix_seconds(h.handed_ns) > *at; });
   }
   auto rows = rows_of(handovers, versions);
   if (at) {

@@ -31,6 +31,24 @@ std::string format_number(double value) {
   return {buffer.data(), end};
 }
 
+namespace {
+
+// The fields a joint's calibration sample and its active-calibration sample share (the two IDL
+// types name them alike).
+template <typename JointMsg>
+void set_calibrated(JointMsg& j, const estimator::JointResult& joint) {
+  j.joint(static_cast<std::uint16_t>(joint.joint));
+  j.status(std::string(estimator::joint_status_name(joint.status)));
+  j.gain_deg_per_v(joint.gain_deg_per_v);
+  j.offset_deg(joint.offset_deg);
+  j.gain_ci95_low_deg_per_v(joint.gain_ci95_deg_per_v[0]);
+  j.gain_ci95_high_deg_per_v(joint.gain_ci95_deg_per_v[1]);
+  j.offset_ci95_low_deg(joint.offset_ci95_deg[0]);
+  j.offset_ci95_high_deg(joint.offset_ci95_deg[1]);
+}
+
+}  // namespace
+
 gravitas::msg::CalibrationResult to_msg(const estimator::CalibrationResult& result,
                                         const CycleStamp& stamp) {
   gravitas::msg::CalibrationResult out;
@@ -45,16 +63,9 @@ gravitas::msg::CalibrationResult to_msg(const estimator::CalibrationResult& resu
   out.wall_time_s(result.wall_time_s);
   for (const auto& joint : result.joints) {
     gravitas::msg::JointCalibration j;
-    j.joint(static_cast<std::uint16_t>(joint.joint));
-    j.status(std::string(estimator::joint_status_name(joint.status)));
+    set_calibrated(j, joint);
     j.cause(std::string(estimator::to_string(joint.cause)));
     j.reason(joint.reason);
-    j.gain_deg_per_v(joint.gain_deg_per_v);
-    j.offset_deg(joint.offset_deg);
-    j.gain_ci95_low_deg_per_v(joint.gain_ci95_deg_per_v[0]);
-    j.gain_ci95_high_deg_per_v(joint.gain_ci95_deg_per_v[1]);
-    j.offset_ci95_low_deg(joint.offset_ci95_deg[0]);
-    j.offset_ci95_high_deg(joint.offset_ci95_deg[1]);
     j.converged_after_s(joint.converged_after_s);
     j.gravity_moment_n_m(joint.gravity_moment_n_m);
     j.inertia_kg_m2(joint.inertia_kg_m2);
@@ -137,14 +148,7 @@ gravitas::msg::ActiveCalibration to_msg(const calibration::Active& active) {
   msg.reason(active.handover.reason);
   for (const auto& joint : version.values.joints) {
     gravitas::msg::CalibratedJoint j;
-    j.joint(static_cast<std::uint16_t>(joint.joint));
-    j.status(std::string(estimator::joint_status_name(joint.status)));
-    j.gain_deg_per_v(joint.gain_deg_per_v);
-    j.offset_deg(joint.offset_deg);
-    j.gain_ci95_low_deg_per_v(joint.gain_ci95_deg_per_v[0]);
-    j.gain_ci95_high_deg_per_v(joint.gain_ci95_deg_per_v[1]);
-    j.offset_ci95_low_deg(joint.offset_ci95_deg[0]);
-    j.offset_ci95_high_deg(joint.offset_ci95_deg[1]);
+    set_calibrated(j, joint);
     msg.joints().push_back(std::move(j));
   }
   for (const auto& term : version.values.gravity_model) {

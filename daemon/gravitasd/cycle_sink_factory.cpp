@@ -18,6 +18,7 @@
 #include "daemon/store/retention_worker.hpp"
 #include "daemon/store/retry_queue.hpp"
 #include "daemon/time/duration.hpp"
+#include "daemon/time/unix_time.hpp"
 #include "diagnostics/health.hpp"
 #include "estimator/joint_status.hpp"
 #include "plant/fault.hpp"
@@ -28,7 +29,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double unix_s(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
+using time::unix_seconds;
 
 double now_unix_s() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -269,22 +270,13 @@ class StoreCycleSink final : public service::CycleSink {
 
   int rebaseline(const service::RebaselinePoint& point) override {
     // A mark written before the waiting cycles would close events they are yet to open.
-    if (!store_ || queue_.trouble() || !queue_.empty()) {
-      throw std::runtime_error("the history store is failing (" + status_name() +
-                               "), so the re-baseline cannot be recorded; retry when storing "
-                               "works again");
-    }
+    require_working("the re-baseline cannot be recorded");
     int closed = 0;
-    try {
-      queue_.attempt(Clock::now(), [&] {
-        closed = store::record_rebaseline(
-            *store_,
-            store::RebaselineMark{point.device_id, point.joint, point.time_unix_s, point.reason});
-      });
-    } catch (const store::StoreError&) {
-      log_trouble();
-      throw;
-    }
+    write([&] {
+      closed = store::record_rebaseline(
+          *store_,
+          store::RebaselineMark{point.device_id, point.joint, point.time_unix_s, point.reason});
+    });
     faults_->forget(point.device_id, point.joint);
     return closed;
   }
@@ -321,8 +313,9 @@ class StoreCycleSink final : public service::CycleSink {
  private:
   std::string status_name() const { return std::string(service::store_state_name(status().state)); }
 
-  // Versions are numbered and recorded only while nothing waits: a number handed to a device
-  // must be the store's.
+  // Re-baseline marks and calibration versions are written only while nothing waits: a mark
+  // before waiting cycles would close events they are yet to open, and a version number handed
+  // to a device must be the store's.
   void require_working(const std::string& what) const {
     if (!store_ || queue_.trouble() || !queue_.empty()) {
       throw std::runtime_error("the history store is failing (" + status_name() + "), so " + what +
@@ -330,6 +323,7 @@ class StoreCycleSink final : public service::CycleSink {
     }
   }
 
+  // One write outside the cycle queue; a StoreError is logged as the store's trouble and rethrown.
   template <class Body>
   void write(Body&& body) {
     try {
@@ -415,9 +409,9 @@ class StoreCycleSink final : public service::CycleSink {
     PendingCycle p;
     p.device_id = cycle.device->id;
     p.daemon_cycle = cycle.cycle;
-    p.finished_unix_s = unix_s(cycle.finished_ns);
+    p.finished_unix_s = unix_seconds(cycle.finished_ns);
     p.record.device_id = cycle.device->id;
-    p.record.started_unix_s = unix_s(cycle.started_ns);
+    p.record.started_unix_s = unix_seconds(cycle.started_ns);
     p.record.ended_unix_s = p.finished_unix_s;
     p.record.settings = {{"method", std::string(estimator::to_string(cycle.device->method))},
                          {"runner", runner_},

@@ -2,6 +2,7 @@
 
 #include <cstddef>
 
+#include "daemon/time/unix_time.hpp"
 #include "diagnostics/monitor.hpp"
 
 namespace gravitas::daemon::service {
@@ -21,7 +22,7 @@ RebaselineDone rebaseline_device(DeviceSlot& slot, CycleSink& sink, int joint,
   RebaselinePoint mark;
   mark.device_id = slot.config.id;
   mark.joint = joint;
-  mark.time_unix_s = static_cast<double>(now_ns) * 1e-9;
+  mark.time_unix_s = time::unix_seconds(now_ns);
   mark.reason = reason;
 
   RebaselineDone done;

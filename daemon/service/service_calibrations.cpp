@@ -13,31 +13,44 @@
 
 namespace gravitas::daemon::service {
 
-std::optional<calibration::Active> CycleSink::active_calibration(
-    const std::string& device_id) const {
+namespace {
+
+// What a sink that keeps no calibration versions answers to every call about them.
+[[noreturn]] void no_versions(const std::string& device_id) {
   throw std::runtime_error("this history keeps no calibration versions (" + device_id + ")");
 }
+
+}  // namespace
+
+std::optional<calibration::Active> CycleSink::active_calibration(
+    const std::string& device_id) const {
+  no_versions(device_id);
+}
 std::uint64_t CycleSink::last_calibration_version(const std::string& device_id) const {
-  throw std::runtime_error("this history keeps no calibration versions (" + device_id + ")");
+  no_versions(device_id);
 }
 std::optional<calibration::Version> CycleSink::calibration_version(const std::string& device_id,
                                                                    std::uint64_t /*version*/,
                                                                    std::uint64_t /*before*/) const {
-  throw std::runtime_error("this history keeps no calibration versions (" + device_id + ")");
+  no_versions(device_id);
 }
 void CycleSink::record_version(const calibration::Version& version,
                                const calibration::Handover& /*handover*/) {
-  throw std::runtime_error("this history keeps no calibration versions (" + version.device_id +
-                           ")");
+  no_versions(version.device_id);
 }
 void CycleSink::record_handover(const calibration::Handover& handover) {
-  throw std::runtime_error("this history keeps no calibration versions (" + handover.device_id +
-                           ")");
+  no_versions(handover.device_id);
 }
 
 namespace {
 
 std::string version_name(std::uint64_t version) { return "version " + std::to_string(version); }
+
+// "; version <v> stays in effect" for a device that has one, else `otherwise`.
+std::string still_in_effect(const DeviceSlot& slot, const std::string& otherwise = {}) {
+  return slot.active ? "; " + version_name(slot.active->calibration.version) + " stays in effect"
+                     : otherwise;
+}
 
 }  // namespace
 
@@ -74,10 +87,7 @@ void Service::Impl::hand_over(DeviceSlot& slot, std::uint64_t cycle, std::int64_
   const std::string what = slot.config.id + " cycle " + std::to_string(cycle);
   if (const std::string refused = calibration::refusal(result, verdict); !refused.empty()) {
     log(Priority::kNotice,
-        what + ": calibration not given to the device: " + refused +
-            (slot.active
-                 ? "; " + version_name(slot.active->calibration.version) + " stays in effect"
-                 : ""),
+        what + ": calibration not given to the device: " + refused + still_in_effect(slot),
         {.device_id = slot.config.id, .cycle = cycle});
     return;
   }
@@ -115,9 +125,7 @@ void Service::Impl::hand_over(DeviceSlot& slot, std::uint64_t cycle, std::int64_
   if (handover.applied == calibration::ApplyStatus::kFailed) {
     log(Priority::kWarning,
         what + ": the driver refused calibration " + version_name(version.version) +
-            (slot.active
-                 ? "; " + version_name(slot.active->calibration.version) + " stays in effect"
-                 : "; the device has no calibration from gravitasd"),
+            still_in_effect(slot, "; the device has no calibration from gravitasd"),
         {.device_id = slot.config.id, .cycle = cycle});
     return;
   }

@@ -23,5 +23,6 @@ add_library(gravitas_store
   where_clause.cpp)
 target_include_directories(gravitas_store PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gravitas_store
-  PUBLIC gravitas_calibration gravitas_diagnostics gravitas_estimator gravitas_report nlohmann_json::nlohmann_json
+  PUBLIC gravitas_calibration gravitas_diagnostics gravitas_estimator gravitas_report gravitas_time
+    nlohmann_json::nlohmann_json
   PRIVATE SQLite::SQLite3 Threads::Threads gravitas_warnings)

@@ -2,20 +2,20 @@
 
 #include <sqlite3.h>
 
-#include <cmath>
 #include <stdexcept>
 #include <utility>
 
 #include "daemon/report/calibration_json.hpp"
 #include "daemon/store/json_columns.hpp"
 #include "daemon/store/store_error.hpp"
+#include "daemon/time/unix_time.hpp"
 
 namespace gravitas::daemon::store {
 
 namespace {
 
-double unix_s(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
-std::int64_t to_ns(double unix_s) { return std::llround(unix_s * 1e9); }
+using time::unix_ns;
+using time::unix_seconds;
 
 std::int64_t device_key(const HistoryReader& store, const std::string& device_id,
                         const char* what) {
@@ -35,7 +35,7 @@ void insert_handover(const Connection& c, std::int64_t device,
                    "activation, applied, reason) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
   insert.bind(1, device)
       .bind(2, static_cast<std::int64_t>(handover.version))
-      .bind(3, unix_s(handover.handed_ns))
+      .bind(3, unix_seconds(handover.handed_ns))
       .bind(4, calibration::to_string(handover.activation))
       .bind(5, calibration::to_string(handover.applied))
       .bind(6, handover.reason)
@@ -52,7 +52,7 @@ calibration::Version read_version(const Statement& row, const HistoryReader& sto
   v.version = static_cast<std::uint64_t>(row.column_int64(1));
   v.model = row.column_text(2);
   v.cycle = static_cast<std::uint64_t>(row.column_int64(3));
-  v.calibrated_ns = to_ns(row.column_double(4));
+  v.calibrated_ns = unix_ns(row.column_double(4));
   const std::string what =
       "calibration version " + std::to_string(v.version) + " of " + v.device_id;
   try {
@@ -70,7 +70,7 @@ calibration::Handover read_handover(const Statement& row, const HistoryReader& s
   calibration::Handover h;
   h.device_id = row.column_text(0);
   h.version = static_cast<std::uint64_t>(row.column_int64(1));
-  h.handed_ns = to_ns(row.column_double(2));
+  h.handed_ns = unix_ns(row.column_double(2));
   const auto activation = calibration::parse_activation(row.column_text(3));
   const auto applied = calibration::parse_apply_status(row.column_text(4));
   if (!activation || !applied) {
@@ -115,13 +115,14 @@ void record_version(HistoryWriter& store, const calibration::Version& version,
   store.in_transaction([&] {
     const Connection& c = store.connection();
     const std::int64_t device = device_key(store, version.device_id, "calibration version");
-    if (version.version <= last_version(store, version.device_id)) {
+    if (const std::uint64_t last = last_version(store, version.device_id);
+        version.version <= last) {
       throw std::invalid_argument("calibration version " + std::to_string(version.version) +
                                   " of " + version.device_id + " is not newer than the last (" +
-                                  std::to_string(last_version(store, version.device_id)) + ")");
+                                  std::to_string(last) + ")");
     }
     Statement cycle(c, "SELECT id FROM cycles WHERE device_ref = ?1 AND started_unix_s = ?2");
-    cycle.bind(1, device).bind(2, unix_s(version.calibrated_ns));
+    cycle.bind(1, device).bind(2, unix_seconds(version.calibrated_ns));
     const std::optional<std::int64_t> cycle_ref =
         cycle.step() ? std::optional<std::int64_t>(cycle.column_int64(0)) : std::nullopt;
     report::JsonOptions options;
@@ -133,7 +134,7 @@ void record_version(HistoryWriter& store, const calibration::Version& version,
         .bind(2, static_cast<std::int64_t>(version.version))
         .bind(3, cycle_ref)
         .bind(4, static_cast<std::int64_t>(version.cycle))
-        .bind(5, unix_s(version.calibrated_ns))
+        .bind(5, unix_seconds(version.calibrated_ns))
         .bind(6, version.model)
         .bind(7, report::to_json(version.values, options).dump())
         .run();

@@ -22,20 +22,13 @@ JointDescription read_joint(const TableReader& jr) {
                  "adc_min_v", "adc_max_v", "differentiator_gain_s", "velocity_limit_v_per_s",
                  "transmission"});
   JointDescription jd;
-  jd.name = jr.text("name");
-  jd.placement.origin_m = jr.vector3("origin_m");
-  jd.placement.rotation = toml_reader::rotation_from_rpy_deg(jr.vector3("rpy_deg"));
+  toml_reader::read_joint_frame(jr, jd);
   const Eigen::Vector3d com = jr.vector3("com_direction");
   if (!(com.norm() > 0.0)) jr.fail("com_direction", "must not be [0, 0, 0]");
   jd.com_direction = com.normalized();
-  jd.limit_min_v = jr.number("limit_min_v");
-  jd.limit_max_v = jr.number("limit_max_v");
   jd.adc_min_v = jr.number("adc_min_v");
   jd.adc_max_v = jr.number("adc_max_v");
   jd.differentiator_gain_s = jr.number("differentiator_gain_s");
-  if (jr.has("velocity_limit_v_per_s")) {
-    jd.velocity_limit_v_per_s = jr.number("velocity_limit_v_per_s");
-  }
   const TableReader t = jr.sub("transmission");
   t.allow_only({"joint_drum_radius_m", "motor_capstan_radius_m", "torque_constant_n_m_per_a",
                 "current_limit_a", "pretension_n"});
