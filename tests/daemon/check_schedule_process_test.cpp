@@ -58,7 +58,7 @@ TEST_F(GravitasdTest, AQuickCheckOnAFaultedJointTriggersAFullCalibration) {
                            milliseconds(60000)))
       << daemon->stderr_text();
   // No command: the failed check scheduled it.
-  ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 4: ", milliseconds(60000)))
+  ASSERT_TRUE(wait_for_cycle_end(*daemon, "hand-1", 4, milliseconds(60000)))
       << daemon->stderr_text();
   EXPECT_NE(daemon->stderr_text().find("hand-1 joint 1: OK -> WARN"), std::string::npos)
       << daemon->stderr_text();

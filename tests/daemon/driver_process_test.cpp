@@ -124,7 +124,7 @@ TEST_F(GravitasdTest, AnAbortMidCalibrationBrakesAtOnceAndIsRecordedAsInterrupte
                         driver_device(simulator_driver_path(), "model=six-dof; seed=3", "six-dof"));
   auto daemon = start({"--config", config, "--domain", std::to_string(kDomain + 2), "--test-mode"});
   ASSERT_TRUE(client.wait_for_server(milliseconds(10000))) << daemon->stderr_text();
-  ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 1: ", milliseconds(120000)))
+  ASSERT_TRUE(wait_for_cycle_end(*daemon, "hand-1", 1, milliseconds(120000)))
       << daemon->stderr_text();
   expect_accepted(client, "calibrate");
   // The calibration starts at the daemon's next loop turn: until then there is nothing to abort.

@@ -129,6 +129,34 @@ inline bool wait_for_log(const ChildProcess& daemon, const std::string& needle,
   return daemon.stderr_text().find(needle) != std::string::npos;
 }
 
+/// Polls the daemon's log (bounded) until calibration cycle `n` of `device` has ended: its
+/// summary line ("<device> cycle <n>: <status>, worst joint ... cycles completed"), logged after
+/// the level changes; the store sink's earlier "<device> cycle <n>: fault events ..." does not
+/// count.
+inline bool wait_for_cycle_end(const ChildProcess& daemon, const std::string& device, int n,
+                               milliseconds timeout = milliseconds(10000)) {
+  const std::string prefix = device + " cycle " + std::to_string(n) + ": ";
+  const auto ended = [&] {
+    const std::string text = daemon.stderr_text();
+    for (auto at = text.find(prefix); at != std::string::npos; at = text.find(prefix, at + 1)) {
+      const auto end = text.find('\n', at);
+      const std::string line = text.substr(at, end == std::string::npos ? end : end - at);
+      if (line.find(" cycles completed") != std::string::npos) {
+        return true;
+      }
+    }
+    return false;
+  };
+  const auto deadline = Clock::now() + timeout;
+  while (Clock::now() < deadline) {
+    if (ended()) {
+      return true;
+    }
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  return ended();
+}
+
 /// Sends `name` to `device` and expects a reply that accepts it (bounded by 5 s).
 inline void expect_accepted(gdds::CommandClient& client, const std::string& name,
                             const std::map<std::string, std::string>& arguments = {},

@@ -350,7 +350,7 @@ TEST_F(GravitasdTest, DiagnosticsContinueFromTheStoredHistoryAfterARestart) {
   ASSERT_TRUE(reply);
   ASSERT_TRUE(reply->accepted()) << reply->reason();
   ASSERT_TRUE(client.call("self_test", "hand-1", {}, "", milliseconds(5000)));
-  ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 2: ")) << daemon->stderr_text();
+  ASSERT_TRUE(wait_for_cycle_end(*daemon, "hand-1", 2)) << daemon->stderr_text();
   const std::string log = daemon->stderr_text();
   EXPECT_NE(log.find("hand-1 joint 1: OK -> ERROR: parameter drift"), std::string::npos) << log;
   EXPECT_EQ(log.find("learning baseline"), std::string::npos) << log;

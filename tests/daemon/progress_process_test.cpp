@@ -36,7 +36,7 @@ TEST_F(GravitasdTest, ACyclePublishesItsProgressWhileItRunsAndHealthFollowShowsI
   const std::string domain = std::to_string(kDomain);
   auto daemon = start({"--config", config, "--domain", domain, "--test-mode"});
   ASSERT_TRUE(client.wait_for_server(milliseconds(10000))) << daemon->stderr_text();
-  ASSERT_TRUE(wait_for_log(*daemon, "hand-1 cycle 1: ", milliseconds(120000)))
+  ASSERT_TRUE(wait_for_cycle_end(*daemon, "hand-1", 1, milliseconds(120000)))
       << daemon->stderr_text();
   auto follow = std::make_unique<ChildProcess>(
       std::vector<std::string>{gravitas_cli_path(), "health", "-f", "--domain", domain},
