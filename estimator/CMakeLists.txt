@@ -17,6 +17,7 @@ add_library(gravitas_estimator
   joint_verdict.cpp
   lag_filter.cpp
   least_squares.cpp
+  measured_check_spread.cpp
   offset_fit.cpp
   paper_offset_phase.cpp
   quick_check.cpp

@@ -139,10 +139,17 @@ class Io {
         command_.current_a_amp(j) += lift;
         command_.current_b_amp(j) += lift;
       }
+      // The same current on both motors or it is no co-contraction: clipped per motor, the one
+      // nearer its limit would add less and the difference would drive the joint (on six-dof's
+      // wrist roll that read as a 41-48 % imbalance, a broken tendon, on 4 of 100 healthy units).
       const double extra = extra_cocontraction_a_[u];
+      applied_cocontraction_a_[u] = 0.0;
       if (extra > 0.0) {
-        command_.current_a_amp(j) = std::min(lim, command_.current_a_amp(j) + extra);
-        command_.current_b_amp(j) = std::min(lim, command_.current_b_amp(j) + extra);
+        const double high = std::max(command_.current_a_amp(j), command_.current_b_amp(j));
+        const double applied = std::clamp(lim - high, 0.0, extra);
+        command_.current_a_amp(j) += applied;
+        command_.current_b_amp(j) += applied;
+        applied_cocontraction_a_[u] = applied;
       }
       if (lim > 0.0) {
         stats_[u].max_current_fraction =
@@ -169,6 +176,11 @@ class Io {
   /// while both tendons pull (the antagonism test).
   void set_cocontraction(int j, double amps) {
     extra_cocontraction_a_[static_cast<std::size_t>(j)] = amps;
+  }
+  /// What the last write added to both motors of joint j: the requested co-contraction, less
+  /// where the motor nearer its current limit had no more headroom.
+  [[nodiscard]] double applied_cocontraction(int j) const {
+    return applied_cocontraction_a_[static_cast<std::size_t>(j)];
   }
 
   [[nodiscard]] double scaled(int j) const {
@@ -272,6 +284,7 @@ class Io {
   std::array<bool, plant::kMaxJoints> valid_{};
   std::vector<JointStats> stats_;
   std::array<double, plant::kMaxJoints> extra_cocontraction_a_{};
+  std::array<double, plant::kMaxJoints> applied_cocontraction_a_{};
 };
 
 void prepare_segment(RecordedSegment& seg, int joints, const std::vector<int>& moving,

@@ -235,6 +235,11 @@ void judge(const CalibrationModel& m, const QuickCheckOptions& o, const JointRes
   if (std::isfinite(offset_half)) {
     c.max_offset_drift_deg = std::max(c.max_offset_drift_deg, o.interval_factor * offset_half);
   }
+  if (const auto u = static_cast<std::size_t>(c.joint - 1); u < o.joint_spread.size()) {
+    c.max_gain_drift = std::max(c.max_gain_drift, o.spread_factor * o.joint_spread[u].gain_drift);
+    c.max_offset_drift_deg =
+        std::max(c.max_offset_drift_deg, o.spread_factor * o.joint_spread[u].offset_drift_deg);
+  }
   c.gain_drift = c.gain_change - reference->gain_change;
   c.offset_drift_deg = c.offset_change_deg - reference->offset_change_deg;
   c.gravity_drift = c.gravity_change - reference->gravity_change;
@@ -312,10 +317,25 @@ void validate(const QuickCheckOptions& o) {
   }
   if (!(o.max_gain_drift > 0.0) || !(o.max_offset_drift_deg > 0.0) ||
       !(o.max_gravity_drift > 0.0) || !(o.max_friction_drift > 0.0) ||
-      !(o.max_residual_growth > 1.0) || !(o.interval_factor >= 0.0)) {
+      !(o.max_residual_growth > 1.0) || !(o.interval_factor >= 0.0) || !(o.spread_factor >= 0.0)) {
     throw std::invalid_argument(
         "quick check: every threshold must be positive, the residual growth above 1");
   }
+  for (const CheckSpread& spread : o.joint_spread) {
+    if (!(spread.gain_drift >= 0.0) || !(spread.offset_drift_deg >= 0.0) ||
+        !std::isfinite(spread.gain_drift) || !std::isfinite(spread.offset_drift_deg)) {
+      throw std::invalid_argument("quick check: a joint's spread must be finite and >= 0");
+    }
+  }
+}
+
+QuickCheckOptions quick_check_options_for(const plant::DeviceDescription& description) {
+  QuickCheckOptions o;
+  if (const MeasuredCheckSpread* measured =
+          measured_check_spread(description.name, description.joint_count())) {
+    o.joint_spread.assign(measured->joints.begin(), measured->joints.end());
+  }
+  return o;
 }
 
 CheckResult check(const CalibrationModel& m, const QuickCheckOptions& o, QuickCheckData& data,

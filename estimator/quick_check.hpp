@@ -25,6 +25,7 @@
 #include "estimator/calibration_result.hpp"
 #include "estimator/failure_cause.hpp"
 #include "estimator/interruption.hpp"
+#include "estimator/measured_check_spread.hpp"
 #include "estimator/offset_fit.hpp"
 #include "plant/hardware_interface.hpp"
 
@@ -60,6 +61,11 @@ struct QuickCheckOptions {
   /// where that is wider) fails the joint, degrees.
   double max_offset_drift_deg = 0.1;
   double interval_factor = 1.0;
+  /// The check's own measured spread per joint (index joint - 1; empty: not known): a joint's
+  /// gain and offset thresholds are at least spread_factor times its RMS drift over healthy
+  /// units (measured_check_spread.hpp), where that is wider than the floors above.
+  std::vector<CheckSpread> joint_spread;
+  double spread_factor = 5.0;
   double max_gravity_drift = 0.01;   ///< |relative change of the gravity torque|
   double max_friction_drift = 0.03;  ///< |relative change of the friction at sweep speed|
   double max_residual_growth = 1.5;  ///< torque residual RMS over the reference's
@@ -67,6 +73,11 @@ struct QuickCheckOptions {
 
 /// Validates the options (throws std::invalid_argument saying which is wrong).
 void validate(const QuickCheckOptions& options);
+
+/// The default options with `description`'s measured spread (measured_check_spread.hpp) when
+/// its model was measured; the fixed floors alone otherwise.
+[[nodiscard]] QuickCheckOptions quick_check_options_for(
+    const plant::DeviceDescription& description);
 
 struct JointCheck {
   int joint = 0;         ///< 1-based

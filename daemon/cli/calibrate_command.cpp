@@ -22,6 +22,7 @@
 #include "estimator/calibration.hpp"
 #include "plant/device_loader.hpp"
 #include "plant/simulated_hand.hpp"
+#include "plant/unit_variation.hpp"
 
 namespace gravitas::daemon::cli {
 namespace {
@@ -34,6 +35,7 @@ struct CalibrateOptions {
   std::string format = "table";
   std::string trace;
   bool quiet = false;
+  bool manufactured = false;
 };
 
 void write_trace(const std::string& path, const std::vector<estimator::CalibrationResult>& runs) {
@@ -144,7 +146,8 @@ void run(const CalibrateOptions& o) {
   }
   for (int t = 0; t < o.trials; ++t) {
     const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(t);
-    plant::SimulatedHand hand(device, seed);
+    plant::SimulatedHand hand(o.manufactured ? plant::manufacture_unit(device, seed) : device,
+                              seed);
     const auto start = std::chrono::steady_clock::now();
     if (progress) {
       progress->start_trial(t + 1);
@@ -189,6 +192,10 @@ void add_calibrate_command(CLI::App& app) {
   add_format_option(*cmd, options->format, {"table", "csv", "json", "jsonl"});
   cmd->add_option("--trace", options->trace,
                   "Write the parameter evolution (the paper's Figure 1) to this CSV file");
+  cmd->add_flag("--manufactured", options->manufactured,
+                "Each trial's seed is also its unit (manufacturing variation within the model's "
+                "tolerances, as gravitasd and the harness run); without it every trial is the "
+                "nominal unit with its own noise");
   cmd->add_flag("--quiet,-q", options->quiet,
                 "No progress line on stderr (shown only when stderr is a terminal)");
   cmd->callback([options]() { run(*options); });

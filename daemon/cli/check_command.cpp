@@ -40,7 +40,8 @@ estimator::CheckResult timed_check(const estimator::CalibrationModel& model,
                                    const estimator::CheckResult* reference) {
   const auto start = std::chrono::steady_clock::now();
   estimator::CheckResult r =
-      estimator::check(model, estimator::QuickCheckOptions{}, data, hand, calibration, reference);
+      estimator::check(model, estimator::quick_check_options_for(model.description), data, hand,
+                       calibration, reference);
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

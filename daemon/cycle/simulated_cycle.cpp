@@ -61,8 +61,9 @@ estimator::CheckResult check_hardware(plant::HardwareInterface& hardware, std::u
   const estimator::CalibrationModel model =
       estimator::make_calibration_model(hardware.description(), options);
   estimator::QuickCheckData data;
-  estimator::CheckResult result = estimator::check(model, estimator::QuickCheckOptions{}, data,
-                                                   hardware, last, reference, stop);
+  estimator::CheckResult result =
+      estimator::check(model, estimator::quick_check_options_for(hardware.description()), data,
+                       hardware, last, reference, stop);
   result.seed = seed;
   result.wall_time_s = seconds_since(start);
   return result;

@@ -47,6 +47,7 @@ nlohmann::json to_json(const estimator::CheckResult& result) {
       {"thresholds",
        {{"max_gain_drift", o.max_gain_drift},
         {"max_offset_drift_deg", o.max_offset_drift_deg},
+        {"spread_factor", o.spread_factor},
         {"max_gravity_drift", o.max_gravity_drift},
         {"max_friction_drift", o.max_friction_drift},
         {"max_residual_growth", o.max_residual_growth},
@@ -87,7 +88,8 @@ std::string render_check_table(const estimator::CheckResult& result) {
   const estimator::QuickCheckOptions& o = result.options;
   out += "thresholds: gain " + format_fixed(100.0 * o.max_gain_drift, 3) + " %, offset " +
          format_fixed(o.max_offset_drift_deg, 3) +
-         " deg (or the calibration's 95 % half-width where wider), torque " +
+         " deg (or, where wider, the calibration's 95 % half-width or " +
+         format_fixed(o.spread_factor, 1) + "x the check's measured spread), torque " +
          format_fixed(100.0 * o.max_gravity_drift, 2) + " %, friction " +
          format_fixed(100.0 * o.max_friction_drift, 2) + " %, residual growth " +
          format_fixed(o.max_residual_growth, 2) + "x\n";

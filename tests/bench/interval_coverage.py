@@ -1,13 +1,13 @@
 #!/usr/bin/env python3
 """Coverage of the calibration's 95 % intervals over seeded trials.
 
-Runs `gravitas calibrate --trials N --format jsonl` and reports, per joint and parameter
-(gain alpha, offset beta): how often the interval holds the true value, the RMS error, and
+Runs `gravitas calibrate --trials N --format jsonl --manufactured` (each seed one unit) and
+reports, per joint and parameter (gain alpha, offset beta): how often the interval holds the true value, the RMS error, and
 the mean half-width over that RMS (an exact Gaussian interval has 1.96). Joints that did not
 converge are counted and left out.
 
     tests/bench/interval_coverage.py [--gravitas build/release/bin/gravitas] \
-        [--device two-link] [--seed 101] [--trials 500]
+        [--device two-link] [--seed 101] [--trials 500] [--nominal]
 """
 import argparse
 import json
@@ -23,9 +23,14 @@ def main():
     ap.add_argument("--seed", type=int, default=101)
     ap.add_argument("--trials", type=int, default=500)
     ap.add_argument("--dump", help="also write the per-joint rows to this JSONL file")
+    ap.add_argument("--nominal", action="store_true",
+                    help="every trial the nominal unit (default: each seed its own unit, "
+                         "gravitas calibrate --manufactured)")
     a = ap.parse_args()
     cmd = [a.gravitas, "calibrate", "--device", a.device, "--seed", str(a.seed),
            "--trials", str(a.trials), "--format", "jsonl", "--quiet"]
+    if not a.nominal:
+        cmd.append("--manufactured")
     out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
     rows = [json.loads(line) for line in out.splitlines() if line.strip()]
     if a.dump:

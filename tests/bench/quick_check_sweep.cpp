@@ -5,9 +5,12 @@
 //   build/release/bin/quick_check_sweep DEVICE FIRST_SEED LAST_SEED [KIND:MAGNITUDE:JOINT ...]
 // (JOINT 1-based; e.g. sensor_gain:0.01:1). The healthy rows measure false failures and the
 // check's own spread, the faulted rows detection. QC_PERIOD, QC_SOFT and QC_PERIODS in the
-// environment override the sweep's period, soft start and number of periods. Each seed is one
-// unit (plant::manufacture_unit) with its own noise; the check runs on a fresh plant of that unit
-// (at rest, other noise), as gravitasd's cycles do, or with QC_SAME=1 on the calibrated plant.
+// environment override the sweep's period, soft start and number of periods; QC_WHY=1 prints
+// the reason of each unit's failed calibration joints to stderr, and QC_ANTAG_MAX=1e-9 with it
+// every joint's antagonism imbalance (each joint then fails that test, so nothing is checked). Each
+// seed is one unit (plant::manufacture_unit) with its own noise; the check runs on a fresh plant of
+// that unit (at rest, other noise), as gravitasd's cycles do, or with QC_SAME=1 on the calibrated
+// plant.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -71,9 +74,11 @@ int main(int argc, char** argv) {
     const std::uint64_t last = std::stoull(argv[3]);
     std::vector<std::pair<std::string, plant::FaultSpec>> faults;
     for (int i = 4; i < argc; ++i) faults.emplace_back(argv[i], parse_fault(argv[i]));
-    const estimator::CalibrationModel model = estimator::make_calibration_model(
-        device.description, estimator::options_for(estimator::Method::kDefault));
-    estimator::QuickCheckOptions options;
+    estimator::CalibrationOptions copts = estimator::options_for(estimator::Method::kDefault);
+    if (const char* v = std::getenv("QC_ANTAG_MAX")) copts.antagonism.max_fraction = std::stod(v);
+    const estimator::CalibrationModel model =
+        estimator::make_calibration_model(device.description, copts);
+    estimator::QuickCheckOptions options = estimator::quick_check_options_for(model.description);
     if (const char* v = std::getenv("QC_PERIOD")) options.period_s = std::stod(v);
     if (const char* v = std::getenv("QC_SOFT")) options.soft_start_s = std::stod(v);
     if (const char* v = std::getenv("QC_PERIODS")) options.periods = std::stoi(v);
@@ -92,8 +97,20 @@ int main(int argc, char** argv) {
       estimator::CalibrationResult calibration = estimator::calibrate(model, data, hand);
       calibration.seed = seed;
       if (calibration.status != "ok") {
-        std::printf("%llu,calibration_failed,0,0,,,,,,,,,,\n",
-                    static_cast<unsigned long long>(seed));
+        // The cause column: the calibration's status and each failed joint's cause.
+        std::string why = calibration.status;
+        for (const estimator::JointResult& j : calibration.joints) {
+          if (j.cause != estimator::FailureCause::kNone &&
+              j.status != estimator::JointStatus::kUnobservable) {
+            why += " joint " + std::to_string(j.joint) + " " +
+                   std::string(estimator::to_string(j.cause));
+            if (std::getenv("QC_WHY") != nullptr)
+              std::fprintf(stderr, "%llu %d %s\n", static_cast<unsigned long long>(seed), j.joint,
+                           j.reason.c_str());
+          }
+        }
+        std::printf("%llu,calibration_failed,0,0,%s,,,,,,,,,\n",
+                    static_cast<unsigned long long>(seed), why.c_str());
         return;
       }
       const estimator::CheckResult reference =

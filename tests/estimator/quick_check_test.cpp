@@ -12,6 +12,7 @@
 
 #include "plant/device_loader.hpp"
 #include "plant/simulated_hand.hpp"
+#include "plant/unit_variation.hpp"
 #include "tests/estimator/optimised_build.hpp"
 #include "tests/estimator/stopping_hardware.hpp"
 
@@ -21,11 +22,17 @@ namespace {
 // One calibrated unit with its reference sweep. Later checks run on `later`, a fresh plant of the
 // same device with other noise (at rest: the device some time after its calibration), as
 // gravitasd builds each cycle's plant.
+// `manufactured`: the seed's unit (plant::manufacture_unit, as gravitasd), else the nominal one.
 struct Unit {
-  Unit(const char* device, std::uint64_t seed)
-      : hand(plant::load_device(device), seed),
-        later(plant::load_device(device), seed + 1000003),
-        model(make_calibration_model(hand.description(), options_for(Method::kDefault))) {
+  Unit(const char* device, std::uint64_t seed, bool manufactured = false)
+      : Unit(manufactured ? plant::manufacture_unit(plant::load_device(device), seed)
+                          : plant::load_device(device),
+             seed) {}
+  Unit(const plant::DeviceModel& device, std::uint64_t seed)
+      : hand(device, seed),
+        later(device, seed + 1000003),
+        model(make_calibration_model(hand.description(), options_for(Method::kDefault))),
+        options(quick_check_options_for(hand.description())) {
     CalibrationData data;
     calibration = calibrate(model, data, hand);
     reference = check(model, options, check_data, hand, calibration, nullptr);
@@ -202,18 +209,41 @@ TEST(QuickCheck, AStopEndsTheCheckAtTheSampleItIsSeenWithEveryJointLocked) {
   }
 }
 
-TEST(QuickCheck, SixDofChecksItsObservableJointsAndPasses) {
+TEST(QuickCheck, MeasuredSpreadsAreShippedForTheEmbeddedModelsOnly) {
+  for (const char* device : {"two-link", "six-dof"}) {
+    const plant::DeviceModel model = plant::load_device(device);
+    const QuickCheckOptions o = quick_check_options_for(model.description);
+    ASSERT_EQ(o.joint_spread.size(), model.description.joints.size()) << device;
+    EXPECT_NO_THROW(validate(o)) << device;
+  }
+  plant::DeviceModel renamed = plant::load_device("two-link");
+  renamed.description.name = "my-hand";
+  EXPECT_TRUE(quick_check_options_for(renamed.description).joint_spread.empty());
+  QuickCheckOptions o;
+  o.joint_spread = {CheckSpread{-0.001, 0.01}};
+  EXPECT_THROW(validate(o), std::invalid_argument);
+}
+
+TEST(QuickCheck, HealthySixDofUnitsPassTheWristPitchOnItsMeasuredSpread) {
   REQUIRE_OPTIMISED_BUILD();
-  Unit u("six-dof", 4);
-  ASSERT_EQ(u.calibration.status, "ok");
-  ASSERT_EQ(u.reference.status, "ok");
-  const CheckResult r = u.check_now();
-  EXPECT_EQ(r.status, "ok");
-  for (const JointCheck& c : r.joints) {
-    const bool observable = u.calibration.joints[static_cast<std::size_t>(c.joint - 1)].status !=
-                            JointStatus::kUnobservable;
-    EXPECT_EQ(c.checked, observable) << "joint " << c.joint;
-    EXPECT_TRUE(c.passed) << "joint " << c.joint << ": " << c.reason;
+  // Units outside the ones the shipped spread was measured on (seeds 1-100). The wrist pitch
+  // (joint 5) carries 0.011 N m of gravity: its drifts spread about five times wider than the
+  // other joints', past the fixed floors (with those alone 8 of 20 healthy units failed it).
+  for (const std::uint64_t seed : {7001U, 7002U, 7003U, 7004U}) {
+    Unit u("six-dof", seed, true);
+    ASSERT_EQ(u.calibration.status, "ok") << "seed " << seed;
+    ASSERT_EQ(u.reference.status, "ok") << "seed " << seed;
+    const CheckResult r = u.check_now();
+    EXPECT_EQ(r.status, "ok") << "seed " << seed;
+    for (const JointCheck& c : r.joints) {
+      const bool observable = u.calibration.joints[static_cast<std::size_t>(c.joint - 1)].status !=
+                              JointStatus::kUnobservable;
+      EXPECT_EQ(c.checked, observable) << "seed " << seed << " joint " << c.joint;
+      EXPECT_TRUE(c.passed) << "seed " << seed << " joint " << c.joint << ": " << c.reason;
+    }
+    const JointCheck& wrist = r.joints[4];
+    EXPECT_GT(wrist.max_offset_drift_deg, 2.0 * u.options.max_offset_drift_deg) << "seed " << seed;
+    EXPECT_GT(wrist.max_gain_drift, 2.0 * u.options.max_gain_drift) << "seed " << seed;
   }
 }
 
