@@ -1,6 +1,6 @@
 #pragma once
-// The quick check's own spread, measured offline per device model and shipped with it: the
-// standard deviation over healthy units of each joint's drift from its reference sweep (each unit
+// The quick check's own spread, measured offline per device model and shipped with it: the root
+// mean square over healthy units of each joint's drift from its reference sweep (each unit
 // calibrated, its reference sweep taken, then checked on a fresh plant of the unit, as gravitasd
 // does). It is a property of the model, its noise and the check's excitation, not of one unit, so
 // it is measured like the diagnostics' spreads (`quick_check_sweep` over many units;
