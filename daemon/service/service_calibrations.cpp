@@ -77,7 +77,27 @@ void Service::Impl::load_active(DeviceSlot& slot) {
             " in effect (" + std::string(calibration::to_string(slot.active->handover.activation)) +
             ", " + std::string(calibration::to_string(slot.active->handover.applied)) + ")",
         {.device_id = slot.config.id});
+    give_again(slot);
     publish_active(slot);
+  }
+}
+
+void Service::Impl::give_again(DeviceSlot& slot) {
+  // The device may have lost what it was given while gravitasd was not running (replaced,
+  // reset, its storage wiped): it gets the version in effect again before any cycle runs.
+  // Not a hand-over: nothing is recorded, the store's view stays what DDS publishes.
+  if (!slot.runner || !slot.active) return;
+  const std::string version = version_name(slot.active->calibration.version);
+  const calibration::ApplyStatus sent = slot.runner->apply_calibration(
+      slot.active->calibration.values, slot.active->calibration.version);
+  if (sent == calibration::ApplyStatus::kFailed) {
+    log(Priority::kWarning,
+        slot.config.id + ": the driver refused calibration " + version +
+            " at start; the device has no calibration from gravitasd until one is accepted",
+        {.device_id = slot.config.id});
+  } else if (sent == calibration::ApplyStatus::kApplied) {
+    log(Priority::kInfo, slot.config.id + ": calibration " + version + " given to the device again",
+        {.device_id = slot.config.id});
   }
 }
 

@@ -135,6 +135,8 @@ struct Service::Impl {
   // The version in effect on the device as the store has it, published (at the start and for a
   // device a reload adds).
   void load_active(DeviceSlot& slot);
+  // The version in effect to the device again (at start and when a reload adds the device).
+  void give_again(DeviceSlot& slot);
   void publish_active(const DeviceSlot& slot);
 
   void request_reload();

@@ -14,6 +14,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -165,8 +166,23 @@ TEST_F(GravitasdTest, AcceptedCalibrationsGoToTheDriverAndARollbackRestoresTheVe
   ASSERT_EQ(then.size(), 1U) << then.dump();
   EXPECT_EQ(then[0]["version"], 2) << then.dump();
 
-  // Restarted outside its maintenance window: no cycle runs, and the version in effect is on DDS
-  // from the store. The device's storage is gone: the next version is refused and 2 stays.
+  // Restarted outside its maintenance window, so no cycle runs, on a device that lost what it
+  // was given (its file deleted): the version in effect goes to it again before any cycle.
+  fs::remove(eeprom);
+  const auto wiped_config =
+      write_config("wiped.toml", "[schedule]\ninterval = \"1h\"\nwindow = \"" +
+                                     window_in_two_hours() + "\"\n" + device(eeprom));
+  daemon = start({"--config", wiped_config, "--domain", std::to_string(kDomain), "--test-mode"}, {},
+                 "wiped.log");
+  EXPECT_TRUE(wait_for_log(*daemon, "hand-1: calibration version 2 given to the device again"))
+      << daemon->stderr_text();
+  EXPECT_NE(file_text(eeprom).find("version 2\n"), std::string::npos) << file_text(eeprom);
+  EXPECT_EQ(daemon->stderr_text().find("hand-1 cycle 1:"), std::string::npos);
+  daemon->signal(SIGTERM);
+  ASSERT_EQ(daemon->wait(milliseconds(20000)), 0) << daemon->stderr_text();
+
+  // Again outside the window: the version in effect is on DDS from the store. The device's
+  // storage is gone: giving it again fails, the next version is refused and 2 stays.
   gdds::SampleReader<Active> late(p, gdds::Channel::kActiveCalibration);
   const auto restart_config = write_config(
       "restart.toml", "[schedule]\ninterval = \"1h\"\nwindow = \"" + window_in_two_hours() +
@@ -177,6 +193,8 @@ TEST_F(GravitasdTest, AcceptedCalibrationsGoToTheDriverAndARollbackRestoresTheVe
   ASSERT_TRUE(restored) << daemon->stderr_text();
   EXPECT_EQ(daemon->stderr_text().find("hand-1 cycle 1:"), std::string::npos)
       << "published before any cycle";
+  EXPECT_TRUE(wait_for_log(*daemon, "hand-1: the driver refused calibration version 2 at start"))
+      << daemon->stderr_text();
   ASSERT_TRUE(client.wait_for_server(milliseconds(10000))) << daemon->stderr_text();
   ASSERT_TRUE(call(client, "calibrate").accepted());
   EXPECT_TRUE(wait_for_log(*daemon,
