@@ -217,10 +217,6 @@ std::optional<double> parse_absolute(std::string_view text, double now) {
 
 }  // namespace
 
-double now_unix_s() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
 namespace {
 
 double parse_time_unchecked(std::string_view input, double now) {

@@ -11,6 +11,8 @@
 
 #include <string_view>
 
+#include "daemon/time/unix_time.hpp"
+
 namespace gravitas::daemon::cli {
 
 /// Seconds since the Unix epoch for `text`; relative forms count from `now_unix_s`. Throws
@@ -18,7 +20,6 @@ namespace gravitas::daemon::cli {
 /// is not finite (@nan, @inf) or lies outside the years 1 to 9999.
 [[nodiscard]] double parse_time(std::string_view text, double now_unix_s);
 
-/// Wall-clock now, in Unix seconds.
-[[nodiscard]] double now_unix_s();
+using time::now_unix_s;
 
 }  // namespace gravitas::daemon::cli

@@ -18,6 +18,7 @@
 #include "daemon/dds/health_msg.hpp"
 #include "daemon/dds/progress_view.hpp"
 #include "daemon/dds/sample_reader.hpp"
+#include "daemon/time/unix_time.hpp"
 
 namespace gravitas::daemon::dds {
 
@@ -110,10 +111,6 @@ std::string default_time(double unix_s) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "@%.0f", std::floor(unix_s));
   return buffer;
-}
-
-double wall_now_s() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 gravitas::msg::JointHealth as_stale(gravitas::msg::JointHealth joint) {
@@ -323,7 +320,7 @@ int run_health_view(const HealthViewOptions& options, std::ostream& out, std::os
   const auto format_time = options.format_time ? options.format_time : default_time;
   // Every follow line carries the wall-clock time the change was seen.
   const auto print = [&](const gravitas::msg::JointHealth& joint) {
-    const std::string seen = format_time(wall_now_s());
+    const std::string seen = format_time(time::now_unix_s());
     if (json || options.format == HealthFormat::kJsonl) {
       auto object = to_json(joint);
       object["seen_at"] = seen;
@@ -355,7 +352,7 @@ int run_health_view(const HealthViewOptions& options, std::ostream& out, std::os
   while (!stop.load()) {
     for (auto& sample : progress ? progress->take() : std::vector<gravitas::msg::Progress>{}) {
       if (device_matches(sample.device_id(), options.devices) && changes.changed(sample)) {
-        const std::string seen = format_time(wall_now_s());
+        const std::string seen = format_time(time::now_unix_s());
         if (!header_printed) {
           const std::string table = health_table({});
           out << std::string(seen.size(), ' ').replace(0, 4, "TIME") << ' '

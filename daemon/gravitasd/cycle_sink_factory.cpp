@@ -29,11 +29,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+using time::now_unix_s;
 using time::unix_seconds;
-
-double now_unix_s() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
 
 std::string hostname() {
   char buffer[256] = {};

@@ -32,15 +32,9 @@ calibration::ApplyStatus CycleRunner::apply_calibration(
   return calibration::ApplyStatus::kNotSupported;
 }
 
-std::int64_t wall_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
 CycleWorker::CycleWorker(std::uint64_t cycle, CycleRunner& runner, ProgressFn progress, int done_fd,
                          CycleKind kind)
-    : cycle_(cycle), started_ns_(wall_ns()), started_(Clock::now()) {
+    : cycle_(cycle), started_ns_(now_unix_ns()), started_(Clock::now()) {
   thread_ = std::jthread(
       [this, &runner, progress = std::move(progress), done_fd, kind](const std::stop_token& stop) {
         lower_this_thread_priority();

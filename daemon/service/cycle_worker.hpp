@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "daemon/service/cycle_runner.hpp"
+#include "daemon/time/unix_time.hpp"
 
 namespace gravitas::daemon::service {
 
@@ -56,7 +57,6 @@ class CycleWorker {
   std::jthread thread_;  // last: started once everything above exists
 };
 
-/// Wall-clock time now, ns since the Unix epoch.
-[[nodiscard]] std::int64_t wall_ns();
+using time::now_unix_ns;
 
 }  // namespace gravitas::daemon::service

@@ -60,7 +60,7 @@ void Service::Impl::publish_health(const std::string& what, const HealthRecord& 
 
 void Service::Impl::mark_record_stale(HealthRecord& record, const std::string& reason) const {
   record.verdict = diagnostics::mark_stale(std::move(record.verdict), reason);
-  record.stamp_ns = wall_ns();
+  record.stamp_ns = now_unix_ns();
 }
 
 // After the store failed or recovered, every device's health says so at once, not only at its
@@ -196,7 +196,7 @@ int Service::Impl::run(SignalFd& signals) {
     // ROS 2 tools expect /diagnostics about once a second (diagnostic_updater's period).
     if (config.diagnostics_period.count() > 0 && now >= next_diagnostics) {
       if (!publisher->latest().empty()) {
-        log_publish_error("rt/diagnostics", publisher->publish_diagnostics(wall_ns()));
+        log_publish_error("rt/diagnostics", publisher->publish_diagnostics(now_unix_ns()));
       }
       next_diagnostics = now + config.diagnostics_period;
     }

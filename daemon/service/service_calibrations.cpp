@@ -132,7 +132,7 @@ void Service::Impl::hand_over(DeviceSlot& slot, std::uint64_t cycle, std::int64_
   handover.version = version.version;
   handover.activation = calibration::Activation::kCalibration;
   handover.applied = slot.runner->apply_calibration(version.values, version.version);
-  handover.handed_ns = wall_ns();
+  handover.handed_ns = now_unix_ns();
   try {
     sink->record_version(version, handover);
   } catch (const std::exception& e) {
@@ -204,7 +204,7 @@ void Service::Impl::rollback(DeviceSlot& slot, const dds::RollbackArguments& arg
   handover.activation = calibration::Activation::kRollback;
   handover.reason = arguments.reason.empty() ? "by '" + client + "'" : arguments.reason;
   handover.applied = slot.runner->apply_calibration(target->values, target->version);
-  handover.handed_ns = wall_ns();
+  handover.handed_ns = now_unix_ns();
   try {
     sink->record_handover(handover);
   } catch (const std::exception& e) {

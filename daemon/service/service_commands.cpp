@@ -173,7 +173,7 @@ void Service::Impl::abort_cycles(const std::vector<DeviceSlot*>& targets, const 
 void Service::Impl::rebaseline(DeviceSlot& slot, const dds::RebaselineArguments& arguments,
                                gravitas::msg::CommandReply& reply) {
   try {
-    auto done = rebaseline_device(slot, *sink, arguments.joint, arguments.reason, wall_ns());
+    auto done = rebaseline_device(slot, *sink, arguments.joint, arguments.reason, now_unix_ns());
     if (!done.health.empty()) {
       publish_health(slot.config.id, done.health);
       log_changes(slot, done.health.verdict);
@@ -279,7 +279,7 @@ DeviceSlot Service::Impl::make_slot_or_error(const DeviceConfig& device) {
   try {
     return make_slot(device);
   } catch (const std::exception& e) {
-    return unsupervised_slot(device, e.what(), wall_ns());
+    return unsupervised_slot(device, e.what(), now_unix_ns());
   }
 }
 

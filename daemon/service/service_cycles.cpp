@@ -36,7 +36,7 @@ bool Service::Impl::all_finished() const {
 }
 
 void Service::Impl::start_cycle(DeviceSlot& slot, Clock::time_point now) {
-  const dds::CycleStamp stamp{slot.config.id, slot.cycles_done + 1, wall_ns()};
+  const dds::CycleStamp stamp{slot.config.id, slot.cycles_done + 1, now_unix_ns()};
   // Between full calibrations (schedule.interval) come quick checks (schedule.check_interval)
   // while there is a converged calibration with its reference to check against. Intervals are
   // between cycle starts, moved by the jitter.
@@ -163,7 +163,7 @@ void Service::Impl::finish_cycle(DeviceSlot& slot, FinishedCycle& w) {
   }
   auto& result = *outcome.result;
   result.wall_time_s = std::chrono::duration<double>(Clock::now() - w.started).count();
-  const std::int64_t finished_ns = wall_ns();
+  const std::int64_t finished_ns = now_unix_ns();
   slot.diagnostics_model.limits = config.thresholds.cycle;
   HealthRecord health;
   health.verdict =
@@ -231,7 +231,7 @@ void Service::Impl::finish_interrupted(DeviceSlot& slot, FinishedCycle& w) {
     result.interruption_reason = aborted;
   }
   result.wall_time_s = std::chrono::duration<double>(Clock::now() - w.started).count();
-  const std::int64_t finished_ns = wall_ns();
+  const std::int64_t finished_ns = now_unix_ns();
   // An interruption is not a fault: the published health keeps the last verdict's levels and
   // says why; slot.last_health stays the verdict itself, so repeated interruptions do not nest.
   HealthRecord health = slot.last_health;
@@ -268,7 +268,7 @@ void Service::Impl::finish_interrupted(DeviceSlot& slot, FinishedCycle& w) {
 void Service::Impl::finish_check(DeviceSlot& slot, FinishedCycle& w) {
   auto& check = *w.outcome.check;
   check.wall_time_s = std::chrono::duration<double>(Clock::now() - w.started).count();
-  const std::int64_t finished_ns = wall_ns();
+  const std::int64_t finished_ns = now_unix_ns();
   HealthRecord health = check_record(slot.config, slot.last_health, check, w.cycle, finished_ns);
 
   CompletedCycle completed = completed_cycle(slot, w, finished_ns, health);
@@ -325,7 +325,7 @@ void Service::Impl::fail_cycle(DeviceSlot& slot, std::uint64_t cycle,
       {.device_id = slot.config.id, .cycle = cycle, .level = "ERROR"});
   notifier.status(slot.config.id + ": " + why);
   auto health =
-      device_error_record(slot.config, slot.last_health, slot.joints, cycle, why, wall_ns());
+      device_error_record(slot.config, slot.last_health, slot.joints, cycle, why, now_unix_ns());
   publish_health(slot.config.id, health);
   log_changes(slot, health.verdict);
   slot.last_health = std::move(health);

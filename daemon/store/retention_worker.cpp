@@ -2,6 +2,8 @@
 
 #include <utility>
 
+#include "daemon/time/unix_time.hpp"
+
 namespace gravitas::daemon::store {
 
 RetentionWorker::RetentionWorker(const std::filesystem::path& database, RetentionPolicy policy,
@@ -70,10 +72,7 @@ void RetentionWorker::loop() {
     // The thread boundary is where an exception must be caught: it is handed to the owner
     // through check() instead of terminating the daemon.
     try {
-      const double now_unix_s =
-          std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
-              .count();
-      const auto report = store_.apply_retention(policy_, now_unix_s, &cancel_);
+      const auto report = store_.apply_retention(policy_, time::now_unix_s(), &cancel_);
       if (on_pass_) {
         on_pass_(report);
       }

@@ -116,17 +116,25 @@ inline std::vector<Sample> collect(gdds::SampleReader<Sample>& reader, Done done
   return all;
 }
 
-/// Polls the daemon's log (bounded) until it contains `needle`.
-inline bool wait_for_log(const ChildProcess& daemon, const std::string& needle,
-                         milliseconds timeout = milliseconds(10000)) {
+/// Polls the daemon's log (bounded) until `holds(log text)`; its last answer at the deadline.
+template <typename Predicate>
+inline bool poll_log(const ChildProcess& daemon, Predicate holds, milliseconds timeout) {
   const auto deadline = Clock::now() + timeout;
   while (Clock::now() < deadline) {
-    if (daemon.stderr_text().find(needle) != std::string::npos) {
+    if (holds(daemon.stderr_text())) {
       return true;
     }
     std::this_thread::sleep_for(milliseconds(20));
   }
-  return daemon.stderr_text().find(needle) != std::string::npos;
+  return holds(daemon.stderr_text());
+}
+
+/// Polls the daemon's log (bounded) until it contains `needle`.
+inline bool wait_for_log(const ChildProcess& daemon, const std::string& needle,
+                         milliseconds timeout = milliseconds(10000)) {
+  return poll_log(
+      daemon, [&](const std::string& text) { return text.find(needle) != std::string::npos; },
+      timeout);
 }
 
 /// Polls the daemon's log (bounded) until calibration cycle `n` of `device` has ended: its
@@ -136,8 +144,7 @@ inline bool wait_for_log(const ChildProcess& daemon, const std::string& needle,
 inline bool wait_for_cycle_end(const ChildProcess& daemon, const std::string& device, int n,
                                milliseconds timeout = milliseconds(10000)) {
   const std::string prefix = device + " cycle " + std::to_string(n) + ": ";
-  const auto ended = [&] {
-    const std::string text = daemon.stderr_text();
+  const auto ended = [&](const std::string& text) {
     for (auto at = text.find(prefix); at != std::string::npos; at = text.find(prefix, at + 1)) {
       const auto end = text.find('\n', at);
       const std::string line = text.substr(at, end == std::string::npos ? end : end - at);
@@ -147,14 +154,7 @@ inline bool wait_for_cycle_end(const ChildProcess& daemon, const std::string& de
     }
     return false;
   };
-  const auto deadline = Clock::now() + timeout;
-  while (Clock::now() < deadline) {
-    if (ended()) {
-      return true;
-    }
-    std::this_thread::sleep_for(milliseconds(20));
-  }
-  return ended();
+  return poll_log(daemon, ended, timeout);
 }
 
 /// Sends `name` to `device` and expects a reply that accepts it (bounded by 5 s).
