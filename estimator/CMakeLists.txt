@@ -20,6 +20,7 @@ add_library(gravitas_estimator
   measured_check_spread.cpp
   offset_fit.cpp
   paper_offset_phase.cpp
+  pose_sweep.cpp
   quick_check.cpp
   sensor_scaling.cpp
   single_joint_fit.cpp

@@ -17,6 +17,7 @@
 #include "estimator/lag_filter.hpp"
 #include "estimator/least_squares.hpp"
 #include "estimator/paper_offset_phase.hpp"
+#include "estimator/pose_sweep.hpp"
 #include "estimator/triangle_excitation.hpp"
 #include "plant/demand.hpp"
 #include "plant/transmission_map.hpp"
@@ -33,6 +34,8 @@ constexpr double kCosineSearchRatio = 1.3;
 constexpr double kCosineBlindSearchRatio = 3.0;
 // A locked joint this close to mid-range (scaled units) starts its gain phase where it is.
 constexpr double kAtRestTolerance = 0.02;
+// Floor of a joint's residual RMS where it weights the offset fit's rows (a noiseless model).
+constexpr double kMinResidualN_m = 1e-6;
 
 // The in-plane angles of a planar two-link chain (axes along the base z, gravity in the plane),
 // which the paper's expanded offset model needs; throws otherwise.
@@ -385,6 +388,41 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
   OffsetFit final_fit;
   if (!moving.empty() && o.method == Method::kDefault) {
     final_fit = fit_offsets(fin, segs, o.batch.fit);
+    if (moving.size() > 1 && o.pose_sweep.distal_pose_scaled != 0.0) {
+      std::vector<double> lock_v(static_cast<std::size_t>(n));
+      for (int j = 0; j < n; ++j)
+        lock_v[static_cast<std::size_t>(j)] = pj[static_cast<std::size_t>(j)].lock_v;
+      const PerJoint& first = pj[static_cast<std::size_t>(moving[0])];
+      const PerJoint& next = pj[static_cast<std::size_t>(moving[1])];
+      DriveTerms drive;
+      if (first.cosine.ok) {
+        drive = {first.cosine.inertia_n_m_s2, first.cosine.viscous_n_m_s, first.cosine.coulomb_n_m};
+      }
+      final_fit = fit_with_pose_sweep(m, data, io, fin, segs, final_fit, moving[0], moving[1],
+                                      first.gain.final_estimate.tail(o.polynomial_degree + 1),
+                                      next.gain.final_estimate.tail(o.polynomial_degree + 1), drive,
+                                      step, steps);
+      if (io.stopped()) return interrupted();
+      // The fit with the second pose has a standard error for the scale; the fallback has none.
+      if (final_fit.torque_scale_sd.size() == static_cast<std::size_t>(n) &&
+          final_fit.torque_scale_sd[static_cast<std::size_t>(moving[1])] > 0.0) {
+        fin.estimate_scale.assign(static_cast<std::size_t>(n), false);
+        fin.estimate_scale[static_cast<std::size_t>(moving[1])] = true;
+        segs.push_back(&data.pose_sweep);
+      }
+    }
+    // Rows weighted by their joint's residual RMS: unweighted, the heavy proximal joints' model
+    // error steered the light wrist joints' offsets (six-dof wrist pitch 0.027 -> 0.116 deg RMS
+    // with the second pose, seeds 101-110; weighted 0.022).
+    if (final_fit.ok) {
+      fin.joint_weight.assign(static_cast<std::size_t>(n), 0.0);
+      for (int j : moving) {
+        const auto u = static_cast<std::size_t>(j);
+        fin.joint_weight[u] = 1.0 / std::max(final_fit.residual_rms_n_m[u], kMinResidualN_m);
+      }
+      const OffsetFit weighted = fit_offsets(fin, segs, o.batch.fit);
+      if (weighted.ok) final_fit = weighted;
+    }
   } else if (!moving.empty()) {
     std::vector<double> coulomb(static_cast<std::size_t>(n), 0.0);
     for (int j : moving) {

@@ -152,6 +152,18 @@ struct BacklashOptions {
   double margin_scaled = 0.1;
 };
 
+/// The second-pose sweep before the offset fit (pose_sweep.hpp, default method): the second
+/// moving joint moves to +/- `distal_pose_scaled` and locks, the first sweeps once more (soft
+/// start, `periods` triangle periods over the gain phase's range), and the offset fit estimates
+/// the second joint's torque scale beside the offsets. 0 switches it off (and the scale with it).
+/// Measured reasons and costs: docs/ESTIMATOR.md, "Offsets together".
+struct PoseSweepOptions {
+  double distal_pose_scaled = 0.8;
+  double soft_start_s = 1.0;
+  double period_s = 4.0;  ///< the gain phase's: at 3 s the offsets moved by 0.02-0.04 deg
+  int periods = 1;
+};
+
 /// Batch fits on the recorded samples: friction, the cosine refinement, the chain's offsets.
 struct BatchFitOptions {
   bool refine = true;  ///< batch refinements and intervals (default method)
@@ -204,6 +216,7 @@ struct CalibrationOptions {
   PaperOffsetOptions offset{};
   AntagonismOptions antagonism{};
   BacklashOptions backlash{};
+  PoseSweepOptions pose_sweep{};
   BatchFitOptions batch{};
   SelfTestOptions self_test{};
 };
@@ -240,6 +253,7 @@ void validate_options(const CalibrationOptions& options,
 /// Buffers of one run; reusable across runs of the same model.
 struct CalibrationData {
   std::vector<RecordedSegment> sweeps;  ///< gain-phase recording per joint
+  RecordedSegment pose_sweep;           ///< the second-pose sweep (pose_sweep.hpp)
   RecordedSegment motion;               ///< offset-phase recording
   RecordedSegment friction;             ///< scratch for the friction phase
   std::vector<std::vector<double>> trace_values;

@@ -27,6 +27,7 @@ CalibrationOptions options_for(Method method) {
     o.gain.warmup_runs = 0;
     o.antagonism.current_a = 0.0;
     o.backlash.load_ratio = 0.0;
+    o.pose_sweep.distal_pose_scaled = 0.0;  // its own offset phase moves both joints
     // Friction at two speeds, then a fixed 19 s gain phase with lambda0 = 0.2/s.
     o.friction.periods = 1;
     o.gain.soft_start_s = 3.0;
@@ -69,6 +70,13 @@ void validate_options(const CalibrationOptions& o, const plant::DeviceDescriptio
     throw std::invalid_argument(
         "calibration: backlash probe: load ratio >= 0, 0 <= min fraction <= max fraction <= 1, "
         "a frequency below a twentieth of the sampling rate, at least 4 periods, margin >= 0");
+  }
+  if (!(std::abs(o.pose_sweep.distal_pose_scaled) < o.excitation.range_fraction) ||
+      !(o.pose_sweep.soft_start_s >= 0.0) || !(o.pose_sweep.period_s > 0.0) ||
+      o.pose_sweep.periods < 1) {
+    throw std::invalid_argument(
+        "calibration: pose_sweep: |distal_pose_scaled| below excitation.range_fraction (0: "
+        "off), soft start >= 0, period > 0, at least 1 period");
   }
   if (!std::isfinite(o.gain.fit_from_s) ||
       !(o.gain.fit_from_s + o.gain.period_s <= o.gain.phase_s)) {

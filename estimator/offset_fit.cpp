@@ -18,6 +18,8 @@ constexpr int kMinRowsPerParameter = 10;
 constexpr double kMaxStepRad = 0.3;
 // See the convergence test in fit_offsets().
 constexpr double kStepToleranceRad = 1e-5;
+// A Gauss-Newton step in a torque scale is clamped to this (the tolerance is a few percent).
+constexpr double kMaxScaleStep = 0.1;
 
 struct Row {
   int segment = 0;
@@ -123,9 +125,20 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
     if (in.estimate_offset[static_cast<std::size_t>(j)]) free.push_back(j);
   }
   const int nf = static_cast<int>(free.size());
+  std::vector<int> scaled;
+  for (int j = 0; j < n && !in.estimate_scale.empty(); ++j) {
+    if (in.estimate_scale[static_cast<std::size_t>(j)]) scaled.push_back(j);
+  }
+  const int ns = static_cast<int>(scaled.size());
+  // Column of each joint's scale among the Gauss-Newton columns (-1: fixed).
+  std::vector<int> scale_column(static_cast<std::size_t>(n), -1);
   const int ng = chain.terms;
   const int nn = p.nuisance_columns;
-  if (p.rows.size() < static_cast<std::size_t>(kMinRowsPerParameter * (ng + nn + nf)) ||
+  for (int k = 0; k < ns; ++k) {
+    scale_column[static_cast<std::size_t>(scaled[static_cast<std::size_t>(k)])] = ng + nn + nf + k;
+  }
+  std::vector<double> torque_scale(static_cast<std::size_t>(n), 1.0);
+  if (p.rows.size() < static_cast<std::size_t>(kMinRowsPerParameter * (ng + nn + nf + ns)) ||
       p.blocks < 2) {
     fit.reason = "too few usable samples for the offset fit";
     return fit;
@@ -136,7 +149,7 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
         in.initial_offset_deg[static_cast<std::size_t>(j)] * kRadPerDeg;
   }
   Eigen::VectorXd x = Eigen::VectorXd::Zero(ng);
-  const int cols_with_beta = ng + nn + nf;
+  const int cols_with_beta = ng + nn + nf + ns;
   const double scale_v = o.coulomb_velocity_scale;
   // Per row, at the current offsets: the moving joint's regressor row (ng values) and its
   // derivative by each free offset (nf x ng), signed by the gain. Evaluated once per distinct set
@@ -195,8 +208,10 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
   LinearFit last;
   // Normal equations of one Gauss-Newton step at the offsets of the last evaluate_rows();
   // `direction` keeps only the rows whose moving joint sweeps up (+1) or down (-1), 0 keeps all.
-  auto build = [&](bool with_beta, int direction) {
-    const int cols = with_beta ? cols_with_beta : ng + nn;
+  // `with_scale`: the torque scales' columns too (else they stay at their current values).
+  auto build = [&](bool with_beta, int direction, bool with_scale) {
+    with_scale = with_scale && with_beta;
+    const int cols = with_scale ? cols_with_beta : with_beta ? ng + nn + nf : ng + nn;
     NormalEquations ne(cols, p.blocks);
     col.resize(cols);
     for (std::size_t r = 0; r < p.rows.size(); ++r) {
@@ -205,8 +220,10 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
       const auto m = static_cast<std::size_t>(row.moving_index);
       if (direction * p.yd[s][m][row.sample] < 0.0) continue;
       const double* cached = cache.data() + r * stride;
+      const auto uj = static_cast<std::size_t>(row.joint);
+      const double sj = torque_scale[uj];
       col.setZero();
-      for (int c = 0; c < ng; ++c) col(c) = cached[c];
+      for (int c = 0; c < ng; ++c) col(c) = sj * cached[c];
       const int nuis = nuisance[r];
       col(nuis) = p.ydd[s][m][row.sample];
       col(nuis + 1) = p.yd[s][m][row.sample];
@@ -215,17 +232,28 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
         for (int f = 0; f < nf; ++f) {
           double d = 0.0;
           for (int c = 0; c < ng; ++c) d += cached[ng * (1 + f) + c] * x(c);
-          col(ng + nn + f) = d;
+          col(ng + nn + f) = sj * d;
+        }
+        if (with_scale && scale_column[uj] >= 0) {
+          double g = 0.0;
+          for (int c = 0; c < ng; ++c) g += cached[c] * x(c);
+          col(scale_column[uj]) = g;
         }
       }
-      ne.add(col, p.tau[s][m][row.sample], row.block);
+      if (!in.joint_weight.empty()) {
+        const double w = in.joint_weight[uj];
+        col *= w;
+        ne.add(col, w * p.tau[s][m][row.sample], row.block);
+      } else {
+        ne.add(col, p.tau[s][m][row.sample], row.block);
+      }
     }
     return ne;
   };
   evaluate_rows();
   for (int iter = 0; iter <= max_iterations; ++iter) {
     const bool with_beta = iter > 0;
-    last = build(with_beta, 0).solve();
+    last = build(with_beta, 0, true).solve();
     if (!last.ok) {
       fit.reason = "the offset least-squares problem is singular";
       return fit;
@@ -239,13 +267,29 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
       beta_rad[static_cast<std::size_t>(free[static_cast<std::size_t>(f)])] += step;
       max_step = std::max(max_step, std::abs(step));
     }
+    for (int k = 0; k < ns; ++k) {
+      const auto j = static_cast<std::size_t>(scaled[static_cast<std::size_t>(k)]);
+      const double step =
+          std::clamp(last.parameters(scale_column[j]), -kMaxScaleStep, kMaxScaleStep);
+      torque_scale[j] += step;
+      max_step = std::max(max_step, std::abs(step));
+    }
     evaluate_rows();
     // Gauss-Newton converges quadratically here (steps of 0.085, 1e-3, 4e-6 rad from the cosine
     // phases on two-link): after a step below 1e-5 rad (0.0006 deg, a tenth of the offsets' own
     // spread) what is left is of the order of its square.
     if (max_step < kStepToleranceRad) break;
   }
-  // The last solve holds the covariance of the final step, i.e. of the offsets.
+  // The last solve holds the covariance of the final step, i.e. of the offsets. With torque
+  // scales free it is taken with the scales held at the solution: the block covariance put the
+  // two-link scale's standard error at 0.4-0.5 %, ten times its scatter over units (0.03 %,
+  // manufactured seeds 101-300), and that made the offsets' intervals 8-20 times their RMS error.
+  // The scale's own standard error is reported beside it.
+  LinearFit scale_free = last;
+  if (ns > 0) {
+    const LinearFit conditional = build(true, 0, false).solve();
+    if (conditional.ok) last = conditional;
+  }
   fit.ok = true;
   fit.blocks = last.blocks;
   fit.offset_deg.assign(static_cast<std::size_t>(n), 0.0);
@@ -271,8 +315,9 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
   fit.offset_balance_shift_deg.assign(static_cast<std::size_t>(n),
                                       std::numeric_limits<double>::quiet_NaN());
   {
-    const LinearFit up = build(true, 1).solve();
-    const LinearFit down = build(true, -1).solve();
+    // Each direction alone hardly separates a torque scale: the scales stay at the solution.
+    const LinearFit up = build(true, 1, false).solve();
+    const LinearFit down = build(true, -1, false).solve();
     const auto separates = [](const LinearFit& f, int c) {
       return std::find(f.unidentifiable.begin(), f.unidentifiable.end(), c) ==
              f.unidentifiable.end();
@@ -290,6 +335,13 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
     }
   }
   fit.first_moment_kg_m.assign(x.data(), x.data() + x.size());
+  fit.torque_scale = torque_scale;
+  fit.torque_scale_sd.assign(static_cast<std::size_t>(n), 0.0);
+  for (int k = 0; k < ns; ++k) {
+    const auto j = static_cast<std::size_t>(scaled[static_cast<std::size_t>(k)]);
+    fit.torque_scale_sd[j] =
+        std::sqrt(std::max(0.0, scale_free.covariance(scale_column[j], scale_column[j])));
+  }
   // Residual RMS per joint at the solution.
   std::vector<double> sum(static_cast<std::size_t>(n), 0.0);
   std::vector<long> cnt(static_cast<std::size_t>(n), 0);
@@ -303,6 +355,7 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
       const double* cached = cache.data() + r * stride;
       double gravity = 0.0;
       for (int c = 0; c < ng; ++c) gravity += cached[c] * x(c);
+      gravity *= torque_scale[uj];
       const int nuis = nuisance[r];
       const double model = gravity + prm(nuis) * p.ydd[s][m][row.sample] +
                            prm(nuis + 1) * p.yd[s][m][row.sample] +

@@ -31,6 +31,16 @@ struct OffsetFitInput {
   std::vector<double> gain_deg_per_v;  ///< every joint (0 for unobservable ones: angle stays 0)
   std::vector<double> initial_offset_deg;
   std::vector<bool> estimate_offset;  ///< which offsets are free
+  /// Which joints' torque scales are free (empty: none). The rows of joint j are s_j times the
+  /// chain's gravity: the torques are computed with the datasheet's torque constant, and a unit's
+  /// motors differ from it (5 % tolerance), which the shared first moments cannot absorb. Only
+  /// ratios are identifiable (the moments carry the common scale), so at least one joint with
+  /// rows must stay fixed, and a joint's scale separates from the moments it shares only when a
+  /// joint proximal to it was swept at two or more poses of it.
+  std::vector<bool> estimate_scale;
+  /// Per joint: the weight of its rows (empty: 1 each), e.g. the inverse of a first fit's
+  /// residual RMS, so heavy joints' model error does not steer light joints' offsets.
+  std::vector<double> joint_weight;
   double dt_s = 1e-3;
   double block_s = 2.0;
 };
@@ -49,7 +59,11 @@ struct OffsetFit {
   /// direction alone does not separate the offset.
   std::vector<double> offset_balance_shift_deg;
   std::vector<double> first_moment_kg_m;  ///< one per chain gravity term
-  std::vector<double> residual_rms_n_m;   ///< per joint, over the rows of that joint
+  /// Per joint: s_j (1 where fixed), the ratio of the joint's torque as computed to the torque
+  /// the first moments give; the moments are in the units of the fixed joints' torque.
+  std::vector<double> torque_scale;
+  std::vector<double> torque_scale_sd;   ///< standard error of each (0 where fixed)
+  std::vector<double> residual_rms_n_m;  ///< per joint, over the rows of that joint
   std::vector<bool> offset_identifiable;
   int iterations = 0;
   int blocks = 0;

@@ -22,6 +22,7 @@ add_executable(estimator_tests
   motion_safety_test.cpp
   interval_coverage_test.cpp
   antagonism_headroom_test.cpp
+  torque_constant_offsets_test.cpp
 )
 target_link_libraries(estimator_tests PRIVATE gravitas_estimator gravitas_warnings GTest::gtest_main)
 gtest_discover_tests(estimator_tests DISCOVERY_TIMEOUT 60)

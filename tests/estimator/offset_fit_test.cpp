@@ -2,12 +2,14 @@
 // friction linear) on synthetic sweeps of the two-link chain with a known answer. The torques
 // come from the fit's own model on the central-difference derivatives it uses; without
 // smoothing (0 stages pass the samples through bit for bit) the noise-free answer is exact. With
-// white torque noise the 95 % offset intervals cover the truth at about the nominal rate;
-// degenerate input gives the documented reason.
+// white torque noise the 95 % offset intervals cover the truth at about the nominal rate; a
+// joint's torque scale is recovered from a second pose; degenerate input gives the documented
+// reason.
 #include "estimator/offset_fit.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -47,8 +49,11 @@ BatchOptions unsmoothed() {
 }
 
 // One sweep of joint j (two incommensurate sines of the scaled value), the other joint at rest.
+// `gravity_scale`: the swept joint's torque is that times the chain's gravity (a torque constant
+// off the datasheet); `other_lock_v`: where the other joint rests, if not at its lock_v.
 RecordedSegment sweep(const Problem& p, int j, std::mt19937_64& rng, double noise_sd,
-                      const BatchOptions& o, double load_friction = 0.0) {
+                      const BatchOptions& o, double load_friction = 0.0, double gravity_scale = 1.0,
+                      const double* other_lock_v = nullptr) {
   std::uniform_real_distribution<double> phase(0.0, 2.0 * std::numbers::pi);
   const double p1 = phase(rng), p2 = phase(rng);
   std::normal_distribution<double> noise(0.0, noise_sd > 0.0 ? noise_sd : 1.0);
@@ -63,8 +68,10 @@ RecordedSegment sweep(const Problem& p, int j, std::mt19937_64& rng, double nois
     scaled[i] = 0.6 * std::sin(2.0 * std::numbers::pi * t / 4.0 + p1) +
                 0.2 * std::sin(2.0 * std::numbers::pi * t / 1.3 + p2);
     for (int k = 0; k < kJoints; ++k) {
-      seg.position_v[static_cast<std::size_t>(k)][i] =
-          k == j ? sc.to_volts(scaled[i]) : p.truth.lock_v[k];
+      seg.position_v[static_cast<std::size_t>(k)][i] = k == j ? sc.to_volts(scaled[i])
+                                                       : other_lock_v != nullptr
+                                                           ? *other_lock_v
+                                                           : p.truth.lock_v[k];
     }
   }
   // The scaled value the fit differentiates is to_scaled of the volts: use the same numbers.
@@ -86,7 +93,7 @@ RecordedSegment sweep(const Problem& p, int j, std::mt19937_64& rng, double nois
     }
     forward_kinematics(p.chain, cd, theta);
     gravity_regressor(p.chain, cd, a);
-    const double gravity = sign * a.row(j).dot(p.truth.first_moment);
+    const double gravity = gravity_scale * sign * a.row(j).dot(p.truth.first_moment);
     seg.torque_n_m[0][i] = gravity + p.truth.inertia * acceleration[i] + p.truth.viscous * rate[i] +
                            (p.truth.coulomb + load_friction * std::abs(gravity)) *
                                std::tanh(rate[i] / o.coulomb_velocity_scale) +
@@ -122,6 +129,45 @@ void make_problem(Problem& p, std::uint64_t seed, double noise_sd, const BatchOp
     p.segments.push_back(sweep(p, j, rng, noise_sd, o, load_friction));
   }
   for (const RecordedSegment& s : p.segments) p.pointers.push_back(&s);
+}
+
+// Joint 2's torque reads 4 % high (its motors' torque constant off the datasheet). With joint 1
+// swept at two poses of joint 2 and joint 2's scale free, the fit recovers the offsets and the
+// scale exactly; with the scale held at 1 the shared moments cannot absorb it and the offsets
+// move (the error the second-pose sweep exists for).
+TEST(OffsetFit, RecoversATorqueScaleFromASecondPose) {
+  const BatchOptions o = unsmoothed();
+  constexpr double kScale = 1.04;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    Problem p;
+    make_problem(p, seed, 0.0, o);
+    std::mt19937_64 rng(seed + 100);
+    p.segments[1] = sweep(p, 1, rng, 0.0, o, 0.0, kScale);
+    const double second_pose_v = p.truth.lock_v[1] + 4.0;
+    p.segments.push_back(sweep(p, 0, rng, 0.0, o, 0.0, 1.0, &second_pose_v));
+    p.pointers.clear();
+    for (const RecordedSegment& seg : p.segments) p.pointers.push_back(&seg);
+    p.input.estimate_scale = {false, true};
+    const OffsetFit fit = fit_offsets(p.input, p.pointers, o);
+    ASSERT_TRUE(fit.ok) << "seed " << seed << ": " << fit.reason;
+    EXPECT_NEAR(fit.torque_scale[1], kScale, 1e-8) << "seed " << seed;
+    EXPECT_EQ(fit.torque_scale[0], 1.0) << "seed " << seed;
+    EXPECT_GT(fit.torque_scale_sd[1], 0.0) << "seed " << seed;
+    for (int j = 0; j < kJoints; ++j) {
+      const auto u = static_cast<std::size_t>(j);
+      EXPECT_TRUE(fit.offset_identifiable[u]) << "seed " << seed << " joint " << j + 1;
+      EXPECT_NEAR(fit.offset_deg[u], p.truth.offset_deg[j], 1e-7) << "seed " << seed;
+    }
+    p.input.estimate_scale.clear();
+    const OffsetFit fixed = fit_offsets(p.input, p.pointers, o);
+    ASSERT_TRUE(fixed.ok) << "seed " << seed << ": " << fixed.reason;
+    double worst = 0.0;
+    for (int j = 0; j < kJoints; ++j) {
+      worst = std::max(
+          worst, std::abs(fixed.offset_deg[static_cast<std::size_t>(j)] - p.truth.offset_deg[j]));
+    }
+    EXPECT_GT(worst, 0.05) << "seed " << seed << ": the scale left no mark on the offsets";
+  }
 }
 
 TEST(OffsetFit, RecoversExactOffsetsAndMomentsWithoutNoise) {

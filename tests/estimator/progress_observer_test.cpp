@@ -86,7 +86,8 @@ TEST(ProgressObserver, ReportsPhasesInOrderAndLeavesTheResultBitIdentical) {
   ASSERT_EQ(plain.status, "ok");
 
   // The phase changes: per joint (default method: no friction phase) gain, backlash,
-  // antagonism; then the offsets and the end.
+  // antagonism; then the offsets (the fit, the first joint's second-pose sweep, the fit again)
+  // and the end.
   std::vector<std::string> changes;
   for (const auto& s : recorder.seen) {
     if (s.phase_changed) {
@@ -94,9 +95,9 @@ TEST(ProgressObserver, ReportsPhasesInOrderAndLeavesTheResultBitIdentical) {
                         "/" + std::to_string(s.steps));
     }
   }
-  const std::vector<std::string> expected{"1 gain 0/3",   "1 backlash 0/3", "1 antagonism 0/3",
-                                          "2 gain 1/3",   "2 backlash 1/3", "2 antagonism 1/3",
-                                          "0 offset 2/3", "0 done 3/3"};
+  const std::vector<std::string> expected{
+      "1 gain 0/3",       "1 backlash 0/3", "1 antagonism 0/3", "2 gain 1/3",   "2 backlash 1/3",
+      "2 antagonism 1/3", "0 offset 2/3",   "1 offset 2/3",     "0 offset 2/3", "0 done 3/3"};
   EXPECT_EQ(changes, expected);
 
   // Periodic reports in between, at most period_s() apart, simulated time never going back.
