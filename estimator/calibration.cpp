@@ -420,6 +420,9 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
         const auto u = static_cast<std::size_t>(j);
         fin.joint_weight[u] = 1.0 / std::max(final_fit.residual_rms_n_m[u], kMinResidualN_m);
       }
+      // From the unweighted solution, which is near: two Gauss-Newton steps instead of four.
+      fin.initial_offset_deg = final_fit.offset_deg;
+      fin.initial_torque_scale = final_fit.torque_scale;
       const OffsetFit weighted = fit_offsets(fin, segs, o.batch.fit);
       if (weighted.ok) final_fit = weighted;
     }

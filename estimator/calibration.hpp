@@ -263,7 +263,9 @@ struct CalibrationData {
 /// Where a running calibration is, for a progress display.
 struct CalibrationProgress {
   double time_s = 0.0;  ///< simulated seconds since calibrate() started
-  int joint = 0;        ///< 1-based joint of the phase; 0: every joint (offset phase, done)
+  /// 1-based joint of the phase; 0: every joint (the offset fits, done); in the offset phase the
+  /// first joint while it makes its second-pose sweep.
+  int joint = 0;
   /// "friction", "gain", "backlash", "antagonism" (per joint), "offset", then "done"; a static
   /// string.
   std::string_view phase;

@@ -138,6 +138,9 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
     scale_column[static_cast<std::size_t>(scaled[static_cast<std::size_t>(k)])] = ng + nn + nf + k;
   }
   std::vector<double> torque_scale(static_cast<std::size_t>(n), 1.0);
+  if (in.initial_torque_scale.size() == static_cast<std::size_t>(n)) {
+    torque_scale = in.initial_torque_scale;
+  }
   if (p.rows.size() < static_cast<std::size_t>(kMinRowsPerParameter * (ng + nn + nf + ns)) ||
       p.blocks < 2) {
     fit.reason = "too few usable samples for the offset fit";

@@ -79,6 +79,7 @@ OffsetFit fit_with_pose_sweep(const CalibrationModel& m, CalibrationData& data, 
     return first_fit;
   }
   segments.push_back(&data.pose_sweep);
+  fin.initial_offset_deg = first_fit.offset_deg;  // fewer Gauss-Newton steps from there
   fin.estimate_scale.assign(static_cast<std::size_t>(m.chain.joints), false);
   fin.estimate_scale[static_cast<std::size_t>(next)] = true;
   OffsetFit fit = fit_offsets(fin, segments, m.options.batch.fit);
