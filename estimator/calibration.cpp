@@ -388,7 +388,7 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
   OffsetFit final_fit;
   if (!moving.empty() && o.method == Method::kDefault) {
     final_fit = fit_offsets(fin, segs, o.batch.fit);
-    if (moving.size() > 1 && o.pose_sweep.distal_pose_scaled != 0.0) {
+    if (final_fit.ok && moving.size() > 1 && o.pose_sweep.distal_pose_scaled != 0.0) {
       std::vector<double> lock_v(static_cast<std::size_t>(n));
       for (int j = 0; j < n; ++j)
         lock_v[static_cast<std::size_t>(j)] = pj[static_cast<std::size_t>(j)].lock_v;

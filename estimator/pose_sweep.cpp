@@ -74,6 +74,8 @@ OffsetFit fit_with_pose_sweep(const CalibrationModel& m, CalibrationData& data, 
                               const OffsetFit& first_fit, int first, int next,
                               const Eigen::VectorXd& first_poly, const Eigen::VectorXd& next_poly,
                               const DriveTerms& drive, int step, int steps) {
+  // Without a first solution there is nothing to separate, and no start for the fit.
+  if (!first_fit.ok) return first_fit;
   if (!run_pose_sweep(m, data, io, first, next, m.options.pose_sweep.distal_pose_scaled, first_poly,
                       next_poly, drive, step, steps)) {
     return first_fit;

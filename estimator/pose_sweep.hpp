@@ -38,9 +38,9 @@ bool run_pose_sweep(const CalibrationModel& m, CalibrationData& data, Io& io, in
 
 // The offset fit with the second pose: runs the sweep with `next` at +distal_pose_scaled and
 // fits again with every segment and the next joint's torque scale free. Returns `first_fit` (the
-// fit of the gain phases' sweeps alone, from `fin` and `segments`) when the sweep did not
-// complete or the scale is not determined to kMaxScaleSd (a scale the data hardly see would pass
-// its error to every offset).
+// fit of the gain phases' sweeps alone, from `fin` and `segments`) when it failed (then nothing
+// moves), when the sweep did not complete, or when the scale is not determined to kMaxScaleSd (a
+// scale the data hardly see would pass its error to every offset).
 OffsetFit fit_with_pose_sweep(const CalibrationModel& m, CalibrationData& data, Io& io,
                               OffsetFitInput fin, std::vector<const RecordedSegment*> segments,
                               const OffsetFit& first_fit, int first, int next,
