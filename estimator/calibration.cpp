@@ -198,13 +198,9 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
         if (tp.joint == j + 1 && tp.phase == "gain") tp.phase = to;
       }
     };
-    // A move to rest at mid-range between phases; its samples do not count in the joint's
-    // statistics (they describe the phases).
+    // A move to rest at mid-range between phases.
     const auto rest_at_mid_range = [&](const Eigen::VectorXd& poly) {
-      const JointStats saved = io.stats(j);
-      const bool moved = move_to(m, io, j, 0.0, poly);
-      io.stats(j) = saved;
-      return moved;
+      return move_between_phases(m, io, j, 0.0, poly);
     };
     // Every gain run (the first and a repeat alike) starts at rest at mid-range, so the runs of
     // successive cycles start alike. A joint that was locked there is at rest already; after a
@@ -389,9 +385,6 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
   if (!moving.empty() && o.method == Method::kDefault) {
     final_fit = fit_offsets(fin, segs, o.batch.fit);
     if (final_fit.ok && moving.size() > 1 && o.pose_sweep.distal_pose_scaled != 0.0) {
-      std::vector<double> lock_v(static_cast<std::size_t>(n));
-      for (int j = 0; j < n; ++j)
-        lock_v[static_cast<std::size_t>(j)] = pj[static_cast<std::size_t>(j)].lock_v;
       const PerJoint& first = pj[static_cast<std::size_t>(moving[0])];
       const PerJoint& next = pj[static_cast<std::size_t>(moving[1])];
       DriveTerms drive;
@@ -403,13 +396,6 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
                                       next.gain.final_estimate.tail(o.polynomial_degree + 1), drive,
                                       step, steps);
       if (io.stopped()) return interrupted();
-      // The fit with the second pose has a standard error for the scale; the fallback has none.
-      if (final_fit.torque_scale_sd.size() == static_cast<std::size_t>(n) &&
-          final_fit.torque_scale_sd[static_cast<std::size_t>(moving[1])] > 0.0) {
-        fin.estimate_scale.assign(static_cast<std::size_t>(n), false);
-        fin.estimate_scale[static_cast<std::size_t>(moving[1])] = true;
-        segs.push_back(&data.pose_sweep);
-      }
     }
     // Rows weighted by their joint's residual RMS: unweighted, the heavy proximal joints' model
     // error steered the light wrist joints' offsets (six-dof wrist pitch 0.027 -> 0.116 deg RMS

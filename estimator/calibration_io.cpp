@@ -131,6 +131,14 @@ bool move_to(const CalibrationModel& m, Io& io, int j, double target, const Eige
       nullptr);
 }
 
+bool move_between_phases(const CalibrationModel& m, Io& io, int j, double target,
+                         const Eigen::VectorXd& poly) {
+  const JointStats saved = io.stats(j);
+  const bool moved = move_to(m, io, j, target, poly);
+  io.stats(j) = saved;
+  return moved;
+}
+
 std::vector<int> observable_joints(const CalibrationModel& m) {
   std::vector<int> v;
   for (int j = 0; j < m.description.joint_count(); ++j) {

@@ -354,6 +354,11 @@ bool run_pd(const CalibrationModel& m, Io& io, const std::vector<int>& moving, d
 /// caller's to keep or restore.
 bool move_to(const CalibrationModel& m, Io& io, int j, double target, const Eigen::VectorXd& poly);
 
+/// move_to() between phases: its samples do not count in the joint's statistics (they describe
+/// the phases), which are as they were before the move.
+bool move_between_phases(const CalibrationModel& m, Io& io, int j, double target,
+                         const Eigen::VectorXd& poly);
+
 /// The joints gravity loads (the others are reported unobservable and never moved).
 std::vector<int> observable_joints(const CalibrationModel& m);
 

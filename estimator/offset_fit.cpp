@@ -243,13 +243,9 @@ OffsetFit fit_offsets(const OffsetFitInput& in, const std::vector<const Recorded
           col(scale_column[uj]) = g;
         }
       }
-      if (!in.joint_weight.empty()) {
-        const double w = in.joint_weight[uj];
-        col *= w;
-        ne.add(col, w * p.tau[s][m][row.sample], row.block);
-      } else {
-        ne.add(col, p.tau[s][m][row.sample], row.block);
-      }
+      // A row weight w multiplies the row's residual: w^2 in the normal equations.
+      const double w = in.joint_weight.empty() ? 1.0 : in.joint_weight[uj];
+      ne.add(col, p.tau[s][m][row.sample], row.block, w * w);
     }
     return ne;
   };

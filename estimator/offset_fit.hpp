@@ -39,8 +39,9 @@ struct OffsetFitInput {
   /// joint proximal to it was swept at two or more poses of it.
   std::vector<bool> estimate_scale;
   std::vector<double> initial_torque_scale;  ///< per joint, where the fit starts (empty: 1)
-  /// Per joint: the weight of its rows (empty: 1 each), e.g. the inverse of a first fit's
-  /// residual RMS, so heavy joints' model error does not steer light joints' offsets.
+  /// Per joint: the weight of its rows, which multiplies their residuals (empty: 1 each), e.g. the
+  /// inverse of a first fit's residual RMS, so heavy joints' model error does not steer light
+  /// joints' offsets.
   std::vector<double> joint_weight;
   double dt_s = 1e-3;
   double block_s = 2.0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "estimator/gravity_polynomial.hpp"
 #include "estimator/triangle_excitation.hpp"
@@ -25,11 +26,8 @@ bool run_pose_sweep(const CalibrationModel& m, CalibrationData& data, Io& io, in
   const int n = m.description.joint_count();
   const double dt = m.description.period_s;
   if (io.stopped()) return false;
-  // The move to the second pose does not count in the joint's statistics (as between phases).
   io.unlock(next);
-  const JointStats saved = io.stats(next);
-  const bool moved = move_to(m, io, next, pose_scaled, next_poly);
-  io.stats(next) = saved;
+  const bool moved = move_between_phases(m, io, next, pose_scaled, next_poly);
   io.lock(next);
   if (!moved || io.stopped()) return false;
 
@@ -70,7 +68,7 @@ bool run_pose_sweep(const CalibrationModel& m, CalibrationData& data, Io& io, in
 }
 
 OffsetFit fit_with_pose_sweep(const CalibrationModel& m, CalibrationData& data, Io& io,
-                              OffsetFitInput fin, std::vector<const RecordedSegment*> segments,
+                              OffsetFitInput& fin, std::vector<const RecordedSegment*>& segments,
                               const OffsetFit& first_fit, int first, int next,
                               const Eigen::VectorXd& first_poly, const Eigen::VectorXd& next_poly,
                               const DriveTerms& drive, int step, int steps) {
@@ -80,13 +78,17 @@ OffsetFit fit_with_pose_sweep(const CalibrationModel& m, CalibrationData& data, 
                       next_poly, drive, step, steps)) {
     return first_fit;
   }
-  segments.push_back(&data.pose_sweep);
-  fin.initial_offset_deg = first_fit.offset_deg;  // fewer Gauss-Newton steps from there
-  fin.estimate_scale.assign(static_cast<std::size_t>(m.chain.joints), false);
-  fin.estimate_scale[static_cast<std::size_t>(next)] = true;
-  OffsetFit fit = fit_offsets(fin, segments, m.options.batch.fit);
+  std::vector<const RecordedSegment*> with_pose = segments;
+  with_pose.push_back(&data.pose_sweep);
+  OffsetFitInput scaled = fin;
+  scaled.initial_offset_deg = first_fit.offset_deg;  // fewer Gauss-Newton steps from there
+  scaled.estimate_scale.assign(static_cast<std::size_t>(m.chain.joints), false);
+  scaled.estimate_scale[static_cast<std::size_t>(next)] = true;
+  OffsetFit fit = fit_offsets(scaled, with_pose, m.options.batch.fit);
   const auto un = static_cast<std::size_t>(next);
   if (!fit.ok || !(fit.torque_scale_sd[un] <= kMaxScaleSd)) return first_fit;
+  fin = std::move(scaled);
+  segments = std::move(with_pose);
   return fit;
 }
 

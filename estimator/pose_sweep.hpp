@@ -38,11 +38,13 @@ bool run_pose_sweep(const CalibrationModel& m, CalibrationData& data, Io& io, in
 
 // The offset fit with the second pose: runs the sweep with `next` at +distal_pose_scaled and
 // fits again with every segment and the next joint's torque scale free. Returns `first_fit` (the
-// fit of the gain phases' sweeps alone, from `fin` and `segments`) when it failed (then nothing
-// moves), when the sweep did not complete, or when the scale is not determined to kMaxScaleSd (a
-// scale the data hardly see would pass its error to every offset).
+// fit of the gain phases' sweeps alone, from `fin` and `segments`), leaving both as they were,
+// when it failed (then nothing moves), when the sweep did not complete, or when the scale is not
+// determined to kMaxScaleSd (a scale the data hardly see would pass its error to every offset);
+// otherwise the new fit, with `fin` and `segments` what it was fitted from (the sweep added, the
+// scale free), for any later fit of the same problem.
 OffsetFit fit_with_pose_sweep(const CalibrationModel& m, CalibrationData& data, Io& io,
-                              OffsetFitInput fin, std::vector<const RecordedSegment*> segments,
+                              OffsetFitInput& fin, std::vector<const RecordedSegment*>& segments,
                               const OffsetFit& first_fit, int first, int next,
                               const Eigen::VectorXd& first_poly, const Eigen::VectorXd& next_poly,
                               const DriveTerms& drive, int step, int steps);
