@@ -80,19 +80,26 @@ struct FrictionOptions {
 /// ends at the first whole period after min_phase_s at which the estimates have settled (the
 /// online test below), and at phase_s at the latest (then it is repeated, see attempts).
 struct GainOptions {
-  double soft_start_s = 1.5;
-  double period_s =
-      4.0;  ///< 3 s biased joint 1's gain by -0.03 % (faster corners excite the drive)
+  /// Measured with the period below on two-link units 101-300: the worst gain error is that of
+  /// a 1.5 s soft start with 4 s periods (0.035 / 0.025 % against 0.032 / 0.022 %) for 2.25 s
+  /// less per joint, and no run needs a repeat (with 1.5 s and 4 s some did: 39.0 s of device
+  /// time at most). The envelope's peak acceleration (4.5 / T scaled units per s^2 on this wave,
+  /// 6.0 at 0.75 s) stays below that of the wave's corners.
+  double soft_start_s = 0.75;
+  /// 3 s biased joint 1's gain by -0.03 % (faster corners excite the drive); 3.5 s did not.
+  double period_s = 3.5;
   /// Longest run: soft start plus four whole periods; a run that has not settled by then failed.
-  double phase_s = 17.5;
+  double phase_s = 14.75;
   /// Shortest run: soft start plus two whole periods (the fit then holds two up and two down
-  /// sweeps). Two-link seeds 1-20 settled at this boundary in every run.
-  double min_phase_s = 9.5;
+  /// sweeps). Two-link units 101-300 settled at this boundary in every run.
+  double min_phase_s = 7.75;
   /// The batch refinement skips the soft start and half a period: while the zero-start
   /// estimates settle (about 2 s with the forgetting rate below) the tracking transient excites
-  /// drive dynamics the model lacks. Two-link seeds 1-20, fitting the first 9.5 s: from 1.5 s
-  /// worst gain error 0.045 %, from 3.5 s 0.028 %, from 5.5 s 0.024 % (and 0.021 deg offsets).
-  double fit_from_s = 3.5;
+  /// drive dynamics the model lacks. Two-link seeds 1-20, 4 s periods, fitting the first 9.5 s:
+  /// from 1.5 s worst gain error 0.045 %, from 3.5 s 0.028 %, from 5.5 s 0.024 %. Starting
+  /// earlier than soft start plus half a period (2.0 instead of 2.5 s) made the settle band
+  /// hold over a longer window: more runs went past the minimum (mean device time +6 s).
+  double fit_from_s = 2.5;
   /// lambda0 of the composite law in the gain phase: 0.2/s settled joint 2 after 6 s, 1/s after
   /// 4-4.5 s, 2/s after about 3.5 s with the smallest offset errors of the three (seeds 1-20).
   double forgetting_rate_per_s = 2.0;
@@ -159,8 +166,10 @@ struct BacklashOptions {
 /// Measured reasons and costs: docs/ESTIMATOR.md, "Offsets together".
 struct PoseSweepOptions {
   double distal_pose_scaled = 0.8;
+  /// The second joint's move to its pose runs during the first joint's soft start, both under
+  /// PD (no sample of either is fitted), so the soft start lasts at least control.move_s.
   double soft_start_s = 1.0;
-  double period_s = 4.0;  ///< the gain phase's: at 3 s the offsets moved by 0.02-0.04 deg
+  double period_s = 3.5;  ///< the gain phase's: at 3 s the offsets moved by 0.02-0.04 deg
   int periods = 1;
 };
 

@@ -335,7 +335,9 @@ bool run_pd(const CalibrationModel& m, Io& io, const std::vector<int>& moving, d
       for (int j = 0; j < m.description.joint_count(); ++j) {
         record->position_v[static_cast<std::size_t>(j)].push_back(io.volts(j));
       }
-      for (std::size_t i = 0; i < moving.size(); ++i) {
+      // Only the joints the segment was prepared for (the first ones of `moving`): another joint
+      // may move in the same run, on a move whose samples are not fitted.
+      for (std::size_t i = 0; i < std::min(moving.size(), record->torque_n_m.size()); ++i) {
         const auto u = static_cast<std::size_t>(moving[i]);
         const double tq = io.torque()(moving[i]);
         record->torque_n_m[i].push_back(first ? tq : 0.5 * (tq + previous_torque[u]));

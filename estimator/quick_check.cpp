@@ -105,7 +105,7 @@ std::vector<SweepFit> fit_sweeps(const CalibrationModel& m, const QuickCheckOpti
     for (std::size_t i = first; i + edge < count; i += static_cast<std::size_t>(b.decimation)) {
       if (seg.valid[i] != 0) p.rows.push_back(i);
     }
-    p.rows = fast_rows(p.rows, p.rate, b.min_speed_fraction);
+    p.rows = fast_rows(p.rows, p.rate, o.min_speed_fraction);
     p.first_block = blocks;
     p.blocks = std::max(1, static_cast<int>(std::ceil(static_cast<double>(count) * dt / block_s)));
     blocks += p.blocks;
@@ -314,6 +314,9 @@ void validate(const QuickCheckOptions& o) {
   if (!(o.soft_start_s >= 0.0) || !(o.period_s > 0.0) || o.periods < 1) {
     throw std::invalid_argument(
         "quick check: the soft start must be >= 0 s, the period > 0 s and periods >= 1");
+  }
+  if (!(o.min_speed_fraction >= 0.0 && o.min_speed_fraction < 1.0)) {
+    throw std::invalid_argument("quick check: min_speed_fraction must lie in [0, 1)");
   }
   if (!(o.max_gain_drift > 0.0) || !(o.max_offset_drift_deg > 0.0) ||
       !(o.max_gravity_drift > 0.0) || !(o.max_friction_drift > 0.0) ||

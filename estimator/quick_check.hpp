@@ -54,6 +54,12 @@ struct QuickCheckOptions {
   double soft_start_s = 1.0;  ///< quintic ramp into the triangle
   double period_s = 3.0;      ///< one up-and-down sweep over +/- the calibration's range fraction
   int periods = 1;
+  /// Its fit keeps the samples faster than this fraction of the sweep speed (the 90th
+  /// percentile of |ds/dt|). Half, not the calibration's 0.8: one short sweep, and its fit is
+  /// linearised around the calibration's own model error. At 0.8 its RMS drift over healthy
+  /// two-link units 1-60 was 5.9 times wider in joint 1's gain (0.00128 against 0.00022) and
+  /// 3.6 times in its offset (0.026 against 0.0072 deg).
+  double min_speed_fraction = 0.5;
   /// |relative gain change| above this (or above interval_factor times the last calibration's
   /// relative 95 % half-width of the gain, where that is wider) fails the joint.
   double max_gain_drift = 0.002;

@@ -32,8 +32,12 @@ struct BatchOptions {
   /// Gravity fits (cosine, offsets) drop samples slower than this fraction of the sweep speed
   /// (the 90th percentile of |ds/dt|): around the triangle's corners the drive's own dynamics
   /// (rotor inertia behind the tendons, motor friction) are not in the model and bent the
-  /// fitted cosine (alpha2 -0.32 % on two-link). 0 keeps every sample.
-  double min_speed_fraction = 0.5;
+  /// fitted cosine (alpha2 -0.32 % on two-link with every sample). At half the sweep speed the
+  /// motors' friction is still rising with speed (it is not yet the constant the Coulomb
+  /// column models), and it biased two-link's second offset by +0.018 deg (units 101-300;
+  /// without motor friction +0.004); at 0.8 the bias is +0.006 deg and the worst gain error
+  /// 0.031 -> 0.022 %. 0 keeps every sample.
+  double min_speed_fraction = 0.8;
 };
 
 /// Indices of `rows` whose |rate[i]| is at least `fraction` times the 90th percentile of |rate|

@@ -117,7 +117,7 @@ TEST(DriverHardware, MotionRefusedMovesNothingAndSaysWhy) {
 }
 
 TEST(DriverHardware, ATakeOverEndsTheCalibrationAtThatSampleWithEveryJointBraked) {
-  // Take-over times spread over the whole two-link procedure (about 29 s of device time).
+  // Take-over times spread over the whole two-link procedure (about 30 s of device time).
   std::mt19937_64 rng(1612);
   std::uniform_real_distribution<double> at(0.5, 28.0);
   for (int i = 0; i < 4; ++i) {

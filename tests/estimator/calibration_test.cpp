@@ -1,5 +1,6 @@
 // Acceptance tests of the calibration on the real simulator (plant::SimulatedHand), fixed seeds.
-// Each full calibration simulates about 80 s of device time; in an unoptimised build that takes
+// Each full calibration simulates 30 s (two-link) to 70 s (six-dof) of device time; in an
+// unoptimised build that takes
 // minutes, so these tests run in optimised builds (the release preset, which CI uses) and skip
 // otherwise.
 #include "estimator/calibration.hpp"
@@ -58,6 +59,23 @@ TEST(CalibrationAcceptance, DefaultModeFiveTimesInsideThePaper) {
   }
 }
 
+// The product's limits on the nominal unit, seeds 1-10: gains within 0.05 %, offsets within
+// 0.02 deg, in at most 30 s of device time. Measured: worst 0.013 % and 0.012 deg, 29.97 s on
+// every seed (35.0 s with the second joint's move before the second-pose sweep and 4 s gain
+// periods; beta2 0.022 deg with the gravity fits' samples above half the sweep speed).
+TEST(CalibrationAcceptance, DefaultModeWithinTheProductLimitsInThirtySeconds) {
+  REQUIRE_OPTIMISED_BUILD();
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const CalibrationResult r = run("two-link", Method::kDefault, seed);
+    EXPECT_LE(r.sim_time_s, 30.0) << "seed " << seed;
+    for (const auto& j : r.joints) {
+      ASSERT_EQ(j.status, JointStatus::kConverged) << "seed " << seed << ": " << j.reason;
+      EXPECT_LE(std::abs(gain_error(j)), 0.0005) << "seed " << seed << " joint " << j.joint;
+      EXPECT_LE(std::abs(offset_error(j)), 0.02) << "seed " << seed << " joint " << j.joint;
+    }
+  }
+}
+
 TEST(CalibrationAcceptance, IntervalsCoverTheTruth) {
   REQUIRE_OPTIMISED_BUILD();
   int trials = 0;
@@ -86,10 +104,12 @@ TEST(CalibrationAcceptance, IntervalsCoverTheTruth) {
 // Six-dof: every gravity-observable joint converged within the two-link bounds, the
 // base yaw unobservable with its reason. It passes since the drums were sized to hold gravity with
 // margin and the gain phase's tracking weight scales with each joint's K_D (docs/ESTIMATOR.md);
-// measured on seeds 1-10, worst |gain error| 0.063 %, worst |offset error| 0.022 deg.
+// measured on seeds 1-10, worst |gain error| 0.044 %, worst |offset error| 0.024 deg, device
+// time 68.8 s on average and 71.2 s at most. The product's limits: 0.1 %, 0.05 deg, 90 s.
 TEST(CalibrationAcceptance, SixDofObservableJointsWithinBounds) {
   REQUIRE_OPTIMISED_BUILD();
   const CalibrationResult r = run("six-dof", Method::kDefault, 1);
+  EXPECT_LE(r.sim_time_s, 90.0);
   int unobservable = 0;
   for (const auto& j : r.joints) {
     if (j.status == JointStatus::kUnobservable) {
@@ -98,8 +118,8 @@ TEST(CalibrationAcceptance, SixDofObservableJointsWithinBounds) {
       continue;
     }
     EXPECT_EQ(j.status, JointStatus::kConverged) << "joint " << j.joint << ": " << j.reason;
-    EXPECT_LE(std::abs(gain_error(j)), 0.003) << "joint " << j.joint;
-    EXPECT_LE(std::abs(offset_error(j)), 0.2) << "joint " << j.joint;
+    EXPECT_LE(std::abs(gain_error(j)), 0.001) << "joint " << j.joint;
+    EXPECT_LE(std::abs(offset_error(j)), 0.05) << "joint " << j.joint;
   }
   EXPECT_GE(unobservable, 1) << "the base yaw joint is unobservable by design";
   EXPECT_EQ(r.joints.front().status, JointStatus::kUnobservable);

@@ -199,7 +199,14 @@ TEST(OffsetFit, RecoversExactOffsetsAndMomentsWithoutNoise) {
 // their mean (the balance shift the calibration's interval uses) is the offset's error, since
 // this model error has no part common to both directions.
 TEST(OffsetFit, BalanceShiftTracksDirectionalModelError) {
-  const BatchOptions o = unsmoothed();
+  // These sweeps are sums of two sines, not the calibration's triangles, and which rows count
+  // decides how much of the load-dependent friction each direction's fit sees: kept above half
+  // the sweep speed, the shift is within 2.3 % of the error; above 0.8 (the calibration's
+  // default, made for triangles) it missed by 6 % (seed 10, joint 1); with every row, by up to
+  // 0.71 deg (seed 1: the slow rows near the sines' turning points, where the smooth sign is
+  // not saturated).
+  BatchOptions o = unsmoothed();
+  o.min_speed_fraction = 0.5;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     Problem p;
     make_problem(p, seed, 0.0, o, 0.3);
