@@ -17,6 +17,7 @@
 #include "estimator/calibration.hpp"
 #include "estimator/failure_cause.hpp"
 #include "estimator/triangle_excitation.hpp"
+#include "plant/demand.hpp"
 #include "plant/hardware_interface.hpp"
 #include "plant/transmission_map.hpp"
 
@@ -303,6 +304,15 @@ struct MaskGuard {
   bool mask[plant::kMaxJoints] = {};  // every joint still
 };
 
+/// Whether `record` (when given) was prepared for the first joints of `moving`, in order.
+inline bool record_matches(const RecordedSegment* record, const std::vector<int>& moving) {
+  if (record == nullptr) return true;
+  if (record->moving.size() > moving.size() || record->torque_n_m.size() != record->moving.size()) {
+    return false;
+  }
+  return std::equal(record->moving.begin(), record->moving.end(), moving.begin());
+}
+
 // PD (plus optional feed-forward) tracking of per-joint references; used for friction
 // identification, moves and the default offset phase.
 template <typename Reference, typename FeedForward>
@@ -313,6 +323,10 @@ bool run_pd(const CalibrationModel& m, Io& io, const std::vector<int>& moving, d
   MaskGuard g;
   for (int j : moving) g.mask[j] = true;
   std::array<double, plant::kMaxJoints> previous_torque{};
+  // The segment records the torque of the first `recorded` moving joints, those it was prepared
+  // for (prepare_segment); a joint after them moves in the same run on a move that is not fitted.
+  const std::size_t recorded = record != nullptr ? record->moving.size() : 0;
+  GRAVITAS_DEMAND(record_matches(record, moving));
   bool first = true;
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt;
@@ -335,9 +349,7 @@ bool run_pd(const CalibrationModel& m, Io& io, const std::vector<int>& moving, d
       for (int j = 0; j < m.description.joint_count(); ++j) {
         record->position_v[static_cast<std::size_t>(j)].push_back(io.volts(j));
       }
-      // Only the joints the segment was prepared for (the first ones of `moving`): another joint
-      // may move in the same run, on a move whose samples are not fitted.
-      for (std::size_t i = 0; i < std::min(moving.size(), record->torque_n_m.size()); ++i) {
+      for (std::size_t i = 0; i < recorded; ++i) {
         const auto u = static_cast<std::size_t>(moving[i]);
         const double tq = io.torque()(moving[i]);
         record->torque_n_m[i].push_back(first ? tq : 0.5 * (tq + previous_torque[u]));
