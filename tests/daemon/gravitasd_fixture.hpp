@@ -39,6 +39,13 @@ inline std::string built(const char* this_build, const char* in_build_dir) {
   const char* dir = std::getenv("GRAVITAS_TEST_BUILD_DIR");
   return dir != nullptr && *dir != '\0' ? std::string(dir) + "/" + in_build_dir : this_build;
 }
+/// A wall-clock budget for a child of this build. Sanitizer children (GRAVITAS_TEST_BUILD_DIR set)
+/// run 2-15x slower, ThreadSanitizer most of all, so a bound meant for the release daemon is
+/// widened there instead of failing on instrumentation overhead.
+inline milliseconds child_budget(milliseconds release_budget) {
+  const char* dir = std::getenv("GRAVITAS_TEST_BUILD_DIR");
+  return dir != nullptr && *dir != '\0' ? release_budget * 5 : release_budget;
+}
 inline std::string gravitasd_path() { return built(GRAVITASD_PATH, "bin/gravitasd"); }
 inline std::string gravitas_cli_path() { return built(GRAVITAS_CLI_PATH, "bin/gravitas"); }
 #ifdef SIMULATOR_DRIVER_PATH  // the executables that load the plugin define it

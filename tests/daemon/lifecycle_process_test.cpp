@@ -197,7 +197,9 @@ cycle_time = "120ms"
     const auto t0 = Clock::now();
     daemon->signal(SIGTERM);
     ASSERT_EQ(daemon->wait(milliseconds(3000)), 0) << "seed " << seed << " run " << run;
-    EXPECT_LT(std::chrono::duration_cast<milliseconds>(Clock::now() - t0).count(), 1000);
+    EXPECT_LT(std::chrono::duration_cast<milliseconds>(Clock::now() - t0),
+              child_budget(milliseconds(1000)))
+        << "seed " << seed << " run " << run;
     const std::string log = daemon->stderr_text();
     // One line per completed cycle: "d cycle <n>: <status>, worst joint ...".
     std::size_t completed = 0;
