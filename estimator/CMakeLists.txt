@@ -13,11 +13,13 @@ add_library(gravitas_estimator
   gravity_model.cpp
   gravity_polynomial.cpp
   interruption.cpp
+  interval_prior.cpp
   joint_status.cpp
   joint_verdict.cpp
   lag_filter.cpp
   least_squares.cpp
   measured_check_spread.cpp
+  measured_interval_prior.cpp
   offset_fit.cpp
   paper_offset_phase.cpp
   pose_sweep.cpp

@@ -86,6 +86,10 @@ CalibrationModel make_calibration_model(const plant::DeviceDescription& descript
     m.unobservable_reason.push_back(structural_unobservability(m.chain, j));
   }
   if (options.method == Method::kPaper) m.planar = planar_two_link_angles(description, m.chain);
+  if (options.method == Method::kDefault && options.batch.refine &&
+      options.batch.measured_interval_prior) {
+    m.interval_prior = measured_interval_prior(description.name, description.joint_count());
+  }
   return m;
 }
 
@@ -455,9 +459,20 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       jr.converged_after_s = J.gain.settled_after_s;
     }
     jr.gain_deg_per_v = J.gain_deg_per_v;
+    const JointIntervalPrior* prior =
+        m.interval_prior != nullptr && u < m.interval_prior->joints.size()
+            ? &m.interval_prior->joints[u]
+            : nullptr;
     if (std::isfinite(J.gain_sd) && J.cosine.ok) {
-      const double t = student_t_975(std::max(1, J.cosine.blocks - 1));
-      jr.gain_ci95_deg_per_v = {J.gain_deg_per_v - t * J.gain_sd, J.gain_deg_per_v + t * J.gain_sd};
+      jr.gain_se_deg_per_v = J.gain_sd;
+      jr.gain_se_dof = std::max(1, J.cosine.blocks - 1);
+      double half = student_t_975(jr.gain_se_dof) * J.gain_sd;
+      if (prior != nullptr && prior->gain.error_sd > 0.0 && std::isfinite(J.gain_deg_per_v)) {
+        const double scale = std::abs(J.gain_deg_per_v);  // the prior is relative
+        half = scale * pooled_half_width(J.gain_sd / scale, jr.gain_se_dof, prior->gain.error_sd,
+                                         prior->gain.se_scale, m.interval_prior->prior_dof);
+      }
+      jr.gain_ci95_deg_per_v = {J.gain_deg_per_v - half, J.gain_deg_per_v + half};
     }
     const double abs_rate =
         std::isfinite(J.gain_deg_per_v) ? std::abs(J.gain_deg_per_v) * kRadPerDeg * h : kNan;
@@ -478,18 +493,24 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
         jr.offset_split_deg = final_fit.offset_split_deg[u];
       if (o.batch.refine && final_fit.blocks > 1) {
         const double t = student_t_975(std::max(1, final_fit.blocks - 1));
-        // The statistical half-width plus a model-error bound the data estimate: twice the
-        // offset's distance from the mean of its up-sweep and down-sweep fits (the share of
-        // direction-dependent model error the unequal up and down weight leaves in the joint
-        // fit), added linearly as a bias. Without that estimate there is no honest interval.
-        // Measured (docs/ESTIMATOR.md): once the distance covered two-link beta1 in 94.6 % of
-        // seeds 101-600 but six-dof joint 4 in 62 % of 40; twice it covers every joint in at
-        // least 95 %. Half the up/down split in quadrature covered all at 8 to 34 times the
-        // RMS error.
+        // The run's own error: the block standard error and a model-error estimate from the
+        // data, the offset's distance from the mean of its up-sweep and down-sweep fits (the
+        // share of direction-dependent model error the unequal up and down weight leaves in the
+        // joint fit). With the model's measured prior they enter in quadrature and are pooled
+        // (interval_prior.hpp); without one (a model nobody measured) the interval is t times
+        // the standard error plus twice the distance added linearly as a bias, which covered
+        // every two-link and six-dof joint in at least 95 % of manufactured units but at 3-7
+        // times the RMS error (docs/ESTIMATOR.md).
         const double shift = u < final_fit.offset_balance_shift_deg.size()
                                  ? 2.0 * std::abs(final_fit.offset_balance_shift_deg[u])
                                  : kNan;
-        const double half = t * final_fit.offset_sd_deg[u] + shift;
+        double half = t * final_fit.offset_sd_deg[u] + shift;
+        jr.offset_se_deg = std::hypot(final_fit.offset_sd_deg[u], 0.5 * shift);
+        jr.offset_se_dof = std::max(1, final_fit.blocks - 1);
+        if (prior != nullptr && prior->offset.error_sd > 0.0 && std::isfinite(jr.offset_se_deg)) {
+          half = pooled_half_width(jr.offset_se_deg, jr.offset_se_dof, prior->offset.error_sd,
+                                   prior->offset.se_scale, m.interval_prior->prior_dof);
+        }
         if (std::isfinite(half)) jr.offset_ci95_deg = {jr.offset_deg - half, jr.offset_deg + half};
       }
     }

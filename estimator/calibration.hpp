@@ -22,6 +22,7 @@
 #include "estimator/calibration_result.hpp"
 #include "estimator/composite_adaptive.hpp"
 #include "estimator/gravity_model.hpp"
+#include "estimator/interval_prior.hpp"
 #include "estimator/offset_fit.hpp"
 #include "estimator/sensor_scaling.hpp"
 #include "estimator/single_joint_fit.hpp"
@@ -178,6 +179,9 @@ struct BatchFitOptions {
   bool refine = true;  ///< batch refinements and intervals (default method)
   BatchOptions fit{};
   double block_s = 2.0;  ///< covariance block length (a half period of the gain wave)
+  /// Pool the intervals with the model's measured error scale where one was measured
+  /// (estimator/interval_prior.hpp); false: the run's own interval.
+  bool measured_interval_prior = true;
 };
 
 /// The self-test's verdict thresholds and the online checks of every run.
@@ -248,6 +252,9 @@ struct CalibrationModel {
   std::vector<double> max_torque_n_m;
   std::vector<std::string> unobservable_reason;  ///< empty for observable joints
   PlanarAngles planar;
+  /// The model's measured error scale for the intervals (method default with
+  /// BatchFitOptions::measured_interval_prior, a measured model); nullptr: the run's own.
+  const MeasuredIntervalPrior* interval_prior = nullptr;
 };
 
 /// Throws std::invalid_argument saying which option is wrong for this device

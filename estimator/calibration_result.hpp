@@ -38,6 +38,13 @@ struct JointResult {
   double offset_deg = kNotAvailable;      ///< beta, relative to the kinematic zero of the joint
   Interval gain_ci95_deg_per_v{kNotAvailable, kNotAvailable};
   Interval offset_ci95_deg{kNotAvailable, kNotAvailable};
+  /// The run's own standard errors and their degrees of freedom, before the model's measured
+  /// error scale is pooled in (estimator/interval_prior.hpp). The offset's holds its block
+  /// standard error and its up/down model-error distance in quadrature.
+  double gain_se_deg_per_v = kNotAvailable;
+  int gain_se_dof = 0;
+  double offset_se_deg = kNotAvailable;
+  int offset_se_dof = 0;
   double converged_after_s = kNotAvailable;  ///< simulated time from phase start to settling
   /// Offset fitted on the up-sweeps alone minus on the down-sweeps alone, degrees: model error the
   /// statistical spread does not see (offset_ci95_deg is widened by the share of it the joint

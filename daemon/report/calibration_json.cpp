@@ -115,7 +115,7 @@ json numbers_to_json(const std::vector<double>& numbers) {
 json number_or_null(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 
 json joint_to_json(const JointResult& joint) {
-  return json{
+  json out{
       {"joint", joint.joint},
       {"status", estimator::joint_status_name(joint.status)},
       {"cause", estimator::to_string(joint.cause)},
@@ -136,6 +136,16 @@ json joint_to_json(const JointResult& joint) {
       {"true_gain_deg_per_v", number_or_null(joint.true_gain_deg_per_v)},
       {"true_offset_deg", number_or_null(joint.true_offset_deg)},
   };
+  // The run's own standard errors where the run produced them (the store does not keep them).
+  if (std::isfinite(joint.gain_se_deg_per_v) && joint.gain_se_dof > 0) {
+    out["gain_se_deg_per_v"] = joint.gain_se_deg_per_v;
+    out["gain_se_dof"] = joint.gain_se_dof;
+  }
+  if (std::isfinite(joint.offset_se_deg) && joint.offset_se_dof > 0) {
+    out["offset_se_deg"] = joint.offset_se_deg;
+    out["offset_se_dof"] = joint.offset_se_dof;
+  }
+  return out;
 }
 
 json trace_point_to_json(const TracePoint& point) {
@@ -232,6 +242,13 @@ JointResult joint_from_json(const json& object) {
       read_interval(member(object, "gain_ci95_deg_per_v", at), at + ".gain_ci95_deg_per_v");
   joint.offset_ci95_deg =
       read_interval(member(object, "offset_ci95_deg", at), at + ".offset_ci95_deg");
+  // Results written before the run's own standard errors were recorded have none.
+  joint.gain_se_deg_per_v = optional_number(object, "gain_se_deg_per_v", at);
+  joint.offset_se_deg = optional_number(object, "offset_se_deg", at);
+  if (const auto found = object.find("gain_se_dof"); found != object.end() && !found->is_null())
+    joint.gain_se_dof = read_int(*found, at + ".gain_se_dof");
+  if (const auto found = object.find("offset_se_dof"); found != object.end() && !found->is_null())
+    joint.offset_se_dof = read_int(*found, at + ".offset_se_dof");
   joint.converged_after_s = required_number(object, "converged_after_s", at);
   joint.gravity_moment_n_m = required_number(object, "gravity_moment_n_m", at);
   joint.inertia_kg_m2 = required_number(object, "inertia_kg_m2", at);

@@ -14,10 +14,11 @@ import argparse
 import csv
 import io
 import math
-import shlex
 import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
+
+from table_writer import measured_models, recorded_command, write_table
 
 
 def sweep(tool, device, first, last):
@@ -56,53 +57,25 @@ def main():
                     help="DEVICE:FIRST-LAST, the healthy units (seeds) of one model")
     ap.add_argument("--output", required=True)
     a = ap.parse_args()
-    command = "tests/bench/check_spread_table.py " + " ".join(
-        shlex.quote(x) for x in sys.argv[1:] if x != a.sweep and not x.startswith("--sweep"))
-    models = []
-    for spec in a.units:
-        device, seeds = spec.split(":")
-        first, last = (int(x) for x in seeds.split("-"))
-        units, table = measure(a.sweep, device, first, last, a.jobs)
-        models.append((device, units, table))
-    lines = [
-        "// clang-format off",
-        "// Measured (generated; do not edit) with:",
-        f"//   {command}",
-        "// Re-measure after any change to the quick check, the estimator, the plant or a device model.",
-        '#include "estimator/measured_check_spread.hpp"',
-        "",
-        "namespace gravitas::estimator {",
-        "namespace {",
-        "",
-    ]
-    names = []
-    for device, units, table in models:
-        ident = "k" + "".join(p.capitalize() for p in device.replace("_", "-").split("-"))
+    command = recorded_command("tests/bench/check_spread_table.py", sys.argv[1:], a.sweep,
+                               "--sweep")
+    bodies, names = [], []
+    for device, ident, units, table in measured_models(
+            a.units, lambda d, f, l: measure(a.sweep, d, f, l, a.jobs)):
         names.append(ident)
-        lines.append(f"// {device}: {units} healthy units; per joint, RMS of the gain drift and "
-                     "of the offset drift (deg); 0: never checked (unobservable).")
-        lines.append(f"constexpr CheckSpread {ident}Joints[] = {{")
+        body = [f"// {device}: {units} healthy units; per joint, RMS of the gain drift and "
+                "of the offset drift (deg); 0: never checked (unobservable).",
+                f"constexpr CheckSpread {ident}Joints[] = {{"]
         for joint, gain, offset, n in table:
-            lines.append(f"    {{{gain:.4g}, {offset:.4g}}},  // joint {joint}, {n} checks")
-        lines.append("};")
-        lines.append(f'constexpr MeasuredCheckSpread {ident}{{"{device}", {len(table)}, {units}, '
-                     f'"{command}", {ident}Joints}};')
-        lines.append("")
-    lines += [
-        "}  // namespace",
-        "",
-        "const MeasuredCheckSpread* measured_check_spread(std::string_view device, int joint_count) {",
-        f"  for (const MeasuredCheckSpread* m : {{{', '.join('&' + n for n in names)}}}) {{",
-        "    if (m->device == device && m->joint_count == joint_count) return m;",
-        "  }",
-        "  return nullptr;",
-        "}",
-        "",
-        "}  // namespace gravitas::estimator",
-    ]
-    with open(a.output, "w") as f:
-        f.write("\n".join(lines) + "\n")
-
+            body.append(f"    {{{gain:.4g}, {offset:.4g}}},  // joint {joint}, {n} checks")
+        body += ["};", f'constexpr MeasuredCheckSpread {ident}{{"{device}", {len(table)}, '
+                 f'{units}, "{command}", {ident}Joints}};']
+        bodies.append(body)
+    write_table(a.output, command, "estimator/measured_check_spread.hpp",
+                "the quick check, the estimator, the plant or a device model", bodies,
+                "MeasuredCheckSpread",
+                "const MeasuredCheckSpread* measured_check_spread(std::string_view device, "
+                "int joint_count)", names)
 
 if __name__ == "__main__":
     main()

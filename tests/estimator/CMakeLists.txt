@@ -14,6 +14,7 @@ add_executable(estimator_tests
   lag_filter_test.cpp
   triangle_excitation_test.cpp
   gravity_regressor_identity_test.cpp
+  interval_prior_test.cpp
   least_squares_test.cpp
   single_joint_fit_test.cpp
   sensor_scaling_test.cpp
