@@ -32,16 +32,17 @@ constexpr Ranked ranked(FaultKind kind, double confidence) { return std::pair{ki
 /// What a failed self-test most likely means, by its cause (estimator/failure_cause.hpp). The
 /// confidences follow which injected kinds ended in each check on the simulated two-link, in the
 /// sampled library's development runs (`gravitas-harness sample --device two-link --count 250
-/// --healthy 8 --healthy-cycles 100 --seed S`, S = 101-104, 1,000 faults; not the seeds the
-/// acceptance figures are measured on): the antagonism check caught 51 broken tendons and 8
-/// tendons that had lost most of their stiffness (neither holds tension against the other); the
-/// stuck check 82 stuck sensors and 9 broken tendons (joints hanging inside their range, which
-/// the end-stop check now reads as joints that stopped following), the end-stop check 6 more
-/// broken tendons; invalid or saturated sensor samples 19 soft and 8 broken tendons (the joint
-/// rings or falls beyond its sensor's range; no sensor fault at the sampled magnitudes, though a
-/// gross offset or gain would read out of range the same way); current saturation 14 broken and
-/// 3 soft tendons; a tracking error that will not come down is left to weak motors and stiff
-/// tendons. Kinds never seen for a check keep a small share where the physics allows them.
+/// --healthy 8 --healthy-cycles 100 --seed S --format json`, S = 101-108, 2,000 faults; not the
+/// seeds the acceptance figures are measured on; each detected fault's `self_test_cause`): the
+/// antagonism check caught 124 broken tendons and 14 tendons that had lost most of their
+/// stiffness (neither holds tension against the other); the stuck check 210 stuck sensors; the
+/// end-stop check 32 broken tendons (joints that stopped following); invalid or saturated sensor
+/// samples 35 soft and 31 broken tendons (the joint rings or falls beyond its sensor's range, a
+/// coin toss between the two: 12 soft of 27 on S = 101-104, 23 of 39 on 105-108; no sensor fault
+/// at the sampled magnitudes, though a gross offset or gain would read out of range the same
+/// way); current saturation 54 broken and 5 soft tendons; a tracking error that will not come
+/// down is left to weak motors and stiff tendons. Kinds never seen for a check keep a small
+/// share where the physics allows them (a stuck check on a joint hanging inside its range).
 struct CauseHypotheses {
   estimator::FailureCause cause;
   std::array<Ranked, 3> ranked;
@@ -52,7 +53,7 @@ constexpr CauseHypotheses kCauseTable[] = {
      {{ranked(FaultKind::kTendonBreak, 0.85), ranked(FaultKind::kTendonStiffness, 0.1),
        ranked(FaultKind::kMotorTorque, 0.05)}}},
     {estimator::FailureCause::kEndStop,
-     {{ranked(FaultKind::kTendonBreak, 0.7), ranked(FaultKind::kMotorTorque, 0.2),
+     {{ranked(FaultKind::kTendonBreak, 0.8), ranked(FaultKind::kMotorTorque, 0.1),
        ranked(FaultKind::kSensorStuck, 0.1)}}},
     {estimator::FailureCause::kSensorStuck,
      {{ranked(FaultKind::kSensorStuck, 0.9), ranked(FaultKind::kTendonBreak, 0.1), std::nullopt}}},
@@ -63,10 +64,10 @@ constexpr CauseHypotheses kCauseTable[] = {
      {{ranked(FaultKind::kMotorTorque, 0.55), ranked(FaultKind::kTendonBreak, 0.25),
        ranked(FaultKind::kTendonFriction, 0.2)}}},
     {estimator::FailureCause::kInvalidSamples,
-     {{ranked(FaultKind::kTendonStiffness, 0.7), ranked(FaultKind::kTendonBreak, 0.25),
+     {{ranked(FaultKind::kTendonStiffness, 0.5), ranked(FaultKind::kTendonBreak, 0.45),
        ranked(FaultKind::kSensorOffset, 0.05)}}},
     {estimator::FailureCause::kCurrentSaturated,
-     {{ranked(FaultKind::kTendonBreak, 0.8), ranked(FaultKind::kTendonStiffness, 0.15),
+     {{ranked(FaultKind::kTendonBreak, 0.85), ranked(FaultKind::kTendonStiffness, 0.1),
        ranked(FaultKind::kMotorTorque, 0.05)}}},
     // The device or its driver said no: nothing is known about the joint's mechanics.
     {estimator::FailureCause::kHardwareRefused, {{std::nullopt, std::nullopt, std::nullopt}}},

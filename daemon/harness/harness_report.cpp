@@ -51,6 +51,7 @@ json fault_json(const FaultOutcome& f) {
   if (f.detected) {
     j["detected_cycle"] = f.detected_cycle;
     j["delay_cycles"] = f.delay_cycles;
+    j["self_test_cause"] = std::string(estimator::to_string(f.self_test_cause));
     if (f.isolated_kind) {
       j["isolated_kind"] = std::string(plant::to_string(*f.isolated_kind));
       j["isolated_joint"] = f.isolated_joint;

@@ -75,6 +75,7 @@ std::vector<FaultOutcome> fault_outcomes(const Scenario& scenario) {
 
 void record_cycle(ScenarioOutcome& out, int c, const diagnostics::DeviceHealth& health,
                   const std::vector<bool>& unobservable,
+                  const std::vector<estimator::FailureCause>& causes,
                   std::vector<diagnostics::Level>& previous) {
   int first_onset = out.scenario.cycles;
   for (const ScenarioFault& f : out.scenario.faults) {
@@ -109,6 +110,9 @@ void record_cycle(ScenarioOutcome& out, int c, const diagnostics::DeviceHealth& 
     fo.detected_cycle = c;
     fo.delay_cycles = c - fo.fault.onset_cycle;
     fo.level = health.level;
+    if (const auto u = static_cast<std::size_t>(fo.fault.joint - 1); u < causes.size()) {
+      fo.self_test_cause = causes[u];
+    }
     top_hypothesis(health, fo);
   }
 }
@@ -132,10 +136,12 @@ ScenarioOutcome run_scenario(const Scenario& scenario, const HarnessOptions& opt
     const diagnostics::DeviceHealth health =
         diagnostics::assess(model, data, scenario.device, result);
     std::vector<bool> unobservable;
+    std::vector<estimator::FailureCause> causes;
     for (const auto& jr : result.joints) {
       unobservable.push_back(jr.status == estimator::JointStatus::kUnobservable);
+      causes.push_back(jr.cause);
     }
-    record_cycle(out, c, health, unobservable, previous);
+    record_cycle(out, c, health, unobservable, causes, previous);
   }
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -10,6 +10,7 @@
 #include "daemon/harness/scenario.hpp"
 #include "diagnostics/health.hpp"
 #include "estimator/calibration.hpp"
+#include "estimator/failure_cause.hpp"
 #include "plant/device_model.hpp"
 #include "plant/fault.hpp"
 
@@ -24,6 +25,8 @@ struct FaultOutcome {
   int isolated_joint = 0;
   double isolated_confidence = 0.0;  ///< the top hypothesis's confidence (0 when none)
   diagnostics::Level level = diagnostics::Level::kOk;  ///< at detection
+  /// The faulted joint's self-test failure cause in the detecting cycle (kNone: it passed).
+  estimator::FailureCause self_test_cause = estimator::FailureCause::kNone;
   /// First cycle at or above the kind's documented minimum (nullopt: never reached).
   std::optional<int> minimum_cycle;
 };
@@ -62,10 +65,13 @@ struct HarnessOptions {
 /// Scores cycle `c` (0-based) of `out.scenario` from its health: false alarms before the first
 /// onset (a joint turning from OK to not OK), detection at the first non-OK device verdict at or
 /// after a fault's onset, isolation from the top hypothesis. `unobservable[j]` excludes joint j
-/// from the healthy joint-cycles; `previous` carries the joint levels from cycle to cycle. Shared
-/// by the in-process and the live runs, so both are scored alike.
+/// from the healthy joint-cycles; `causes[j]` is joint j's self-test failure cause this cycle
+/// (kNone where it passed or is not known); `previous` carries the joint levels from cycle to
+/// cycle. Shared by the in-process and the live runs, so both are scored alike.
 void record_cycle(ScenarioOutcome& out, int c, const diagnostics::DeviceHealth& health,
-                  const std::vector<bool>& unobservable, std::vector<diagnostics::Level>& previous);
+                  const std::vector<bool>& unobservable,
+                  const std::vector<estimator::FailureCause>& causes,
+                  std::vector<diagnostics::Level>& previous);
 
 [[nodiscard]] ScenarioOutcome run_scenario(const Scenario& scenario, const HarnessOptions& options);
 [[nodiscard]] std::vector<ScenarioOutcome> run_scenarios(const std::vector<Scenario>& scenarios,

@@ -169,8 +169,18 @@ ScenarioOutcome run_live(const Scenario& scenario, const LiveOptions& options, s
     if (stop) break;  // the cycle's health is incomplete: not scored
     const diagnostics::DeviceHealth dh = to_device_health(joints);
     std::vector<bool> unobservable;
-    for (const auto& j : joints) unobservable.push_back(j.calibration_status() == "unobservable");
-    record_cycle(out, c, dh, unobservable, previous);
+    std::vector<estimator::FailureCause> causes;
+    for (const auto& j : joints) {
+      unobservable.push_back(j.calibration_status() == "unobservable");
+      const auto cause = estimator::failure_cause_from_string(j.failure_cause());
+      if (!cause) {
+        throw std::runtime_error("gravitasd published an unknown failure cause '" +
+                                 j.failure_cause() + "' for joint " + std::to_string(j.joint()) +
+                                 ": is the daemon of another version than this harness?");
+      }
+      causes.push_back(*cause);
+    }
+    record_cycle(out, c, dh, unobservable, causes, previous);
     log << scenario.file << ": cycle " << c << " (daemon cycle " << expected
         << "): " << diagnostics::to_string(dh.level);
     for (const std::string& alarm : out.cycles.back().alarms) log << "; " << alarm;

@@ -41,6 +41,8 @@ TEST(HarnessRun, ReducedSetDetectsIsolatesAndReports) {
   EXPECT_EQ(stuck.level, diagnostics::Level::kError);
   EXPECT_EQ(stuck.isolated_kind, plant::FaultKind::kSensorStuck);
   EXPECT_EQ(stuck.isolated_joint, 2);
+  EXPECT_EQ(stuck.self_test_cause, estimator::FailureCause::kSensorStuck);
+  EXPECT_EQ(offset.self_test_cause, estimator::FailureCause::kNone);  // a drift, not a self-test
 
   const FaultOutcome& slack = out[2].faults.at(0);
   EXPECT_TRUE(slack.detected);
@@ -62,6 +64,8 @@ TEST(HarnessRun, ReducedSetDetectsIsolatesAndReports) {
     EXPECT_TRUE(j["scenarios"][0]["faults"][0].contains(key)) << key;
   }
   EXPECT_EQ(j["scenarios"][1]["faults"][0]["kind"], "sensor_stuck");
+  EXPECT_EQ(j["scenarios"][1]["faults"][0]["self_test_cause"], "sensor_stuck");
+  EXPECT_EQ(j["scenarios"][0]["faults"][0]["self_test_cause"], "none");
   EXPECT_DOUBLE_EQ(j["summary"]["detection_rate"].get<double>(), 1.0);
   EXPECT_TRUE(j["summary"]["confusion"].contains("sensor_offset"));
   EXPECT_EQ(j["summary"]["detection_by_kind"]["tendon_slack"]["detected"], 1);

@@ -86,6 +86,7 @@ TEST_F(LiveRun, StuckSensorIsAnErrorInItsOnsetCycle) {
   EXPECT_EQ(stuck.level, diagnostics::Level::kError) << log.str();
   EXPECT_EQ(stuck.isolated_kind, plant::FaultKind::kSensorStuck) << log.str();
   EXPECT_EQ(stuck.isolated_joint, 2) << log.str();
+  EXPECT_EQ(stuck.self_test_cause, estimator::FailureCause::kSensorStuck) << log.str();
   daemon->signal(SIGTERM);
   EXPECT_EQ(daemon->wait(milliseconds(5000)), 0);
 }
