@@ -467,8 +467,10 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
       jr.gain_se_deg_per_v = J.gain_sd;
       jr.gain_se_dof = std::max(1, J.cosine.blocks - 1);
       double half = student_t_975(jr.gain_se_dof) * J.gain_sd;
-      if (prior != nullptr && prior->gain.error_sd > 0.0 && std::isfinite(J.gain_deg_per_v)) {
-        const double scale = std::abs(J.gain_deg_per_v);  // the prior is relative
+      // The prior is relative to |gain|: a gain of zero (no sensor response at all) keeps
+      // the run's own interval.
+      const double scale = std::abs(J.gain_deg_per_v);
+      if (prior != nullptr && prior->gain.error_sd > 0.0 && std::isfinite(scale) && scale > 0.0) {
         half = scale * pooled_half_width(J.gain_sd / scale, jr.gain_se_dof, prior->gain.error_sd,
                                          prior->gain.se_scale, m.interval_prior->prior_dof);
       }
