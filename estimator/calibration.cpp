@@ -503,11 +503,11 @@ CalibrationResult calibrate(const CalibrationModel& m, CalibrationData& data,
         // the standard error plus twice the distance added linearly as a bias, which covered
         // every two-link and six-dof joint in at least 95 % of manufactured units but at 3-7
         // times the RMS error (docs/ESTIMATOR.md).
-        const double shift = u < final_fit.offset_balance_shift_deg.size()
-                                 ? 2.0 * std::abs(final_fit.offset_balance_shift_deg[u])
-                                 : kNan;
-        double half = t * final_fit.offset_sd_deg[u] + shift;
-        jr.offset_se_deg = std::hypot(final_fit.offset_sd_deg[u], 0.5 * shift);
+        const double distance = u < final_fit.offset_balance_shift_deg.size()
+                                    ? std::abs(final_fit.offset_balance_shift_deg[u])
+                                    : kNan;
+        double half = t * final_fit.offset_sd_deg[u] + 2.0 * distance;
+        jr.offset_se_deg = std::hypot(final_fit.offset_sd_deg[u], distance);
         jr.offset_se_dof = std::max(1, final_fit.blocks - 1);
         if (prior != nullptr && prior->offset.error_sd > 0.0 && std::isfinite(jr.offset_se_deg)) {
           half = pooled_half_width(jr.offset_se_deg, jr.offset_se_dof, prior->offset.error_sd,

@@ -76,6 +76,12 @@ int read_int(const json& value, const std::string& where) {
   return static_cast<int>(wide);
 }
 
+/// 0 (not available) when the key is missing or null.
+int optional_int(const json& object, const char* key, const std::string& where) {
+  const auto found = object.find(key);
+  return found == object.end() || found->is_null() ? 0 : read_int(*found, where + "." + key);
+}
+
 Interval read_interval(const json& value, const std::string& where) {
   if (value.is_null()) {
     return {kNotAvailable, kNotAvailable};
@@ -245,10 +251,8 @@ JointResult joint_from_json(const json& object) {
   // Results written before the run's own standard errors were recorded have none.
   joint.gain_se_deg_per_v = optional_number(object, "gain_se_deg_per_v", at);
   joint.offset_se_deg = optional_number(object, "offset_se_deg", at);
-  if (const auto found = object.find("gain_se_dof"); found != object.end() && !found->is_null())
-    joint.gain_se_dof = read_int(*found, at + ".gain_se_dof");
-  if (const auto found = object.find("offset_se_dof"); found != object.end() && !found->is_null())
-    joint.offset_se_dof = read_int(*found, at + ".offset_se_dof");
+  joint.gain_se_dof = optional_int(object, "gain_se_dof", at);
+  joint.offset_se_dof = optional_int(object, "offset_se_dof", at);
   joint.converged_after_s = required_number(object, "converged_after_s", at);
   joint.gravity_moment_n_m = required_number(object, "gravity_moment_n_m", at);
   joint.inertia_kg_m2 = required_number(object, "inertia_kg_m2", at);
